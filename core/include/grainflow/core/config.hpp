@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <filesystem>
+#include <initializer_list>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace grainflow {
+
+class ConfigBlock;
+
+/// A parsed YAML config (or scenario) file. Each stage reads its blocks into its own parameter structs through
+/// `block()`; every `get` records the value actually used (given or default), so `effective_yaml()` returns the
+/// complete configuration a run used, for storing with its output.
+///
+/// Errors are `ConfigError`s naming the file and line: unknown blocks and keys list the valid ones, wrong types
+/// say the expected type.
+class ConfigDocument {
+ public:
+  /// An empty document: every block takes its defaults. `source_name` is used in messages.
+  explicit ConfigDocument(std::string source_name = "<defaults>");
+  /// Parse a YAML file; throws ConfigError (file missing, syntax error with its line).
+  static ConfigDocument load_file(const std::filesystem::path& path);
+  /// Parse YAML text; `source_name` stands for the file in messages.
+  static ConfigDocument from_string(const std::string& text, const std::string& source_name);
+
+  ConfigDocument(ConfigDocument&&) noexcept;
+  ConfigDocument& operator=(ConfigDocument&&) noexcept;
+  ~ConfigDocument();
+
+  /// Reject top-level keys not in `valid_blocks` (call once per command with the blocks it understands).
+  void allow_blocks(std::initializer_list<const char*> valid_blocks) const;
+  bool has_block(const std::string& name) const;
+  /// The block `name`; an absent block reads as empty, so every key takes its default.
+  ConfigBlock block(const std::string& name) const;
+  /// The configuration actually used, as YAML: every key that was read, with its value or default.
+  std::string effective_yaml() const;
+  const std::string& source_name() const;
+
+ private:
+  friend class ConfigBlock;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Reads one block. Call `get` for every key the block defines, then `finish()`, which rejects keys that no
+/// `get` asked for and lists the valid ones.
+class ConfigBlock {
+ public:
+  ~ConfigBlock();
+  ConfigBlock(ConfigBlock&&) noexcept;
+
+  /// If `key` is present, parse it into `value` (type-checked); otherwise keep `value` (the default).
+  ConfigBlock& get(const char* key, double& value);
+  ConfigBlock& get(const char* key, int& value);
+  ConfigBlock& get(const char* key, long& value);
+  ConfigBlock& get(const char* key, bool& value);
+  ConfigBlock& get(const char* key, std::string& value);
+  ConfigBlock& get(const char* key, std::vector<double>& value);
+  /// A string that must be one of `choices`.
+  ConfigBlock& get_choice(const char* key, std::string& value, std::initializer_list<const char*> choices);
+  /// A nested block (a mapping under `key`).
+  ConfigBlock sub(const char* key);
+  /// Throw ConfigError for a value that parsed but is out of range; `why` says what is allowed.
+  [[noreturn]] void fail(const char* key, const std::string& why) const;
+  /// Reject unknown keys.
+  void finish();
+
+  /// "file:line: block.key" for messages.
+  std::string where(const char* key) const;
+
+  struct Impl;  // opaque; public only so that the implementation's helpers can name it
+
+ private:
+  friend class ConfigDocument;
+  explicit ConfigBlock(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace grainflow

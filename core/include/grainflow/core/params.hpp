@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <string>
+
+#include "grainflow/core/config.hpp"
+
+namespace grainflow {
+
+/// YAML block `camera`.
+struct CameraParams {
+  double pixel_size_mm = 0.06;  ///< object-space size of one pixel (paper: 60 µm/px)
+  double fps = 50.0;            ///< frames per second of the recording
+};
+
+/// YAML block `punch`.
+struct PunchParams {
+  double speed_mm_s = 0.2;    ///< punch speed v_p (paper: 0.02, 0.2, 2.0 mm/s)
+  double width_mm = 35.0;     ///< punch width 2D (paper: 35 mm); plots use x/D with D = width_mm / 2
+  std::string align = "none"; ///< none | shift | template: how frames are brought into the punch frame
+};
+
+/// Read block `camera` (defaults for absent keys); validates ranges.
+CameraParams read_camera(const ConfigDocument& doc);
+/// Read block `punch` (defaults for absent keys); validates ranges.
+PunchParams read_punch(const ConfigDocument& doc);
+
+}  // namespace grainflow

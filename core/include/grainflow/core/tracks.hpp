@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace grainflow {
+
+/// The tracker's output, column-wise, as stored in `tracks.h5` (group `/tracks`) and the trackpy-named CSV.
+/// Rows are sorted by (frame, particle). Positions in px, image coordinates (x = column, y = row downwards,
+/// origin at the centre of pixel (0,0)). Velocities in px/frame, NaN where undefined.
+struct TrackTable {
+  std::vector<long long> frame;
+  std::vector<long long> particle;  ///< −1 = unlinked
+  std::vector<double> x, y;         ///< px
+  std::vector<double> mass, size, ecc, signal, raw_mass, ep;
+  std::vector<double> u, v;         ///< px/frame
+
+  double pixel_size_mm = 0.06;
+  double fps = 50.0;
+  double punch_speed_mm_s = 0.0;
+  std::string config;  ///< YAML actually used
+
+  std::size_t rows() const { return x.size(); }
+  /// Append one row; unspecified columns NaN.
+  void push_back(long long frame_index, long long particle_id, double x_px, double y_px);
+  /// Throws std::logic_error if column lengths differ.
+  void check_consistent() const;
+  /// Sort rows by (frame, particle).
+  void sort();
+};
+
+/// Column names of `/tracks` and of the CSV, in order.
+const std::vector<std::string>& track_columns();
+
+/// Write `tracks.h5` atomically (temporary file, then rename). Throws InputError if the path is not writable.
+void write_tracks_h5(const TrackTable& table, const std::filesystem::path& path);
+/// Read `tracks.h5`; throws InputError naming the file and the missing dataset.
+TrackTable read_tracks_h5(const std::filesystem::path& path);
+/// Write the trackpy-named CSV atomically.
+void write_tracks_csv(const TrackTable& table, const std::filesystem::path& path);
+/// Read a trackpy CSV. Requires columns frame, x, y (particle optional: −1); other known columns are read when
+/// present. Throws InputError naming the file, the line and the missing column.
+TrackTable read_tracks_csv(const std::filesystem::path& path);
+
+}  // namespace grainflow

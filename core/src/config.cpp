@@ -1,0 +1,251 @@
+// SPDX-License-Identifier: MIT
+#include "grainflow/core/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <type_traits>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "grainflow/core/errors.hpp"
+
+namespace grainflow {
+
+struct ConfigDocument::Impl {
+  std::string source;
+  YAML::Node root;
+  // Shared with blocks: the values actually used, keyed by block path.
+  std::shared_ptr<YAML::Node> effective = std::make_shared<YAML::Node>(YAML::NodeType::Map);
+};
+
+struct ConfigBlock::Impl {
+  std::string source;
+  std::string path;  // "tracking" or "scenario.box"
+  YAML::Node node;   // may be undefined/null: all defaults
+  YAML::Node effective;
+  std::set<std::string> asked;
+};
+
+namespace {
+
+std::string line_of(const YAML::Node& node) {
+  if (!node.IsDefined() || node.Mark().line < 0) return "";
+  return ":" + std::to_string(node.Mark().line + 1);
+}
+
+// Shortest text that reads back to the same double, so the stored config says 0.06, not 0.059999999999999998.
+std::string shortest(double v) {
+  char buf[32];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
+  return out;
+}
+
+}  // namespace
+
+ConfigDocument::ConfigDocument(std::string source_name) : impl_(std::make_unique<Impl>()) {
+  impl_->source = std::move(source_name);
+  impl_->root = YAML::Node(YAML::NodeType::Map);
+}
+ConfigDocument::ConfigDocument(ConfigDocument&&) noexcept = default;
+ConfigDocument& ConfigDocument::operator=(ConfigDocument&&) noexcept = default;
+ConfigDocument::~ConfigDocument() = default;
+
+ConfigDocument ConfigDocument::from_string(const std::string& text, const std::string& source_name) {
+  ConfigDocument doc(source_name);
+  try {
+    YAML::Node root = YAML::Load(text);
+    if (root.IsNull() || !root.IsDefined()) root = YAML::Node(YAML::NodeType::Map);
+    if (!root.IsMap())
+      throw ConfigError(source_name + line_of(root) + ": the top level must be a mapping of blocks (e.g. 'tracking:')");
+    doc.impl_->root = root;
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  return doc;
+}
+
+ConfigDocument ConfigDocument::load_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("cannot read config file '" + path.string() + "'; check the path given with -c/--config");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return from_string(ss.str(), path.string());
+}
+
+void ConfigDocument::allow_blocks(std::initializer_list<const char*> valid_blocks) const {
+  std::vector<std::string> valid(valid_blocks.begin(), valid_blocks.end());
+  for (const auto& kv : impl_->root) {
+    const auto key = kv.first.as<std::string>();
+    if (std::find(valid.begin(), valid.end(), key) == valid.end())
+      throw ConfigError(impl_->source + line_of(kv.first) + ": unknown block '" + key + "'; valid blocks: " +
+                        join(valid));
+  }
+}
+
+bool ConfigDocument::has_block(const std::string& name) const { return bool(impl_->root[name]); }
+
+ConfigBlock ConfigDocument::block(const std::string& name) const {
+  auto b = std::make_unique<ConfigBlock::Impl>();
+  b->source = impl_->source;
+  b->path = name;
+  YAML::Node node = impl_->root[name];
+  if (node && !node.IsNull() && !node.IsMap())
+    throw ConfigError(impl_->source + line_of(node) + ": '" + name + "' must be a mapping of keys");
+  b->node = node;
+  YAML::Node eff = (*impl_->effective)[name];
+  if (!eff.IsMap()) {
+    (*impl_->effective)[name] = YAML::Node(YAML::NodeType::Map);
+    eff = (*impl_->effective)[name];
+  }
+  b->effective = eff;
+  return ConfigBlock(std::move(b));
+}
+
+std::string ConfigDocument::effective_yaml() const {
+  YAML::Emitter out;
+  out << *impl_->effective;
+  return std::string(out.c_str()) + "\n";
+}
+
+const std::string& ConfigDocument::source_name() const { return impl_->source; }
+
+ConfigBlock::ConfigBlock(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+ConfigBlock::~ConfigBlock() = default;
+ConfigBlock::ConfigBlock(ConfigBlock&&) noexcept = default;
+
+std::string ConfigBlock::where(const char* key) const {
+  YAML::Node n = impl_->node && impl_->node.IsMap() ? impl_->node[key] : YAML::Node();
+  std::string line = n ? line_of(n) : line_of(impl_->node);
+  return impl_->source + line + ": " + impl_->path + "." + key;
+}
+
+void ConfigBlock::fail(const char* key, const std::string& why) const { throw ConfigError(where(key) + ": " + why); }
+
+namespace {
+template <class T>
+bool read_scalar(ConfigBlock::Impl& b, const char* key, T& value, const char* type_name, const ConfigBlock& self) {
+  b.asked.insert(key);
+  if (b.node && b.node.IsMap() && b.node[key]) {
+    YAML::Node n = b.node[key];
+    if (!n.IsScalar()) self.fail(key, std::string("expected ") + type_name + ", got a " + (n.IsMap() ? "mapping" : "list"));
+    try {
+      value = n.as<T>();
+    } catch (const YAML::Exception&) {
+      self.fail(key, std::string("expected ") + type_name + ", got '" + n.Scalar() + "'");
+    }
+  }
+  if constexpr (std::is_same_v<T, double>)
+    b.effective[key] = shortest(value);
+  else
+    b.effective[key] = value;
+  return true;
+}
+}  // namespace
+
+ConfigBlock& ConfigBlock::get(const char* key, double& value) {
+  read_scalar(*impl_, key, value, "a number", *this);
+  return *this;
+}
+ConfigBlock& ConfigBlock::get(const char* key, int& value) {
+  read_scalar(*impl_, key, value, "an integer", *this);
+  return *this;
+}
+ConfigBlock& ConfigBlock::get(const char* key, long& value) {
+  read_scalar(*impl_, key, value, "an integer", *this);
+  return *this;
+}
+ConfigBlock& ConfigBlock::get(const char* key, bool& value) {
+  read_scalar(*impl_, key, value, "true or false", *this);
+  return *this;
+}
+ConfigBlock& ConfigBlock::get(const char* key, std::string& value) {
+  read_scalar(*impl_, key, value, "a string", *this);
+  return *this;
+}
+ConfigBlock& ConfigBlock::get(const char* key, std::vector<double>& value) {
+  impl_->asked.insert(key);
+  if (impl_->node && impl_->node.IsMap() && impl_->node[key]) {
+    YAML::Node n = impl_->node[key];
+    if (!n.IsSequence()) fail(key, "expected a list of numbers like [1, 2, 3]");
+    try {
+      value = n.as<std::vector<double>>();
+    } catch (const YAML::Exception&) {
+      fail(key, "expected a list of numbers like [1, 2, 3]");
+    }
+  }
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (double v : value) list.push_back(shortest(v));
+  list.SetStyle(YAML::EmitterStyle::Flow);
+  impl_->effective[key] = list;
+  return *this;
+}
+
+ConfigBlock& ConfigBlock::get_choice(const char* key, std::string& value, std::initializer_list<const char*> choices) {
+  get(key, value);
+  std::vector<std::string> valid(choices.begin(), choices.end());
+  if (std::find(valid.begin(), valid.end(), value) == valid.end())
+    fail(key, "'" + value + "' is not one of: " + join(valid));
+  return *this;
+}
+
+ConfigBlock ConfigBlock::sub(const char* key) {
+  impl_->asked.insert(key);
+  auto b = std::make_unique<Impl>();
+  b->source = impl_->source;
+  b->path = impl_->path + "." + key;
+  YAML::Node n = impl_->node && impl_->node.IsMap() ? impl_->node[key] : YAML::Node();
+  if (n && !n.IsNull() && !n.IsMap()) fail(key, "expected a mapping of keys");
+  b->node = n;
+  if (!impl_->effective[key].IsMap()) impl_->effective[key] = YAML::Node(YAML::NodeType::Map);
+  b->effective = impl_->effective[key];
+  return ConfigBlock(std::move(b));
+}
+
+void ConfigBlock::finish() {
+  if (!impl_->node || !impl_->node.IsMap()) return;
+  std::vector<std::string> valid(impl_->asked.begin(), impl_->asked.end());
+  for (const auto& kv : impl_->node) {
+    const auto key = kv.first.as<std::string>();
+    if (!impl_->asked.count(key))
+      throw ConfigError(impl_->source + line_of(kv.first) + ": unknown key '" + impl_->path + "." + key +
+                        "'; valid keys in '" + impl_->path + "': " + join(valid));
+  }
+}
+
+}  // namespace grainflow
+
+// ---- shared blocks -------------------------------------------------------------------------------------
+#include "grainflow/core/params.hpp"
+
+namespace grainflow {
+
+CameraParams read_camera(const ConfigDocument& doc) {
+  CameraParams p;
+  auto b = doc.block("camera");
+  b.get("pixel_size_mm", p.pixel_size_mm).get("fps", p.fps);
+  if (!(p.pixel_size_mm > 0)) b.fail("pixel_size_mm", "must be > 0 (mm per pixel, paper: 0.06)");
+  if (!(p.fps > 0)) b.fail("fps", "must be > 0 (frames per second)");
+  b.finish();
+  return p;
+}
+
+PunchParams read_punch(const ConfigDocument& doc) {
+  PunchParams p;
+  auto b = doc.block("punch");
+  b.get("speed_mm_s", p.speed_mm_s).get("width_mm", p.width_mm).get_choice("align", p.align, {"none", "shift", "template"});
+  if (!(p.speed_mm_s >= 0)) b.fail("speed_mm_s", "must be >= 0 (mm/s)");
+  if (!(p.width_mm > 0)) b.fail("width_mm", "must be > 0 (mm)");
+  b.finish();
+  return p;
+}
+
+}  // namespace grainflow

@@ -1,0 +1,181 @@
+// SPDX-License-Identifier: MIT
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include "grainflow/core/atomic_file.hpp"
+#include "grainflow/core/errors.hpp"
+#include "grainflow/core/h5.hpp"
+#include "grainflow/core/text.hpp"
+#include "grainflow/core/tracks.hpp"
+
+namespace grainflow {
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The double columns in file order, with the member they live in.
+std::vector<std::pair<std::string, std::vector<double> TrackTable::*>> double_columns() {
+  return {{"x", &TrackTable::x},         {"y", &TrackTable::y},           {"mass", &TrackTable::mass},
+          {"size", &TrackTable::size},   {"ecc", &TrackTable::ecc},       {"signal", &TrackTable::signal},
+          {"raw_mass", &TrackTable::raw_mass}, {"ep", &TrackTable::ep},   {"u", &TrackTable::u},
+          {"v", &TrackTable::v}};
+}
+}  // namespace
+
+const std::vector<std::string>& track_columns() {
+  static const std::vector<std::string> cols = {"frame", "particle", "x", "y", "mass", "size", "ecc",
+                                                "signal", "raw_mass", "ep", "u", "v"};
+  return cols;
+}
+
+void TrackTable::push_back(long long frame_index, long long particle_id, double x_px, double y_px) {
+  frame.push_back(frame_index);
+  particle.push_back(particle_id);
+  x.push_back(x_px);
+  y.push_back(y_px);
+  for (auto* col : {&mass, &size, &ecc, &signal, &raw_mass, &ep, &u, &v}) col->push_back(kNaN);
+}
+
+void TrackTable::check_consistent() const {
+  const std::size_t n = x.size();
+  bool ok = frame.size() == n && particle.size() == n;
+  for (const auto& [name, member] : double_columns()) ok = ok && (this->*member).size() == n;
+  if (!ok) throw std::logic_error("internal error: TrackTable columns have different lengths");
+}
+
+void TrackTable::sort() {
+  check_consistent();
+  std::vector<std::size_t> order(rows());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return frame[a] != frame[b] ? frame[a] < frame[b] : particle[a] < particle[b];
+  });
+  auto permute = [&](auto& col) {
+    auto copy = col;
+    for (std::size_t i = 0; i < order.size(); ++i) col[i] = copy[order[i]];
+  };
+  permute(frame);
+  permute(particle);
+  for (const auto& [name, member] : double_columns()) permute(this->*member);
+}
+
+void write_tracks_h5(const TrackTable& table, const std::filesystem::path& path) {
+  table.check_consistent();
+  AtomicOutput out(path);
+  h5::silence_errors();
+  try {
+    H5::H5File file(out.temp_path().string(), H5F_ACC_TRUNC);
+    H5::Group g = file.createGroup("/tracks");
+    h5::write_vector(g, "frame", table.frame);
+    h5::write_vector(g, "particle", table.particle);
+    for (const auto& [name, member] : double_columns()) h5::write_vector(g, name, table.*member);
+    h5::write_double_attribute(file, "pixel_size_mm", table.pixel_size_mm);
+    h5::write_double_attribute(file, "fps", table.fps);
+    h5::write_double_attribute(file, "punch_speed_mm_s", table.punch_speed_mm_s);
+    h5::write_string_attribute(file, "grainflow_version", GRAINFLOW_VERSION);
+    h5::write_string_attribute(file, "config", table.config);
+    file.close();
+  } catch (const H5::Exception& e) {
+    throw InputError("cannot write '" + path.string() + "': " + e.getDetailMsg());
+  }
+  out.commit();
+}
+
+TrackTable read_tracks_h5(const std::filesystem::path& path) {
+  H5::H5File file = h5::open_read(path);
+  TrackTable t;
+  try {
+    if (!file.nameExists("tracks"))
+      throw InputError("'" + path.string() + "' has no group /tracks; is it a grainflow tracks.h5 file?");
+    H5::Group g = file.openGroup("/tracks");
+    t.frame = h5::read_vector_int64(g, "frame");
+    t.particle = h5::read_vector_int64(g, "particle");
+    for (const auto& [name, member] : double_columns()) t.*member = h5::read_vector_double(g, name);
+    t.pixel_size_mm = h5::read_double_attribute(file, "pixel_size_mm");
+    t.fps = h5::read_double_attribute(file, "fps");
+    t.punch_speed_mm_s = h5::read_double_attribute(file, "punch_speed_mm_s");
+    if (h5::has_attribute(file, "config")) t.config = h5::read_string_attribute(file, "config");
+  } catch (const H5::Exception& e) {
+    throw InputError("cannot read '" + path.string() + "': " + e.getDetailMsg());
+  }
+  try {
+    t.check_consistent();
+  } catch (const std::logic_error&) {
+    throw InputError("'" + path.string() + "': datasets under /tracks have different lengths");
+  }
+  return t;
+}
+
+void write_tracks_csv(const TrackTable& table, const std::filesystem::path& path) {
+  table.check_consistent();
+  AtomicOutput out(path);
+  {
+    std::ofstream f(out.temp_path());
+    if (!f) throw InputError("cannot write '" + path.string() + "'");
+    f << join(track_columns(), ",") << "\n";
+    f.precision(10);
+    const auto cols = double_columns();
+    for (std::size_t i = 0; i < table.rows(); ++i) {
+      f << table.frame[i] << ',' << table.particle[i];
+      for (const auto& [name, member] : cols) {
+        double v = (table.*member)[i];
+        f << ',';
+        if (!std::isnan(v)) f << v;
+      }
+      f << '\n';
+    }
+    if (!f) throw InputError("error while writing '" + path.string() + "' (disk full?)");
+  }
+  out.commit();
+}
+
+TrackTable read_tracks_csv(const std::filesystem::path& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError("cannot read CSV file '" + path.string() + "'");
+  std::string line;
+  if (!std::getline(f, line)) throw InputError("CSV file '" + path.string() + "' is empty; expected a header line");
+  auto header = split(line, ',');
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    std::string name = trim(header[i]);
+    if (name.size() >= 2 && name.front() == '"' && name.back() == '"') name = name.substr(1, name.size() - 2);
+    index[name] = i;
+  }
+  for (const char* required : {"frame", "x", "y"})
+    if (!index.count(required))
+      throw InputError("CSV file '" + path.string() + "' has no column '" + required +
+                       "'; a trackpy CSV needs columns frame, particle, x, y (found: " + join(header) + ")");
+  TrackTable t;
+  const auto cols = double_columns();
+  std::size_t line_no = 1;
+  while (std::getline(f, line)) {
+    ++line_no;
+    if (trim(line).empty()) continue;
+    auto fields = split(line, ',');
+    if (fields.size() != header.size())
+      throw InputError("CSV file '" + path.string() + "', line " + std::to_string(line_no) + ": " +
+                       std::to_string(fields.size()) + " fields, header has " + std::to_string(header.size()));
+    auto number = [&](const std::string& col) {
+      double v;
+      if (!parse_double(fields[index[col]], v))
+        throw InputError("CSV file '" + path.string() + "', line " + std::to_string(line_no) + ", column '" + col +
+                         "': '" + fields[index[col]] + "' is not a number");
+      return v;
+    };
+    double fr = number("frame");
+    if (std::isnan(fr))
+      throw InputError("CSV file '" + path.string() + "', line " + std::to_string(line_no) + ": frame is empty");
+    double pid = index.count("particle") ? number("particle") : -1.0;
+    t.frame.push_back(static_cast<long long>(fr));
+    t.particle.push_back(std::isnan(pid) ? -1 : static_cast<long long>(pid));
+    for (const auto& [name, member] : cols) (t.*member).push_back(index.count(name) ? number(name) : kNaN);
+  }
+  t.sort();
+  return t;
+}
+
+}  // namespace grainflow

@@ -1,0 +1,25 @@
+# SPDX-License-Identifier: MIT
+find_package(Catch2 2 REQUIRED)
+
+add_library(grainflow_test_main OBJECT test_main.cpp)
+target_link_libraries(grainflow_test_main PUBLIC Catch2::Catch2 grainflow_hdf5)
+
+# One test binary per module: tests/<module>/*.cpp. Tagged [validation] cases are the physics checks.
+foreach(module core tracking kinematics nscd compare)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  add_executable(test_${module} ${sources})
+  target_link_libraries(test_${module} PRIVATE grainflow_test_main Catch2::Catch2 grainflow::core
+                        grainflow::tracking grainflow::kinematics grainflow::nscd grainflow::compare Eigen3::Eigen)
+  if(module STREQUAL "tracking" OR module STREQUAL "compare")
+    target_link_libraries(test_${module} PRIVATE ${OpenCV_LIBS})
+  endif()
+  target_compile_definitions(test_${module} PRIVATE
+    GRAINFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GRAINFLOW_CLI="$<TARGET_FILE:grainflow>")
+  add_dependencies(test_${module} grainflow)
+  add_test(NAME ${module} COMMAND test_${module} --use-colour no)
+  set_tests_properties(${module} PROPERTIES TIMEOUT 1200)
+endforeach()

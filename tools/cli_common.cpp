@@ -1,0 +1,20 @@
+// SPDX-License-Identifier: MIT
+#include "cli_common.hpp"
+
+namespace grainflow::cli {
+
+ConfigDocument CommonOptions::load_config() const {
+  if (config_path.empty()) return ConfigDocument("<defaults>");
+  return ConfigDocument::load_file(config_path);
+}
+
+void add_common_options(CLI::App& command, CommonOptions& options, bool output_required,
+                        const std::string& output_help) {
+  command.add_option("-c,--config", options.config_path, "YAML config file (unknown keys are errors)");
+  auto* out = command.add_option("-o,--output", options.output_path, output_help);
+  if (output_required) out->required();
+  command.add_flag("--quiet", options.quiet, "no progress bar");
+  command.add_option("--threads", options.threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+}
+
+}  // namespace grainflow::cli

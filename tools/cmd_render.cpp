@@ -1,0 +1,14 @@
+// SPDX-License-Identifier: MIT
+#include "cli_common.hpp"
+#include "grainflow/core/errors.hpp"
+
+namespace grainflow::cli {
+
+void register_render(CLI::App& app) {
+  auto* cmd = app.add_subcommand("render", "(being built) render");
+  auto options = std::make_shared<CommonOptions>();
+  add_common_options(*cmd, *options, false, "output path");
+  cmd->callback([] { throw std::runtime_error("'grainflow render' is not implemented yet"); });
+}
+
+}  // namespace grainflow::cli

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+// The grainflow CLI. Exit codes: 0 success, 2 bad usage or bad input, 1 internal failure, 130 interrupted.
+#include <cstdio>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "grainflow/core/errors.hpp"
+#include "grainflow/core/h5.hpp"
+
+int main(int argc, char** argv) {
+  using namespace grainflow;
+  CLI::App app{"grainflow: measure and simulate slow, dense granular flow (tracking, kinematics, NSCD, comparison)"};
+  app.set_version_flag("--version", GRAINFLOW_VERSION);
+  app.require_subcommand(1);
+  cli::register_track(app);
+  cli::register_kinematics(app);
+  cli::register_simulate(app);
+  cli::register_render(app);
+  cli::register_compare(app);
+  cli::register_demo(app);
+
+  install_interrupt_handlers();
+  h5::silence_errors();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "grainflow: error: %s\n", e.what());
+    return 2;
+  } catch (const Interrupted&) {
+    std::fprintf(stderr, "grainflow: interrupted; no output was written\n");
+    return 130;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "grainflow: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,7 @@
+# SPDX-License-Identifier: MIT
+file(GLOB GRAINFLOW_TRACKING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(grainflow_tracking ${GRAINFLOW_TRACKING_SOURCES})
+add_library(grainflow::tracking ALIAS grainflow_tracking)
+target_include_directories(grainflow_tracking PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)
+target_link_libraries(grainflow_tracking PUBLIC grainflow::core PRIVATE ${OpenCV_LIBS} Eigen3::Eigen)
+grainflow_warnings(grainflow_tracking)
