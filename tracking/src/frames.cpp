@@ -1,0 +1,221 @@
+// SPDX-License-Identifier: MIT
+#include "grainflow/tracking/frames.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <vector>
+
+#include "grainflow/core/errors.hpp"
+#include "grainflow/core/text.hpp"
+#include "image_io_cv.hpp"
+
+namespace grainflow::tracking {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return s;
+}
+
+bool is_image_extension(const std::string& ext) {
+  const std::string e = lower(ext);
+  return e == ".png" || e == ".tif" || e == ".tiff" || e == ".bmp" || e == ".jpg" || e == ".jpeg";
+}
+
+bool is_tiff(const fs::path& p) {
+  const std::string e = lower(p.extension().string());
+  return e == ".tif" || e == ".tiff";
+}
+
+}  // namespace
+
+struct FrameSource::Impl {
+  enum class Kind { folder, multipage, video };
+  Kind kind = Kind::folder;
+  fs::path path;
+  FrameSourceOptions options;
+  std::vector<fs::path> files;       // folder
+  std::size_t total = 0;             // frames in the whole sequence (before range and step)
+  long last = 0;                     // effective last index, inclusive
+  long next_index = 0;               // next index to deliver
+  cv::VideoCapture video;
+  long video_position = 0;           // index of the next frame the capture will decode
+  int raw_width = 0, raw_height = 0; // size of the first frame, before the ROI
+  std::size_t held = 0;
+  cv::Mat mat;                       // decode buffer, reused
+
+  std::string frame_name(long index) const {
+    switch (kind) {
+      case Kind::folder: return files[std::size_t(index)].string();
+      case Kind::multipage: return path.string() + " page " + std::to_string(index);
+      case Kind::video: return path.string() + " frame " + std::to_string(index);
+    }
+    return path.string();
+  }
+
+  // Decode frame `index` into `mat`; throws InputError naming the frame if it cannot.
+  void decode(long index) {
+    const std::string name = frame_name(index);
+    try {
+      switch (kind) {
+        case Kind::folder: {
+          std::error_code ec;
+          if (!fs::is_regular_file(files[std::size_t(index)], ec))
+            throw InputError(name + ": the image disappeared while reading the sequence");
+          mat = cv::imread(files[std::size_t(index)].string(), cv::IMREAD_UNCHANGED);
+          break;
+        }
+        case Kind::multipage: {
+          std::vector<cv::Mat> pages;
+          if (!cv::imreadmulti(path.string(), pages, int(index), 1, cv::IMREAD_UNCHANGED) || pages.empty())
+            mat.release();
+          else
+            mat = pages.front();
+          break;
+        }
+        case Kind::video: {
+          while (video_position < index) {
+            if (!video.grab()) throw InputError(name + ": the video ended early (at frame " +
+                                                std::to_string(video_position) + ")");
+            ++video_position;
+          }
+          if (!video.read(mat)) mat.release();
+          ++video_position;
+          break;
+        }
+      }
+    } catch (const cv::Exception& e) {
+      throw InputError(name + ": cannot decode the frame (" + e.msg + ")");
+    }
+    if (mat.empty()) throw InputError(name + ": cannot read the frame (truncated, corrupt or not an image)");
+  }
+
+  void check_size(long index) const {
+    if (mat.cols != raw_width || mat.rows != raw_height)
+      throw InputError(frame_name(index) + ": frame is " + std::to_string(mat.cols) + "x" +
+                       std::to_string(mat.rows) + " px but the first frame (" + frame_name(options.first) +
+                       ") is " + std::to_string(raw_width) + "x" + std::to_string(raw_height) +
+                       " px; all frames of a sequence must have the same size");
+  }
+};
+
+FrameSource::FrameSource(const fs::path& path, FrameSourceOptions options) : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.path = path;
+  s.options = options;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path.string() + ": no such file or folder of frames");
+  if (options.step < 1) throw InputError("frame step must be >= 1, not " + std::to_string(options.step));
+  if (options.first < 0) throw InputError("first frame must be >= 0, not " + std::to_string(options.first));
+  if (options.roi.x < 0 || options.roi.y < 0 || options.roi.width < 0 || options.roi.height < 0)
+    throw InputError("roi must have x, y >= 0 and width, height >= 0 (px)");
+
+  if (fs::is_directory(path, ec)) {
+    s.kind = Impl::Kind::folder;
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(path)) {
+      if (entry.is_regular_file(ec) && is_image_extension(entry.path().extension().string()))
+        names.push_back(entry.path().filename().string());
+    }
+    if (names.empty())
+      throw InputError(path.string() + ": folder contains no images (.png, .tif, .tiff, .bmp, .jpg, .jpeg)");
+    std::sort(names.begin(), names.end(), natural_less);
+    for (const auto& n : names) s.files.push_back(path / n);
+    s.total = s.files.size();
+  } else if (is_tiff(path)) {
+    s.kind = Impl::Kind::multipage;
+    try {
+      s.total = cv::imcount(path.string(), cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception& e) {
+      throw InputError(path.string() + ": cannot read the TIFF (" + e.msg + ")");
+    }
+    if (s.total == 0) throw InputError(path.string() + ": cannot read the TIFF (no readable page)");
+  } else if (is_image_extension(path.extension().string())) {
+    throw InputError(path.string() + ": a single image is not a sequence; pass the folder that holds the frames");
+  } else {
+    s.kind = Impl::Kind::video;
+    try {
+      s.video.open(path.string());
+    } catch (const cv::Exception&) {
+    }
+    if (!s.video.isOpened())
+      throw InputError(path.string() + ": unsupported file: not a folder of images, a multi-page TIFF or a video "
+                                       "OpenCV can open");
+    const double n = s.video.get(cv::CAP_PROP_FRAME_COUNT);
+    s.total = n > 0 ? std::size_t(n) : 0;
+    if (s.total == 0) throw InputError(path.string() + ": the video has no frames");
+  }
+
+  if (std::size_t(options.first) >= s.total)
+    throw InputError("first frame " + std::to_string(options.first) + " is beyond the sequence " + path.string() +
+                     " (" + std::to_string(s.total) + " frames)");
+  s.last = options.last < 0 ? long(s.total) - 1 : std::min(options.last, long(s.total) - 1);
+  if (s.last < options.first)
+    throw InputError("last frame " + std::to_string(options.last) + " is before the first frame " +
+                     std::to_string(options.first));
+  s.next_index = options.first;
+
+  // Read the first frame now: it fixes the size every other frame must have, and reports a bad first file early.
+  s.decode(options.first);
+  s.raw_width = s.mat.cols;
+  s.raw_height = s.mat.rows;
+  s.held = 1;
+  const Roi& r = options.roi;
+  if (!r.whole() && (r.x + r.width > s.raw_width || r.y + r.height > s.raw_height))
+    throw InputError("roi [" + std::to_string(r.x) + ", " + std::to_string(r.y) + ", " + std::to_string(r.width) +
+                     ", " + std::to_string(r.height) + "] does not fit in the " + std::to_string(s.raw_width) +
+                     "x" + std::to_string(s.raw_height) + " px frames of " + path.string());
+}
+
+FrameSource::~FrameSource() = default;
+FrameSource::FrameSource(FrameSource&&) noexcept = default;
+FrameSource& FrameSource::operator=(FrameSource&&) noexcept = default;
+
+std::size_t FrameSource::size() const {
+  const auto& s = *impl_;
+  return std::size_t((s.last - s.options.first) / s.options.step + 1);
+}
+
+int FrameSource::width() const { return impl_->options.roi.whole() ? impl_->raw_width : impl_->options.roi.width; }
+int FrameSource::height() const {
+  return impl_->options.roi.whole() ? impl_->raw_height : impl_->options.roi.height;
+}
+
+std::size_t FrameSource::frames_held() const { return impl_->held; }
+
+bool FrameSource::next(Frame& frame) {
+  Impl& s = *impl_;
+  if (s.next_index > s.last) return false;
+  const long index = s.next_index;
+  if (s.held == 0) {
+    try {
+      s.decode(index);
+    } catch (const InputError&) {
+      // A video whose container overstated its frame count simply ends here.
+      if (s.kind == Impl::Kind::video && index > s.options.first) {
+        s.last = index - 1;
+        return false;
+      }
+      throw;
+    }
+  }
+  s.check_size(index);
+  frame.index = index;
+  frame.name = s.frame_name(index);
+  const Roi& r = s.options.roi;
+  const cv::Mat view = r.whole() ? s.mat : s.mat(cv::Rect(r.x, r.y, r.width, r.height));
+  detail::mat_to_image(view, frame.image, frame.name);
+  if (s.options.invert)
+    for (float& p : frame.image.pixels) p = 1.0f - p;
+  s.mat.release();  // only the caller's copy remains
+  s.held = 0;
+  s.next_index += s.options.step;
+  return true;
+}
+
+}  // namespace grainflow::tracking

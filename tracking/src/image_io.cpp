@@ -1,0 +1,104 @@
+// SPDX-License-Identifier: MIT
+#include "grainflow/tracking/image_io.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <vector>
+
+#include "grainflow/core/atomic_file.hpp"
+#include "grainflow/core/errors.hpp"
+#include "image_io_cv.hpp"
+
+namespace grainflow::tracking {
+namespace detail {
+
+void mat_to_image(const cv::Mat& mat, Image& out, const std::string& what) {
+  cv::Mat grey;
+  switch (mat.channels()) {
+    case 1: grey = mat; break;
+    case 3: cv::cvtColor(mat, grey, cv::COLOR_BGR2GRAY); break;
+    case 4: cv::cvtColor(mat, grey, cv::COLOR_BGRA2GRAY); break;
+    default:
+      throw InputError(what + ": unsupported image with " + std::to_string(mat.channels()) +
+                       " channels; use grey, RGB or RGBA images");
+  }
+  double scale = 1.0;
+  switch (grey.depth()) {
+    case CV_8U: scale = 1.0 / 255.0; break;
+    case CV_16U: scale = 1.0 / 65535.0; break;
+    case CV_32F: scale = 1.0; break;
+    default:
+      throw InputError(what + ": unsupported pixel type (only 8-bit, 16-bit unsigned and 32-bit float images "
+                              "are read); convert the frames to 8- or 16-bit");
+  }
+  out.width = grey.cols;
+  out.height = grey.rows;
+  out.pixels.resize(std::size_t(grey.cols) * std::size_t(grey.rows));
+  cv::Mat dst = as_mat(out);
+  grey.convertTo(dst, CV_32F, scale);
+  GF_ASSERT(dst.data == reinterpret_cast<uchar*>(out.pixels.data()));
+}
+
+}  // namespace detail
+
+namespace {
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+}  // namespace
+
+Image read_image(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError(path.string() + ": no such image file");
+  cv::Mat mat;
+  try {
+    mat = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw InputError(path.string() + ": cannot decode the image (" + e.msg + ")");
+  }
+  if (mat.empty())
+    throw InputError(path.string() + ": cannot read the image (truncated, corrupt or not an image file)");
+  Image image;
+  detail::mat_to_image(mat, image, path.string());
+  return image;
+}
+
+void write_image(const Image& image, const std::filesystem::path& path, int bits) {
+  const std::string ext = lower_extension(path);
+  const bool sixteen_ok = ext == ".png" || ext == ".tif" || ext == ".tiff";
+  const bool known = sixteen_ok || ext == ".bmp" || ext == ".jpg" || ext == ".jpeg";
+  if (!known) throw InputError(path.string() + ": unsupported image extension; use .png, .tif, .bmp or .jpg");
+  if (bits != 8 && bits != 16) throw InputError(path.string() + ": bit depth must be 8 or 16, not " + std::to_string(bits));
+  if (bits == 16 && !sixteen_ok) throw InputError(path.string() + ": 16-bit output needs .png or .tif");
+  if (image.empty() || image.width <= 0 || image.height <= 0)
+    throw InputError(path.string() + ": cannot write an empty image");
+  cv::Mat src = detail::as_mat(image);
+  cv::Mat out;
+  const double full = bits == 16 ? 65535.0 : 255.0;
+  // convertTo saturates, which clamps values outside [0, 1]; NaN would be undefined, so zero it first.
+  cv::Mat clean = src.clone();
+  cv::patchNaNs(clean, 0.0);
+  clean.convertTo(out, bits == 16 ? CV_16U : CV_8U, full);
+  std::vector<uchar> bytes;
+  try {
+    if (!cv::imencode(ext, out, bytes)) throw InputError(path.string() + ": cannot encode the image");
+  } catch (const cv::Exception& e) {
+    throw InputError(path.string() + ": cannot encode the image (" + e.msg + ")");
+  }
+  AtomicOutput atomic(path);
+  {
+    std::ofstream file(atomic.temp_path(), std::ios::binary);
+    file.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    if (!file) throw InputError(path.string() + ": cannot write the image (disk full or not writable?)");
+  }
+  atomic.commit();
+}
+
+}  // namespace grainflow::tracking
