@@ -9,6 +9,13 @@ LocateParams read_locate_params(const ConfigDocument& doc) {
   LocateParams p;
   auto b = doc.block("tracking");
   b.get("diameter_px", p.diameter_px).get("minmass", p.minmass).get("separation_px", p.separation_px).get("invert", p.invert);
+  std::string refine = p.refine == Refinement::centroid ? "centroid" : "radial_symmetry";
+  b.get_choice("refine", refine, {"radial_symmetry", "centroid"})
+      .get("refine_radius_px", p.refine_radius_px)
+      .get("noise_size_px", p.noise_size_px);
+  p.refine = refine == "centroid" ? Refinement::centroid : Refinement::radial_symmetry;
+  if (p.refine_radius_px < 0) b.fail("refine_radius_px", "must be >= 0 (0 means 0.35 x diameter_px)");
+  if (!(p.noise_size_px > 0)) b.fail("noise_size_px", "must be > 0 (about 1 px)");
   if (p.diameter_px < 3)
     b.fail("diameter_px", std::to_string(p.diameter_px) +
                               " is too small; use an odd value >= 3 (about the ball diameter in pixels, rounded up)");

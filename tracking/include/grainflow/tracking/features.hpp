@@ -8,12 +8,23 @@
 
 namespace grainflow::tracking {
 
+/// How positions are refined after the Crocker–Grier centroid.
+enum class Refinement {
+  centroid,         ///< plain Crocker–Grier centroid of the band-passed image (trackpy's); crowding-biased
+  radial_symmetry,  ///< radial-symmetry centre (Parthasarathy 2012) restricted to the particle's own disc
+};
+
 /// YAML block `tracking`.
 struct LocateParams {
   int diameter_px = 15;       ///< feature diameter; odd, ≥ 3. When in doubt, round up.
   double minmass = 0.0;       ///< minimum integrated brightness (band-passed, intensities in [0,1])
-  double separation_px = 0.0; ///< minimum separation of maxima; 0 means diameter_px + 1
+  double separation_px = 0.0; ///< minimum separation of maxima; 0 means diameter_px + 1. For touching balls
+                              ///< use about 0.7 × diameter_px (maxima of touching balls are one diameter apart).
   bool invert = false;        ///< dark particles on a bright background
+  /// YAML `refine: radial_symmetry | centroid`.
+  Refinement refine = Refinement::radial_symmetry;
+  double refine_radius_px = 0.0;  ///< radial-symmetry window radius; 0 = auto (0.35 × diameter_px)
+  double noise_size_px = 1.0;     ///< σ of the Gaussian noise filter of the band-pass, px
 };
 
 /// Features of one frame, column-wise; positions in px (image coordinates, pixel centres at integers).
