@@ -1,0 +1,174 @@
+// SPDX-License-Identifier: MIT
+#include "grainflow/tracking/track.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <thread>
+#include <unordered_map>
+
+#include "grainflow/core/errors.hpp"
+
+namespace grainflow::tracking {
+
+namespace {
+
+// A [x, y, width, height] list from block `input` to a Roi.
+Roi read_roi(ConfigBlock& b, const char* key, const std::vector<double>& v) {
+  if (v.empty()) return {};
+  if (v.size() != 4) b.fail(key, "must be [x, y, width, height] in px");
+  for (double c : v)
+    if (!(c >= 0) || c != std::floor(c) || c > 1e6) b.fail(key, "must hold whole numbers >= 0 (px)");
+  Roi r{int(v[0]), int(v[1]), int(v[2]), int(v[3])};
+  if (r.width < 1 || r.height < 1) b.fail(key, "width and height must be >= 1 px");
+  return r;
+}
+
+}  // namespace
+
+TrackConfig read_track_config(const ConfigDocument& doc) {
+  doc.allow_blocks({"camera", "punch", "tracking", "linking", "velocity", "input"});
+  TrackConfig c;
+  c.camera = read_camera(doc);
+  c.punch = read_punch(doc);
+  c.locate = read_locate_params(doc);
+  c.link = read_link_params(doc);
+  c.velocity = read_velocity_params(doc);
+  {
+    auto b = doc.block("input");
+    long first = 0, last = -1, step = 1;
+    std::vector<double> roi, template_roi;
+    std::string interpolation = "linear";
+    b.get("first", first).get("last", last).get("step", step).get("roi", roi);
+    b.get_choice("interpolation", interpolation, {"linear", "cubic"}).get("template_roi", template_roi);
+    if (first < 0) b.fail("first", "must be >= 0 (0-based frame index)");
+    if (last < -1) b.fail("last", "must be >= first, or -1 for the end of the sequence");
+    if (last >= 0 && last < first) b.fail("last", "must be >= first, or -1 for the end of the sequence");
+    if (step < 1) b.fail("step", "must be >= 1");
+    c.input.first = first;
+    c.input.last = last;
+    c.input.step = step;
+    c.input.roi = read_roi(b, "roi", roi);
+    c.template_roi = read_roi(b, "template_roi", template_roi);
+    c.interpolation = interpolation == "cubic" ? Interpolation::cubic : Interpolation::linear;
+    b.finish();
+  }
+  c.yaml = doc.effective_yaml();
+  return c;
+}
+
+std::string TrackSummary::line() const {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%zu frames, %.1f features/frame, %zu tracks, mean length %.1f frames", frames,
+                features_per_frame, tracks, mean_track_length);
+  return buf;
+}
+
+TrackSummary summarize(const TrackTable& table) {
+  TrackSummary s;
+  std::map<long long, std::size_t> per_frame;
+  std::unordered_map<long long, std::size_t> per_track;
+  for (std::size_t i = 0; i < table.rows(); ++i) {
+    ++per_frame[table.frame[i]];
+    if (table.particle[i] >= 0) ++per_track[table.particle[i]];
+  }
+  s.frames = per_frame.size();
+  s.features_per_frame = s.frames ? double(table.rows()) / double(s.frames) : 0.0;
+  s.tracks = per_track.size();
+  std::size_t linked_rows = 0;
+  for (const auto& [id, n] : per_track) linked_rows += n;
+  s.mean_track_length = s.tracks ? double(linked_rows) / double(s.tracks) : 0.0;
+  return s;
+}
+
+TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& config, const RunOptions& run,
+                        TrackSummary* summary) {
+  FrameSource source(frames, config.input);
+  const std::size_t n_frames = source.size();
+  const int threads = std::max(1, resolve_threads(run));
+  const std::size_t batch = std::size_t(2 * threads);
+  PunchAligner aligner(config.punch, config.camera, config.template_roi, config.interpolation);
+  const bool serial_align = config.punch.align == "template";
+  Linker linker(config.link);
+
+  TrackTable table;
+  table.pixel_size_mm = config.camera.pixel_size_mm;
+  table.fps = config.camera.fps;
+  table.punch_speed_mm_s = config.punch.speed_mm_s;
+  table.config = config.yaml;
+
+  ProgressBar bar("track", n_frames, !run.quiet);
+  std::vector<Frame> slots(batch);
+  std::vector<FeatureTable> features(batch);
+  bool more = true;
+  while (more) {
+    // Read a batch serially (the source streams), align where it is stateful.
+    std::size_t got = 0;
+    while (got < batch) {
+      check_interrupted();
+      if (!source.next(slots[got])) {
+        more = false;
+        break;
+      }
+      if (serial_align) aligner.align(slots[got].image, double(slots[got].index - config.input.first));
+      ++got;
+    }
+    if (got == 0) break;
+    // Align (shift) and locate in parallel; slot k is handled by thread k % threads, so results land in order.
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+    auto work = [&](int t) {
+      try {
+        for (std::size_t k = std::size_t(t); k < got; k += std::size_t(threads)) {
+          if (interrupt_requested()) return;
+          Frame& f = slots[k];
+          if (!serial_align && config.punch.align == "shift") {
+            const double s = punch_shift_px(double(f.index - config.input.first), config.punch, config.camera);
+            f.image = shift_image(f.image, 0.0, -s, config.interpolation);
+          }
+          features[k] = locate(f.image, config.locate);
+        }
+      } catch (...) {
+        errors[std::size_t(t)] = std::current_exception();
+      }
+    };
+    if (threads == 1 || got == 1) {
+      work(0);
+    } else {
+      std::vector<std::thread> pool;
+      for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+      work(0);
+      for (auto& th : pool) th.join();
+    }
+    for (auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    check_interrupted();
+    // Link serially, in frame order.
+    for (std::size_t k = 0; k < got; ++k) {
+      const FeatureTable& ft = features[k];
+      const std::vector<long long> ids = linker.link(slots[k].index, ft.x, ft.y);
+      for (std::size_t i = 0; i < ft.size_rows(); ++i) {
+        table.frame.push_back(slots[k].index);
+        table.particle.push_back(ids[i]);
+        table.x.push_back(ft.x[i]);
+        table.y.push_back(ft.y[i]);
+        table.mass.push_back(ft.mass[i]);
+        table.size.push_back(ft.size[i]);
+        table.ecc.push_back(ft.ecc[i]);
+        table.signal.push_back(ft.signal[i]);
+        table.raw_mass.push_back(ft.raw_mass[i]);
+        table.ep.push_back(ft.ep[i]);
+      }
+      bar.tick();
+    }
+  }
+  bar.finish();
+  table.u.resize(table.rows());
+  table.v.resize(table.rows());
+  compute_velocities(table, config.velocity);
+  table.sort();
+  if (summary) *summary = summarize(table);
+  return table;
+}
+
+}  // namespace grainflow::tracking
