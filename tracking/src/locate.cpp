@@ -29,17 +29,25 @@ struct Candidate {
 
 // Buffers reused from frame to frame on each thread, so that a sequence allocates only on its first frame.
 struct Workspace {
-  cv::Mat smooth, box, bp;
+  cv::Mat smooth, box, bp, is_max, positive;
   std::vector<Candidate> candidates;
   std::vector<float> residuals;
   std::vector<MaskPixel> mask;
-  int mask_radius = -1;
+  std::vector<std::ptrdiff_t> offsets, raw_offsets;  // mask offsets in elements of a row-major image
+  std::vector<float> fdx, fdy;
+  int mask_radius = -1, mask_step = -1;
+  detail::RadialSymmetry radial;
+  FeatureTable all;
 };
 thread_local Workspace workspace;
 
-void build_mask(Workspace& ws, int r) {
-  if (ws.mask_radius == r) return;
+void build_mask(Workspace& ws, int r, int step) {
+  if (ws.mask_radius == r && ws.mask_step == step) return;
   ws.mask.clear();
+  ws.offsets.clear();
+  ws.raw_offsets.clear();
+  ws.fdx.clear();
+  ws.fdy.clear();
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx) {
       if (dx * dx + dy * dy > r * r) continue;
@@ -47,8 +55,13 @@ void build_mask(Workspace& ws, int r) {
       const float c = rr > 0 ? float((dx * dx - dy * dy) / (rr * rr)) : 0.0f;
       const float s = rr > 0 ? float(2.0 * dx * dy / (rr * rr)) : 0.0f;
       ws.mask.push_back({dx, dy, c, s});
+      ws.offsets.push_back(std::ptrdiff_t(dy) * step + dx);
+      ws.fdx.push_back(float(dx));
+      ws.fdy.push_back(float(dy));
     }
+  ws.raw_offsets = ws.offsets;  // the raw image shares the band-passed image's layout (continuous, same width)
   ws.mask_radius = r;
+  ws.mask_step = step;
 }
 
 // Robust noise σ of the raw image from the residual raw − smooth (median absolute deviation on a subsample),
@@ -123,35 +136,31 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
   if (image.width < 2 * r + 1 || image.height < 2 * r + 1) return out;
   const cv::Mat raw(image.height, image.width, CV_32F, const_cast<float*>(image.pixels.data()));
 
-  // Band-pass (Crocker & Grier eq. 1–4): Gaussian noise filter minus a boxcar background of size diameter_px.
+  // Band-pass (Crocker & Grier eq. 1–4): Gaussian noise filter minus a boxcar background of size diameter_px,
+  // negative values clipped to 0.
   const int ksize = 2 * int(std::ceil(3.0 * params.noise_size_px)) + 1;
   cv::GaussianBlur(raw, ws.smooth, cv::Size(ksize, ksize), params.noise_size_px, params.noise_size_px,
                    cv::BORDER_REFLECT);
   cv::boxFilter(raw, ws.box, CV_32F, cv::Size(params.diameter_px, params.diameter_px), cv::Point(-1, -1), true,
                 cv::BORDER_REFLECT);
-  ws.bp.create(raw.size(), CV_32F);
-  const float sign = params.invert ? -1.0f : 1.0f;
-  for (int j = 0; j < raw.rows; ++j) {
-    const float* s = ws.smooth.ptr<float>(j);
-    const float* b = ws.box.ptr<float>(j);
-    float* o = ws.bp.ptr<float>(j);
-    for (int i = 0; i < raw.cols; ++i) o[i] = std::max(0.0f, sign * (s[i] - b[i]));
-  }
+  if (params.invert)
+    cv::subtract(ws.box, ws.smooth, ws.bp);
+  else
+    cv::subtract(ws.smooth, ws.box, ws.bp);
+  cv::max(ws.bp, 0.0, ws.bp);
 
-  // Local maxima: 3 × 3 maxima (ties broken in raster order) at least r from the border so that the mask fits;
-  // the minimum separation is enforced below by suppressing the dimmer of two close maxima.
+  // Local maxima: pixels equal to their 3 × 3 grey dilation and > 0, at least r from the border so that the
+  // mask fits. Plateaus give several candidates; the minimum separation below keeps one.
+  cv::dilate(ws.bp, ws.box, cv::Mat());  // the boxcar buffer is free again
+  cv::compare(ws.bp, ws.box, ws.is_max, cv::CMP_GE);
+  cv::compare(ws.bp, 0.0, ws.positive, cv::CMP_GT);
+  cv::bitwise_and(ws.is_max, ws.positive, ws.is_max);
   ws.candidates.clear();
   for (int j = r; j < raw.rows - r; ++j) {
-    const float* up = ws.bp.ptr<float>(j - 1);
+    const unsigned char* m = ws.is_max.ptr<unsigned char>(j);
     const float* row = ws.bp.ptr<float>(j);
-    const float* dn = ws.bp.ptr<float>(j + 1);
-    for (int i = r; i < raw.cols - r; ++i) {
-      const float v = row[i];
-      if (v <= 0.0f) continue;
-      if (v <= up[i - 1] || v <= up[i] || v <= up[i + 1] || v <= row[i - 1]) continue;
-      if (v < row[i + 1] || v < dn[i - 1] || v < dn[i] || v < dn[i + 1]) continue;
-      ws.candidates.push_back({i, j, v});
-    }
+    for (int i = r; i < raw.cols - r; ++i)
+      if (m[i]) ws.candidates.push_back({i, j, row[i]});
   }
   const double sep = params.separation_px > 0 ? params.separation_px : params.diameter_px + 1.0;
   {
@@ -171,14 +180,21 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
     ws.candidates.swap(k);
   }
 
-  build_mask(ws, r);
+  build_mask(ws, r, int(ws.bp.step1()));
   double sum_x2 = 0.0;
   for (const MaskPixel& m : ws.mask) sum_x2 += double(m.dx) * m.dx;
   const double noise = estimate_noise(raw, ws.smooth, params.noise_size_px, ksize, ws.residuals);
   const double refine_radius = params.refine_radius_px > 0 ? params.refine_radius_px : 0.35 * params.diameter_px;
   const float raw_offset = params.invert ? 1.0f : 0.0f;
+  const std::size_t nm = ws.mask.size();
+  const float* bp0 = ws.bp.ptr<float>(0);
+  const std::size_t bp_step = ws.bp.step1();
+  const float* raw0 = raw.ptr<float>(0);
+  const std::size_t raw_step = raw.step1();
 
-  FeatureTable all;
+  FeatureTable& all = ws.all;
+  for (std::vector<double>* col : {&all.x, &all.y, &all.mass, &all.size, &all.ecc, &all.signal, &all.raw_mass, &all.ep})
+    col->clear();
   for (const Candidate& c : ws.candidates) {
     // Crocker–Grier centroid of the band-passed image in a circular mask of radius r (eq. 5), moving the mask
     // by whole pixels while the centroid is more than 0.6 px off its centre.
@@ -186,20 +202,21 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
     double m = 0, ox = 0, oy = 0;
     bool ok = true;
     for (int iter = 0; iter < 10; ++iter) {
-      double sm = 0, sx = 0, sy = 0;
-      for (const MaskPixel& p : ws.mask) {
-        const float v = ws.bp.at<float>(cy + p.dy, cx + p.dx);
+      const float* centre = bp0 + std::size_t(cy) * bp_step + std::size_t(cx);
+      float sm = 0, sx = 0, sy = 0;
+      for (std::size_t k = 0; k < nm; ++k) {
+        const float v = centre[ws.offsets[k]];
         sm += v;
-        sx += v * p.dx;
-        sy += v * p.dy;
+        sx += v * ws.fdx[k];
+        sy += v * ws.fdy[k];
       }
       if (!(sm > 0)) {
         ok = false;
         break;
       }
       m = sm;
-      ox = sx / sm;
-      oy = sy / sm;
+      ox = double(sx) / m;
+      oy = double(sy) / m;
       const int stepx = ox > 0.6 ? 1 : (ox < -0.6 ? -1 : 0);
       const int stepy = oy > 0.6 ? 1 : (oy < -0.6 ? -1 : 0);
       if (stepx == 0 && stepy == 0) break;
@@ -211,33 +228,29 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
     if (!ok || m < params.minmass) continue;
     double x = cx + ox, y = cy + oy;
     // Moments for size (radius of gyration), eccentricity, signal and raw mass, about the centroid.
+    const float* centre = bp0 + std::size_t(cy) * bp_step + std::size_t(cx);
+    const float* raw_centre = raw0 + std::size_t(cy) * raw_step + std::size_t(cx);
     double srr = 0, sc2 = 0, ss2 = 0, signal = 0, raw_mass = 0;
-    for (const MaskPixel& p : ws.mask) {
-      const float v = ws.bp.at<float>(cy + p.dy, cx + p.dx);
+    for (std::size_t k = 0; k < nm; ++k) {
+      const MaskPixel& p = ws.mask[k];
+      const float v = centre[ws.offsets[k]];
       const double ex = p.dx - ox, ey = p.dy - oy;
       srr += v * (ex * ex + ey * ey);
       sc2 += v * p.cos2;
       ss2 += v * p.sin2;
       signal = std::max(signal, double(v));
-      raw_mass += std::abs(raw_offset - raw.at<float>(cy + p.dy, cx + p.dx));
+      raw_mass += std::abs(raw_offset - raw_centre[ws.raw_offsets[k]]);
     }
-    const double centre_v = ws.bp.at<float>(cy, cx);
-    const double ecc_den = m - centre_v;
+    const double ecc_den = m - double(centre[0]);
     if (params.refine == Refinement::radial_symmetry) {
       // Radial-symmetry centre on the noise-filtered image, within the particle's own disc: neighbours do not
-      // reach it, so touching balls cannot pull the estimate (unlike the centroid's mask and boxcar).
+      // reach it, so touching balls cannot pull the estimate (unlike the centroid's mask and boxcar). Where it
+      // cannot be computed (window off the image) the centroid stays.
       double rx = x, ry = y;
-      for (int iter = 0; iter < 4; ++iter) {
-        const double px = rx, py = ry;
-        if (!detail::radial_symmetry_centre(ws.smooth, refine_radius, rx, ry)) {
-          rx = x;
-          ry = y;
-          break;
-        }
-        if (std::abs(rx - px) < 1e-3 && std::abs(ry - py) < 1e-3) break;
+      if (ws.radial.refine(ws.smooth, refine_radius, 4, rx, ry)) {
+        x = rx;
+        y = ry;
       }
-      x = rx;
-      y = ry;
     }
     all.x.push_back(x);
     all.y.push_back(y);

@@ -1,16 +1,28 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Private: per-feature refinements used by locate().
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 namespace grainflow::tracking::detail {
 
 /// Radial-symmetry centre (Parthasarathy, Nature Methods 9, 724 (2012)) of the intensity pattern in `img`
-/// (CV_32F) within `radius_px` of the estimate (x, y), which is updated in place. Gradients are taken on the
-/// half-pixel grid (2 × 2 differences); each defines a line through its grid point along the gradient, and the
-/// centre is the weighted least-squares point nearest to all lines, with weight |∇I|² / (distance to the
-/// estimate + 1) and a 1-px soft edge on the window so that the result varies smoothly with the estimate.
-/// Returns false if the window is degenerate (no gradient) or leaves the image.
-bool radial_symmetry_centre(const cv::Mat& img, double radius_px, double& x, double& y);
+/// (CV_32F). Gradients are taken once per feature on the half-pixel grid (2 × 2 differences) in a patch around
+/// the start; each defines a line through its grid point along the gradient, and the centre is the weighted
+/// least-squares point nearest to all lines:  c = argmin Σ_k w_k |(c − p_k) × ĝ_k|²,  with
+/// w_k = |∇I_k|² / (|p_k − c₀| + 1) · edge(|p_k − c₀|), where c₀ is the current estimate and edge is a 1-px soft
+/// edge of the window of radius `radius_px` (so that the result varies smoothly with c₀). Iterated with c₀ ← c.
+/// The window is kept inside the particle's own disc, where the pattern is symmetric about the true centre
+/// whatever the neighbours do.
+class RadialSymmetry {
+ public:
+  /// Refine (x, y) in place; returns false (leaving x, y unchanged) if the window leaves the image or holds no
+  /// usable gradient, or the centre runs off by more than the window radius.
+  bool refine(const cv::Mat& img, double radius_px, int max_iterations, double& x, double& y);
+
+ private:
+  std::vector<float> px_, py_, wxx_, wxy_, wyy_;  // grid points and |g|² t tᵀ with t ⟂ g
+};
 
 }  // namespace grainflow::tracking::detail
