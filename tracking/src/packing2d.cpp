@@ -13,6 +13,29 @@
 
 namespace grainflow::tracking {
 
+namespace {
+
+bool no_overlap(const std::vector<double>& xs, const std::vector<double>& ys, double d,
+                const std::vector<std::size_t>& head, const std::vector<std::size_t>& next, int ncx, int ncy,
+                double csx, double csy) {
+  // The cell list is from the start of the sweep; moves within a sweep are far below a cell, so neighbours two
+  // cells apart cannot come closer than d. Rebuild-free check over adjacent cells, one cell wider for safety.
+  const std::size_t none = std::size_t(-1);
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    const int cx = std::clamp(int(xs[i] / csx), 0, ncx - 1), cy = std::clamp(int(ys[i] / csy), 0, ncy - 1);
+    for (int jy = std::max(0, cy - 2); jy <= std::min(ncy - 1, cy + 2); ++jy)
+      for (int jx = std::max(0, cx - 2); jx <= std::min(ncx - 1, cx + 2); ++jx)
+        for (std::size_t j = head[std::size_t(jy) * std::size_t(ncx) + std::size_t(jx)]; j != none; j = next[j]) {
+          if (j == i) continue;
+          const double dx = xs[j] - xs[i], dy = ys[j] - ys[i];
+          if (dx * dx + dy * dy < d * d) return false;
+        }
+  }
+  return true;
+}
+
+}  // namespace
+
 std::vector<Disc> dense_packing(const Packing2DParams& p) {
   if (p.width_px < 1 || p.height_px < 1)
     throw InputError("dense_packing: width_px and height_px must be >= 1 (got " + std::to_string(p.width_px) +
@@ -41,6 +64,7 @@ std::vector<Disc> dense_packing(const Packing2DParams& p) {
   const double csx = (w + 1.0) / ncx, csy = (h + 1.0) / ncy;
   std::vector<std::size_t> head, next(n);
   const double target = d * (1.0 + 2e-4);  // push slightly beyond contact so that the final check has slack
+  const double check = d * (1.0 + 1e-4);  // a sweep with no pair closer than this may have converged
   const std::size_t none = std::size_t(-1);
   bool done = false;
   for (int sweep = 0; sweep < 20000 && !done; ++sweep) {
@@ -68,7 +92,7 @@ std::vector<Disc> dense_packing(const Packing2DParams& p) {
               dist = 1.0;
               dist2 = 0.0;
             }
-            max_overlap = std::max(max_overlap, d - std::sqrt(dist2));
+            max_overlap = std::max(max_overlap, check - std::sqrt(dist2));
             // Gauss–Seidel: move both halfway at once; the walls clamp afterwards.
             const double s = 0.5 * (target - (dist2 > 0 ? dist : 0.0)) / dist;
             xs[i] = std::clamp(xs[i] - s * dx, 0.0, w);
@@ -77,7 +101,8 @@ std::vector<Disc> dense_packing(const Packing2DParams& p) {
             ys[j] = std::clamp(ys[j] + s * dy, 0.0, h);
           }
     }
-    done = max_overlap <= 0.0;
+    // Moves late in a sweep can push a pair checked earlier below d: confirm with a pass that moves nothing.
+    done = max_overlap <= 0.0 && no_overlap(xs, ys, d, head, next, ncx, ncy, csx, csy);
     if (sweep % 64 == 0) check_interrupted();
   }
   if (!done)
