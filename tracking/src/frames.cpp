@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "grainflow/tracking/frames.hpp"
 
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -139,10 +140,13 @@ FrameSource::FrameSource(const fs::path& path, FrameSourceOptions options) : imp
     throw InputError(path.string() + ": a single image is not a sequence; pass the folder that holds the frames");
   } else {
     s.kind = Impl::Kind::video;
+    // OpenCV's backends log their failed attempts loudly; the InputError below says what matters.
+    const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
     try {
       s.video.open(path.string());
     } catch (const cv::Exception&) {
     }
+    cv::utils::logging::setLogLevel(level);
     if (!s.video.isOpened())
       throw InputError(path.string() + ": unsupported file: not a folder of images, a multi-page TIFF or a video "
                                        "OpenCV can open");
