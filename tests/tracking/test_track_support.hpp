@@ -54,3 +54,37 @@ inline long long current_rss_bytes() {
 }
 
 }  // namespace grainflow::test
+
+#include "grainflow/tracking/image_io.hpp"
+#include "grainflow/tracking/synthetic.hpp"
+
+namespace grainflow::test {
+
+/// A synthetic recording: a dense packing (area fraction 0.8) of balls of `diameter_px`, advected by `flow`,
+/// rendered to `n_frames` 8-bit PNGs frame000.png … in `dir`. Returns the true discs of every frame.
+inline std::vector<std::vector<tracking::Disc>> write_ball_frames(const std::filesystem::path& dir, int n_frames,
+                                                                  int width_px, int height_px, double diameter_px,
+                                                                  const tracking::FlowField& flow,
+                                                                  std::uint64_t seed) {
+  tracking::Packing2DParams pp;
+  pp.width_px = width_px;
+  pp.height_px = height_px;
+  pp.diameter_px = diameter_px;
+  pp.area_fraction = 0.8;
+  pp.seed = seed;
+  std::vector<std::vector<tracking::Disc>> truth;
+  truth.push_back(tracking::dense_packing(pp));
+  for (int f = 1; f < n_frames; ++f) truth.push_back(tracking::advect(truth.back(), flow, 1.0));
+  tracking::BallLook look;
+  tracking::SensorParams sensor;
+  for (int f = 0; f < n_frames; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame%03d.png", f);
+    tracking::write_image(tracking::render_balls(truth[std::size_t(f)], width_px, height_px, look, sensor,
+                                                 seed * 1000 + std::uint64_t(f)),
+                          dir / name, 8);
+  }
+  return truth;
+}
+
+}  // namespace grainflow::test
