@@ -8,13 +8,12 @@
 namespace grainflow::tracking::detail {
 
 /// Radial-symmetry centre (Parthasarathy, Nature Methods 9, 724 (2012)) of the intensity pattern in `img`
-/// (CV_32F). Gradients are taken once per feature on the half-pixel grid (2 × 2 differences) in a patch around
-/// the start; each defines a line through its grid point along the gradient, and the centre is the weighted
-/// least-squares point nearest to all lines:  c = argmin Σ_k w_k |(c − p_k) × ĝ_k|²,  with
-/// w_k = |∇I_k|² / (|p_k − c₀| + 1) · edge(|p_k − c₀|), where c₀ is the current estimate and edge is a 1-px soft
-/// edge of the window of radius `radius_px` (so that the result varies smoothly with c₀). Iterated with c₀ ← c.
-/// The window is kept inside the particle's own disc, where the pattern is symmetric about the true centre
-/// whatever the neighbours do.
+/// (CV_32F). Gradients are taken once per feature on the half-pixel grid (2 × 2 differences) around the start;
+/// each defines a line through its grid point p_k along the gradient g_k, and the centre is the weighted
+/// least-squares point nearest to all lines:  c = argmin Σ_k w_k |g_k|² ((c − p_k) · t̂_k)²,  t̂_k ⟂ g_k,  with a
+/// window weight w_k = (1 − |p_k − c₀|² / r_w²)₊ about the current estimate c₀ (r_w = radius_px + 0.5),
+/// iterated with c₀ ← c. The window is kept inside the particle's own disc, where the pattern is symmetric about
+/// the true centre whatever the neighbours do.
 class RadialSymmetry {
  public:
   /// Refine (x, y) in place; returns false (leaving x, y unchanged) if the window leaves the image or holds no
