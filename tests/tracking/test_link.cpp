@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -173,6 +174,7 @@ TEST_CASE("linking rejects bad parameters and frames out of order", "[link]") {
   Linker l(p);
   l.link(3, {1.0}, {1.0});
   CHECK_THROWS_AS(l.link(3, {1.0}, {1.0}), InputError);
+  CHECK_THROWS_WITH(l.link(4, {std::numeric_limits<double>::quiet_NaN()}, {1.0}), Catch::Contains("non-finite"));
 
   auto doc = ConfigDocument::from_string("linking: {search_range_px: 7, memory: 1, predictor: none, bogus: 1}\n", "t.yaml");
   CHECK_THROWS_WITH(read_link_params(doc), Catch::Contains("bogus") && Catch::Contains("max_subnet_size"));

@@ -312,6 +312,10 @@ struct Linker::Impl {
     if (fx.size() != fy.size()) throw InputError("linking: x and y of frame " + std::to_string(frame) + " differ in length");
     if (frame <= last_frame)
       throw InputError("linking: frame " + std::to_string(frame) + " does not follow frame " + std::to_string(last_frame));
+    for (std::size_t j = 0; j < fx.size(); ++j)
+      if (!std::isfinite(fx[j]) || !std::isfinite(fy[j]))
+        throw InputError("linking: feature " + std::to_string(j) + " of frame " + std::to_string(frame) +
+                         " has a non-finite position; drop such rows before linking");
     last_frame = frame;
     stats = LinkStats{};
     const std::size_t nd = fx.size(), nt = id.size();
