@@ -8,6 +8,7 @@
 #include <string>
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "grainflow/core/errors.hpp"
@@ -17,9 +18,40 @@
 namespace grainflow::tracking {
 namespace {
 
-struct MaskPixel {
-  int dx, dy;
-  float cos2, sin2;  // cos 2θ, sin 2θ of the offset, 0 at the centre (for the eccentricity)
+/// The circular mask x² + y² ≤ r² as row spans, with per-pixel coefficients laid out span after span, each span
+/// padded to a multiple of 4 lanes (zeros) so that sums run 4 pixels at a time.
+struct CircularMask {
+  int radius = -1;
+  struct Span {
+    int dy, dx0, len, coef;  // row offset, first column offset, length, start in the coefficient arrays
+  };
+  std::vector<Span> spans;
+  std::vector<float> dx, r2, cos2, sin2;  // cos 2θ, sin 2θ of the offset (0 at the centre), for the eccentricity
+  double sum_x2 = 0.0;                    // Σ_mask dx², for the static error
+
+  void build(int r) {
+    if (radius == r) return;
+    spans.clear();
+    for (auto* v : {&dx, &r2, &cos2, &sin2}) v->clear();
+    sum_x2 = 0.0;
+    for (int dy = -r; dy <= r; ++dy) {
+      const int w = int(std::floor(std::sqrt(double(r * r - dy * dy))));
+      const int len = 2 * w + 1;
+      spans.push_back({dy, -w, len, int(dx.size())});
+      const int padded = (len + 3) / 4 * 4;
+      for (int k = 0; k < padded; ++k) {
+        const int x = -w + k;
+        const bool in = k < len;
+        const double rr2 = double(x * x + dy * dy);
+        dx.push_back(in ? float(x) : 0.0f);
+        r2.push_back(in ? float(rr2) : 0.0f);
+        cos2.push_back(in && rr2 > 0 ? float((x * x - dy * dy) / rr2) : 0.0f);
+        sin2.push_back(in && rr2 > 0 ? float(2.0 * x * dy / rr2) : 0.0f);
+        if (in) sum_x2 += double(x) * x;
+      }
+    }
+    radius = r;
+  }
 };
 
 struct Candidate {
@@ -32,36 +64,68 @@ struct Workspace {
   cv::Mat smooth, box, bp, is_max, positive;
   std::vector<Candidate> candidates;
   std::vector<float> residuals;
-  std::vector<MaskPixel> mask;
-  std::vector<std::ptrdiff_t> offsets, raw_offsets;  // mask offsets in elements of a row-major image
-  std::vector<float> fdx, fdy;
-  int mask_radius = -1, mask_step = -1;
+  CircularMask mask;
   detail::RadialSymmetry radial;
   FeatureTable all;
+  std::vector<double> xs, ys, score;
+  std::vector<std::size_t> order, kept, cell_head, cell_next;
 };
 thread_local Workspace workspace;
 
-void build_mask(Workspace& ws, int r, int step) {
-  if (ws.mask_radius == r && ws.mask_step == step) return;
-  ws.mask.clear();
-  ws.offsets.clear();
-  ws.raw_offsets.clear();
-  ws.fdx.clear();
-  ws.fdy.clear();
-  for (int dy = -r; dy <= r; ++dy)
-    for (int dx = -r; dx <= r; ++dx) {
-      if (dx * dx + dy * dy > r * r) continue;
-      const double rr = std::hypot(double(dx), double(dy));
-      const float c = rr > 0 ? float((dx * dx - dy * dy) / (rr * rr)) : 0.0f;
-      const float s = rr > 0 ? float(2.0 * dx * dy / (rr * rr)) : 0.0f;
-      ws.mask.push_back({dx, dy, c, s});
-      ws.offsets.push_back(std::ptrdiff_t(dy) * step + dx);
-      ws.fdx.push_back(float(dx));
-      ws.fdy.push_back(float(dy));
+// Load `len` floats (4 if len ≥ 4), zero-filling the missing lanes, without reading past them.
+inline cv::v_float32x4 load_partial(const float* p, int len) {
+  if (len >= 4) return cv::v_load(p);
+  float tmp[4] = {0, 0, 0, 0};
+  for (int k = 0; k < len; ++k) tmp[k] = p[k];
+  return cv::v_load(tmp);
+}
+
+// Σ v, Σ v·dx, Σ v·dy of the band-passed image over the mask centred on pixel (cx, cy).
+inline void centroid_sums(const cv::Mat& img, const CircularMask& m, int cx, int cy, float& s, float& sx, float& sy) {
+  cv::v_float32x4 vs = cv::v_setzero_f32(), vx = vs, vy = vs;
+  for (const CircularMask::Span& sp : m.spans) {
+    const float* row = img.ptr<float>(cy + sp.dy) + cx + sp.dx0;
+    const cv::v_float32x4 dy = cv::v_setall_f32(float(sp.dy));
+    for (int k = 0; k < sp.len; k += 4) {
+      const cv::v_float32x4 v = load_partial(row + k, sp.len - k);
+      vs += v;
+      vx += v * cv::v_load(m.dx.data() + sp.coef + k);
+      vy += v * dy;
     }
-  ws.raw_offsets = ws.offsets;  // the raw image shares the band-passed image's layout (continuous, same width)
-  ws.mask_radius = r;
-  ws.mask_step = step;
+  }
+  s = cv::v_reduce_sum(vs);
+  sx = cv::v_reduce_sum(vx);
+  sy = cv::v_reduce_sum(vy);
+}
+
+struct Moments {
+  float r2, c2, s2, max_v, raw;
+};
+
+// Σ v r², Σ v cos 2θ, Σ v sin 2θ and max v of the band-passed image, and the raw image's sum (inverted for dark
+// particles: |raw_offset − raw|), over the mask centred on pixel (cx, cy).
+inline Moments mask_moments(const cv::Mat& bp, const cv::Mat& raw, float raw_offset, const CircularMask& m, int cx,
+                            int cy) {
+  cv::v_float32x4 vr2 = cv::v_setzero_f32(), vc2 = vr2, vs2 = vr2, vmax = vr2;
+  float raw_sum = 0.0f;
+  for (const CircularMask::Span& sp : m.spans) {
+    const float* row = bp.ptr<float>(cy + sp.dy) + cx + sp.dx0;
+    for (int k = 0; k < sp.len; k += 4) {
+      const cv::v_float32x4 v = load_partial(row + k, sp.len - k);
+      vr2 += v * cv::v_load(m.r2.data() + sp.coef + k);
+      vc2 += v * cv::v_load(m.cos2.data() + sp.coef + k);
+      vs2 += v * cv::v_load(m.sin2.data() + sp.coef + k);
+      vmax = cv::v_max(vmax, v);
+    }
+    const float* rrow = raw.ptr<float>(cy + sp.dy) + cx + sp.dx0;
+    float acc[4] = {0, 0, 0, 0};  // four chains so the compiler can overlap them
+    int k = 0;
+    for (; k + 4 <= sp.len; k += 4)
+      for (int l = 0; l < 4; ++l) acc[l] += std::abs(raw_offset - rrow[k + l]);
+    for (; k < sp.len; ++k) acc[0] += std::abs(raw_offset - rrow[k]);
+    raw_sum += (acc[0] + acc[1]) + (acc[2] + acc[3]);
+  }
+  return {cv::v_reduce_sum(vr2), cv::v_reduce_sum(vc2), cv::v_reduce_sum(vs2), cv::v_reduce_max(vmax), raw_sum};
 }
 
 // Robust noise σ of the raw image from the residual raw − smooth (median absolute deviation on a subsample),
@@ -69,7 +133,8 @@ void build_mask(Workspace& ws, int r, int step) {
 double estimate_noise(const cv::Mat& raw, const cv::Mat& smooth, double noise_size_px, int ksize,
                       std::vector<float>& buf) {
   buf.clear();
-  for (int j = 0; j < raw.rows; j += 7) {
+  const int row_step = std::max(1, raw.rows / 64);
+  for (int j = 0; j < raw.rows; j += row_step) {
     const float* a = raw.ptr<float>(j);
     const float* b = smooth.ptr<float>(j);
     for (int i = j % 3; i < raw.cols; i += 3) buf.push_back(std::abs(a[i] - b[i]));
@@ -83,24 +148,30 @@ double estimate_noise(const cv::Mat& raw, const cv::Mat& smooth, double noise_si
   return 1.4826 * double(*mid) / std::sqrt(std::max(1e-6, 1.0 - 2.0 * g0 + sum_g2));
 }
 
-// Keep, greedily by decreasing score, only points at least `sep` apart. Returns the kept indices in input order.
-std::vector<std::size_t> suppress_close(const std::vector<double>& xs, const std::vector<double>& ys,
-                                        const std::vector<double>& score, double sep, int width, int height) {
+// Keep, greedily by decreasing score, only points at least `sep` apart; ws.kept gets the kept indices in input
+// order. Cells of size ≥ sep hold linked lists of kept points (no allocation after the first frame).
+void suppress_close(Workspace& ws, const std::vector<double>& xs, const std::vector<double>& ys,
+                    const std::vector<double>& score, double sep, int width, int height) {
   const std::size_t n = xs.size();
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), std::size_t(0));
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
+  const std::size_t none = std::size_t(-1);
+  ws.order.resize(n);
+  std::iota(ws.order.begin(), ws.order.end(), std::size_t(0));
+  std::sort(ws.order.begin(), ws.order.end(),
+            [&](std::size_t a, std::size_t b) { return score[a] > score[b] || (score[a] == score[b] && a < b); });
   const double cell = std::max(1.0, sep);
   const int ncx = int(width / cell) + 1, ncy = int(height / cell) + 1;
-  std::vector<std::vector<std::size_t>> grid(std::size_t(ncx) * std::size_t(ncy));
-  std::vector<char> keep(n, 0);
+  ws.cell_head.assign(std::size_t(ncx) * std::size_t(ncy), none);
+  ws.cell_next.assign(n, none);
   const double sep2 = sep * sep;
-  for (std::size_t k : order) {
+  std::vector<std::size_t>& kept = ws.kept;
+  kept.clear();
+  for (std::size_t k : ws.order) {
     const int cx = std::clamp(int(xs[k] / cell), 0, ncx - 1), cy = std::clamp(int(ys[k] / cell), 0, ncy - 1);
     bool close = false;
     for (int gy = std::max(0, cy - 1); gy <= std::min(ncy - 1, cy + 1) && !close; ++gy)
       for (int gx = std::max(0, cx - 1); gx <= std::min(ncx - 1, cx + 1) && !close; ++gx)
-        for (std::size_t o : grid[std::size_t(gy) * std::size_t(ncx) + std::size_t(gx)]) {
+        for (std::size_t o = ws.cell_head[std::size_t(gy) * std::size_t(ncx) + std::size_t(gx)]; o != none;
+             o = ws.cell_next[o]) {
           const double dx = xs[o] - xs[k], dy = ys[o] - ys[k];
           if (dx * dx + dy * dy < sep2) {
             close = true;
@@ -108,13 +179,12 @@ std::vector<std::size_t> suppress_close(const std::vector<double>& xs, const std
           }
         }
     if (close) continue;
-    keep[k] = 1;
-    grid[std::size_t(cy) * std::size_t(ncx) + std::size_t(cx)].push_back(k);
+    const std::size_t c = std::size_t(cy) * std::size_t(ncx) + std::size_t(cx);
+    ws.cell_next[k] = ws.cell_head[c];
+    ws.cell_head[c] = k;
+    kept.push_back(k);
   }
-  std::vector<std::size_t> kept;
-  for (std::size_t k = 0; k < n; ++k)
-    if (keep[k]) kept.push_back(k);
-  return kept;
+  std::sort(kept.begin(), kept.end());
 }
 
 }  // namespace
@@ -163,34 +233,24 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
       if (m[i]) ws.candidates.push_back({i, j, row[i]});
   }
   const double sep = params.separation_px > 0 ? params.separation_px : params.diameter_px + 1.0;
-  {
-    std::vector<double> xs, ys, sc;
-    xs.reserve(ws.candidates.size());
-    ys.reserve(ws.candidates.size());
-    sc.reserve(ws.candidates.size());
-    for (const Candidate& c : ws.candidates) {
-      xs.push_back(c.x);
-      ys.push_back(c.y);
-      sc.push_back(c.value);
-    }
-    const auto kept = suppress_close(xs, ys, sc, sep, raw.cols, raw.rows);
-    std::vector<Candidate> k;
-    k.reserve(kept.size());
-    for (std::size_t idx : kept) k.push_back(ws.candidates[idx]);
-    ws.candidates.swap(k);
+  ws.xs.clear();
+  ws.ys.clear();
+  ws.score.clear();
+  for (const Candidate& c : ws.candidates) {
+    ws.xs.push_back(c.x);
+    ws.ys.push_back(c.y);
+    ws.score.push_back(c.value);
   }
+  suppress_close(ws, ws.xs, ws.ys, ws.score, sep, raw.cols, raw.rows);
+  for (std::size_t k = 0; k < ws.kept.size(); ++k) ws.candidates[k] = ws.candidates[ws.kept[k]];
+  ws.candidates.resize(ws.kept.size());
 
-  build_mask(ws, r, int(ws.bp.step1()));
-  double sum_x2 = 0.0;
-  for (const MaskPixel& m : ws.mask) sum_x2 += double(m.dx) * m.dx;
+  ws.mask.build(r);
   const double noise = estimate_noise(raw, ws.smooth, params.noise_size_px, ksize, ws.residuals);
-  const double refine_radius = params.refine_radius_px > 0 ? params.refine_radius_px : 0.35 * params.diameter_px;
+  // trackpy's static error: ep = σ_noise / mass · noise_size · sqrt(Σ_mask x²).
+  const double ep_numerator = noise * params.noise_size_px * std::sqrt(ws.mask.sum_x2);
+  const double refine_radius = params.refine_radius_px > 0 ? params.refine_radius_px : 0.3 * params.diameter_px;
   const float raw_offset = params.invert ? 1.0f : 0.0f;
-  const std::size_t nm = ws.mask.size();
-  const float* bp0 = ws.bp.ptr<float>(0);
-  const std::size_t bp_step = ws.bp.step1();
-  const float* raw0 = raw.ptr<float>(0);
-  const std::size_t raw_step = raw.step1();
 
   FeatureTable& all = ws.all;
   for (std::vector<double>* col : {&all.x, &all.y, &all.mass, &all.size, &all.ecc, &all.signal, &all.raw_mass, &all.ep})
@@ -202,14 +262,8 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
     double m = 0, ox = 0, oy = 0;
     bool ok = true;
     for (int iter = 0; iter < 10; ++iter) {
-      const float* centre = bp0 + std::size_t(cy) * bp_step + std::size_t(cx);
-      float sm = 0, sx = 0, sy = 0;
-      for (std::size_t k = 0; k < nm; ++k) {
-        const float v = centre[ws.offsets[k]];
-        sm += v;
-        sx += v * ws.fdx[k];
-        sy += v * ws.fdy[k];
-      }
+      float sm, sx, sy;
+      centroid_sums(ws.bp, ws.mask, cx, cy, sm, sx, sy);
       if (!(sm > 0)) {
         ok = false;
         break;
@@ -227,27 +281,16 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
     }
     if (!ok || m < params.minmass) continue;
     double x = cx + ox, y = cy + oy;
-    // Moments for size (radius of gyration), eccentricity, signal and raw mass, about the centroid.
-    const float* centre = bp0 + std::size_t(cy) * bp_step + std::size_t(cx);
-    const float* raw_centre = raw0 + std::size_t(cy) * raw_step + std::size_t(cx);
-    double srr = 0, sc2 = 0, ss2 = 0, signal = 0, raw_mass = 0;
-    for (std::size_t k = 0; k < nm; ++k) {
-      const MaskPixel& p = ws.mask[k];
-      const float v = centre[ws.offsets[k]];
-      const double ex = p.dx - ox, ey = p.dy - oy;
-      srr += v * (ex * ex + ey * ey);
-      sc2 += v * p.cos2;
-      ss2 += v * p.sin2;
-      signal = std::max(signal, double(v));
-      raw_mass += std::abs(raw_offset - raw_centre[ws.raw_offsets[k]]);
-    }
-    const double ecc_den = m - double(centre[0]);
+    // Size (radius of gyration about the centroid), eccentricity (trackpy's cos 2θ / sin 2θ moments), signal.
+    const Moments mo = mask_moments(ws.bp, raw, raw_offset, ws.mask, cx, cy);
+    const double rg2 = std::max(0.0, double(mo.r2) / m - (ox * ox + oy * oy));
+    const double ecc_den = m - double(ws.bp.at<float>(cy, cx));
     if (params.refine == Refinement::radial_symmetry) {
       // Radial-symmetry centre on the noise-filtered image, within the particle's own disc: neighbours do not
       // reach it, so touching balls cannot pull the estimate (unlike the centroid's mask and boxcar). Where it
       // cannot be computed (window off the image) the centroid stays.
       double rx = x, ry = y;
-      if (ws.radial.refine(ws.smooth, refine_radius, 4, rx, ry)) {
+      if (ws.radial.refine(ws.smooth, refine_radius, 3, rx, ry)) {
         x = rx;
         y = ry;
       }
@@ -255,18 +298,17 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
     all.x.push_back(x);
     all.y.push_back(y);
     all.mass.push_back(m);
-    all.size.push_back(std::sqrt(srr / m));
-    all.ecc.push_back(ecc_den > 0 ? std::sqrt(sc2 * sc2 + ss2 * ss2) / ecc_den : 0.0);
-    all.signal.push_back(signal);
-    all.raw_mass.push_back(raw_mass);
-    // trackpy's static error: ep = σ_noise / mass · noise_size · sqrt(Σ_mask x²).
-    all.ep.push_back(noise / m * params.noise_size_px * std::sqrt(sum_x2));
+    all.size.push_back(std::sqrt(rg2));
+    all.ecc.push_back(ecc_den > 0 ? std::sqrt(double(mo.c2) * mo.c2 + double(mo.s2) * mo.s2) / ecc_den : 0.0);
+    all.signal.push_back(mo.max_v);
+    all.raw_mass.push_back(mo.raw);
+    all.ep.push_back(ep_numerator / m);
   }
   // Two maxima on one ball converge to one position: keep the heavier.
-  const auto kept = suppress_close(all.x, all.y, all.mass, sep, raw.cols, raw.rows);
+  suppress_close(ws, all.x, all.y, all.mass, sep, raw.cols, raw.rows);
   auto take = [&](std::vector<double>& dst, const std::vector<double>& src) {
-    dst.reserve(kept.size());
-    for (std::size_t k : kept) dst.push_back(src[k]);
+    dst.reserve(ws.kept.size());
+    for (std::size_t k : ws.kept) dst.push_back(src[k]);
   };
   take(out.x, all.x);
   take(out.y, all.y);

@@ -14,7 +14,7 @@ LocateParams read_locate_params(const ConfigDocument& doc) {
       .get("refine_radius_px", p.refine_radius_px)
       .get("noise_size_px", p.noise_size_px);
   p.refine = refine == "centroid" ? Refinement::centroid : Refinement::radial_symmetry;
-  if (p.refine_radius_px < 0) b.fail("refine_radius_px", "must be >= 0 (0 means 0.35 x diameter_px)");
+  if (p.refine_radius_px < 0) b.fail("refine_radius_px", "must be >= 0 (0 means 0.3 x diameter_px)");
   if (!(p.noise_size_px > 0)) b.fail("noise_size_px", "must be > 0 (about 1 px)");
   if (p.diameter_px < 3)
     b.fail("diameter_px", std::to_string(p.diameter_px) +

@@ -23,7 +23,7 @@ struct LocateParams {
   bool invert = false;        ///< dark particles on a bright background
   /// YAML `refine: radial_symmetry | centroid`.
   Refinement refine = Refinement::radial_symmetry;
-  double refine_radius_px = 0.0;  ///< radial-symmetry window radius; 0 = auto (0.35 × diameter_px)
+  double refine_radius_px = 0.0;  ///< radial-symmetry window radius; 0 = auto (0.3 × diameter_px)
   double noise_size_px = 1.0;     ///< σ of the Gaussian noise filter of the band-pass, px
 };
 
