@@ -244,6 +244,12 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
   suppress_close(ws, ws.xs, ws.ys, ws.score, sep, raw.cols, raw.rows);
   for (std::size_t k = 0; k < ws.kept.size(); ++k) ws.candidates[k] = ws.candidates[ws.kept[k]];
   ws.candidates.resize(ws.kept.size());
+  // Visit features strip by strip (32 rows), along x within a strip, so that the rows the masks touch stay in
+  // cache: in plain raster order every row of maxima sweeps the full width of 17+ rows again.
+  std::sort(ws.candidates.begin(), ws.candidates.end(), [](const Candidate& a, const Candidate& b) {
+    const int sa = a.y / 32, sb = b.y / 32;
+    return sa != sb ? sa < sb : (a.x != b.x ? a.x < b.x : a.y < b.y);
+  });
 
   ws.mask.build(r);
   const double noise = estimate_noise(raw, ws.smooth, params.noise_size_px, ksize, ws.residuals);
