@@ -113,12 +113,8 @@ int memory_run(const std::filesystem::path& dir, int n_frames, int width, int he
     std::snprintf(name, sizeof name, "frame%05d.png", f);
     if (!std::filesystem::exists(dir / name))
       write_image(render_balls(discs, width, height, look, sensor, std::uint64_t(f)), dir / name, 8);
-    discs = advect(discs, flow, 1.0);
-    // Keep the packing in view: material leaving the image re-enters on the other side (periodic wrap).
-    for (Disc& d : discs) {
-      d.x_px = std::fmod(d.x_px + width, double(width));
-      d.y_px = std::fmod(d.y_px + height, double(height));
-    }
+    // Shear back and forth (50 frames each way) so that the packing stays in view and free of overlaps.
+    discs = advect(discs, flow, (f / 50) % 2 == 0 ? 1.0 : -1.0);
   }
   const long rss_before = max_rss_kb();
   const auto t1 = std::chrono::steady_clock::now();
