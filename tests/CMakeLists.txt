@@ -13,6 +13,9 @@ foreach(module core tracking kinematics nscd compare)
   add_executable(test_${module} ${sources})
   target_link_libraries(test_${module} PRIVATE grainflow_test_main Catch2::Catch2 grainflow::core
                         grainflow::tracking grainflow::kinematics grainflow::nscd grainflow::compare Eigen3::Eigen)
+  if(module STREQUAL "core")
+    target_link_libraries(test_${module} PRIVATE util)  # openpty, for the progress-bar test
+  endif()
   if(module STREQUAL "tracking" OR module STREQUAL "compare")
     target_link_libraries(test_${module} PRIVATE ${OpenCV_LIBS})
   endif()
