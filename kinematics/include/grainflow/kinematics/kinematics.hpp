@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The kinematics stage in one call: tracks (or simulated particles) in, fields.h5 content out.
+#include <filesystem>
+
+#include "grainflow/core/config.hpp"
+#include "grainflow/core/params.hpp"
+#include "grainflow/core/progress.hpp"
+#include "grainflow/core/tracks.hpp"
+#include "grainflow/kinematics/fields_io.hpp"
+#include "grainflow/kinematics/flow_features.hpp"
+#include "grainflow/kinematics/gradients.hpp"
+#include "grainflow/kinematics/grid.hpp"
+#include "grainflow/kinematics/slab3d.hpp"
+#include "grainflow/kinematics/strain.hpp"
+
+namespace grainflow::kinematics {
+
+/// YAML block `velocity` as the kinematics stage reads it (for tracks without u, v, e.g. a trackpy CSV).
+struct VelocityParams {
+  int frame_span = 15;  ///< velocity = displacement over frame_span frames / time (paper: 15)
+};
+
+/// Every block the stage reads (one struct per YAML block).
+struct KinematicsParams {
+  CameraParams camera;
+  PunchParams punch;
+  VelocityParams velocity;
+  GradientParams gradients;
+  StrainParams strain;
+  GeometryParams geometry;
+  StagnationParams stagnation;
+  VortexParams vortices;
+  LayerParams layers;
+  GridParams grid;
+  Slab3dParams slab3d;
+  std::string effective_yaml;  ///< the configuration actually used (stored in fields.h5)
+};
+/// Read all blocks of `doc` (and reject blocks the stage does not know).
+KinematicsParams read_kinematics_params(const ConfigDocument& doc);
+
+/// Gradients, rates and accumulated strain of every tracked particle and frame, plus the flow features.
+/// Camera data: positions px, image coordinates; u, v px/frame (computed from positions with
+/// velocity.frame_span where the table has none). The camera block's pixel_size_mm/fps are taken from the
+/// table's attributes when it has them (tracks.h5), else from the config.
+/// Throws InputError for an empty table; degenerate frames are flagged, not fatal.
+Fields compute_fields(const TrackTable& tracks, const KinematicsParams& params, const RunOptions& run);
+
+/// The same for a simulation's sim.h5 (3D): the mid-plane slab is analysed like a camera view (positions mm,
+/// y up) and the 3D analyses are added. InputError naming the file on bad input.
+Fields compute_fields_sim(const std::filesystem::path& sim_h5, const KinematicsParams& params, const RunOptions& run);
+
+/// Read TRACKS as `grainflow kinematics` does: tracks.h5 (HDF5 signature) or a trackpy CSV.
+TrackTable read_tracks_any(const std::filesystem::path& path);
+
+}  // namespace grainflow::kinematics

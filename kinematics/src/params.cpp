@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: MIT
+// Readers of the YAML blocks the kinematics stage understands (one per parameter struct).
+#include <cmath>
+
+#include "grainflow/core/errors.hpp"
+#include "grainflow/kinematics/kinematics.hpp"
+
+namespace grainflow::kinematics {
+
+GradientParams read_gradient_params(const ConfigDocument& doc) {
+  GradientParams p;
+  auto b = doc.block("gradients");
+  b.get_choice("method", p.method, {"delaunay", "least_squares"})
+      .get("diameter_px", p.diameter_px)
+      .get("max_edge_d", p.max_edge_d)
+      .get("max_circumradius_d", p.max_circumradius_d);
+  if (!(p.diameter_px > 0)) b.fail("diameter_px", "must be > 0 (particle diameter in px, e.g. 15)");
+  if (!(p.max_edge_d >= 1)) b.fail("max_edge_d", "must be >= 1 (longest material-triangle edge in d, e.g. 2)");
+  if (!(p.max_circumradius_d >= 0.6))
+    b.fail("max_circumradius_d", "must be >= 0.6 (an equilateral triangle of touching balls has 0.58; e.g. 1)");
+  b.finish();
+  return p;
+}
+
+StrainParams read_strain_params(const ConfigDocument& doc) {
+  StrainParams p;
+  auto b = doc.block("strain");
+  b.get("cutoff_d", p.cutoff_d)
+      .get_choice("reference", p.reference, {"first", "lag"})
+      .get("lag_frames", p.lag_frames)
+      .get("min_neighbours", p.min_neighbours);
+  if (!(p.cutoff_d > 1)) b.fail("cutoff_d", "must be > 1 (neighbour cutoff in d; Falk & Langer: 1.5)");
+  if (p.lag_frames < 1) b.fail("lag_frames", "must be >= 1");
+  if (p.min_neighbours < 2) b.fail("min_neighbours", "must be >= 2 (2D needs 2, 3D 3 independent neighbours)");
+  b.finish();
+  return p;
+}
+
+GeometryParams read_geometry_params(const ConfigDocument& doc) {
+  GeometryParams p;
+  auto b = doc.block("geometry");
+  long start = static_cast<long>(p.start_frame);
+  b.get("punch_bottom_px", p.punch_bottom_px).get_choice("frame", p.frame, {"punch", "lab"}).get("start_frame", start);
+  p.start_frame = start;
+  if (!p.punch_bottom_px.empty() && p.punch_bottom_px.size() != 2)
+    b.fail("punch_bottom_px", "must be [x, y]: the midpoint of the punch's bottom face in the image, px");
+  for (double c : p.punch_bottom_px)
+    if (!std::isfinite(c)) b.fail("punch_bottom_px", "must be finite numbers");
+  b.finish();
+  return p;
+}
+
+StagnationParams read_stagnation_params(const ConfigDocument& doc) {
+  StagnationParams p;
+  auto b = doc.block("stagnation");
+  b.get("window_frames", p.window_frames).get("windows", p.windows).get("threshold_d", p.threshold_d).get("depth_D", p.depth_D);
+  if (p.window_frames < 2) b.fail("window_frames", "must be >= 2 (paper: 100)");
+  if (p.windows < 1) b.fail("windows", "must be >= 1 (paper: 10)");
+  if (!(p.threshold_d > 0)) b.fail("threshold_d", "must be > 0 (displacement threshold in d)");
+  if (!(p.depth_D > 0)) b.fail("depth_D", "must be > 0 (search depth under the punch in D)");
+  b.finish();
+  return p;
+}
+
+VortexParams read_vortex_params(const ConfigDocument& doc) {
+  VortexParams p;
+  auto b = doc.block("vortices");
+  b.get("search_radius_D", p.search_radius_D).get("smoothing_d", p.smoothing_d).get("grid_spacing_d", p.grid_spacing_d);
+  if (!(p.search_radius_D > 0)) b.fail("search_radius_D", "must be > 0 (in D)");
+  if (!(p.smoothing_d >= 0)) b.fail("smoothing_d", "must be >= 0 (in d)");
+  if (!(p.grid_spacing_d > 0)) b.fail("grid_spacing_d", "must be > 0 (in d)");
+  b.finish();
+  return p;
+}
+
+LayerParams read_layer_params(const ConfigDocument& doc) {
+  LayerParams p;
+  auto b = doc.block("layers");
+  b.get("count", p.count).get("width_d", p.width_d).get("bin_D", p.bin_D).get("half_range_D", p.half_range_D);
+  if (p.count < 1) b.fail("count", "must be >= 1 (paper: 3)");
+  if (!(p.width_d > 0)) b.fail("width_d", "must be > 0 (layer thickness in d)");
+  if (!(p.bin_D > 0)) b.fail("bin_D", "must be > 0 (bin width in x/D)");
+  if (!(p.half_range_D > 0)) b.fail("half_range_D", "must be > 0");
+  b.finish();
+  return p;
+}
+
+GridParams read_grid_params(const ConfigDocument& doc) {
+  GridParams p;
+  auto b = doc.block("grid");
+  b.get("spacing_d", p.spacing_d);
+  if (!(p.spacing_d > 0)) b.fail("spacing_d", "must be > 0 (node spacing in d)");
+  b.finish();
+  return p;
+}
+
+Slab3dParams read_slab3d_params(const ConfigDocument& doc) {
+  Slab3dParams p;
+  auto b = doc.block("slab3d");
+  b.get("slab_width_d", p.slab_width_d)
+      .get("z_bin_d", p.z_bin_d)
+      .get("surface_layer_d", p.surface_layer_d)
+      .get("column_half_width_d", p.column_half_width_d)
+      .get("plane_angle_deg", p.plane_angle_deg)
+      .get("plane_point_mm", p.plane_point_mm)
+      .get("plane_width_d", p.plane_width_d);
+  for (auto [key, val] : {std::pair{"slab_width_d", p.slab_width_d}, {"z_bin_d", p.z_bin_d},
+                          {"surface_layer_d", p.surface_layer_d}, {"column_half_width_d", p.column_half_width_d},
+                          {"plane_width_d", p.plane_width_d}})
+    if (!(val > 0)) b.fail(key, "must be > 0 (in d)");
+  if (!p.plane_point_mm.empty() && p.plane_point_mm.size() != 2)
+    b.fail("plane_point_mm", "must be [x, y] in mm (or absent: the punch's bottom corner (D, 0))");
+  b.finish();
+  return p;
+}
+
+KinematicsParams read_kinematics_params(const ConfigDocument& doc) {
+  doc.allow_blocks({"camera", "punch", "velocity", "gradients", "strain", "geometry", "stagnation", "vortices",
+                    "layers", "grid", "slab3d", "tracking", "linking"});
+  KinematicsParams p;
+  p.camera = read_camera(doc);
+  p.punch = read_punch(doc);
+  {
+    auto b = doc.block("velocity");
+    b.get("frame_span", p.velocity.frame_span);
+    if (p.velocity.frame_span < 1) b.fail("frame_span", "must be >= 1 (paper: 15)");
+    b.finish();
+  }
+  p.gradients = read_gradient_params(doc);
+  p.strain = read_strain_params(doc);
+  p.geometry = read_geometry_params(doc);
+  p.stagnation = read_stagnation_params(doc);
+  p.vortices = read_vortex_params(doc);
+  p.layers = read_layer_params(doc);
+  p.grid = read_grid_params(doc);
+  p.slab3d = read_slab3d_params(doc);
+  p.effective_yaml = doc.effective_yaml();
+  return p;
+}
+
+}  // namespace grainflow::kinematics
