@@ -1,7 +1,0 @@
-// SPDX-License-Identifier: MIT
-#pragma once
-
-namespace grainflow::nscd {
-/// The module's name, for diagnostics.
-const char* module_name();
-}  // namespace grainflow::nscd

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <memory>
+#include <string>
+
+#include "grainflow/nscd/contact_problem.hpp"
+
+namespace grainflow::nscd {
+
+/// Parameters every contact solver takes.
+struct SolverParams {
+  double tolerance = 1e-4;    ///< stop when Σ|ΔR_i| ≤ tolerance · Σ|R_i| over one sweep (relative impulse change)
+  int max_iterations = 1000;  ///< sweep cap; a run hitting it is reported (SolverResult::converged = false)
+  int threads = 1;            ///< worker threads (solvers that cannot use them ignore it)
+  /// Sweep the contacts in colour order (contacts of one colour share no sphere) so that several threads can
+  /// sweep one colour at once. The result does not depend on `threads`, only on this flag.
+  bool coloured = false;
+};
+
+/// What a solve did.
+struct SolverResult {
+  int iterations = 0;     ///< sweeps done
+  double residual = 0;    ///< relative impulse change of the last sweep
+  bool converged = false; ///< residual ≤ tolerance within max_iterations
+};
+
+/// One interface for every contact solver: it reads the assembled problem (warm-start impulses included) and
+/// leaves the impulses and the updated velocities in it.
+class ContactSolver {
+ public:
+  virtual ~ContactSolver() = default;
+  virtual SolverResult solve(ContactProblem& problem, const SolverParams& params) = 0;
+  virtual std::string name() const = 0;
+};
+
+/// Nonsmooth Gauss–Seidel (the solver of LMGC90 and Solfec): contact by contact, the exact solution of the
+/// local Coulomb problem on W_ii (closed form when W_ii is diag(w_n, w_t, w_t), as for spheres; otherwise
+/// a converged De Saxcé fixed-point projection), with the sphere velocities updated in place after each
+/// contact — no global Delassus matrix is formed.
+class NsgsSolver final : public ContactSolver {
+ public:
+  SolverResult solve(ContactProblem& problem, const SolverParams& params) override;
+  std::string name() const override { return "nsgs"; }
+};
+
+/// A solver by name ("nsgs"); InputError listing the valid names otherwise.
+std::unique_ptr<ContactSolver> make_solver(const std::string& name);
+
+/// The exact solution of one contact's Coulomb problem: find R with U = W R + q satisfying the conditions of
+/// ContactProblem (q already holds the bias in its normal component). W row-major, local frame.
+Vec3 solve_local_coulomb(const std::array<double, 9>& W, const Vec3& q, double mu);
+
+}  // namespace grainflow::nscd

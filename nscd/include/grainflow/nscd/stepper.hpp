@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "grainflow/core/progress.hpp"
+#include "grainflow/nscd/contact_problem.hpp"
+#include "grainflow/nscd/solver.hpp"
+#include "grainflow/nscd/world.hpp"
+
+namespace grainflow::nscd {
+
+/// Parameters of one Moreau–Jean step. Units are the World's.
+struct StepParams {
+  double dt = 1e-3;           ///< time step h (> 0)
+  double tolerance = 1e-4;    ///< solver: relative impulse change at which it stops
+  int max_iterations = 1000;  ///< solver: sweep cap
+  /// A pair becomes a contact when its mid-point gap is below this margin. < 0: automatic, the distance two
+  /// spheres can close in one step (2.2 h max|u_free|), at least 1 % of the smallest radius.
+  double contact_margin = -1;
+  /// Open gaps close through U_n + gap_closure · g⁺/h ≥ 0 (design: 2, i.e. the gap closes by the end of the
+  /// step from the mid-point). Overlaps are never pushed apart.
+  double gap_closure = 2.0;
+  bool warm_start = true;     ///< start the solver from the previous step's impulses of persistent contacts
+  std::string solver = "nsgs";  ///< see make_solver()
+  /// Colour the contacts so that the solver sweeps with several threads; results are identical for any
+  /// thread count once this is set (but differ from the uncoloured sweep order).
+  bool coloured_solver = false;
+};
+
+/// What one step did.
+struct StepStats {
+  int iterations = 0;             ///< solver sweeps
+  double residual = 0;            ///< solver's final relative impulse change
+  bool converged = false;
+  std::size_t contacts = 0;       ///< contacts in the problem (gap below the margin)
+  std::size_t active_contacts = 0;  ///< contacts with r_n > 0
+  double max_overlap = 0;         ///< largest overlap (−gap) at the mid-point, ≥ 0
+  double normal_impulse_sum = 0;  ///< Σ r_n
+  double detect_s = 0, assemble_s = 0, solve_s = 0, total_s = 0;  ///< wall-clock seconds
+};
+
+/// Warm-start memory: the global impulse of every contact of the last step, keyed by body pair
+/// (kind << 62 | a << 31 | b), sorted by key. Plain data, so a restart file can store it.
+struct ContactCache {
+  std::vector<std::uint64_t> key;
+  std::vector<Vec3> impulse;
+};
+
+/// Advances a World by Moreau–Jean mid-point steps (paper eqs. 2.1–2.3):
+///   q(t+h/2) = q(t) + h/2 u(t); contacts detected at t+h/2 (uniform cell grid, O(N));
+///   Signorini + Coulomb solved at velocity level for the impulses Λ;
+///   u(t+h) = u(t) + M⁻¹(h f + Hᵀ Λ);  q(t+h) = q(t+h/2) + h/2 u(t+h)  (orientations likewise, exactly).
+/// Holds the persistent contact cache and reusable buffers; one Stepper per World (or per sub-domain).
+class Stepper {
+ public:
+  Stepper();
+  ~Stepper();
+  Stepper(Stepper&&) noexcept;
+  Stepper& operator=(Stepper&&) noexcept;
+
+  /// One step of `params.dt`. Threads from `run.threads` serve detection and assembly (and the solver if
+  /// `params.coloured_solver`). Throws InputError for dt ≤ 0 or a NaN state (naming the sphere).
+  StepStats step(World& world, const StepParams& params, const RunOptions& run = {});
+
+  /// The contact problem of the last step, with its solution (for wall and punch forces).
+  const ContactProblem& problem() const;
+  const ContactCache& cache() const;
+  void set_cache(ContactCache cache);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace grainflow::nscd
