@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The NSCD scenario file: one parameter struct per YAML block, the user's numbers in PHYSICAL units (mm, s,
+// mm/s, m/s², kg/m³) as the paper gives them, and the unit system the simulation runs in (`units.rescale`).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "grainflow/core/config.hpp"
+
+namespace grainflow::nscd {
+
+/// Block `box`: the container. x ∈ [−L/2, L/2] (punch centre line at x = 0), z ∈ [0, T] (z = 0 the glass),
+/// floor at y = −(bed height) so that the free surface of the bed is at y = 0.
+struct BoxParams {
+  double length_mm = 140.0;    ///< L, along x (paper: 140)
+  double height_mm = 65.0;     ///< H, along y (paper: 65); the bed may fill less than H
+  double thickness_mm = 25.0;  ///< T, along z, glass to back wall (paper: 25)
+};
+
+/// Block `punch`: the flat punch, centred on x = 0, its bottom face starting at the free surface y = 0.
+struct PunchSpec {
+  double width_mm = 35.0;      ///< 2D along x (paper: 35)
+  double height_mm = 53.0;     ///< Lp along y (paper: 53)
+  double thickness_mm = 25.0;  ///< Tp along z, from the glass (paper: 25 = the box thickness)
+  double speed_mm_s = 0.2;     ///< v_p, enforced every step (paper: 0.02, 0.2, 0.5, 2.0)
+  double travel_mm = 15.0;     ///< penetration depth at which the run ends (paper: 15)
+};
+
+/// Block `particles`: monodisperse spheres. Give `count` or `packing_fraction` (exactly one).
+struct ParticleParams {
+  double diameter_mm = 1.0;        ///< d (paper: 1)
+  long count = 0;                  ///< number of spheres (paper: 233,069); 0 = derive from packing_fraction
+  double packing_fraction = 0.0;   ///< fill the whole box height at this solid fraction; 0 = use count
+  double density_kg_m3 = 7850.0;   ///< steel; only scales masses and impulses, not the kinematics
+};
+
+/// Block `materials`: Coulomb friction coefficient μ per pair (paper: 0.4 for every pair).
+struct MaterialParams {
+  double ball_ball = 0.4;
+  double ball_punch = 0.4;
+  double ball_wall = 0.4;  ///< floor, side walls, back wall and the glass
+};
+
+/// Block `gravity`.
+struct GravityParams {
+  double g_m_s2 = 9.81;  ///< physical gravity; with `units.rescale: paper` the simulation uses g = 10 (paper)
+};
+
+/// Block `units`: the unit system the solver runs in.
+/// - `paper` (the paper's rescaling): lengths ×10³ from metres (so d = 1 mm → 1), time ×31.645 from seconds,
+///   speeds ×(10³/31.645 = 31.60, the paper rounds to 31.62) from m/s, and g = 10.
+/// - `none`: mm, s, mm/s and g = g_m_s2 × 10³ mm/s².
+/// Output files are always in physical mm and s whichever is chosen.
+struct UnitsParams {
+  std::string rescale = "paper";  ///< paper | none
+};
+
+/// Block `time`.
+struct TimeParams {
+  double step = 1e-3;        ///< time step h in SIMULATION time units (paper rescaling: 1e-3 ≙ 31.6 µs)
+  double settle_time = 2.0;  ///< settling under gravity before the punch moves, simulation time units
+};
+
+/// Block `solver`: the Signorini–Coulomb contact solver.
+struct SolverParams {
+  double tolerance = 1e-4;   ///< relative change of the impulses at convergence
+  int max_iterations = 1000; ///< Gauss–Seidel sweep cap per step
+};
+
+/// Block `packing`: how the initial bed is made (see packing.hpp).
+struct PackingSpec {
+  double target_fraction = 0.61;  ///< solid fraction of the geometric packing before settling (≤ 0.63)
+  int max_sweeps = 4000;          ///< cap on overlap-removal sweeps
+};
+
+/// Block `output`.
+struct OutputParams {
+  int every_steps = 100;  ///< write one sim.h5 frame every k steps
+};
+
+/// Block `camera`: what the recording camera sees (camera.hpp). Paper: 60 µm/px over 120 × 50 mm.
+struct CameraSpec {
+  double pixel_size_mm = 0.06;                        ///< object-space pixel size
+  double fps = 50.0;                                  ///< frames per second of the recording
+  std::vector<double> field_of_view_mm = {120, 50};   ///< width (x) and height (y) of the image
+  std::vector<double> center_mm = {0, -20};           ///< physical (x, y) at the image centre
+  std::string frame = "lab";                          ///< lab | punch (punch stationary in the image)
+  std::string view = "glass";                         ///< glass (spheres touching the front face) | slab
+  double slab_center_mm = 12.5;                       ///< z of the slab centre (view: slab)
+  double slab_thickness_mm = 1.0;                     ///< slab thickness along z (view: slab)
+};
+
+/// Block `run`.
+struct RunParams {
+  long seed = 1;    ///< seeds the packing (std::mt19937_64); same scenario + seed → same sim.h5
+  int threads = 0;  ///< worker threads, 0 = all; the CLI's --threads overrides it
+};
+
+/// The conversion between the physical units of the files and the simulation's units.
+struct UnitSystem {
+  double length_per_mm = 1.0;  ///< simulation length units per mm
+  double time_per_s = 1.0;     ///< simulation time units per second
+  double gravity = 9810.0;     ///< g in simulation units (length / time²)
+
+  double length(double mm) const { return mm * length_per_mm; }
+  double time(double s) const { return s * time_per_s; }
+  double speed(double mm_s) const { return mm_s * length_per_mm / time_per_s; }
+  double length_mm(double sim) const { return sim / length_per_mm; }
+  double time_s(double sim) const { return sim / time_per_s; }
+  double speed_mm_s(double sim) const { return sim * time_per_s / length_per_mm; }
+};
+
+/// The paper's rescaling (Sec. 2.2): lengths ×10³ from metres, time ×31.645 from seconds, g = 10.
+inline constexpr double kPaperLengthPerMetre = 1e3;
+inline constexpr double kPaperTimePerSecond = 31.645;
+inline constexpr double kPaperGravity = 10.0;
+
+/// A complete scenario, validated.
+struct Scenario {
+  BoxParams box;
+  PunchSpec punch;
+  ParticleParams particles;
+  MaterialParams materials;
+  GravityParams gravity;
+  UnitsParams units;
+  TimeParams time;
+  SolverParams solver;
+  PackingSpec packing;
+  OutputParams output;
+  CameraSpec camera;
+  RunParams run;
+
+  std::string source;  ///< file name or "<string>", for messages
+  std::string yaml;    ///< the effective YAML (every key with the value used), stored in sim.h5
+
+  UnitSystem unit_system() const;
+  /// Number of spheres: `particles.count`, or the count that fills the box at `particles.packing_fraction`.
+  long sphere_count() const;
+  /// Height of the bed (floor to free surface) at the packing's solid fraction `fraction`, mm.
+  double bed_height_mm(double fraction) const;
+  /// Steps of the indentation phase: travel / (speed · h), rounded up.
+  long indentation_steps() const;
+  long settle_steps() const;
+};
+
+/// Blocks a scenario file may contain.
+const std::vector<std::string>& scenario_blocks();
+
+/// Read and validate every block of `doc` (unknown blocks and keys are ConfigErrors naming file and line;
+/// out-of-range or inconsistent values — negative sizes, μ < 0, a punch wider than the box, more spheres than
+/// fit — are ConfigErrors that say how to fix them).
+Scenario read_scenario(const ConfigDocument& doc);
+Scenario load_scenario(const std::filesystem::path& path);
+Scenario scenario_from_string(const std::string& yaml, const std::string& source_name = "<string>");
+
+}  // namespace grainflow::nscd

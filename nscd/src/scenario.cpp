@@ -1,0 +1,211 @@
+// SPDX-License-Identifier: MIT
+#include "grainflow/nscd/scenario.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "grainflow/core/errors.hpp"
+
+namespace grainflow::nscd {
+namespace {
+
+// A random packing of monodisperse spheres cannot exceed random close packing (≈ 0.64).
+constexpr double kMaxRandomFraction = 0.64;
+
+double sphere_volume_mm3(double d_mm) { return std::numbers::pi * d_mm * d_mm * d_mm / 6.0; }
+
+void positive(ConfigBlock& b, const char* key, double v, const char* what) {
+  if (!(v > 0) || !std::isfinite(v)) b.fail(key, std::string("must be > 0 (") + what + ")");
+}
+
+}  // namespace
+
+const std::vector<std::string>& scenario_blocks() {
+  static const std::vector<std::string> blocks = {"box",  "punch",  "particles", "materials", "gravity", "units",
+                                                  "time", "solver", "packing",   "output",    "camera",  "run"};
+  return blocks;
+}
+
+Scenario read_scenario(const ConfigDocument& doc) {
+  doc.allow_blocks({"box", "punch", "particles", "materials", "gravity", "units", "time", "solver", "packing",
+                    "output", "camera", "run"});
+  Scenario s;
+  s.source = doc.source_name();
+  {
+    auto b = doc.block("box");
+    b.get("length_mm", s.box.length_mm).get("height_mm", s.box.height_mm).get("thickness_mm", s.box.thickness_mm);
+    positive(b, "length_mm", s.box.length_mm, "box length along x, mm");
+    positive(b, "height_mm", s.box.height_mm, "box height along y, mm");
+    positive(b, "thickness_mm", s.box.thickness_mm, "box thickness along z, mm");
+    b.finish();
+  }
+  {
+    auto b = doc.block("particles");
+    b.get("diameter_mm", s.particles.diameter_mm)
+        .get("count", s.particles.count)
+        .get("packing_fraction", s.particles.packing_fraction)
+        .get("density_kg_m3", s.particles.density_kg_m3);
+    positive(b, "diameter_mm", s.particles.diameter_mm, "sphere diameter, mm");
+    positive(b, "density_kg_m3", s.particles.density_kg_m3, "kg/m³; steel is 7850");
+    if (s.particles.count < 0) b.fail("count", "must be >= 0 (0 = derive it from packing_fraction)");
+    if (!(s.particles.packing_fraction >= 0) || s.particles.packing_fraction > kMaxRandomFraction)
+      b.fail("packing_fraction", "must be in (0, 0.64] (random close packing is 0.64), or 0 to use count");
+    if ((s.particles.count > 0) == (s.particles.packing_fraction > 0))
+      b.fail("count", "give exactly one of 'count' and 'packing_fraction'");
+    const double d = s.particles.diameter_mm;
+    if (d > s.box.thickness_mm || d > s.box.length_mm || d > s.box.height_mm)
+      b.fail("diameter_mm", "a sphere of " + std::to_string(d) + " mm does not fit in the box; make the box larger");
+    if (s.particles.count > 0) {
+      const double fraction = s.particles.count * sphere_volume_mm3(d) /
+                              (s.box.length_mm * s.box.height_mm * s.box.thickness_mm);
+      if (fraction > kMaxRandomFraction)
+        b.fail("count", std::to_string(s.particles.count) + " spheres of d = " + std::to_string(d) +
+                            " mm fill the box to a solid fraction of " + std::to_string(fraction) +
+                            ", above random close packing (0.64); lower count or enlarge the box");
+    }
+    b.finish();
+  }
+  {
+    auto b = doc.block("punch");
+    b.get("width_mm", s.punch.width_mm)
+        .get("height_mm", s.punch.height_mm)
+        .get("thickness_mm", s.punch.thickness_mm)
+        .get("speed_mm_s", s.punch.speed_mm_s)
+        .get("travel_mm", s.punch.travel_mm);
+    positive(b, "width_mm", s.punch.width_mm, "punch width 2D along x, mm");
+    positive(b, "height_mm", s.punch.height_mm, "punch height Lp along y, mm");
+    positive(b, "thickness_mm", s.punch.thickness_mm, "punch thickness Tp along z, mm");
+    positive(b, "speed_mm_s", s.punch.speed_mm_s, "punch speed, mm/s");
+    positive(b, "travel_mm", s.punch.travel_mm, "penetration depth, mm");
+    if (s.punch.width_mm >= s.box.length_mm)
+      b.fail("width_mm", "the punch (" + std::to_string(s.punch.width_mm) + " mm) must be narrower than the box (" +
+                             std::to_string(s.box.length_mm) + " mm)");
+    if (s.punch.thickness_mm > s.box.thickness_mm)
+      b.fail("thickness_mm", "the punch is thicker than the box (" + std::to_string(s.box.thickness_mm) +
+                                 " mm); it must fit between the glass and the back wall");
+    if (s.punch.travel_mm >= s.box.height_mm)
+      b.fail("travel_mm", "the punch would hit the floor; penetration must be less than the box height");
+    b.finish();
+  }
+  {
+    auto b = doc.block("materials");
+    b.get("ball_ball", s.materials.ball_ball).get("ball_punch", s.materials.ball_punch).get("ball_wall",
+                                                                                             s.materials.ball_wall);
+    for (auto [key, v] : {std::pair{"ball_ball", s.materials.ball_ball}, std::pair{"ball_punch", s.materials.ball_punch},
+                          std::pair{"ball_wall", s.materials.ball_wall}})
+      if (!(v >= 0) || !std::isfinite(v)) b.fail(key, "friction coefficient μ must be >= 0 (paper: 0.4)");
+    b.finish();
+  }
+  {
+    auto b = doc.block("gravity");
+    b.get("g_m_s2", s.gravity.g_m_s2);
+    if (!(s.gravity.g_m_s2 >= 0) || !std::isfinite(s.gravity.g_m_s2)) b.fail("g_m_s2", "must be >= 0 (m/s²)");
+    b.finish();
+  }
+  {
+    auto b = doc.block("units");
+    b.get_choice("rescale", s.units.rescale, {"paper", "none"});
+    b.finish();
+  }
+  {
+    auto b = doc.block("time");
+    b.get("step", s.time.step).get("settle_time", s.time.settle_time);
+    positive(b, "step", s.time.step, "time step in simulation units; paper: 1e-3");
+    if (!(s.time.settle_time >= 0)) b.fail("settle_time", "must be >= 0 (simulation time units)");
+    b.finish();
+  }
+  {
+    auto b = doc.block("solver");
+    b.get("tolerance", s.solver.tolerance).get("max_iterations", s.solver.max_iterations);
+    positive(b, "tolerance", s.solver.tolerance, "relative impulse change, e.g. 1e-4");
+    if (s.solver.max_iterations < 1) b.fail("max_iterations", "must be >= 1");
+    b.finish();
+  }
+  {
+    auto b = doc.block("packing");
+    b.get("target_fraction", s.packing.target_fraction).get("max_sweeps", s.packing.max_sweeps);
+    if (!(s.packing.target_fraction > 0.3) || s.packing.target_fraction > 0.63)
+      b.fail("target_fraction", "must be in (0.3, 0.63]; overlap removal jams above ~0.63");
+    if (s.packing.max_sweeps < 1) b.fail("max_sweeps", "must be >= 1");
+    b.finish();
+  }
+  {
+    auto b = doc.block("output");
+    b.get("every_steps", s.output.every_steps);
+    if (s.output.every_steps < 1) b.fail("every_steps", "must be >= 1 (write a frame every k steps)");
+    b.finish();
+  }
+  {
+    auto b = doc.block("camera");
+    b.get("pixel_size_mm", s.camera.pixel_size_mm)
+        .get("fps", s.camera.fps)
+        .get("field_of_view_mm", s.camera.field_of_view_mm)
+        .get("center_mm", s.camera.center_mm)
+        .get_choice("frame", s.camera.frame, {"lab", "punch"})
+        .get_choice("view", s.camera.view, {"glass", "slab"})
+        .get("slab_center_mm", s.camera.slab_center_mm)
+        .get("slab_thickness_mm", s.camera.slab_thickness_mm);
+    positive(b, "pixel_size_mm", s.camera.pixel_size_mm, "mm per pixel, paper: 0.06");
+    positive(b, "fps", s.camera.fps, "frames per second");
+    if (s.camera.field_of_view_mm.size() != 2 || !(s.camera.field_of_view_mm[0] > 0) ||
+        !(s.camera.field_of_view_mm[1] > 0))
+      b.fail("field_of_view_mm", "expected [width, height] in mm, both > 0 (paper: [120, 50])");
+    if (s.camera.center_mm.size() != 2) b.fail("center_mm", "expected [x, y] in mm");
+    positive(b, "slab_thickness_mm", s.camera.slab_thickness_mm, "mm");
+    b.finish();
+  }
+  {
+    auto b = doc.block("run");
+    b.get("seed", s.run.seed).get("threads", s.run.threads);
+    if (s.run.threads < 0) b.fail("threads", "must be >= 0 (0 = all cores)");
+    b.finish();
+  }
+  if (s.bed_height_mm(s.packing.target_fraction) > s.box.height_mm)
+    throw ConfigError(s.source + ": particles: " + std::to_string(s.sphere_count()) +
+                      " spheres packed at packing.target_fraction = " + std::to_string(s.packing.target_fraction) +
+                      " need a bed of " + std::to_string(s.bed_height_mm(s.packing.target_fraction)) +
+                      " mm, higher than box.height_mm; use fewer spheres or raise box.height_mm");
+  s.yaml = doc.effective_yaml();
+  return s;
+}
+
+Scenario load_scenario(const std::filesystem::path& path) { return read_scenario(ConfigDocument::load_file(path)); }
+
+Scenario scenario_from_string(const std::string& yaml, const std::string& source_name) {
+  return read_scenario(ConfigDocument::from_string(yaml, source_name));
+}
+
+UnitSystem Scenario::unit_system() const {
+  UnitSystem u;
+  if (units.rescale == "paper") {
+    u.length_per_mm = kPaperLengthPerMetre * 1e-3;
+    u.time_per_s = kPaperTimePerSecond;
+    u.gravity = kPaperGravity;
+  } else {
+    u.length_per_mm = 1.0;
+    u.time_per_s = 1.0;
+    u.gravity = gravity.g_m_s2 * 1e3;
+  }
+  return u;
+}
+
+long Scenario::sphere_count() const {
+  if (particles.count > 0) return particles.count;
+  const double v = sphere_volume_mm3(particles.diameter_mm);
+  return std::lround(particles.packing_fraction * box.length_mm * box.height_mm * box.thickness_mm / v);
+}
+
+double Scenario::bed_height_mm(double fraction) const {
+  GF_ASSERT(fraction > 0);
+  return sphere_count() * sphere_volume_mm3(particles.diameter_mm) / (fraction * box.length_mm * box.thickness_mm);
+}
+
+long Scenario::indentation_steps() const {
+  const UnitSystem u = unit_system();
+  const double duration = u.time(punch.travel_mm / punch.speed_mm_s);
+  return static_cast<long>(std::ceil(duration / time.step - 1e-9));
+}
+
+long Scenario::settle_steps() const { return static_cast<long>(std::ceil(time.settle_time / time.step - 1e-9)); }
+
+}  // namespace grainflow::nscd
