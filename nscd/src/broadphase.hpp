@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: MIT
+// Private: contact detection (uniform cell grid broad phase + sphere/sphere, sphere/plane, sphere/box narrow
+// phase). O(N) per step for bounded densities.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "grainflow/nscd/contact_problem.hpp"
+#include "grainflow/nscd/world.hpp"
+
+namespace grainflow::nscd::detail {
+
+/// A detected pair: normal n from a to b, signed gap (negative = overlap), lever arms along n.
+struct Candidate {
+  std::uint64_t key;
+  ContactKind kind;
+  std::int32_t a, b;
+  Vec3 normal;
+  double gap;
+  double lever_a, lever_b;
+};
+
+/// Warm-start key of a body pair, (kind << 62 | a << 31 | b); keys sort like (kind, a, b).
+inline std::uint64_t contact_key(ContactKind kind, std::int32_t a, std::int32_t b) {
+  return (static_cast<std::uint64_t>(kind) << 62) | (static_cast<std::uint64_t>(a) << 31) |
+         static_cast<std::uint64_t>(b);
+}
+
+/// Reusable buffers of the cell grid.
+class CellGrid {
+ public:
+  /// All sphere pairs with gap < margin, sorted by (a, b), a < b. Same output for any `threads`.
+  void find_pairs(const std::vector<Vec3>& position, const std::vector<double>& radius, double margin, int threads,
+                  std::vector<Candidate>& out);
+
+ private:
+  std::vector<std::uint32_t> cell_of_;
+  std::vector<std::uint32_t> cell_start_;
+  std::vector<std::uint32_t> sorted_;
+  std::vector<std::vector<Candidate>> parts_;
+};
+
+/// Sphere–plane contacts with gap < margin, sorted by (plane, sphere).
+void find_plane_contacts(const World& world, double margin, std::vector<Candidate>& out);
+/// Sphere–punch contacts (closest point on the cuboid: face, edge or corner) with gap < margin, by sphere.
+void find_punch_contacts(const World& world, double margin, std::vector<Candidate>& out);
+
+}  // namespace grainflow::nscd::detail

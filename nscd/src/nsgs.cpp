@@ -1,0 +1,275 @@
+// SPDX-License-Identifier: MIT
+// Nonsmooth Gauss–Seidel on the assembled ContactProblem (paper eq. 2.2: Signorini + Coulomb per contact).
+#include <algorithm>
+#include <atomic>
+#include <barrier>
+#include <bit>
+#include <cmath>
+#include <thread>
+#include <vector>
+
+#include "grainflow/core/errors.hpp"
+#include "grainflow/nscd/solver.hpp"
+
+namespace grainflow::nscd {
+
+namespace {
+
+bool is_isotropic(const std::array<double, 9>& W) {
+  const double scale = std::abs(W[0]) + std::abs(W[4]) + std::abs(W[8]);
+  const double off = std::abs(W[1]) + std::abs(W[2]) + std::abs(W[3]) + std::abs(W[5]) + std::abs(W[6]) +
+                     std::abs(W[7]);
+  return off <= 1e-12 * scale && std::abs(W[4] - W[8]) <= 1e-12 * scale;
+}
+
+/// Closed form for W = diag(wn, wt, wt): the normal part decouples (U_n = wn r_n + q_n), the tangential one is
+/// the projection of the sticking impulse onto the disc |r_t| ≤ μ r_n, which is exact because W_t is a
+/// multiple of the identity (the sliding direction is then −q_t).
+Vec3 solve_isotropic(double wn, double wt, const Vec3& q, double mu) {
+  const double rn = q.x < 0 ? -q.x / wn : 0.0;
+  Vec3 r{rn, -q.y / wt, -q.z / wt};
+  const double lim = mu * rn;
+  const double rt2 = r.y * r.y + r.z * r.z;
+  if (rt2 > lim * lim) {
+    const double s = lim / std::sqrt(q.y * q.y + q.z * q.z);
+    r.y = -q.y * s;
+    r.z = -q.z * s;
+  }
+  return r;
+}
+
+/// Projection onto the Coulomb cone K = {|r_t| ≤ μ r_n}.
+Vec3 project_cone(const Vec3& r, double mu) {
+  const double rt = std::sqrt(r.y * r.y + r.z * r.z);
+  if (rt <= mu * r.x) return r;
+  if (mu * rt <= -r.x) return {};
+  const double rn = (r.x + mu * rt) / (1 + mu * mu);
+  const double s = mu * rn / rt;
+  return {rn, r.y * s, r.z * s};
+}
+
+struct Packed {
+  Vec3 n;
+  Vec3 obstacle_velocity;
+  Vec3 impulse;  // global
+  double lever_a, lever_b, wn, wt, mu, bias;
+  std::int32_t a;  // −1 for an obstacle
+  std::int32_t b;
+  std::uint32_t index;  // into the problem
+  bool isotropic;
+};
+
+}  // namespace
+
+Vec3 solve_local_coulomb(const std::array<double, 9>& W, const Vec3& q, double mu) {
+  if (is_isotropic(W)) return solve_isotropic(W[0], W[4], q, mu);
+  // General W: De Saxcé's fixed point R = proj_K(R − ρ (U + μ|U_t| e_n)), U = W R + q, iterated to machine
+  // precision; ρ below 1/λ_max(W) keeps it contracting.
+  const double rho = 1.0 / (std::abs(W[0]) + std::abs(W[4]) + std::abs(W[8]));
+  Vec3 r = solve_isotropic(W[0], 0.5 * (W[4] + W[8]), q, mu);
+  for (int it = 0; it < 100000; ++it) {
+    const Vec3 u{W[0] * r.x + W[1] * r.y + W[2] * r.z + q.x, W[3] * r.x + W[4] * r.y + W[5] * r.z + q.y,
+                 W[6] * r.x + W[7] * r.y + W[8] * r.z + q.z};
+    const Vec3 ud{u.x + mu * std::sqrt(u.y * u.y + u.z * u.z), u.y, u.z};
+    const Vec3 next = project_cone(r - rho * ud, mu);
+    const double change = norm(next - r);
+    r = next;
+    if (change <= 1e-15 * (norm(r) + 1e-300)) break;
+  }
+  return r;
+}
+
+SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& params) {
+  GF_ASSERT(params.max_iterations >= 1);
+  SolverResult result;
+  const std::size_t m = problem.contact_count();
+  auto& v = problem.velocity;
+  auto& w = problem.angular_velocity;
+  const auto& inv_mass = problem.inv_mass;
+  const auto& inv_inertia = problem.inv_inertia;
+
+  std::vector<Packed> contacts(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    const auto& f = problem.frame[i];
+    const auto& W = problem.delassus[i];
+    const Vec3& r = problem.impulse[i];
+    contacts[i] = {f[0],
+                   problem.obstacle_velocity[i],
+                   r.x * f[0] + r.y * f[1] + r.z * f[2],
+                   problem.lever_a[i],
+                   problem.lever_b[i],
+                   W[0],
+                   W[4],
+                   problem.mu[i],
+                   problem.bias[i],
+                   problem.kind[i] == ContactKind::sphere_sphere ? problem.body_a[i] : -1,
+                   problem.body_b[i],
+                   static_cast<std::uint32_t>(i),
+                   is_isotropic(W)};
+  }
+
+  // u = u_free + M⁻¹ Hᵀ ΔP, applied in place for one contact.
+  auto apply = [&](const Packed& c, const Vec3& dP) {
+    const auto b = static_cast<std::size_t>(c.b);
+    const Vec3 ndp = cross(c.n, dP);
+    v[b] += inv_mass[b] * dP;
+    w[b] -= (inv_inertia[b] * c.lever_b) * ndp;
+    if (c.a >= 0) {
+      const auto a = static_cast<std::size_t>(c.a);
+      v[a] -= inv_mass[a] * dP;
+      w[a] -= (inv_inertia[a] * c.lever_a) * ndp;
+    }
+  };
+  // Warm start: the velocities that go with the initial impulses.
+  for (const auto& c : contacts) apply(c, c.impulse);
+
+  // One contact: exact local solve given every other contact's current impulse.
+  auto relax = [&](Packed& c, double& delta_sum, double& impulse_sum) {
+    const auto b = static_cast<std::size_t>(c.b);
+    Vec3 U = v[b] - c.lever_b * cross(w[b], c.n) - c.obstacle_velocity;
+    if (c.a >= 0) {
+      const auto a = static_cast<std::size_t>(c.a);
+      U -= v[a] + c.lever_a * cross(w[a], c.n);
+    }
+    Vec3 P;
+    if (c.isotropic) {
+      // In the global frame: q = U − W P_old + bias n, split into normal and tangential parts.
+      const double un = dot(U, c.n), pn = dot(c.impulse, c.n);
+      const double qn = un - c.wn * pn + c.bias;
+      const Vec3 qt = (U - un * c.n) - c.wt * (c.impulse - pn * c.n);
+      const double rn = qn < 0 ? -qn / c.wn : 0.0;
+      const double lim = c.mu * rn;
+      Vec3 rt = qt * (-1.0 / c.wt);
+      if (norm2(rt) > lim * lim) rt = qt * (-lim / norm(qt));
+      P = rn * c.n + rt;
+    } else {
+      const auto& f = problem.frame[c.index];
+      const auto& W = problem.delassus[c.index];
+      const Vec3 r0{dot(c.impulse, f[0]), dot(c.impulse, f[1]), dot(c.impulse, f[2])};
+      const Vec3 q{dot(U, f[0]) - (W[0] * r0.x + W[1] * r0.y + W[2] * r0.z) + c.bias,
+                   dot(U, f[1]) - (W[3] * r0.x + W[4] * r0.y + W[5] * r0.z),
+                   dot(U, f[2]) - (W[6] * r0.x + W[7] * r0.y + W[8] * r0.z)};
+      const Vec3 r = solve_local_coulomb(W, q, c.mu);
+      P = r.x * f[0] + r.y * f[1] + r.z * f[2];
+    }
+    const Vec3 dP = P - c.impulse;
+    c.impulse = P;
+    apply(c, dP);
+    delta_sum += norm(dP);
+    impulse_sum += norm(P);
+  };
+
+  // Sweep order: problem order, or colour-major (contacts of one colour share no sphere, so a colour's
+  // contacts may be relaxed in any order or concurrently with the same result).
+  std::vector<std::uint32_t> order(m);
+  std::vector<std::size_t> colour_start{0};
+  bool overflow = false;  // the last colour is the overflow bucket: one chunk, relaxed by one thread
+  if (params.coloured && m > 0) {
+    constexpr int serial_colour = 63;  // overflow bucket, relaxed by one thread
+    std::vector<std::uint64_t> used(problem.body_count(), 0);
+    std::vector<std::uint8_t> colour(m);
+    std::vector<std::size_t> count(64, 0);
+    for (std::size_t i = 0; i < m; ++i) {
+      const auto b = static_cast<std::size_t>(contacts[i].b);
+      std::uint64_t mask = used[b];
+      if (contacts[i].a >= 0) mask |= used[static_cast<std::size_t>(contacts[i].a)];
+      int k = std::countr_one(mask);
+      if (k >= serial_colour) k = serial_colour;
+      colour[i] = static_cast<std::uint8_t>(k);
+      ++count[static_cast<std::size_t>(k)];
+      if (k < serial_colour) {
+        used[b] |= std::uint64_t{1} << k;
+        if (contacts[i].a >= 0) used[static_cast<std::size_t>(contacts[i].a)] |= std::uint64_t{1} << k;
+      }
+    }
+    std::vector<std::size_t> fill(64, 0);
+    std::size_t total = 0;
+    for (int k = 0; k < 64; ++k) {
+      if (count[static_cast<std::size_t>(k)] == 0) continue;
+      fill[static_cast<std::size_t>(k)] = total;
+      total += count[static_cast<std::size_t>(k)];
+      colour_start.push_back(total);
+    }
+    for (std::size_t i = 0; i < m; ++i) order[fill[colour[i]]++] = static_cast<std::uint32_t>(i);
+    overflow = count[serial_colour] > 0;
+  } else {
+    for (std::size_t i = 0; i < m; ++i) order[i] = static_cast<std::uint32_t>(i);
+    colour_start.push_back(m);
+  }
+  const std::size_t colours = colour_start.size() - 1;
+
+  // Fixed chunks: partial sums per chunk are added in chunk order, so the residual does not depend on which
+  // thread relaxed which chunk.
+  std::vector<std::size_t> chunk_size(colours, 256);
+  if (overflow) chunk_size.back() = colour_start[colours] - colour_start[colours - 1];
+  std::vector<std::size_t> chunk_start;  // per colour, index of its first chunk
+  std::size_t chunks = 0;
+  for (std::size_t k = 0; k < colours; ++k) {
+    chunk_start.push_back(chunks);
+    chunks += (colour_start[k + 1] - colour_start[k] + chunk_size[k] - 1) / chunk_size[k];
+  }
+  chunk_start.push_back(chunks);
+  std::vector<double> chunk_delta(chunks, 0), chunk_impulse(chunks, 0);
+
+  const int threads = params.coloured ? std::max(1, params.threads) : 1;
+  std::vector<std::atomic<std::size_t>> next(colours + 1);
+  for (auto& x : next) x.store(0);
+  int sweep = 0;
+  std::size_t phase = 0;
+  bool done = m == 0;
+  double residual = 0;
+
+  auto on_phase_end = [&]() noexcept {
+    if (++phase % colours != 0) return;
+    ++sweep;
+    double delta = 0, total = 0;
+    for (std::size_t c = 0; c < chunks; ++c) {
+      delta += chunk_delta[c];
+      total += chunk_impulse[c];
+    }
+    residual = total > 0 ? delta / total : (delta > 0 ? 1.0 : 0.0);
+    done = residual <= params.tolerance || sweep >= params.max_iterations;
+    for (auto& x : next) x.store(0, std::memory_order_relaxed);
+  };
+  std::barrier sync(threads, on_phase_end);
+
+  auto worker = [&]() {
+    while (!done) {
+      for (std::size_t k = 0; k < colours; ++k) {
+        const std::size_t n_chunks = chunk_start[k + 1] - chunk_start[k];
+        for (;;) {
+          const std::size_t c = next[k].fetch_add(1, std::memory_order_relaxed);
+          if (c >= n_chunks) break;
+          const std::size_t begin = colour_start[k] + c * chunk_size[k];
+          const std::size_t end = std::min(colour_start[k + 1], begin + chunk_size[k]);
+          double delta = 0, total = 0;
+          for (std::size_t s = begin; s < end; ++s) relax(contacts[order[s]], delta, total);
+          chunk_delta[chunk_start[k] + c] = delta;
+          chunk_impulse[chunk_start[k] + c] = total;
+        }
+        sync.arrive_and_wait();
+      }
+    }
+  };
+  if (!done) {
+    std::vector<std::jthread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+    worker();
+  }
+
+  for (const auto& c : contacts) {
+    const auto& f = problem.frame[c.index];
+    problem.impulse[c.index] = {dot(c.impulse, f[0]), dot(c.impulse, f[1]), dot(c.impulse, f[2])};
+  }
+  result.iterations = sweep;
+  result.residual = residual;
+  result.converged = residual <= params.tolerance;
+  return result;
+}
+
+std::unique_ptr<ContactSolver> make_solver(const std::string& name) {
+  if (name == "nsgs") return std::make_unique<NsgsSolver>();
+  throw InputError("unknown contact solver '" + name + "'; valid solvers: nsgs");
+}
+
+}  // namespace grainflow::nscd

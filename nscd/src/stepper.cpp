@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: MIT
+// Moreau–Jean mid-point time stepping (paper eqs. 2.1–2.3).
+#include "grainflow/nscd/stepper.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "broadphase.hpp"
+#include "grainflow/core/errors.hpp"
+#include "parallel.hpp"
+
+namespace grainflow::nscd {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// An orthonormal frame (n, t1, t2) from the unit normal n; t1 lies in the plane of n and the coordinate axis
+/// least aligned with it, so the frame is a continuous function of n away from axis switches.
+std::array<Vec3, 3> make_frame(const Vec3& n) {
+  const double ax = std::abs(n.x), ay = std::abs(n.y), az = std::abs(n.z);
+  const Vec3 e = (ax <= ay && ax <= az) ? Vec3{1, 0, 0} : (ay <= az ? Vec3{0, 1, 0} : Vec3{0, 0, 1});
+  Vec3 t1 = cross(n, e);
+  t1 *= 1.0 / norm(t1);
+  return {n, t1, cross(n, t1)};
+}
+
+void check_state(const World& world) {
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    const Vec3& p = world.position[i];
+    const Vec3& v = world.velocity[i];
+    const Vec3& w = world.angular_velocity[i];
+    if (!std::isfinite(p.x + p.y + p.z + v.x + v.y + v.z + w.x + w.y + w.z))
+      throw InputError("NSCD step: sphere " + std::to_string(i) +
+                       " has a non-finite position or velocity (the time step blew up; lower dt)");
+  }
+}
+
+}  // namespace
+
+struct Stepper::Impl {
+  detail::CellGrid grid;
+  std::vector<detail::Candidate> pairs, plane_contacts, punch_contacts, all;
+  ContactProblem problem;
+  ContactCache cache;
+  std::unique_ptr<ContactSolver> solver;
+  std::string solver_name;
+};
+
+Stepper::Stepper() : impl_(std::make_unique<Impl>()) {}
+Stepper::~Stepper() = default;
+Stepper::Stepper(Stepper&&) noexcept = default;
+Stepper& Stepper::operator=(Stepper&&) noexcept = default;
+
+const ContactProblem& Stepper::problem() const { return impl_->problem; }
+const ContactCache& Stepper::cache() const { return impl_->cache; }
+void Stepper::set_cache(ContactCache cache) {
+  if (cache.key.size() != cache.impulse.size())
+    throw InputError("Stepper::set_cache: " + std::to_string(cache.key.size()) + " keys but " +
+                     std::to_string(cache.impulse.size()) + " impulses");
+  if (!std::is_sorted(cache.key.begin(), cache.key.end()))
+    throw InputError("Stepper::set_cache: contact keys must be sorted ascending");
+  impl_->cache = std::move(cache);
+}
+
+StepStats Stepper::step(World& world, const StepParams& params, const RunOptions& run) {
+  const auto t_start = Clock::now();
+  if (!(params.dt > 0)) throw InputError("NSCD step: dt must be > 0, got " + std::to_string(params.dt));
+  if (!(params.tolerance > 0)) throw InputError("NSCD step: tolerance must be > 0");
+  if (params.max_iterations < 1) throw InputError("NSCD step: max_iterations must be >= 1");
+  if (!(params.gap_closure >= 0)) throw InputError("NSCD step: gap_closure must be >= 0");
+  Impl& s = *impl_;
+  if (!s.solver || s.solver_name != params.solver) {
+    s.solver = make_solver(params.solver);
+    s.solver_name = params.solver;
+  }
+  const int threads = resolve_threads(run);
+  const double h = params.dt, half = 0.5 * params.dt;
+  const std::size_t n = world.size();
+  StepStats stats;
+
+  // Eq. 2.1: first half step of the positions and orientations, q(t + h/2) = q(t) + h/2 u(t).
+  ContactProblem& P = s.problem;
+  P.velocity.resize(n);
+  P.angular_velocity.resize(n);
+  P.inv_mass.resize(n);
+  P.inv_inertia.resize(n);
+  double v_max = 0, r_min = n ? world.radius[0] : 1.0;
+  detail::parallel_ranges(n, detail::parts_for(n, threads), [&](std::size_t begin, std::size_t end, int) {
+    for (std::size_t i = begin; i < end; ++i) {
+      world.position[i] += half * world.velocity[i];
+      world.orientation[i] =
+          normalized(quat_from_rotation_vector(half * world.angular_velocity[i]) * world.orientation[i]);
+      // Free velocity: u(t) + h M⁻¹ f (gravity only; spheres feel no gyroscopic torque).
+      P.velocity[i] = world.velocity[i] + h * world.gravity;
+      P.angular_velocity[i] = world.angular_velocity[i];
+      P.inv_mass[i] = 1.0 / world.mass[i];
+      P.inv_inertia[i] = 1.0 / world.inertia[i];
+    }
+  });
+  for (std::size_t i = 0; i < n; ++i) {
+    v_max = std::max(v_max, norm2(P.velocity[i]));
+    r_min = std::min(r_min, world.radius[i]);
+  }
+  v_max = std::sqrt(v_max);
+  if (world.punch) world.punch->centre += half * world.punch->velocity;
+  const double punch_speed = world.punch ? norm(world.punch->velocity) : 0.0;
+
+  // Contacts about to close within the step are included: the margin covers two spheres approaching.
+  const double margin = params.contact_margin >= 0
+                            ? params.contact_margin
+                            : std::max(0.01 * r_min, 2.2 * h * (v_max + 0.5 * punch_speed));
+
+  // Detection at the mid-point (sorted by key: sphere pairs, then planes, then the punch).
+  auto t0 = Clock::now();
+  s.grid.find_pairs(world.position, world.radius, margin, threads, s.pairs);
+  detail::find_plane_contacts(world, margin, s.plane_contacts);
+  detail::find_punch_contacts(world, margin, s.punch_contacts);
+  s.all.clear();
+  s.all.insert(s.all.end(), s.pairs.begin(), s.pairs.end());
+  s.all.insert(s.all.end(), s.plane_contacts.begin(), s.plane_contacts.end());
+  s.all.insert(s.all.end(), s.punch_contacts.begin(), s.punch_contacts.end());
+  stats.detect_s = seconds_since(t0);
+
+  // Assembly of the contact problem: frames, Delassus blocks, μ, gap bias, warm start.
+  t0 = Clock::now();
+  const std::size_t m = s.all.size();
+  P.resize_contacts(m);
+  const Vec3 punch_velocity = world.punch ? world.punch->velocity : Vec3{};
+  const ContactCache& cache = s.cache;
+  detail::parallel_ranges(m, detail::parts_for(m, threads), [&](std::size_t begin, std::size_t end, int) {
+    // Warm start: the cache is sorted by key like the contacts, so a moving cursor finds each match.
+    std::size_t cursor = begin < m ? static_cast<std::size_t>(
+                                         std::lower_bound(cache.key.begin(), cache.key.end(), s.all[begin].key) -
+                                         cache.key.begin())
+                                   : 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const detail::Candidate& c = s.all[i];
+      const auto b = static_cast<std::size_t>(c.b);
+      P.kind[i] = c.kind;
+      P.body_a[i] = c.a;
+      P.body_b[i] = c.b;
+      P.frame[i] = make_frame(c.normal);
+      P.lever_a[i] = c.lever_a;
+      P.lever_b[i] = c.lever_b;
+      P.gap[i] = c.gap;
+      // Open gaps close through the velocity condition; existing overlaps are not pushed apart.
+      P.bias[i] = params.gap_closure * std::max(c.gap, 0.0) / h;
+      // W_ii for spheres with the lever along n: normal 1/m_a + 1/m_b, tangential adds r²/I per sphere.
+      double wn = P.inv_mass[b], wt = P.inv_mass[b] + c.lever_b * c.lever_b * P.inv_inertia[b];
+      int mat_a;
+      if (c.kind == ContactKind::sphere_sphere) {
+        const auto a = static_cast<std::size_t>(c.a);
+        wn += P.inv_mass[a];
+        wt += P.inv_mass[a] + c.lever_a * c.lever_a * P.inv_inertia[a];
+        mat_a = world.material[a];
+        P.obstacle_velocity[i] = {};
+      } else if (c.kind == ContactKind::sphere_plane) {
+        mat_a = world.planes[static_cast<std::size_t>(c.a)].material;
+        P.obstacle_velocity[i] = {};
+      } else {
+        mat_a = world.punch->material;
+        P.obstacle_velocity[i] = punch_velocity;
+      }
+      P.delassus[i] = {wn, 0, 0, 0, wt, 0, 0, 0, wt};
+      P.mu[i] = world.friction(mat_a, world.material[b]);
+      P.impulse[i] = {};
+      if (params.warm_start) {
+        while (cursor < cache.key.size() && cache.key[cursor] < c.key) ++cursor;
+        if (cursor < cache.key.size() && cache.key[cursor] == c.key) {
+          const Vec3& g = cache.impulse[cursor];
+          const auto& f = P.frame[i];
+          P.impulse[i] = {dot(g, f[0]), dot(g, f[1]), dot(g, f[2])};
+        }
+      }
+    }
+  });
+  stats.assemble_s = seconds_since(t0);
+
+  // Eq. 2.2: Signorini + Coulomb at velocity level at t + h/2.
+  t0 = Clock::now();
+  SolverParams sp;
+  sp.tolerance = params.tolerance;
+  sp.max_iterations = params.max_iterations;
+  sp.threads = threads;
+  sp.coloured = params.coloured_solver;
+  const SolverResult result = s.solver->solve(P, sp);
+  stats.solve_s = seconds_since(t0);
+
+  // Eq. 2.3: u(t+h) from the solver; second half step q(t+h) = q(t+h/2) + h/2 u(t+h).
+  for (std::size_t i = 0; i < n; ++i) {
+    world.velocity[i] = P.velocity[i];
+    world.angular_velocity[i] = P.angular_velocity[i];
+    world.position[i] += half * world.velocity[i];
+    world.orientation[i] =
+        normalized(quat_from_rotation_vector(half * world.angular_velocity[i]) * world.orientation[i]);
+  }
+  if (world.punch) world.punch->centre += half * world.punch->velocity;  // velocity stays the prescribed one
+  world.time += h;
+
+  // Persist the impulses for the next step's warm start.
+  s.cache.key.resize(m);
+  s.cache.impulse.resize(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    s.cache.key[i] = s.all[i].key;
+    s.cache.impulse[i] = global_impulse(P, i);
+    if (P.impulse[i].x > 0) ++stats.active_contacts;
+    stats.normal_impulse_sum += P.impulse[i].x;
+    stats.max_overlap = std::max(stats.max_overlap, -P.gap[i]);
+  }
+  stats.iterations = result.iterations;
+  stats.residual = result.residual;
+  stats.converged = result.converged;
+  stats.contacts = m;
+  check_state(world);
+  stats.total_s = seconds_since(t_start);
+  return stats;
+}
+
+}  // namespace grainflow::nscd
