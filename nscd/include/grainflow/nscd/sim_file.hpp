@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// sim.h5: the simulation's output in the H5MD layout (design.md, "File contract"). Physical units only:
+// positions mm, velocities mm/s, time s, of the unscaled system, whatever units the solver ran in.
+//
+//   /h5md                      attrs version = [1, 1]; /h5md/author (name), /h5md/creator (name, version)
+//   /particles/grains/box      attrs dimension = 3, boundary = [none, none, none]; edges (3) in mm
+//   /particles/grains/{position,velocity}/{step,time,value}
+//                              step (frames) int64, time (frames) s, value (frames, N, 3), chunked, extendable
+//   /particles/grains/radius   (N) mm
+//   /observables/punch/bottom_y/{step,time,value}      y_p of the punch's bottom face, mm
+//   /observables/punch/force/{step,time,value}         (frames, 3) mean force of the grains on the punch, N
+//   /observables/solver/{step,time,iterations,residual,converged,contacts,active_contacts,max_overlap_mm,
+//                        normal_impulse_sum,wall_s}     one row per time step
+//   /parameters                attrs: scenario (the YAML, variable-length UTF-8), units, geometry, μ, ...
+//   /restart                   the complete state at the last frame (see RestartState), overwritten per frame
+//
+// Every frame is flushed to disk before the next step, so a run that is stopped keeps every complete frame.
+// No dataset carries a `unit` attribute (MDAnalysis rejects units it does not know, such as mm); units are
+// stated as attributes of /parameters instead.
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace grainflow::nscd {
+
+// ---- the shared reader contract (kinematics and compare code against it) ------------------------------
+
+/// What a sim.h5 describes: the run's geometry, all in physical mm, mm/s.
+struct SimInfo {
+  std::size_t particle_count = 0;
+  std::vector<double> radius_mm;                              ///< per particle
+  double box_length_mm = 0, box_height_mm = 0, box_thickness_mm = 0;       ///< x, y, z extents
+  double punch_width_mm = 0, punch_height_mm = 0, punch_thickness_mm = 0;  ///< 2D, Lp, Tp
+  double punch_speed_mm_s = 0;
+  double friction = 0;        ///< μ (ball–ball) for reports
+  std::string scenario_yaml;  ///< the scenario actually used
+};
+
+/// One output frame. Coordinates: x along the punch width (0 at its centre line), y up (0 at the initial free
+/// surface), z from the glass (0) into the material.
+struct SimFrame {
+  long long step = 0;
+  double time_s = 0;
+  double punch_bottom_y_mm = 0;       ///< y_p at this frame
+  std::vector<double> position_mm;    ///< 3N, xyz interleaved
+  std::vector<double> velocity_mm_s;  ///< 3N
+};
+
+/// Reads sim.h5 frame by frame (never the whole file).
+class SimReader {
+ public:
+  /// Throws InputError naming the file (and the missing dataset) on bad input.
+  explicit SimReader(const std::filesystem::path& sim_h5);
+  ~SimReader();
+  SimReader(SimReader&&) noexcept;
+  SimReader& operator=(SimReader&&) noexcept;
+
+  const SimInfo& info() const;
+  std::size_t frame_count() const;
+  /// Frame `index` < frame_count(); throws InputError otherwise.
+  SimFrame frame(std::size_t index) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// ---- writer side (nscd's simulate()) ----------------------------------------------------------------
+
+/// Statistics of one time step, physical units.
+struct SolverRecord {
+  long long step = 0;
+  double time_s = 0;
+  int iterations = 0;
+  double residual = 0;
+  bool converged = false;
+  long long contacts = 0;
+  long long active_contacts = 0;
+  double max_overlap_mm = 0;
+  double normal_impulse_sum = 0;  ///< Σ r_n in simulation units (for a check against the weight)
+  double wall_s = 0;              ///< wall-clock seconds of the step
+};
+
+/// Everything needed to continue a run bit for bit from a saved frame: the solver's state in SIMULATION units
+/// (as it was in memory, so that a restart is exact), plus the progress counters.
+struct RestartState {
+  long long step = 0;           ///< steps done (settling + indentation)
+  double time = 0;              ///< World::time, simulation units
+  long long frame_count = 0;    ///< frames written including this one
+  long long solver_rows = 0;    ///< rows of /observables/solver written
+  std::vector<double> position, velocity, angular_velocity;  ///< 3N each
+  std::vector<double> orientation;                           ///< 4N, (w, x, y, z)
+  std::vector<double> punch_centre, punch_velocity;          ///< 3 each
+  std::vector<std::uint64_t> cache_key;                      ///< warm start: contact keys
+  std::vector<double> cache_impulse;                         ///< 3 per key
+  std::string rng_state;        ///< std::mt19937_64 state (operator<<), for any later stochastic stage
+};
+
+/// Units and geometry stored as attributes of /parameters besides SimInfo.
+struct SimParameters {
+  std::string rescale;        ///< paper | none
+  double length_per_mm = 1, time_per_s = 1, gravity_sim = 0;  ///< the solver's unit system
+  double dt_sim = 0;          ///< time step in simulation units
+  double floor_y_mm = 0;      ///< y of the floor (−bed height)
+  long long output_every_steps = 1;
+  long long settle_steps = 0; ///< steps before the punch moves
+  long seed = 0;
+};
+
+/// Appends frames to sim.h5. Create a new file with `create`, continue one with `open_for_restart`.
+class SimWriter {
+ public:
+  /// Create `path` (replacing it) with the header, /parameters and empty extendable datasets.
+  static SimWriter create(const std::filesystem::path& path, const SimInfo& info, const SimParameters& params);
+  /// Open an existing sim.h5 for appending after its /restart state; datasets longer than the restart's
+  /// counters (a crash between frame and restart record) are cut back. Throws InputError if `path` has no
+  /// restart state or does not match `info` (particle count).
+  static SimWriter open_for_restart(const std::filesystem::path& path, RestartState& state_out);
+
+  ~SimWriter();
+  SimWriter(SimWriter&&) noexcept;
+  SimWriter& operator=(SimWriter&&) noexcept;
+
+  /// Buffer one step's statistics (written with the next frame).
+  void add_solver_record(const SolverRecord& record);
+  /// Append a frame (with `punch_force_N`), the buffered solver records and the restart state, then flush.
+  void write_frame(const SimFrame& frame, const double punch_force_N[3], RestartState restart);
+  /// Flush buffered solver records (at the end of a run or before stopping).
+  void flush();
+
+  const std::filesystem::path& path() const;
+  long long frame_count() const;
+
+ private:
+  struct Impl;
+  explicit SimWriter(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Read the /restart state of `path` (for tests and tools); throws InputError if absent.
+RestartState read_restart_state(const std::filesystem::path& path);
+/// Read /observables/solver (for reports and tests).
+std::vector<SolverRecord> read_solver_records(const std::filesystem::path& path);
+
+}  // namespace grainflow::nscd

@@ -1,0 +1,552 @@
+// SPDX-License-Identifier: MIT
+#include "grainflow/nscd/sim_file.hpp"
+
+#include <H5Cpp.h>
+
+#include <algorithm>
+#include <array>
+
+#include "grainflow/core/errors.hpp"
+#include "grainflow/core/h5.hpp"
+
+namespace grainflow::nscd {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kGrains = "/particles/grains";
+
+std::string describe(const H5::Exception& e) { return e.getFuncName() + ": " + e.getDetailMsg(); }
+
+/// Extendable dataset of rows of shape `row` (frames × row...), chunked one row per chunk.
+H5::DataSet create_extendable(H5::Group& group, const std::string& name, const H5::PredType& type,
+                              const std::vector<hsize_t>& row) {
+  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{1};
+  for (hsize_t r : row) {
+    dims.push_back(r);
+    maxdims.push_back(r);
+    chunk.push_back(std::max<hsize_t>(r, 1));
+  }
+  // 1-D series (one number per step) get larger chunks: a chunk per row would be mostly overhead.
+  if (row.empty()) chunk[0] = 1024;
+  H5::DataSpace space(static_cast<int>(dims.size()), dims.data(), maxdims.data());
+  H5::DSetCreatPropList props;
+  props.setChunk(static_cast<int>(chunk.size()), chunk.data());
+  return group.createDataSet(name, type, space, props);
+}
+
+/// Append `rows` rows to an extendable dataset.
+void append_rows(H5::DataSet& ds, const void* data, const H5::PredType& type, hsize_t rows) {
+  if (rows == 0) return;
+  H5::DataSpace space = ds.getSpace();
+  const int rank = space.getSimpleExtentNdims();
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  space.getSimpleExtentDims(dims.data());
+  const hsize_t old_rows = dims[0];
+  dims[0] = old_rows + rows;
+  ds.extend(dims.data());
+  H5::DataSpace file_space = ds.getSpace();
+  std::vector<hsize_t> start(dims.size(), 0), count = dims;
+  start[0] = old_rows;
+  count[0] = rows;
+  file_space.selectHyperslab(H5S_SELECT_SET, count.data(), start.data());
+  H5::DataSpace mem_space(rank, count.data());
+  ds.write(data, type, mem_space, file_space);
+}
+
+hsize_t rows_of(const H5::DataSet& ds) {
+  H5::DataSpace space = ds.getSpace();
+  std::vector<hsize_t> dims(static_cast<std::size_t>(space.getSimpleExtentNdims()));
+  space.getSimpleExtentDims(dims.data());
+  return dims.empty() ? 0 : dims[0];
+}
+
+void truncate_rows(H5::DataSet ds, hsize_t rows) {
+  H5::DataSpace space = ds.getSpace();
+  std::vector<hsize_t> dims(static_cast<std::size_t>(space.getSimpleExtentNdims()));
+  space.getSimpleExtentDims(dims.data());
+  if (dims[0] > rows) {
+    dims[0] = rows;
+    ds.extend(dims.data());  // H5Dset_extent semantics in the C++ API: shrinking is allowed
+  }
+}
+
+/// Read row `index` of a (frames × ...) dataset into `out` (resized to the row's size).
+template <class T>
+void read_row(const H5::DataSet& ds, hsize_t index, const H5::PredType& type, std::vector<T>& out) {
+  H5::DataSpace file_space = ds.getSpace();
+  const int rank = file_space.getSimpleExtentNdims();
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  file_space.getSimpleExtentDims(dims.data());
+  std::vector<hsize_t> start(dims.size(), 0), count = dims;
+  start[0] = index;
+  count[0] = 1;
+  hsize_t n = 1;
+  for (std::size_t k = 1; k < count.size(); ++k) n *= count[k];
+  out.resize(n);
+  file_space.selectHyperslab(H5S_SELECT_SET, count.data(), start.data());
+  H5::DataSpace mem_space(rank, count.data());
+  ds.read(out.data(), type, mem_space, file_space);
+}
+
+void write_int_array_attribute(H5::H5Object& obj, const std::string& name, const std::vector<int>& v) {
+  hsize_t n = v.size();
+  H5::DataSpace space(1, &n);
+  H5::Attribute a = obj.createAttribute(name, H5::PredType::NATIVE_INT, space);
+  a.write(H5::PredType::NATIVE_INT, v.data());
+}
+
+void write_string_array_attribute(H5::H5Object& obj, const std::string& name, const std::vector<std::string>& v) {
+  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  type.setCset(H5T_CSET_UTF8);
+  hsize_t n = v.size();
+  H5::DataSpace space(1, &n);
+  std::vector<const char*> ptrs;
+  for (const auto& s : v) ptrs.push_back(s.c_str());
+  H5::Attribute a = obj.createAttribute(name, type, space);
+  a.write(type, ptrs.data());
+}
+
+/// Scalar attribute that may already exist (rewritten in place, so the file does not grow per frame).
+template <class T>
+void set_scalar_attribute(H5::H5Object& obj, const std::string& name, const H5::PredType& type, T value) {
+  H5::Attribute a = obj.attrExists(name) ? obj.openAttribute(name)
+                                         : obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  a.write(type, &value);
+}
+
+template <class T>
+T get_scalar_attribute(const H5::H5Object& obj, const std::string& name, const H5::PredType& type) {
+  if (!obj.attrExists(name))
+    throw InputError("attribute '" + name + "' is missing on '" + obj.getObjName() + "' in '" + obj.getFileName() +
+                     "'");
+  T value{};
+  obj.openAttribute(name).read(type, &value);
+  return value;
+}
+
+/// A 1-D dataset that is overwritten in place every frame (resized to the data).
+template <class T>
+void write_resizable(H5::Group& g, const std::string& name, const std::vector<T>& data, const H5::PredType& type) {
+  H5::DataSet ds;
+  hsize_t n = data.size();
+  if (g.nameExists(name)) {
+    ds = g.openDataSet(name);
+    ds.extend(&n);
+  } else {
+    hsize_t zero = 0, maxd = H5S_UNLIMITED, chunk = 4096;
+    H5::DataSpace space(1, &zero, &maxd);
+    H5::DSetCreatPropList props;
+    props.setChunk(1, &chunk);
+    ds = g.createDataSet(name, type, space, props);
+    ds.extend(&n);
+  }
+  if (n) ds.write(data.data(), type);
+}
+
+template <class T>
+std::vector<T> read_all(const H5::Group& g, const std::string& name, const H5::PredType& type) {
+  if (!g.nameExists(name))
+    throw InputError("dataset '" + g.getObjName() + "/" + name + "' is missing in '" + g.getFileName() + "'");
+  H5::DataSet ds = g.openDataSet(name);
+  H5::DataSpace space = ds.getSpace();
+  hsize_t n = static_cast<hsize_t>(space.getSimpleExtentNpoints());
+  std::vector<T> out(n);
+  if (n) ds.read(out.data(), type);
+  return out;
+}
+
+/// The time-dependent H5MD element `name` under `parent`: {step, time, value}.
+struct Element {
+  H5::DataSet step, time, value;
+};
+
+Element create_element(H5::Group& parent, const std::string& name, const std::vector<hsize_t>& row) {
+  H5::Group g = parent.createGroup(name);
+  return {create_extendable(g, "step", H5::PredType::NATIVE_LLONG, {}),
+          create_extendable(g, "time", H5::PredType::NATIVE_DOUBLE, {}),
+          create_extendable(g, "value", H5::PredType::NATIVE_DOUBLE, row)};
+}
+
+Element open_element(const H5::Group& parent, const std::string& name) {
+  if (!parent.nameExists(name))
+    throw InputError("group '" + parent.getObjName() + "/" + name + "' is missing in '" + parent.getFileName() +
+                     "'; is this a grainflow sim.h5?");
+  H5::Group g = parent.openGroup(name);
+  for (const char* d : {"step", "time", "value"})
+    if (!g.nameExists(d))
+      throw InputError("dataset '" + g.getObjName() + "/" + d + "' is missing in '" + g.getFileName() + "'");
+  return {g.openDataSet("step"), g.openDataSet("time"), g.openDataSet("value")};
+}
+
+const char* const kSolverColumns[] = {"step",     "time",          "iterations",         "residual", "converged",
+                                      "contacts", "active_contacts", "max_overlap_mm", "normal_impulse_sum",
+                                      "wall_s"};
+
+bool is_integer_column(const std::string& c) {
+  return c == "step" || c == "iterations" || c == "converged" || c == "contacts" || c == "active_contacts";
+}
+
+struct InfoAttr {
+  const char* name;
+  double SimInfo::*member;
+};
+const InfoAttr kInfoAttrs[] = {
+    {"box_length_mm", &SimInfo::box_length_mm},       {"box_height_mm", &SimInfo::box_height_mm},
+    {"box_thickness_mm", &SimInfo::box_thickness_mm}, {"punch_width_mm", &SimInfo::punch_width_mm},
+    {"punch_height_mm", &SimInfo::punch_height_mm},   {"punch_thickness_mm", &SimInfo::punch_thickness_mm},
+    {"punch_speed_mm_s", &SimInfo::punch_speed_mm_s}, {"friction", &SimInfo::friction},
+};
+
+}  // namespace
+
+// ---- SimReader -------------------------------------------------------------------------------------------
+
+struct SimReader::Impl {
+  fs::path path;
+  H5::H5File file;
+  SimInfo info;
+  Element position, velocity, punch_y;
+  std::size_t frames = 0;
+};
+
+SimReader::SimReader(const fs::path& sim_h5) : impl_(std::make_unique<Impl>()) {
+  impl_->path = sim_h5;
+  impl_->file = h5::open_read(sim_h5);
+  const std::string where = "'" + sim_h5.string() + "'";
+  try {
+    if (!impl_->file.nameExists("h5md") || !impl_->file.nameExists("parameters") ||
+        !impl_->file.nameExists("particles"))
+      throw InputError(where + " is not a grainflow sim.h5 (needs /h5md, /particles and /parameters); write one "
+                       "with 'grainflow simulate'");
+    H5::Group params = impl_->file.openGroup("parameters");
+    SimInfo& info = impl_->info;
+    for (const auto& a : kInfoAttrs) info.*(a.member) = h5::read_double_attribute(params, a.name);
+    info.scenario_yaml = h5::read_string_attribute(params, "scenario");
+    H5::Group grains = impl_->file.openGroup(kGrains);
+    info.radius_mm = h5::read_vector_double(grains, "radius");
+    info.particle_count = info.radius_mm.size();
+    impl_->position = open_element(grains, "position");
+    impl_->velocity = open_element(grains, "velocity");
+    impl_->punch_y = open_element(impl_->file.openGroup("/observables/punch"), "bottom_y");
+    // A run stopped between datasets leaves them one frame apart: count only the frames complete in all.
+    impl_->frames = static_cast<std::size_t>(std::min({rows_of(impl_->position.value), rows_of(impl_->position.time),
+                                                       rows_of(impl_->velocity.value), rows_of(impl_->punch_y.value)}));
+    H5::DataSpace vs = impl_->position.value.getSpace();
+    hsize_t dims[3] = {0, 0, 0};
+    if (vs.getSimpleExtentNdims() != 3) throw InputError(where + ": /particles/grains/position/value must be 3-D");
+    vs.getSimpleExtentDims(dims);
+    if (dims[1] != info.particle_count || dims[2] != 3)
+      throw InputError(where + ": position/value has " + std::to_string(dims[1]) + " particles × " +
+                       std::to_string(dims[2]) + " but radius lists " + std::to_string(info.particle_count));
+  } catch (const H5::Exception& e) {
+    throw InputError("cannot read sim.h5 " + where + ": " + describe(e));
+  }
+}
+
+SimReader::~SimReader() = default;
+SimReader::SimReader(SimReader&&) noexcept = default;
+SimReader& SimReader::operator=(SimReader&&) noexcept = default;
+
+const SimInfo& SimReader::info() const { return impl_->info; }
+std::size_t SimReader::frame_count() const { return impl_->frames; }
+
+SimFrame SimReader::frame(std::size_t index) const {
+  if (index >= impl_->frames)
+    throw InputError("frame " + std::to_string(index) + " does not exist in '" + impl_->path.string() + "' (it has " +
+                     std::to_string(impl_->frames) + " frames)");
+  SimFrame f;
+  try {
+    std::vector<long long> step;
+    std::vector<double> t, y;
+    read_row(impl_->position.step, index, H5::PredType::NATIVE_LLONG, step);
+    read_row(impl_->position.time, index, H5::PredType::NATIVE_DOUBLE, t);
+    read_row(impl_->punch_y.value, index, H5::PredType::NATIVE_DOUBLE, y);
+    f.step = step.at(0);
+    f.time_s = t.at(0);
+    f.punch_bottom_y_mm = y.at(0);
+    read_row(impl_->position.value, index, H5::PredType::NATIVE_DOUBLE, f.position_mm);
+    read_row(impl_->velocity.value, index, H5::PredType::NATIVE_DOUBLE, f.velocity_mm_s);
+  } catch (const H5::Exception& e) {
+    throw InputError("cannot read frame " + std::to_string(index) + " of '" + impl_->path.string() + "': " +
+                     describe(e));
+  }
+  return f;
+}
+
+// ---- SimWriter -------------------------------------------------------------------------------------------
+
+struct SimWriter::Impl {
+  fs::path path;
+  H5::H5File file;
+  std::size_t particles = 0;
+  Element position, velocity, punch_y, punch_force;
+  std::vector<H5::DataSet> solver;  // in kSolverColumns order
+  H5::Group restart;
+  std::vector<SolverRecord> pending;
+  long long frames = 0;
+  long long solver_rows = 0;
+
+  void open_datasets() {
+    H5::Group grains = file.openGroup(kGrains);
+    position = open_element(grains, "position");
+    velocity = open_element(grains, "velocity");
+    H5::Group punch = file.openGroup("/observables/punch");
+    punch_y = open_element(punch, "bottom_y");
+    punch_force = open_element(punch, "force");
+    H5::Group s = file.openGroup("/observables/solver");
+    solver.clear();
+    for (const char* c : kSolverColumns) solver.push_back(s.openDataSet(c));
+    restart = file.openGroup("restart");
+  }
+
+  void write_pending() {
+    if (pending.empty()) return;
+    const hsize_t n = pending.size();
+    std::vector<long long> ints(n);
+    std::vector<double> reals(n);
+    for (std::size_t c = 0; c < std::size(kSolverColumns); ++c) {
+      const std::string col = kSolverColumns[c];
+      for (std::size_t i = 0; i < n; ++i) {
+        const SolverRecord& r = pending[i];
+        if (col == "step") ints[i] = r.step;
+        else if (col == "iterations") ints[i] = r.iterations;
+        else if (col == "converged") ints[i] = r.converged ? 1 : 0;
+        else if (col == "contacts") ints[i] = r.contacts;
+        else if (col == "active_contacts") ints[i] = r.active_contacts;
+        else if (col == "time") reals[i] = r.time_s;
+        else if (col == "residual") reals[i] = r.residual;
+        else if (col == "max_overlap_mm") reals[i] = r.max_overlap_mm;
+        else if (col == "normal_impulse_sum") reals[i] = r.normal_impulse_sum;
+        else reals[i] = r.wall_s;
+      }
+      if (is_integer_column(col))
+        append_rows(solver[c], ints.data(), H5::PredType::NATIVE_LLONG, n);
+      else
+        append_rows(solver[c], reals.data(), H5::PredType::NATIVE_DOUBLE, n);
+    }
+    solver_rows += static_cast<long long>(n);
+    pending.clear();
+  }
+};
+
+SimWriter::SimWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+SimWriter::~SimWriter() {
+  if (!impl_) return;
+  try {
+    impl_->write_pending();
+    impl_->file.flush(H5F_SCOPE_GLOBAL);
+  } catch (...) {
+    // A destructor must not throw; the frames already flushed are complete.
+  }
+}
+SimWriter::SimWriter(SimWriter&&) noexcept = default;
+SimWriter& SimWriter::operator=(SimWriter&&) noexcept = default;
+
+SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const SimParameters& p) {
+  h5::silence_errors();
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->particles = info.particle_count;
+  GF_ASSERT(info.radius_mm.size() == info.particle_count);
+  try {
+    impl->file = H5::H5File(path.string(), H5F_ACC_TRUNC);
+  } catch (const H5::Exception& e) {
+    throw InputError("cannot create '" + path.string() + "': " + describe(e) + "; check the directory exists and is "
+                     "writable");
+  }
+  try {
+    H5::H5File& f = impl->file;
+    H5::Group h5md = f.createGroup("h5md");
+    write_int_array_attribute(h5md, "version", {1, 1});
+    H5::Group author = h5md.createGroup("author");
+    h5::write_string_attribute(author, "name", "grainflow");
+    H5::Group creator = h5md.createGroup("creator");
+    h5::write_string_attribute(creator, "name", "grainflow simulate");
+    h5::write_string_attribute(creator, "version", GRAINFLOW_VERSION);
+
+    f.createGroup("particles");
+    H5::Group grains = f.createGroup(kGrains);
+    H5::Group box = grains.createGroup("box");
+    write_int_array_attribute(box, "dimension", {3});
+    write_string_array_attribute(box, "boundary", {"none", "none", "none"});
+    h5::write_vector(grains, "radius", info.radius_mm);
+    const hsize_t n = info.particle_count;
+    create_element(grains, "position", {n, 3});
+    create_element(grains, "velocity", {n, 3});
+
+    H5::Group obs = f.createGroup("observables");
+    H5::Group punch = obs.createGroup("punch");
+    create_element(punch, "bottom_y", {});
+    create_element(punch, "force", {3});
+    H5::Group solver = obs.createGroup("solver");
+    for (const char* c : kSolverColumns)
+      create_extendable(solver, c, is_integer_column(c) ? H5::PredType::NATIVE_LLONG : H5::PredType::NATIVE_DOUBLE,
+                        {});
+
+    H5::Group params = f.createGroup("parameters");
+    for (const auto& a : kInfoAttrs) h5::write_double_attribute(params, a.name, info.*(a.member));
+    h5::write_string_attribute(params, "scenario", info.scenario_yaml);
+    h5::write_string_attribute(params, "units",
+                               "position: mm, velocity: mm/s, time: s, radius: mm, punch force: N (simulation "
+                               "density in kg/m³), lengths of /parameters: mm; /restart holds the solver's own "
+                               "units (see rescale)");
+    h5::write_string_attribute(params, "coordinates",
+                               "x along the punch width, 0 at its centre line; y up, 0 at the initial free surface; "
+                               "z from the glass (0) into the material");
+    h5::write_string_attribute(params, "rescale", p.rescale);
+    h5::write_double_attribute(params, "length_per_mm", p.length_per_mm);
+    h5::write_double_attribute(params, "time_per_s", p.time_per_s);
+    h5::write_double_attribute(params, "gravity_sim", p.gravity_sim);
+    h5::write_double_attribute(params, "dt_sim", p.dt_sim);
+    h5::write_double_attribute(params, "floor_y_mm", p.floor_y_mm);
+    h5::write_double_attribute(params, "output_every_steps", static_cast<double>(p.output_every_steps));
+    h5::write_double_attribute(params, "settle_steps", static_cast<double>(p.settle_steps));
+    h5::write_double_attribute(params, "seed", static_cast<double>(p.seed));
+    f.createGroup("restart");
+    impl->open_datasets();
+    f.flush(H5F_SCOPE_GLOBAL);
+  } catch (const H5::Exception& e) {
+    throw InputError("cannot write '" + path.string() + "': " + describe(e));
+  }
+  return SimWriter(std::move(impl));
+}
+
+RestartState read_restart_state(const fs::path& path) {
+  H5::H5File f = h5::open_read(path);
+  RestartState s;
+  try {
+    if (!f.nameExists("restart") || !f.openGroup("restart").attrExists("step"))
+      throw InputError("'" + path.string() + "' has no restart state; it was not written by 'grainflow simulate' "
+                       "or stopped before its first frame; run without --restart");
+    H5::Group g = f.openGroup("restart");
+    s.step = get_scalar_attribute<long long>(g, "step", H5::PredType::NATIVE_LLONG);
+    s.time = get_scalar_attribute<double>(g, "time", H5::PredType::NATIVE_DOUBLE);
+    s.frame_count = get_scalar_attribute<long long>(g, "frame_count", H5::PredType::NATIVE_LLONG);
+    s.solver_rows = get_scalar_attribute<long long>(g, "solver_rows", H5::PredType::NATIVE_LLONG);
+    s.rng_state = h5::read_string_attribute(g, "rng_state");
+    const auto d = H5::PredType::NATIVE_DOUBLE;
+    s.position = read_all<double>(g, "position", d);
+    s.velocity = read_all<double>(g, "velocity", d);
+    s.angular_velocity = read_all<double>(g, "angular_velocity", d);
+    s.orientation = read_all<double>(g, "orientation", d);
+    s.punch_centre = read_all<double>(g, "punch_centre", d);
+    s.punch_velocity = read_all<double>(g, "punch_velocity", d);
+    s.cache_key = read_all<std::uint64_t>(g, "cache_key", H5::PredType::NATIVE_UINT64);
+    s.cache_impulse = read_all<double>(g, "cache_impulse", d);
+  } catch (const H5::Exception& e) {
+    throw InputError("cannot read the restart state of '" + path.string() + "': " + describe(e));
+  }
+  return s;
+}
+
+SimWriter SimWriter::open_for_restart(const fs::path& path, RestartState& state_out) {
+  state_out = read_restart_state(path);
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  try {
+    impl->file = H5::H5File(path.string(), H5F_ACC_RDWR);
+    impl->open_datasets();
+    impl->particles = state_out.position.size() / 3;
+    // Cut back anything written after the restart record (a stop between the two).
+    const auto frames = static_cast<hsize_t>(state_out.frame_count);
+    for (Element* e : {&impl->position, &impl->velocity, &impl->punch_y, &impl->punch_force})
+      for (H5::DataSet* ds : {&e->step, &e->time, &e->value}) truncate_rows(*ds, frames);
+    for (auto& ds : impl->solver) truncate_rows(ds, static_cast<hsize_t>(state_out.solver_rows));
+    impl->frames = state_out.frame_count;
+    impl->solver_rows = state_out.solver_rows;
+    impl->file.flush(H5F_SCOPE_GLOBAL);
+  } catch (const H5::Exception& e) {
+    throw InputError("cannot reopen '" + path.string() + "' to continue the run: " + describe(e));
+  }
+  return SimWriter(std::move(impl));
+}
+
+void SimWriter::add_solver_record(const SolverRecord& record) { impl_->pending.push_back(record); }
+
+void SimWriter::write_frame(const SimFrame& frame, const double punch_force_N[3], RestartState restart) {
+  Impl& w = *impl_;
+  GF_ASSERT(frame.position_mm.size() == 3 * w.particles && frame.velocity_mm_s.size() == 3 * w.particles);
+  try {
+    const auto i64 = H5::PredType::NATIVE_LLONG;
+    const auto f64 = H5::PredType::NATIVE_DOUBLE;
+    for (Element* e : {&w.position, &w.velocity, &w.punch_y, &w.punch_force}) {
+      append_rows(e->step, &frame.step, i64, 1);
+      append_rows(e->time, &frame.time_s, f64, 1);
+    }
+    append_rows(w.position.value, frame.position_mm.data(), f64, 1);
+    append_rows(w.velocity.value, frame.velocity_mm_s.data(), f64, 1);
+    append_rows(w.punch_y.value, &frame.punch_bottom_y_mm, f64, 1);
+    append_rows(w.punch_force.value, punch_force_N, f64, 1);
+    w.write_pending();
+    ++w.frames;
+
+    restart.frame_count = w.frames;
+    restart.solver_rows = w.solver_rows;
+    H5::Group& g = w.restart;
+    write_resizable(g, "position", restart.position, f64);
+    write_resizable(g, "velocity", restart.velocity, f64);
+    write_resizable(g, "angular_velocity", restart.angular_velocity, f64);
+    write_resizable(g, "orientation", restart.orientation, f64);
+    write_resizable(g, "punch_centre", restart.punch_centre, f64);
+    write_resizable(g, "punch_velocity", restart.punch_velocity, f64);
+    write_resizable(g, "cache_key", restart.cache_key, H5::PredType::NATIVE_UINT64);
+    write_resizable(g, "cache_impulse", restart.cache_impulse, f64);
+    set_scalar_attribute(g, "time", f64, restart.time);
+    set_scalar_attribute(g, "frame_count", i64, restart.frame_count);
+    set_scalar_attribute(g, "solver_rows", i64, restart.solver_rows);
+    if (g.attrExists("rng_state")) g.removeAttr("rng_state");
+    h5::write_string_attribute(g, "rng_state", restart.rng_state);
+    // Written last: its presence marks the restart record complete.
+    set_scalar_attribute(g, "step", i64, restart.step);
+    w.file.flush(H5F_SCOPE_GLOBAL);
+  } catch (const H5::Exception& e) {
+    throw InputError("cannot append frame at step " + std::to_string(frame.step) + " to '" + w.path.string() +
+                     "': " + describe(e) + " (is the disk full?)");
+  }
+}
+
+void SimWriter::flush() {
+  try {
+    impl_->write_pending();
+    impl_->file.flush(H5F_SCOPE_GLOBAL);
+  } catch (const H5::Exception& e) {
+    throw InputError("cannot write solver statistics to '" + impl_->path.string() + "': " + describe(e));
+  }
+}
+
+const fs::path& SimWriter::path() const { return impl_->path; }
+long long SimWriter::frame_count() const { return impl_->frames; }
+
+std::vector<SolverRecord> read_solver_records(const fs::path& path) {
+  H5::H5File f = h5::open_read(path);
+  std::vector<SolverRecord> out;
+  try {
+    if (!f.nameExists("observables") || !f.nameExists("/observables/solver"))
+      throw InputError("'" + path.string() + "' has no /observables/solver; is it a grainflow sim.h5?");
+    H5::Group g = f.openGroup("/observables/solver");
+    const auto i64 = H5::PredType::NATIVE_LLONG;
+    const auto f64 = H5::PredType::NATIVE_DOUBLE;
+    auto step = read_all<long long>(g, "step", i64);
+    auto iters = read_all<long long>(g, "iterations", i64);
+    auto conv = read_all<long long>(g, "converged", i64);
+    auto contacts = read_all<long long>(g, "contacts", i64);
+    auto active = read_all<long long>(g, "active_contacts", i64);
+    auto time = read_all<double>(g, "time", f64);
+    auto res = read_all<double>(g, "residual", f64);
+    auto ov = read_all<double>(g, "max_overlap_mm", f64);
+    auto rn = read_all<double>(g, "normal_impulse_sum", f64);
+    auto wall = read_all<double>(g, "wall_s", f64);
+    const std::size_t n = std::min({step.size(), iters.size(), conv.size(), contacts.size(), active.size(),
+                                    time.size(), res.size(), ov.size(), rn.size(), wall.size()});
+    out.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      out[i] = {step[i], time[i], static_cast<int>(iters[i]), res[i], conv[i] != 0, contacts[i], active[i], ov[i],
+                rn[i], wall[i]};
+  } catch (const H5::Exception& e) {
+    throw InputError("cannot read solver statistics of '" + path.string() + "': " + describe(e));
+  }
+  return out;
+}
+
+}  // namespace grainflow::nscd
