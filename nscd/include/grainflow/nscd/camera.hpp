@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The camera model: which simulated spheres a camera sees and where they project in its image. Pure geometry;
+// `grainflow render` draws the result with tracking's synthetic-image generator.
+//
+// The camera looks along +z through the glass (z = 0) and is far away compared with the field of view, so the
+// projection is orthographic (a telecentric view): a sphere of radius r at (x, y) appears as a disc of radius
+// r / pixel_size at
+//     x_px = (W − 1)/2 + (x − centre_x) / pixel_size,   y_px = (H − 1)/2 − (y' − centre_y) / pixel_size,
+// with W × H the image size in pixels, image coordinates as trackpy (x = column, y = row downwards, origin at
+// the centre of pixel (0,0)), and y' = y in the lab frame or y' = y − y_p(t) in the punch frame (the punch then
+// stands still in the image, its bottom face y' = 0 on row (H − 1)/2 + centre_y / pixel_size).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "grainflow/nscd/scenario.hpp"
+#include "grainflow/nscd/sim_file.hpp"
+
+namespace grainflow::nscd {
+
+/// Which spheres are visible.
+enum class CameraView {
+  glass,  ///< spheres against the glass: centre z ≤ glass_depth_mm (default one diameter: the first layer)
+  slab,   ///< spheres with centre in |z − slab_centre| ≤ slab_thickness / 2 (a mid-plane cut, as in the paper's
+          ///< 3D analyses)
+};
+
+struct CameraModel {
+  double pixel_size_mm = 0.06;    ///< object-space size of one pixel (paper: 60 µm/px)
+  int width_px = 2000;            ///< image width (paper: 120 mm / 0.06 = 2000)
+  int height_px = 833;            ///< image height (paper: 50 mm / 0.06 ≈ 833)
+  double centre_x_mm = 0;         ///< physical x at the image centre
+  double centre_y_mm = -20;       ///< physical y' (lab or punch frame) at the image centre
+  bool punch_frame = false;       ///< true: y' = y − y_p(t), the punch stationary in the image
+  CameraView view = CameraView::glass;
+  double glass_depth_mm = 1.0;    ///< view glass: largest centre depth still visible
+  double slab_centre_mm = 12.5;   ///< view slab
+  double slab_thickness_mm = 1.0; ///< view slab
+};
+
+/// The camera of a scenario's `camera` block; the image size is the field of view over the pixel size
+/// (rounded to whole pixels) and `glass_depth_mm` is one sphere diameter.
+CameraModel camera_model(const CameraSpec& spec, double diameter_mm);
+
+/// One sphere as the camera sees it.
+struct VisibleSphere {
+  std::size_t id = 0;     ///< particle index in sim.h5
+  double x_px = 0;        ///< image column of the centre
+  double y_px = 0;        ///< image row of the centre (downwards)
+  double radius_px = 0;   ///< r / pixel_size
+  double depth_mm = 0;    ///< centre's distance behind the glass, z
+};
+
+/// Spheres of `frame` the camera sees whose disc overlaps the image, sorted by decreasing depth (draw in this
+/// order so that nearer spheres cover farther ones), ties by id. `radius_mm` has one entry per particle.
+/// Throws InputError if the frame and radii disagree in size.
+std::vector<VisibleSphere> project_visible(const CameraModel& camera, const SimFrame& frame,
+                                           const std::vector<double>& radius_mm);
+
+}  // namespace grainflow::nscd
