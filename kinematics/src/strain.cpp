@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: MIT
+// Accumulated strain after Falk & Langer (1998), Phys. Rev. E 57, 7192: per particle the affine map F that best
+// carries its reference neighbourhood onto the current one, the residual D²min, the Green–Lagrange strain E and
+// the von Mises shear strain η of design.md.
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "grainflow/core/errors.hpp"
+#include "grainflow/kinematics/gradients.hpp"
+#include "grainflow/kinematics/strain.hpp"
+#include "neighbour_grid.hpp"
+
+namespace grainflow::kinematics {
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+StrainValue invalid(std::uint32_t flags) {
+  StrainValue s;
+  s.F.fill(kNaN);
+  s.E.fill(kNaN);
+  s.eta = kNaN;
+  s.d2min = kNaN;
+  s.flags = flags;
+  return s;
+}
+
+template <int Dim>
+void strain_range(std::span<const double> ref, std::span<const double> cur, const detail::NeighbourGrid<Dim>& grid,
+                  const StrainParams& params, double diameter, std::size_t begin, std::size_t end,
+                  std::vector<StrainValue>& out) {
+  using Mat = Eigen::Matrix<double, Dim, Dim>;
+  using Vec = Eigen::Matrix<double, Dim, 1>;
+  auto finite_at = [](std::span<const double> p, std::size_t i) {
+    for (int k = 0; k < Dim; ++k)
+      if (!std::isfinite(p[i * Dim + k])) return false;
+    return true;
+  };
+  for (std::size_t i = begin; i < end; ++i) {
+    if (!finite_at(cur, i)) {
+      out[i] = invalid(kFlagBadInput);
+      continue;
+    }
+    if (!finite_at(ref, i)) {
+      out[i] = invalid(kFlagStrainNoReference);
+      continue;
+    }
+    // X = Σ l⁰ l⁰ᵀ, Y = Σ lᵗ l⁰ᵀ over neighbours present in both frames; F = Y X⁻¹ minimises Σ |lᵗ − F l⁰|².
+    Mat X = Mat::Zero(), Y = Mat::Zero();
+    int count = 0;
+    grid.for_each_neighbour(i, [&](std::size_t j, const std::array<double, Dim>& sep) {
+      if (!finite_at(cur, j)) return;
+      Vec l0, lt;
+      for (int k = 0; k < Dim; ++k) l0[k] = sep[k], lt[k] = cur[j * Dim + k] - cur[i * Dim + k];
+      X += l0 * l0.transpose();
+      Y += lt * l0.transpose();
+      ++count;
+    });
+    if (count < params.min_neighbours) {
+      out[i] = invalid(kFlagStrainFewNeighbours);
+      continue;
+    }
+    Eigen::SelfAdjointEigenSolver<Mat> eig(X);
+    const auto ev = eig.eigenvalues();
+    if (!(ev[0] > 1e-6 * ev[Dim - 1])) {
+      out[i] = invalid(kFlagStrainSingular);
+      continue;
+    }
+    const Mat F = Y * X.inverse();
+    // D²min = Σ |lᵗ − F l⁰|², evaluated as a second pass for accuracy (no cancellation).
+    double d2 = 0;
+    grid.for_each_neighbour(i, [&](std::size_t j, const std::array<double, Dim>& sep) {
+      if (!finite_at(cur, j)) return;
+      Vec l0, lt;
+      for (int k = 0; k < Dim; ++k) l0[k] = sep[k], lt[k] = cur[j * Dim + k] - cur[i * Dim + k];
+      d2 += (lt - F * l0).squaredNorm();
+    });
+    StrainValue s;
+    Eigen::Matrix3d F3 = Eigen::Matrix3d::Identity();
+    F3.topLeftCorner<Dim, Dim>() = F;
+    const Eigen::Matrix3d E3 = 0.5 * (F3.transpose() * F3 - Eigen::Matrix3d::Identity());
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) s.F[static_cast<std::size_t>(r * 3 + c)] = F3(r, c), s.E[static_cast<std::size_t>(r * 3 + c)] = E3(r, c);
+    s.eta = von_mises_strain(s.E);
+    s.d2min = d2 / (diameter * diameter);
+    s.flags = 0;
+    out[i] = s;
+  }
+}
+
+template <int Dim>
+std::vector<StrainValue> strain_dim(std::span<const double> ref, std::span<const double> cur,
+                                    const StrainParams& params, double diameter, int threads) {
+  const std::size_t n = ref.size() / Dim;
+  std::vector<StrainValue> out(n);
+  const detail::NeighbourGrid<Dim> grid(ref, params.cutoff_d * diameter);
+  const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads), n / 2048 + 1));
+  if (workers == 1) {
+    strain_range<Dim>(ref, cur, grid, params, diameter, 0, n, out);
+    return out;
+  }
+  {
+    std::vector<std::jthread> pool;  // joined at the end of this scope, before `out` is returned
+    for (std::size_t w = 0; w < workers; ++w)
+      pool.emplace_back([&, w] {
+        strain_range<Dim>(ref, cur, grid, params, diameter, n * w / workers, n * (w + 1) / workers, out);
+      });
+  }
+  return out;
+}
+}  // namespace
+
+double von_mises_strain(const std::array<double, 9>& E) {
+  const double exx = E[0], eyy = E[4], ezz = E[8], exy = E[1], exz = E[2], eyz = E[5];
+  const double a = eyy - ezz, b = exx - ezz, c = eyy - exx;
+  return std::sqrt(eyz * eyz + exz * exz + exy * exy + (a * a + b * b + c * c) / 6.0);
+}
+
+std::vector<StrainValue> compute_strain(int dim, std::span<const double> ref_positions,
+                                        std::span<const double> cur_positions, const StrainParams& params,
+                                        double diameter, int threads) {
+  if (dim != 2 && dim != 3) throw InputError("compute_strain: dim must be 2 or 3");
+  if (ref_positions.size() != cur_positions.size() || ref_positions.size() % static_cast<std::size_t>(dim) != 0)
+    throw InputError("compute_strain: reference and current positions must have the same length, a multiple of dim");
+  if (!(diameter > 0)) throw InputError("compute_strain: the particle diameter must be > 0");
+  return dim == 2 ? strain_dim<2>(ref_positions, cur_positions, params, diameter, threads)
+                  : strain_dim<3>(ref_positions, cur_positions, params, diameter, threads);
+}
+
+}  // namespace grainflow::kinematics
