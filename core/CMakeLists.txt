@@ -7,6 +7,7 @@ add_library(grainflow_core
   src/tracks_io.cpp
   src/h5.cpp
   src/text.cpp
+  src/velocity.cpp
 )
 add_library(grainflow::core ALIAS grainflow_core)
 target_include_directories(grainflow_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -41,8 +41,9 @@ KinematicsParams read_kinematics_params(const ConfigDocument& doc);
 
 /// Gradients, rates and accumulated strain of every tracked particle and frame, plus the flow features.
 /// Camera data: positions px, image coordinates; u, v px/frame (computed from positions with
-/// velocity.frame_span where the table has none). The camera block's pixel_size_mm/fps are taken from the
-/// table's attributes when it has them (tracks.h5), else from the config.
+/// velocity.frame_span when every u is NaN, e.g. a trackpy CSV). pixel_size_mm, fps and the punch speed are
+/// the table's (tracks.h5 attributes; `read_tracks_any` fills them from the config for a CSV); the punch width
+/// comes from params.punch. Rates are converted to 1/s with the table's fps.
 /// Throws InputError for an empty table; degenerate frames are flagged, not fatal.
 Fields compute_fields(const TrackTable& tracks, const KinematicsParams& params, const RunOptions& run);
 
@@ -50,7 +51,10 @@ Fields compute_fields(const TrackTable& tracks, const KinematicsParams& params, 
 /// y up) and the 3D analyses are added. InputError naming the file on bad input.
 Fields compute_fields_sim(const std::filesystem::path& sim_h5, const KinematicsParams& params, const RunOptions& run);
 
-/// Read TRACKS as `grainflow kinematics` does: tracks.h5 (HDF5 signature) or a trackpy CSV.
-TrackTable read_tracks_any(const std::filesystem::path& path);
+/// Read TRACKS as `grainflow kinematics` does: tracks.h5 (HDF5 signature) or a trackpy CSV, whose
+/// pixel_size_mm, fps and punch speed are taken from `params` (a CSV has no attributes).
+TrackTable read_tracks_any(const std::filesystem::path& path, const KinematicsParams& params);
+/// True if `path` is an HDF5 file with the H5MD particle group of a simulation (sim.h5).
+bool is_sim_h5(const std::filesystem::path& path);
 
 }  // namespace grainflow::kinematics
