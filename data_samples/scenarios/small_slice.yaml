@@ -9,7 +9,7 @@ gravity:   { g_m_s2: 9.81 }
 units:     { rescale: paper }
 time:      { step: 2.0e-3, settle_time: 1.5 }
 solver:    { tolerance: 1.0e-4, max_iterations: 300 }
-packing:   { target_fraction: 0.56, max_sweeps: 3000 }
+packing:   { target_fraction: 0.53, max_sweeps: 3000 }
 output:    { every_steps: 50 }
 camera:    { pixel_size_mm: 0.06, fps: 50, field_of_view_mm: [54, 24], center_mm: [0, -10], frame: lab, view: glass }
 run:       { seed: 1, threads: 0 }

@@ -70,7 +70,8 @@ struct SolverParams {
 
 /// Block `packing`: how the initial bed is made (see packing.hpp).
 struct PackingSpec {
-  double target_fraction = 0.61;  ///< solid fraction of the geometric packing before settling (≤ 0.63)
+  double target_fraction = 0.60;  ///< solid fraction of the whole bed region before settling (≤ 0.63); the walls
+                                  ///< keep their first layer loose, so the bulk is denser (thin slices: ~0.53)
   int max_sweeps = 4000;          ///< cap on overlap-removal sweeps
 };
 
