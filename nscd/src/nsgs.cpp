@@ -235,15 +235,22 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
 
   auto worker = [&]() {
     while (!done) {
-      for (std::size_t k = 0; k < colours; ++k) {
+      // Symmetric Gauss–Seidel: odd sweeps run backwards, which spreads load both ways along force chains.
+      const bool backward = params.symmetric && sweep % 2 == 1;
+      for (std::size_t kk = 0; kk < colours; ++kk) {
+        const std::size_t k = backward ? colours - 1 - kk : kk;
         const std::size_t n_chunks = chunk_start[k + 1] - chunk_start[k];
         for (;;) {
-          const std::size_t c = next[k].fetch_add(1, std::memory_order_relaxed);
-          if (c >= n_chunks) break;
+          const std::size_t grabbed = next[k].fetch_add(1, std::memory_order_relaxed);
+          if (grabbed >= n_chunks) break;
+          const std::size_t c = backward ? n_chunks - 1 - grabbed : grabbed;
           const std::size_t begin = colour_start[k] + c * chunk_size[k];
           const std::size_t end = std::min(colour_start[k + 1], begin + chunk_size[k]);
           double delta = 0, total = 0;
-          for (std::size_t s = begin; s < end; ++s) relax(contacts[order[s]], delta, total);
+          if (backward)
+            for (std::size_t s = end; s-- > begin;) relax(contacts[order[s]], delta, total);
+          else
+            for (std::size_t s = begin; s < end; ++s) relax(contacts[order[s]], delta, total);
           chunk_delta[chunk_start[k] + c] = delta;
           chunk_impulse[chunk_start[k] + c] = total;
         }

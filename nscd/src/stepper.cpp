@@ -187,6 +187,7 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
   sp.max_iterations = params.max_iterations;
   sp.threads = threads;
   sp.coloured = params.coloured_solver;
+  sp.symmetric = params.symmetric_sweeps;
   const SolverResult result = s.solver->solve(P, sp);
   stats.solve_s = seconds_since(t0);
 

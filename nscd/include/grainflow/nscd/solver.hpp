@@ -15,6 +15,8 @@ struct SolverParams {
   /// Sweep the contacts in colour order (contacts of one colour share no sphere) so that several threads can
   /// sweep one colour at once. The result does not depend on `threads`, only on this flag.
   bool coloured = false;
+  /// Alternate forward and backward sweeps (symmetric Gauss–Seidel).
+  bool symmetric = false;
 };
 
 /// What a solve did.
