@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: MIT
+// Same input → same state, bit for bit, whatever the thread count (box2d's determinism test, for NSCD).
+#include <cstdint>
+#include <cstring>
+
+#include <catch2/catch.hpp>
+
+#include "grainflow/nscd/stepper.hpp"
+#include "test_stepper_bed.hpp"
+
+using namespace grainflow::nscd;
+
+namespace {
+
+std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t bytes) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
+  return h;
+}
+
+template <class T>
+std::uint64_t hash_vector(std::uint64_t h, const std::vector<T>& v) {
+  return fnv1a(h, v.data(), v.size() * sizeof(T));
+}
+
+struct RunResult {
+  std::uint64_t hash;
+  long long iterations;
+  std::size_t contacts;
+};
+
+RunResult run_bed(int threads, bool coloured, int steps) {
+  testing::BedSpec spec;
+  spec.count = 4800;  // above the parallel grain, so both detection and the solver split work
+  spec.box_x = 20;
+  spec.box_z = 12;
+  spec.seed = 7;
+  World w = testing::make_loose_bed(spec);
+  Stepper stepper;
+  StepParams params;
+  params.dt = 5e-3;
+  params.coloured_solver = coloured;
+  RunResult r{0xcbf29ce484222325ull, 0, 0};
+  for (int k = 0; k < steps; ++k) {
+    const StepStats st = stepper.step(w, params, {true, threads});
+    r.iterations += st.iterations;
+    r.contacts = st.contacts;
+  }
+  r.hash = hash_vector(r.hash, w.position);
+  r.hash = hash_vector(r.hash, w.velocity);
+  r.hash = hash_vector(r.hash, w.angular_velocity);
+  r.hash = hash_vector(r.hash, w.orientation);
+  r.hash = hash_vector(r.hash, stepper.cache().impulse);
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("The state after N steps is identical for 1 and 2 threads", "[determinism]") {
+  const bool coloured = GENERATE(false, true);
+  INFO("coloured solver: " << coloured);
+  const RunResult one = run_bed(1, coloured, 120);
+  const RunResult two = run_bed(2, coloured, 120);
+  REQUIRE(one.contacts > 3000);     // the bed is in contact, the solver has work to do
+  REQUIRE(one.iterations > 40);
+  CHECK(one.hash == two.hash);
+  CHECK(one.iterations == two.iterations);
+}
