@@ -422,6 +422,7 @@ RestartState read_restart_state(const fs::path& path) {
     H5::Group g = f.openGroup("restart");
     s.step = get_scalar_attribute<long long>(g, "step", H5::PredType::NATIVE_LLONG);
     s.time = get_scalar_attribute<double>(g, "time", H5::PredType::NATIVE_DOUBLE);
+    s.surface_y = get_scalar_attribute<double>(g, "surface_y", H5::PredType::NATIVE_DOUBLE);
     s.frame_count = get_scalar_attribute<long long>(g, "frame_count", H5::PredType::NATIVE_LLONG);
     s.solver_rows = get_scalar_attribute<long long>(g, "solver_rows", H5::PredType::NATIVE_LLONG);
     s.rng_state = h5::read_string_attribute(g, "rng_state");
@@ -493,6 +494,7 @@ void SimWriter::write_frame(const SimFrame& frame, const double punch_force_N[3]
     write_resizable(g, "cache_key", restart.cache_key, H5::PredType::NATIVE_UINT64);
     write_resizable(g, "cache_impulse", restart.cache_impulse, f64);
     set_scalar_attribute(g, "time", f64, restart.time);
+    set_scalar_attribute(g, "surface_y", f64, restart.surface_y);
     set_scalar_attribute(g, "frame_count", i64, restart.frame_count);
     set_scalar_attribute(g, "solver_rows", i64, restart.solver_rows);
     if (g.attrExists("rng_state")) g.removeAttr("rng_state");

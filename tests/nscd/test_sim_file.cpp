@@ -55,6 +55,7 @@ RestartState make_restart(std::size_t n, long long step) {
   RestartState r;
   r.step = step;
   r.time = 0.3 * static_cast<double>(step);
+  r.surface_y = 21.75;
   r.position.assign(3 * n, 1.5 + static_cast<double>(step));
   r.velocity.assign(3 * n, -2.0);
   r.angular_velocity.assign(3 * n, 0.25);
@@ -128,6 +129,7 @@ TEST_CASE("sim.h5 round trip through SimReader", "[sim_file]") {
   CHECK(r.frame_count == 4);
   CHECK(r.solver_rows == 40);
   CHECK(r.time == e.time);
+  CHECK(r.surface_y == 21.75);
   CHECK(r.position == e.position);
   CHECK(r.orientation == e.orientation);
   CHECK(r.angular_velocity == e.angular_velocity);

@@ -63,7 +63,7 @@ struct TimeParams {
 };
 
 /// Block `solver`: the Signorini–Coulomb contact solver.
-struct SolverParams {
+struct SolverSpec {
   double tolerance = 1e-4;   ///< relative change of the impulses at convergence
   int max_iterations = 1000; ///< Gauss–Seidel sweep cap per step
 };
@@ -126,7 +126,7 @@ struct Scenario {
   GravityParams gravity;
   UnitsParams units;
   TimeParams time;
-  SolverParams solver;
+  SolverSpec solver;
   PackingSpec packing;
   OutputParams output;
   CameraSpec camera;

@@ -90,6 +90,7 @@ struct SolverRecord {
 struct RestartState {
   long long step = 0;           ///< steps done (settling + indentation)
   double time = 0;              ///< World::time, simulation units
+  double surface_y = 0;         ///< World y of the initial free surface (output y = 0), simulation units
   long long frame_count = 0;    ///< frames written including this one
   long long solver_rows = 0;    ///< rows of /observables/solver written
   std::vector<double> position, velocity, angular_velocity;  ///< 3N each

@@ -1,0 +1,274 @@
+// SPDX-License-Identifier: MIT
+#include "grainflow/nscd/simulate.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "grainflow/core/errors.hpp"
+#include "grainflow/core/h5.hpp"
+#include "grainflow/nscd/packing.hpp"
+#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/nscd/stepper.hpp"
+
+namespace grainflow::nscd {
+namespace {
+
+// Material ids of the World's friction table.
+constexpr int kBall = 0, kWall = 1, kPunch = 2;
+
+/// The box, gravity and friction of a scenario, in simulation units, without spheres. World frame: floor at
+/// y = 0, x ∈ [−L/2, L/2], glass at z = 0, back wall at z = T, open top.
+World make_empty_world(const Scenario& s, const UnitSystem& u) {
+  World w;
+  w.gravity = {0, -u.gravity, 0};
+  w.set_material_count(3, s.materials.ball_ball);
+  w.set_friction(kBall, kBall, s.materials.ball_ball);
+  w.set_friction(kBall, kWall, s.materials.ball_wall);
+  w.set_friction(kBall, kPunch, s.materials.ball_punch);
+  const double half_l = 0.5 * u.length(s.box.length_mm), t = u.length(s.box.thickness_mm);
+  w.add_plane({0, 0, 0}, {0, 1, 0}, kWall);        // floor
+  w.add_plane({-half_l, 0, 0}, {1, 0, 0}, kWall);  // left wall
+  w.add_plane({half_l, 0, 0}, {-1, 0, 0}, kWall);  // right wall
+  w.add_plane({0, 0, 0}, {0, 0, 1}, kWall);        // the glass
+  w.add_plane({0, 0, t}, {0, 0, -1}, kWall);       // back wall
+  return w;
+}
+
+/// Highest sphere top under the punch's footprint: where the punch's bottom face starts.
+double free_surface_y(const World& w, double half_width, double thickness) {
+  double top = -1;
+  bool any = false;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const Vec3& p = w.position[i];
+    const double r = w.radius[i];
+    if (std::abs(p.x) <= half_width + r && p.z <= thickness + r) {
+      top = any ? std::max(top, p.y + r) : p.y + r;
+      any = true;
+    }
+  }
+  if (!any) throw InputError("simulate: no sphere lies under the punch after settling; add spheres or widen it");
+  return top;
+}
+
+std::vector<double> flatten(const std::vector<Vec3>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const auto& p : v) out.insert(out.end(), {p.x, p.y, p.z});
+  return out;
+}
+
+std::vector<Vec3> unflatten(const std::vector<double>& v) {
+  std::vector<Vec3> out(v.size() / 3);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
+  return out;
+}
+
+RestartState capture(const World& w, const Stepper& stepper, long long step, double surface_y, const std::string& rng) {
+  RestartState r;
+  r.step = step;
+  r.time = w.time;
+  r.surface_y = surface_y;
+  r.position = flatten(w.position);
+  r.velocity = flatten(w.velocity);
+  r.angular_velocity = flatten(w.angular_velocity);
+  r.orientation.reserve(4 * w.size());
+  for (const auto& q : w.orientation) r.orientation.insert(r.orientation.end(), {q.w, q.x, q.y, q.z});
+  r.punch_centre = {w.punch->centre.x, w.punch->centre.y, w.punch->centre.z};
+  r.punch_velocity = {w.punch->velocity.x, w.punch->velocity.y, w.punch->velocity.z};
+  r.cache_key = stepper.cache().key;
+  r.cache_impulse = flatten(stepper.cache().impulse);
+  r.rng_state = rng;
+  return r;
+}
+
+}  // namespace
+
+SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, const RunOptions& run) {
+  const auto start = std::chrono::steady_clock::now();
+  const UnitSystem u = s.unit_system();
+  const double d = u.length(s.particles.diameter_mm), r = 0.5 * d;
+  const double half_w = 0.5 * u.length(s.punch.width_mm), punch_h = u.length(s.punch.height_mm);
+  const double punch_t = u.length(s.punch.thickness_mm);
+  const double v_punch = u.speed(s.punch.speed_mm_s);
+  const long long settle = s.settle_steps(), total = settle + s.indentation_steps();
+  // Masses: the World runs with density 1 (impulses of order 1 for the solver); forces are converted with the
+  // scenario's density: 1 simulation mass unit = ρ · (1 simulation length)³.
+  const double mass_kg = s.particles.density_kg_m3 * std::pow(1e-3 / u.length_per_mm, 3);
+  const double force_to_n = mass_kg * (1e-3 / u.length_per_mm) * u.time_per_s * u.time_per_s;
+
+  SimulateSummary summary;
+  World world = make_empty_world(s, u);
+  Stepper stepper;
+  std::mt19937_64 rng(static_cast<std::uint64_t>(s.run.seed));
+  long long step = 0;
+  double surface_y = 0;
+  std::optional<SimWriter> writer;
+
+  const auto n = static_cast<std::size_t>(s.sphere_count());
+  if (options.restart) {
+    {
+      const SimReader reader(options.output);
+      if (reader.info().scenario_yaml != s.yaml)
+        throw InputError("cannot restart '" + options.output.string() + "': it was written with a different "
+                         "scenario; restart with the scenario stored in its /parameters/scenario attribute");
+    }
+    RestartState st;
+    writer.emplace(SimWriter::open_for_restart(options.output, st));
+    if (st.position.size() != 3 * n)
+      throw InputError("cannot restart '" + options.output.string() + "': it holds " +
+                       std::to_string(st.position.size() / 3) + " spheres, the scenario " + std::to_string(n));
+    for (const Vec3& p : unflatten(st.position)) world.add_sphere(p, r, 1.0, kBall);
+    world.velocity = unflatten(st.velocity);
+    world.angular_velocity = unflatten(st.angular_velocity);
+    for (std::size_t i = 0; i < n; ++i)
+      world.orientation[i] = {st.orientation[4 * i], st.orientation[4 * i + 1], st.orientation[4 * i + 2],
+                              st.orientation[4 * i + 3]};
+    world.time = st.time;
+    world.punch = Punch{{st.punch_centre.at(0), st.punch_centre.at(1), st.punch_centre.at(2)},
+                        {half_w, 0.5 * punch_h, 0.5 * punch_t},
+                        {st.punch_velocity.at(0), st.punch_velocity.at(1), st.punch_velocity.at(2)},
+                        kPunch};
+    stepper.set_cache(ContactCache{st.cache_key, unflatten(st.cache_impulse)});
+    std::istringstream in(st.rng_state);
+    in >> rng;
+    step = st.step;
+    surface_y = st.surface_y;
+  } else {
+    PackingParams pp;
+    const double half_l = 0.5 * u.length(s.box.length_mm);
+    pp.lower = {-half_l, 0, 0};
+    pp.upper = {half_l, u.length(s.bed_height_mm(s.packing.target_fraction)), u.length(s.box.thickness_mm)};
+    pp.count = n;
+    pp.diameter = d;
+    pp.seed = rng();
+    pp.max_sweeps = s.packing.max_sweeps;
+    const Packing packing = make_packing(pp, run);
+    summary.packing_fraction = packing.packing_fraction;
+    summary.coordination = packing.coordination;
+    summary.q6 = packing.q6;
+    for (const Vec3& p : packing.position) world.add_sphere(p, r, 1.0, kBall);
+  }
+  summary.particles = n;
+
+  StepParams sp;
+  sp.dt = s.time.step;
+  sp.tolerance = s.solver.tolerance;
+  sp.max_iterations = s.solver.max_iterations;
+
+  auto frame_of = [&](long long at_step) {
+    SimFrame f;
+    f.step = at_step;
+    f.time_s = u.time_s(world.time);
+    f.punch_bottom_y_mm = u.length_mm(world.punch->centre.y - 0.5 * punch_h - surface_y);
+    f.position_mm.reserve(3 * n);
+    f.velocity_mm_s.reserve(3 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3& p = world.position[i];
+      const Vec3& v = world.velocity[i];
+      f.position_mm.insert(f.position_mm.end(), {u.length_mm(p.x), u.length_mm(p.y - surface_y), u.length_mm(p.z)});
+      f.velocity_mm_s.insert(f.velocity_mm_s.end(), {u.speed_mm_s(v.x), u.speed_mm_s(v.y), u.speed_mm_s(v.z)});
+    }
+    return f;
+  };
+  auto rng_text = [&] {
+    std::ostringstream out;
+    out << rng;
+    return out.str();
+  };
+  Vec3 last_punch_impulse{};
+  auto write_frame = [&](long long at_step) {
+    const SimFrame f = frame_of(at_step);
+    const double force[3] = {force_to_n * last_punch_impulse.x / sp.dt, force_to_n * last_punch_impulse.y / sp.dt,
+                             force_to_n * last_punch_impulse.z / sp.dt};
+    writer->write_frame(f, force, capture(world, stepper, at_step, surface_y, rng_text()));
+    if (options.on_frame) options.on_frame(writer->frame_count());
+  };
+  // Start of indentation: the surface defines y = 0; the punch's bottom face is placed on it.
+  auto start_indentation = [&] {
+    surface_y = free_surface_y(world, half_w, punch_t);
+    world.punch = Punch{{0, surface_y + 0.5 * punch_h, 0.5 * punch_t}, {half_w, 0.5 * punch_h, 0.5 * punch_t},
+                        {0, -v_punch, 0}, kPunch};
+    SimInfo info;
+    info.particle_count = n;
+    info.radius_mm.assign(n, 0.5 * s.particles.diameter_mm);
+    info.box_length_mm = s.box.length_mm;
+    info.box_height_mm = s.box.height_mm;
+    info.box_thickness_mm = s.box.thickness_mm;
+    info.punch_width_mm = s.punch.width_mm;
+    info.punch_height_mm = s.punch.height_mm;
+    info.punch_thickness_mm = s.punch.thickness_mm;
+    info.punch_speed_mm_s = s.punch.speed_mm_s;
+    info.friction = s.materials.ball_ball;
+    info.scenario_yaml = s.yaml;
+    SimParameters params;
+    params.rescale = s.units.rescale;
+    params.length_per_mm = u.length_per_mm;
+    params.time_per_s = u.time_per_s;
+    params.gravity_sim = u.gravity;
+    params.dt_sim = sp.dt;
+    params.floor_y_mm = -u.length_mm(surface_y);
+    params.output_every_steps = s.output.every_steps;
+    params.settle_steps = settle;
+    params.seed = s.run.seed;
+    writer.emplace(SimWriter::create(options.output, info, params));
+  };
+
+  ProgressBar bar("simulate", static_cast<std::size_t>(total), !run.quiet);
+  bar.set(static_cast<std::size_t>(step));
+  long long iterations = 0, steps_done = 0;
+  double max_overlap = 0;
+  std::vector<SolverRecord> settle_records;
+  for (; step < total; ++step) {
+    check_interrupted();
+    if (step == settle && !world.punch) {
+      start_indentation();
+      for (const auto& rec : settle_records) writer->add_solver_record(rec);
+      settle_records.clear();
+      write_frame(step);
+    }
+    // The punch is kinematic: its velocity is the prescribed one at every step, whatever happened before.
+    if (world.punch) world.punch->velocity = {0, -v_punch, 0};
+    const auto t0 = std::chrono::steady_clock::now();
+    const StepStats st = stepper.step(world, sp, run);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    iterations += st.iterations;
+    ++steps_done;
+    max_overlap = std::max(max_overlap, st.max_overlap);
+    last_punch_impulse = world.punch ? obstacle_impulse(stepper.problem(), ContactKind::sphere_punch, 0) : Vec3{};
+    const SolverRecord rec{step + 1, u.time_s(world.time), st.iterations, st.residual, st.converged,
+                           static_cast<long long>(st.contacts), static_cast<long long>(st.active_contacts),
+                           u.length_mm(st.max_overlap), st.normal_impulse_sum, wall};
+    if (writer) writer->add_solver_record(rec);
+    else settle_records.push_back(rec);
+    if (step + 1 == settle && n > 0)
+      summary.settled_coordination = 2.0 * static_cast<double>(st.active_contacts) / static_cast<double>(n);
+    bar.set(static_cast<std::size_t>(step + 1));
+    if (!(st.max_overlap <= kOverlapStopFraction * d)) {
+      if (writer) writer->flush();
+      throw InputError("simulate: spheres interpenetrate by " + std::to_string(st.max_overlap / d) +
+                       " d at step " + std::to_string(step + 1) + " (bound " + std::to_string(kOverlapStopFraction) +
+                       " d): the time step is too large; lower time.step (now " + std::to_string(sp.dt) + ")" +
+                       (writer ? "; the frames written so far are kept" : ""));
+    }
+    const long long done_indent = step + 1 - settle;
+    if (writer && done_indent > 0 && (done_indent % s.output.every_steps == 0 || step + 1 == total))
+      write_frame(step + 1);
+  }
+  if (!writer) {  // nothing to indent (zero travel steps): still record the settled bed
+    start_indentation();
+    for (const auto& rec : settle_records) writer->add_solver_record(rec);
+    write_frame(step);
+  }
+  writer->flush();
+  bar.finish();
+  summary.steps = steps_done;
+  summary.frames = writer->frame_count();
+  summary.mean_iterations = steps_done ? static_cast<double>(iterations) / static_cast<double>(steps_done) : 0;
+  summary.max_overlap_mm = u.length_mm(max_overlap);
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace grainflow::nscd
