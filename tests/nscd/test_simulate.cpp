@@ -1,0 +1,185 @@
+// SPDX-License-Identifier: MIT
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "grainflow/core/errors.hpp"
+#include "grainflow/nscd/export.hpp"
+#include "grainflow/nscd/scenario.hpp"
+#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/nscd/simulate.hpp"
+#include "../support/cli_run.hpp"
+
+using namespace grainflow;
+using namespace grainflow::nscd;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+// 150 spheres, ~600 steps: a few seconds.
+const char* kMicro = R"(
+box:       { length_mm: 12, height_mm: 10, thickness_mm: 2 }
+punch:     { width_mm: 4, height_mm: 6, thickness_mm: 2, speed_mm_s: 15, travel_mm: 0.5 }
+particles: { diameter_mm: 1, count: 150 }
+time:      { step: 2.0e-3, settle_time: 0.1 }
+solver:    { tolerance: 1.0e-3, max_iterations: 100 }
+packing:   { target_fraction: 0.45 }
+output:    { every_steps: 50 }
+run:       { seed: 5 }
+)";
+
+fs::path temp_dir() {
+  fs::path dir = fs::temp_directory_path() / ("grainflow_simulate_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+void require_same_frames(const fs::path& a, const fs::path& b, std::size_t frames) {
+  SimReader ra(a), rb(b);
+  REQUIRE(ra.frame_count() >= frames);
+  REQUIRE(rb.frame_count() >= frames);
+  for (std::size_t k = 0; k < frames; ++k) {
+    const SimFrame fa = ra.frame(k), fb = rb.frame(k);
+    INFO("frame " << k);
+    REQUIRE(fa.step == fb.step);
+    REQUIRE(fa.time_s == fb.time_s);
+    REQUIRE(fa.punch_bottom_y_mm == fb.punch_bottom_y_mm);
+    REQUIRE(fa.position_mm == fb.position_mm);  // bitwise
+    REQUIRE(fa.velocity_mm_s == fb.velocity_mm_s);
+  }
+}
+}  // namespace
+
+TEST_CASE("a stopped run keeps its complete frames and a restart equals the uninterrupted run", "[simulate]") {
+  const fs::path dir = temp_dir();
+  const Scenario s = scenario_from_string(kMicro, "micro.yaml");
+  SimulateOptions full;
+  full.output = dir / "full.h5";
+  const SimulateSummary a = simulate(s, full, RunOptions{true, 0});
+  const long long frames = a.frames;
+  REQUIRE(frames >= 8);
+
+  // Stop after 4 frames, as SIGINT would (the handler raises the same flag).
+  SimulateOptions part;
+  part.output = dir / "part.h5";
+  part.on_frame = [](long long written) {
+    if (written == 4) set_interrupt_requested(true);
+  };
+  REQUIRE_THROWS_AS(simulate(s, part, RunOptions{true, 0}), Interrupted);
+  set_interrupt_requested(false);
+  {
+    SimReader stopped(part.output);
+    CHECK(stopped.frame_count() == 4);
+  }
+  require_same_frames(full.output, part.output, 4);
+
+  SimulateOptions cont;
+  cont.output = part.output;
+  cont.restart = true;
+  const SimulateSummary b = simulate(s, cont, RunOptions{true, 0});
+  CHECK(b.frames == frames);
+  require_same_frames(full.output, part.output, static_cast<std::size_t>(frames));
+  const auto ra = read_solver_records(full.output), rb = read_solver_records(part.output);
+  REQUIRE(ra.size() == rb.size());
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    REQUIRE(ra[i].step == rb[i].step);
+    REQUIRE(ra[i].iterations == rb[i].iterations);
+    REQUIRE(ra[i].residual == rb[i].residual);
+  }
+  // The steps continue without a gap: one record per step, settling included.
+  CHECK(ra.front().step == 1);
+  CHECK(ra.back().step == static_cast<long long>(ra.size()));
+}
+
+TEST_CASE("a restart with another scenario is refused", "[simulate]") {
+  const fs::path dir = temp_dir();
+  const Scenario s = scenario_from_string(kMicro, "micro.yaml");
+  SimulateOptions opt;
+  opt.output = dir / "other.h5";
+  opt.on_frame = [](long long written) {
+    if (written == 1) set_interrupt_requested(true);
+  };
+  REQUIRE_THROWS_AS(simulate(s, opt, RunOptions{true, 0}), Interrupted);
+  set_interrupt_requested(false);
+  Scenario changed = scenario_from_string(std::string(kMicro) + "materials: { ball_ball: 0.2 }\n", "changed.yaml");
+  opt.restart = true;
+  opt.on_frame = nullptr;
+  REQUIRE_THROWS_WITH(simulate(changed, opt, RunOptions{true, 0}), Contains("written with a different scenario"));
+}
+
+TEST_CASE("a time step that blows up stops the run with a diagnostic", "[simulate]") {
+  const fs::path dir = temp_dir();
+  std::string yaml = kMicro;
+  yaml.replace(yaml.find("step: 2.0e-3"), 12, "step: 0.2");
+  const Scenario s = scenario_from_string(yaml, "big_step.yaml");
+  SimulateOptions opt;
+  opt.output = dir / "blow.h5";
+  REQUIRE_THROWS_WITH(simulate(s, opt, RunOptions{true, 0}), Contains("lower time.step"));
+}
+
+TEST_CASE("grainflow simulate writes sim.h5, extended XYZ and XDMF", "[simulate][cli]") {
+  const fs::path dir = temp_dir();
+  const fs::path yaml = dir / "micro.yaml";
+  std::ofstream(yaml) << kMicro;
+  const fs::path out = dir / "cli.h5", xyz = dir / "cli.xyz";
+  const auto r = test::run_cli("simulate '" + yaml.string() + "' -o '" + out.string() + "' --quiet --xyz '" +
+                               xyz.string() + "' --xdmf");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  SimReader reader(out);
+  const std::size_t frames = reader.frame_count();
+  REQUIRE(frames >= 8);
+  CHECK(reader.info().particle_count == 150);
+  CHECK(reader.info().punch_width_mm == 4);
+  CHECK_THAT(reader.info().scenario_yaml, Contains("count: 150"));
+
+  // Extended XYZ: one block of N + 2 lines per frame, positions as in sim.h5.
+  std::ifstream in(xyz);
+  std::string line;
+  std::size_t lines = 0;
+  std::getline(in, line);
+  CHECK(line == "150");
+  std::getline(in, line);
+  CHECK_THAT(line, Contains("Properties=id:I:1:pos:R:3:velo:R:3:radius:R:1"));
+  CHECK_THAT(line, Contains("Lattice=\"12 0 0 0 10 0 0 0 2\""));
+  std::getline(in, line);
+  std::istringstream first(line);
+  long id;
+  double x, y, z;
+  first >> id >> x >> y >> z;
+  const SimFrame f0 = reader.frame(0);
+  CHECK(id == 0);
+  CHECK(x == Approx(f0.position_mm[0]).epsilon(1e-8));
+  CHECK(y == Approx(f0.position_mm[1]).epsilon(1e-8));
+  lines = 3;
+  while (std::getline(in, line)) ++lines;
+  CHECK(lines == frames * 152);
+
+  std::ifstream xd(dir / "cli.xdmf");
+  std::stringstream xs;
+  xs << xd.rdbuf();
+  CHECK_THAT(xs.str(), Contains("cli.h5:/particles/grains/position/value"));
+  CHECK_THAT(xs.str(), Contains("CollectionType=\"Temporal\""));
+  std::size_t grids = 0;
+  for (std::size_t p = xs.str().find("<Time "); p != std::string::npos; p = xs.str().find("<Time ", p + 1)) ++grids;
+  CHECK(grids == frames);
+}
+
+TEST_CASE("grainflow simulate reports bad input with exit code 2", "[simulate][cli]") {
+  const fs::path dir = temp_dir();
+  const fs::path yaml = dir / "bad.yaml";
+  std::ofstream(yaml) << "particles: { count: 100, diameter_mm: -1 }\n";
+  auto r = test::run_cli("simulate '" + yaml.string() + "' -o '" + (dir / "bad.h5").string() + "' --quiet");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Contains("particles.diameter_mm: must be > 0"));
+  const fs::path good = dir / "good.yaml";
+  std::ofstream(good) << kMicro;
+  r = test::run_cli("simulate '" + good.string() + "' -o '" + (dir / "missing.h5").string() + "' --restart --quiet");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Contains("missing.h5"));
+  r = test::run_cli("simulate '" + good.string() + "' -o /nonexistent/dir/sim.h5 --quiet");
+  CHECK(r.exit_code == 2);
+}
