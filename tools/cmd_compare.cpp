@@ -1,14 +1,38 @@
 // SPDX-License-Identifier: MIT
+#include <cstdio>
+
 #include "cli_common.hpp"
+#include "grainflow/compare/report.hpp"
 #include "grainflow/core/errors.hpp"
 
 namespace grainflow::cli {
 
 void register_compare(CLI::App& app) {
-  auto* cmd = app.add_subcommand("compare", "(being built) compare");
+  auto* cmd = app.add_subcommand(
+      "compare",
+      "Compare an experiment with a simulation side by side: report/index.html (self-contained), the figures as "
+      "PNG/SVG and report/metrics.json. A run is a directory with tracks.h5, run.yaml (where the punch is in the "
+      "images) and optionally frames/ (for the streak images), or a tracks.h5 file with run.yaml beside it. "
+      "Config block `compare` (see docs/compare.md).");
   auto options = std::make_shared<CommonOptions>();
-  add_common_options(*cmd, *options, false, "output path");
-  cmd->callback([] { throw std::runtime_error("'grainflow compare' is not implemented yet"); });
+  auto experiment = std::make_shared<std::string>();
+  auto simulation = std::make_shared<std::string>();
+  cmd->add_option("--experiment", *experiment, "experiment run directory or tracks.h5")->required();
+  cmd->add_option("--simulation", *simulation, "simulation run directory (rendered and tracked) or tracks.h5")
+      ->required();
+  add_common_options(*cmd, *options, true, "report directory to write (replaced atomically)");
+  cmd->callback([options, experiment, simulation] {
+    ConfigDocument doc = options->load_config();
+    doc.allow_blocks({"compare"});
+    const compare::CompareParams params = compare::read_compare_params(doc);
+    const compare::Side e = compare::load_side(*experiment, "experiment");
+    const compare::Side s = compare::load_side(*simulation, "simulation");
+    const compare::Metrics m = compare::compare_runs(e, s, params, options->output_path, options->run_options());
+    std::printf("report: %s/index.html\nmean θ difference (sim − exp): %.2f deg; RMS velocity difference: %.4f v_p; "
+                "ω correlation: %.4f; ε̇S correlation: %.4f\n",
+                options->output_path.c_str(), m.mean_theta_difference_deg, m.rms_velocity_difference,
+                m.vorticity_correlation, m.strain_rate_correlation);
+  });
 }
 
 }  // namespace grainflow::cli

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Gridded punch-frame velocity fields and the rate measures of the paper (Sec. 2.3) computed from them, for the
+// side-by-side comparison. The per-particle Delaunay fields are the kinematics stage's job; the comparison needs
+// both sides on one common grid, which is what this file provides.
+#include <vector>
+
+#include "grainflow/core/tracks.hpp"
+
+namespace grainflow::compare {
+
+/// Where the punch is in one side's punch-frame images and when indentation started.
+struct ViewGeometry {
+  double origin_x_px = 0.0;           ///< image column of the midpoint of the punch's bottom face
+  double origin_y_px = 0.0;           ///< image row of that point
+  double start_penetration_mm = 0.0;  ///< punch penetration Y at frame 0
+};
+
+/// A regular grid in physical punch-frame coordinates (mm; x along the punch width, y upwards, origin at the
+/// midpoint of the punch's bottom face). Cell (i, j) has its centre at (x0_mm + (i + ½)·cell_mm,
+/// y0_mm + (j + ½)·cell_mm); values are row-major with j (y) the slow index. NaN marks cells without data.
+struct GridField {
+  double x0_mm = 0.0, y0_mm = 0.0, cell_mm = 1.0;
+  int nx = 0, ny = 0;
+  std::vector<double> u_mm_s, v_mm_s;  ///< mean punch-frame velocity per cell (y upwards)
+  std::vector<int> samples;            ///< particle-frame samples per cell
+  std::vector<double> dudx, dudy, dvdx, dvdy;  ///< 1/s, central differences where both neighbours exist
+  std::vector<double> vorticity;       ///< ω = ∂u/∂y − ∂v/∂x (paper's sign), 1/s
+  std::vector<double> strain_rate;     ///< ε̇S (paper Sec. 2.3), 1/s
+
+  std::size_t index(int i, int j) const { return std::size_t(j) * std::size_t(nx) + std::size_t(i); }
+  double x_mm(int i) const { return x0_mm + (i + 0.5) * cell_mm; }
+  double y_mm(int j) const { return y0_mm + (j + 0.5) * cell_mm; }
+};
+
+/// The grid's extent: [x0, x0 + nx·cell] × [y0, y0 + ny·cell] in mm.
+struct GridSpec {
+  double x0_mm = 0.0, y0_mm = 0.0, cell_mm = 1.0;
+  int nx = 0, ny = 0;
+};
+
+/// Physical punch-frame position (mm) of image point (x_px, y_px).
+inline void image_to_mm(const ViewGeometry& view, double pixel_size_mm, double x_px, double y_px, double& x_mm,
+                        double& y_mm) {
+  x_mm = (x_px - view.origin_x_px) * pixel_size_mm;
+  y_mm = (view.origin_y_px - y_px) * pixel_size_mm;
+}
+
+/// Bin the velocities (columns u, v in px/frame) of the rows with frame in [first_frame, last_frame] onto
+/// `grid` and differentiate. A cell needs `min_samples` samples to carry a value. Rows with NaN velocity are
+/// skipped.
+GridField grid_fields(const TrackTable& tracks, const ViewGeometry& view, const GridSpec& grid, long long first_frame,
+                      long long last_frame, int min_samples);
+
+/// Fill dudx … strain_rate of `field` from its u, v by central differences (one-sided at data edges).
+void differentiate(GridField& field);
+
+/// ε̇S = (2/3)·sqrt(½[(ε̇xx−ε̇yy)² + ε̇xx² + ε̇yy²] + 3ε̇xy²) (paper Sec. 2.3), ε̇xy = ½(∂u/∂y + ∂v/∂x).
+double strain_rate_invariant(double dudx, double dudy, double dvdx, double dvdy);
+
+/// Stagnation zone and its angle: cells under the punch (|x| < half_width_mm, y < 0) whose punch-frame speed is
+/// below `stagnant_fraction`·v_p, grown downwards from the punch face column by column; θ is the angle of the
+/// zone's flanks with the punch face, fitted as depth(x) = (D − |x|)·tan θ by least squares.
+struct StagnationZone {
+  double theta_deg = 0.0;              ///< NaN when no column under the punch has data
+  std::vector<double> column_x_mm;     ///< column centres under the punch
+  std::vector<double> depth_mm;        ///< stagnant depth below the punch face per column
+  std::vector<unsigned char> stagnant; ///< per grid cell, 1 inside the zone
+};
+StagnationZone stagnation_zone(const GridField& field, double half_width_mm, double punch_speed_mm_s,
+                               double stagnant_fraction);
+
+/// A vortex centre (mm, punch frame); `found` false when no swirling cell exists on that side.
+struct VortexCentre {
+  bool found = false;
+  double x_mm = 0.0, y_mm = 0.0;
+};
+/// The vortex centre on each side of the punch (left: x < 0, right: x > 0): the centroid, weighted by the
+/// squared swirling strength λ_ci² (imaginary part of the eigenvalues of ∇v, Zhou et al. 1999), of the cells
+/// outside the stagnation zone where the material circulates.
+struct VortexCentres {
+  VortexCentre left, right;
+};
+VortexCentres vortex_centres(const GridField& field, const StagnationZone& zone);
+
+}  // namespace grainflow::compare

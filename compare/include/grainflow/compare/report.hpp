@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Experiment vs simulation: the side-by-side report (report/index.html, figures, metrics.json).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "grainflow/compare/fields.hpp"
+#include "grainflow/core/config.hpp"
+#include "grainflow/core/progress.hpp"
+#include "grainflow/core/tracks.hpp"
+
+namespace grainflow::compare {
+
+/// YAML block `compare`.
+struct CompareParams {
+  double grid_mm = 1.0;            ///< cell of the common grid the fields are compared on (mm; 1 = one d)
+  int min_samples = 3;             ///< particle-frame samples a grid cell needs to carry a value
+  double window_mm = 1.0;          ///< punch penetration per θ(Y) analysis window
+  double stagnant_fraction = 0.1;  ///< a cell is stagnant when its punch-frame speed is below this × v_p
+  int streak_frames = 100;         ///< consecutive frames stacked in the streak composites (paper: 100)
+  double ball_diameter_mm = 1.0;   ///< d, the unit of the vortex-centre offset
+  double punch_width_mm = 0.0;     ///< 2D; 0 = from the runs' run.yaml, else 35
+  double friction = 0.0;           ///< μ for the tan⁻¹ μ line; 0 = from the simulation's run.yaml
+};
+
+/// Read block `compare`; validates ranges.
+CompareParams read_compare_params(const ConfigDocument& doc);
+
+/// One side of the comparison, loaded from a run directory or a tracks.h5 file.
+///
+/// A run directory holds `tracks.h5` (required), `frames/` (optional: punch-frame images for the streak
+/// composites) and `run.yaml` (block `run`: origin_x_px, origin_y_px — the pixel of the punch bottom face's
+/// midpoint —, start_penetration_mm, punch_width_mm, friction, label). A bare tracks.h5 needs a run.yaml beside it.
+struct Side {
+  std::string label;
+  std::filesystem::path source;
+  TrackTable tracks;
+  ViewGeometry view;
+  std::filesystem::path frames_dir;  ///< empty when the run has no frames
+  double punch_width_mm = 0.0;       ///< 0 when not stated
+  double friction = 0.0;             ///< 0 when not stated
+};
+
+/// Load one side; throws InputError naming the missing file, key or empty table and how to fix it.
+Side load_side(const std::filesystem::path& run, const std::string& default_label);
+
+/// θ at one punch penetration Y.
+struct ThetaPoint {
+  double penetration_mm = 0.0;
+  double theta_deg = 0.0;  ///< NaN when the window had no stagnation zone data
+};
+
+/// The numbers of a comparison (also written to metrics.json).
+struct Metrics {
+  std::vector<ThetaPoint> theta_experiment, theta_simulation;
+  /// At each experiment window inside the common range: θ_sim (interpolated in Y) − θ_exp.
+  std::vector<double> theta_difference_deg;
+  std::vector<double> theta_difference_penetration_mm;  ///< the Y of each entry of theta_difference_deg
+  double mean_theta_difference_deg = 0.0;
+  VortexCentres vortex_experiment, vortex_simulation;
+  double vortex_offset_left_d = 0.0, vortex_offset_right_d = 0.0;  ///< NaN when a side has no centre
+  double rms_velocity_difference = 0.0;   ///< RMS |v_sim − v_exp| over common cells / v_p
+  double vorticity_correlation = 0.0;     ///< Pearson r over common cells
+  double strain_rate_correlation = 0.0;   ///< Pearson r of ε̇S over common cells
+  std::size_t common_cells = 0;
+  double common_penetration_from_mm = 0.0, common_penetration_to_mm = 0.0;
+  double punch_speed_experiment_mm_s = 0.0, punch_speed_simulation_mm_s = 0.0;
+  double friction = 0.0;
+};
+
+/// Compare `experiment` with `simulation` and write the report directory `report_dir` atomically (nothing is
+/// left there on error). Throws InputError for mismatched inputs: different pixel sizes, no overlapping
+/// penetration range, no common grid cells.
+Metrics compare_runs(const Side& experiment, const Side& simulation, const CompareParams& params,
+                     const std::filesystem::path& report_dir, const RunOptions& options);
+
+/// Pearson correlation of the entries where both are finite; NaN for fewer than 3 pairs or no variance.
+double correlation(const std::vector<double>& a, const std::vector<double>& b);
+
+}  // namespace grainflow::compare

@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// An analytic punch-like flow and an experiment-like image sequence drawn from it: the known ground truth for
+// the comparison's tests and the source of data_samples/experiment/.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "grainflow/compare/fields.hpp"
+#include "grainflow/core/progress.hpp"
+#include "grainflow/core/tracks.hpp"
+
+namespace grainflow::compare {
+
+/// A steady, incompressible punch-frame flow past the punch and a rigid stagnation wedge under it.
+/// Stream function ψ = −v_p·x·s(d/ℓ), s the smoothstep 3t²−2t³ of the distance d to the punch ∪ wedge and ℓ the
+/// transition length: the material streams upwards at v_p far away and is at rest on the punch and in the wedge,
+/// whose flanks make `wedge_angle_deg` with the punch face (the paper's θ).
+struct PunchFlowParams {
+  double punch_width_mm = 35.0;    ///< 2D
+  double wedge_angle_deg = 21.8;   ///< θ of the stagnation zone (21.8° = tan⁻¹ 0.4)
+  double transition_mm = 8.0;      ///< ℓ: distance over which the flow goes from rest to the far-field speed
+  double punch_speed_mm_s = 0.2;   ///< v_p
+};
+
+/// Punch-frame velocity (mm/s, y upwards) at (x_mm, y_mm); zero inside the punch and the wedge.
+void punch_flow_velocity(const PunchFlowParams& flow, double x_mm, double y_mm, double& u_mm_s, double& v_mm_s);
+/// True inside the punch (|x| ≤ D, y ≥ 0), where no ball can be.
+bool inside_punch(const PunchFlowParams& flow, double x_mm, double y_mm);
+
+/// How balls look in a frame (block `look` of `render`): an on-axis light gives a centred highlight.
+struct BallLook {
+  double ball_intensity = 0.55;   ///< diffuse albedo of the ball, intensity units [0,1]
+  double highlight = 0.45;        ///< peak of the specular highlight
+  double shininess = 12.0;        ///< Phong exponent of the highlight
+  std::vector<double> light = {0.0, 0.0, 1.0};  ///< direction towards the light (x right, y down, z to camera)
+  double background = 0.08;       ///< intensity between balls
+  double vignetting = 0.15;       ///< relative darkening at the image corners
+  double noise = 0.01;            ///< Gaussian sensor noise σ, intensity units
+};
+
+/// One grey frame, float intensities in [0,1], row-major.
+struct Frame {
+  int width = 0, height = 0;
+  std::vector<float> pixels;
+};
+
+/// Draw discs (centre x, y and radius in px, image coordinates) as shaded balls; `seed` drives the noise.
+Frame draw_balls(const std::vector<double>& x_px, const std::vector<double>& y_px, const std::vector<double>& radius_px,
+                 int width_px, int height_px, const BallLook& look, std::uint64_t seed);
+
+/// An experiment-like sequence of the analytic flow, in the punch frame (punch stationary in the images).
+struct SyntheticRunParams {
+  PunchFlowParams flow;
+  BallLook look;
+  int width_px = 800, height_px = 320;
+  double pixel_size_mm = 0.1;
+  double fps = 3.0;
+  double ball_diameter_mm = 1.0;
+  double area_fraction = 0.8;       ///< of the initial random dense packing
+  int frames = 30;
+  int frame_span = 1;               ///< velocities as central differences over ±frame_span frames
+  ViewGeometry view{400.0, 100.0, 0.0};
+  std::uint64_t seed = 1;
+};
+
+/// Ground-truth tracks (u, v from the analytic velocity, px/frame) and, when `with_frames`, the frames.
+struct SyntheticRun {
+  TrackTable tracks;
+  std::vector<Frame> frames;
+};
+SyntheticRun synthesize_run(const SyntheticRunParams& params, bool with_frames, const RunOptions& options);
+
+/// Write a run directory: frames/frame_NNNN.png (8 bit), tracks.h5 (the ground truth) and run.yaml (view
+/// geometry), atomically.
+void write_run_directory(const SyntheticRun& run, const SyntheticRunParams& params, const std::string& label,
+                         const std::filesystem::path& dir);
+
+}  // namespace grainflow::compare

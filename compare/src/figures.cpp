@@ -1,0 +1,317 @@
+// SPDX-License-Identifier: MIT
+#include "figures.hpp"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "grainflow/core/errors.hpp"
+#include "grainflow/core/text.hpp"
+
+namespace grainflow::compare::detail {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string num(double v) {
+  if (std::isnan(v)) return "NaN";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// The same plot body once for pngcairo and once for svg, so that both files show the same figure.
+void plot_png_svg(const fs::path& dir, const std::string& id, int width, int height, const std::string& body) {
+  std::ostringstream s;
+  s << "# Written by grainflow compare; run `gnuplot " << id << ".gp` in this directory to redraw.\n";
+  s << "set encoding utf8\n";
+  s << "set terminal pngcairo size " << width << "," << height << " font 'DejaVu Sans,11'\n";
+  s << "set output '" << id << ".png'\n" << body << "\nunset output\n";
+  s << "set terminal svg size " << width << "," << height << " dynamic font 'DejaVu Sans,11'\n";
+  s << "set output '" << id << ".svg'\n" << body << "\nunset output\n";
+  run_gnuplot(dir, id, s.str());
+}
+
+// OpenCV's Hershey fonts are ASCII only.
+std::string ascii(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text.compare(i, 2, "θ") == 0) {
+      out += "theta", ++i;
+    } else if (text.compare(i, 2, "°") == 0) {
+      out += " deg", ++i;
+    } else if (text.compare(i, 2, "μ") == 0) {
+      out += "mu", ++i;
+    } else if ((unsigned char)text[i] < 0x80) {
+      out += text[i];
+    }
+  }
+  return out;
+}
+
+double percentile_abs(std::vector<double> values, double q) {
+  std::vector<double> a;
+  for (double v : values)
+    if (!std::isnan(v)) a.push_back(std::abs(v));
+  if (a.empty()) return 0.0;
+  const std::size_t k = std::min(a.size() - 1, std::size_t(q * double(a.size() - 1)));
+  std::nth_element(a.begin(), a.begin() + std::ptrdiff_t(k), a.end());
+  return a[k];
+}
+
+const std::vector<double>& quantity_of(const GridField& f, const std::string& quantity) {
+  return quantity == "vorticity" ? f.vorticity : f.strain_rate;
+}
+
+// Grid values scaled by d/v_p (taken as the cell size over v_p) so that runs at different speeds share a scale.
+double rate_scale(const SideFields& s) { return s.field.cell_mm / std::abs(s.punch_speed_mm_s); }
+
+void write_field_data(const fs::path& dir, const std::string& stem, const SideFields& s, const std::string& quantity,
+                      double half_width_mm) {
+  const GridField& f = s.field;
+  const std::vector<double>& q = quantity_of(f, quantity);
+  const double k = rate_scale(s), D = half_width_mm, vp = std::abs(s.punch_speed_mm_s);
+  std::ofstream map(dir / (stem + ".map.dat")), arrows(dir / (stem + ".arrows.dat")),
+      zone(dir / (stem + ".zone.dat")), vort(dir / (stem + ".vortex.dat"));
+  map << "# x/D y/D value(" << quantity << " × d/v_p)\n";
+  for (int j = 0; j < f.ny; ++j) {
+    for (int i = 0; i < f.nx; ++i) map << num(f.x_mm(i) / D) << ' ' << num(f.y_mm(j) / D) << ' ' << num(q[f.index(i, j)] * k) << '\n';
+    map << '\n';
+  }
+  // Lab-frame arrows (the punch moves down at v_p), every other cell, one v_p drawn 1.6 cells long.
+  arrows << "# x/D y/D du dv (lab frame, 1.6 cells per v_p)\n";
+  const double len = 1.6 * f.cell_mm / D;
+  for (int j = 0; j < f.ny; j += 2)
+    for (int i = 0; i < f.nx; i += 2) {
+      const std::size_t c = f.index(i, j);
+      if (std::isnan(f.u_mm_s[c])) continue;
+      arrows << num(f.x_mm(i) / D) << ' ' << num(f.y_mm(j) / D) << ' ' << num(f.u_mm_s[c] / vp * len) << ' '
+             << num((f.v_mm_s[c] - vp) / vp * len) << '\n';
+    }
+  zone << "# stagnation-zone cells x/D y/D\n";
+  for (int j = 0; j < f.ny; ++j)
+    for (int i = 0; i < f.nx; ++i)
+      if (s.zone.stagnant[f.index(i, j)]) zone << num(f.x_mm(i) / D) << ' ' << num(f.y_mm(j) / D) << '\n';
+  zone << "NaN NaN\n";  // never empty, so that gnuplot draws nothing rather than failing
+  vort << "# vortex centres x/D y/D\n";
+  for (const VortexCentre* c : {&s.vortices.left, &s.vortices.right})
+    if (c->found) vort << num(c->x_mm / D) << ' ' << num(c->y_mm / D) << '\n';
+  vort << "NaN NaN\n";
+}
+
+}  // namespace
+
+void run_gnuplot(const fs::path& dir, const std::string& name, const std::string& script) {
+  {
+    std::ofstream out(dir / (name + ".gp"));
+    out << script;
+    if (!out) throw std::runtime_error("cannot write gnuplot script " + (dir / (name + ".gp")).string());
+  }
+  const fs::path log = dir / ("." + name + ".gnuplot.log");
+  const std::string cmd = "cd '" + dir.string() + "' && gnuplot '" + name + ".gp' > '" + log.filename().string() +
+                          "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::string messages = read_text(log);
+  std::error_code ec;
+  fs::remove(log, ec);
+  if (rc != 0)
+    throw std::runtime_error("gnuplot failed on " + name + ".gp (is gnuplot installed? scripts/install-deps.sh): " +
+                             messages);
+}
+
+std::vector<unsigned char> streak_composite(const fs::path& frames_dir, int count, int& width, int& height, int& used) {
+  width = height = used = 0;
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(frames_dir, ec)) {
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    if (ext == ".png" || ext == ".tif" || ext == ".tiff") names.push_back(e.path().filename().string());
+  }
+  std::sort(names.begin(), names.end(), natural_less);
+  cv::Mat acc;
+  for (const std::string& n : names) {
+    if (used >= count) break;
+    check_interrupted();
+    cv::Mat img = cv::imread((frames_dir / n).string(), cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
+    if (img.empty()) throw InputError("cannot read frame '" + (frames_dir / n).string() + "' for the streak image");
+    cv::Mat f;
+    img.convertTo(f, CV_32F, img.depth() == CV_16U ? 1.0 / 65535.0 : 1.0 / 255.0);
+    if (acc.empty()) {
+      acc = f;
+    } else {
+      if (f.size() != acc.size())
+        throw InputError("frame '" + (frames_dir / n).string() + "' has a different size from the first frame");
+      cv::max(acc, f, acc);  // bright balls: the per-pixel maximum draws their paths (the paper's streaklines)
+    }
+    ++used;
+  }
+  if (acc.empty()) return {};
+  cv::Mat out8;
+  acc.convertTo(out8, CV_8U, 255.0);
+  width = out8.cols;
+  height = out8.rows;
+  return std::vector<unsigned char>(out8.datastart, out8.dataend);
+}
+
+bool write_streak_figure(const fs::path& dir, const std::string& id, const Side& experiment, const Side& simulation,
+                         int count, std::string& caption) {
+  std::vector<cv::Mat> panels;
+  std::ostringstream cap;
+  for (const Side* s : {&experiment, &simulation}) {
+    int w = 0, h = 0, used = 0;
+    std::vector<unsigned char> px;
+    if (!s->frames_dir.empty()) px = streak_composite(s->frames_dir, count, w, h, used);
+    if (px.empty()) {
+      cap << s->label << ": no frames. ";
+      continue;
+    }
+    cv::Mat grey(h, w, CV_8U, px.data()), colour;
+    cv::cvtColor(grey, colour, cv::COLOR_GRAY2BGR);
+    // Punch outline: |x| ≤ D, y ≥ 0 in the punch frame.
+    const double half_px = 0.5 * (s->punch_width_mm > 0 ? s->punch_width_mm : 35.0) / s->tracks.pixel_size_mm;
+    cv::rectangle(colour, cv::Point(int(std::lround(s->view.origin_x_px - half_px)), -10),
+                  cv::Point(int(std::lround(s->view.origin_x_px + half_px)), int(std::lround(s->view.origin_y_px))),
+                  cv::Scalar(40, 40, 220), 2);
+    cv::Mat band(34, w, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::putText(band, ascii(s->label) + " (" + std::to_string(used) + " frames stacked)", cv::Point(8, 24),
+                cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+    cv::Mat panel;
+    cv::vconcat(band, colour, panel);
+    panels.push_back(panel);
+    cap << s->label << ": " << used << " frames. ";
+  }
+  if (panels.empty()) {
+    caption = cap.str();
+    return false;
+  }
+  // Same scale on both sides is checked before; pad the narrower panel so that they stack.
+  int w = 0;
+  for (const auto& p : panels) w = std::max(w, p.cols);
+  for (auto& p : panels)
+    if (p.cols < w) cv::copyMakeBorder(p, p, 0, 0, 0, w - p.cols, cv::BORDER_CONSTANT, cv::Scalar(255, 255, 255));
+  cv::Mat all;
+  cv::vconcat(panels, all);
+  if (!cv::imwrite((dir / (id + ".png")).string(), all))
+    throw std::runtime_error("cannot write " + (dir / (id + ".png")).string());
+  caption = "Per-pixel maximum of consecutive punch-frame frames (bright balls trace their pathlines; the "
+            "stagnation zone under the punch stays sharp). Punch outlined in red. " + cap.str();
+  return true;
+}
+
+void plot_theta(const fs::path& dir, const std::string& id, const std::vector<ThetaPoint>& experiment,
+                const std::vector<ThetaPoint>& simulation, const std::string& label_exp, const std::string& label_sim,
+                double friction) {
+  for (const auto& [name, pts] : {std::pair{"exp", &experiment}, std::pair{"sim", &simulation}}) {
+    std::ofstream out(dir / (id + "." + name + ".dat"));
+    out << "# Y_mm theta_deg\n";
+    for (const ThetaPoint& p : *pts) out << num(p.penetration_mm) << ' ' << num(p.theta_deg) << '\n';
+    out << "NaN NaN\n";
+  }
+  std::ostringstream b;
+  b << "set xlabel 'punch penetration Y (mm)'\nset ylabel 'stagnation-zone angle θ (deg)'\n"
+    << "set key bottom right\nset grid\nset yrange [0:*]\n";
+  b << "plot '" << id << ".exp.dat' using 1:2 with linespoints pt 7 lc rgb '#1f77b4' title '" << label_exp << "', \\\n"
+    << "     '" << id << ".sim.dat' using 1:2 with linespoints pt 5 lc rgb '#d62728' title '" << label_sim << "'";
+  if (friction > 0.0)
+    b << ", \\\n     " << num(std::atan(friction) * 180.0 / M_PI) << " with lines dt 2 lw 2 lc rgb 'black' title "
+      << "'tan^{-1} μ, μ = " << num(friction) << "'";
+  b << "\n";
+  plot_png_svg(dir, id, 800, 500, b.str());
+}
+
+void plot_field_pair(const fs::path& dir, const std::string& id, const std::string& quantity,
+                     const SideFields& experiment, const SideFields& simulation, double half_width_mm) {
+  const bool vort = quantity == "vorticity";
+  std::vector<double> all;
+  for (const SideFields* s : {&experiment, &simulation}) {
+    const double k = rate_scale(*s);
+    for (double v : quantity_of(s->field, quantity)) all.push_back(v * k);
+  }
+  double m = percentile_abs(all, 0.98);
+  if (!(m > 0.0)) m = 1.0;
+  write_field_data(dir, id + ".exp", experiment, quantity, half_width_mm);
+  write_field_data(dir, id + ".sim", simulation, quantity, half_width_mm);
+  const GridField& f = experiment.field;
+  const double D = half_width_mm;
+  std::ostringstream b;
+  b << "set multiplot layout 2,1\nset size ratio -1\n";
+  b << "set xrange [" << num(f.x0_mm / D) << ":" << num((f.x0_mm + f.nx * f.cell_mm) / D) << "]\n";
+  b << "set yrange [" << num(f.y0_mm / D) << ":" << num((f.y0_mm + f.ny * f.cell_mm) / D) << "]\n";
+  b << "set xlabel 'x/D'\nset ylabel 'y/D'\n";
+  if (vort) {
+    b << "set cbrange [" << num(-m) << ":" << num(m) << "]\nset palette defined (0 '#2166ac', 0.5 'white', 1 '#b2182b')\n"
+      << "set cblabel 'ω d/v_p'\n";
+  } else {
+    b << "set cbrange [0:" << num(m) << "]\nset palette defined (0 'white', 0.3 '#fdae61', 0.7 '#d7191c', 1 '#67001f')\n"
+      << "set cblabel 'ε̇_S d/v_p'\n";
+  }
+  b << "set object 1 rectangle from -1,0 to 1," << num((f.y0_mm + f.ny * f.cell_mm) / D)
+    << " fc rgb '#888888' fs solid 0.6 front\n";
+  for (const auto& [tag, s] : {std::pair{"exp", &experiment}, std::pair{"sim", &simulation}}) {
+    b << "set title '" << s->label << "'\n";
+    b << "plot '" << id << "." << tag << ".map.dat' using 1:2:3 with image notitle, \\\n"
+      << "     '" << id << "." << tag << ".arrows.dat' using 1:2:3:4 with vectors head size 0.006,20 lc rgb '#333333' "
+      << "notitle, \\\n"
+      << "     '" << id << "." << tag << ".zone.dat' using 1:2 with points pt 1 ps 0.5 lc rgb '#00a000' title "
+      << "'stagnation zone', \\\n"
+      << "     '" << id << "." << tag << ".vortex.dat' using 1:2 with points pt 6 ps 2.5 lw 3 lc rgb 'black' title "
+      << "'vortex centre'\n";
+  }
+  b << "unset multiplot\nunset object 1\n";
+  plot_png_svg(dir, id, 900, 900, b.str());
+}
+
+void plot_layers(const fs::path& dir, const std::string& id, const SideFields& experiment, const SideFields& simulation,
+                 double half_width_mm) {
+  const double D = half_width_mm;
+  for (const auto& [tag, s] : {std::pair{"exp", &experiment}, std::pair{"sim", &simulation}}) {
+    const GridField& f = s->field;
+    const double k = rate_scale(*s);
+    std::ofstream out(dir / (id + "." + tag + ".dat"));
+    out << "# layer x/D omega*d/v_p strain_rate*d/v_p (layer 1 adjoins the punch face)\n";
+    int layer = 0;
+    for (int j = f.ny - 1; j >= 0 && layer < 3; --j) {
+      if (f.y_mm(j) >= 0.0) continue;
+      ++layer;
+      for (int i = 0; i < f.nx; ++i) {
+        const std::size_t c = f.index(i, j);
+        if (std::abs(f.x_mm(i)) > 1.5 * D || std::isnan(f.vorticity[c])) continue;
+        out << layer << ' ' << num(f.x_mm(i) / D) << ' ' << num(f.vorticity[c] * k) << ' '
+            << num(f.strain_rate[c] * k) << '\n';
+      }
+    }
+    out << "0 NaN NaN NaN\n";
+  }
+  std::ostringstream b;
+  b << "set multiplot layout 3,2\nset grid\nset xrange [-1.5:1.5]\nset key top right font ',8'\n";
+  for (int layer = 1; layer <= 3; ++layer) {
+    for (int col = 0; col < 2; ++col) {
+      const int c = col == 0 ? 3 : 4;
+      b << "set title 'layer " << layer << " under the punch: " << (col == 0 ? "ω" : "ε̇_S") << "'\n"
+        << "set xlabel 'x/D'\nset ylabel '" << (col == 0 ? "ω d/v_p" : "ε̇_S d/v_p") << "'\n"
+        << "plot '" << id << ".exp.dat' using 2:($1==" << layer << " ? $" << c << " : NaN) with points pt 7 ps 0.6 "
+        << "lc rgb '#1f77b4' title '" << experiment.label << "', \\\n"
+        << "     '" << id << ".sim.dat' using 2:($1==" << layer << " ? $" << c << " : NaN) with points pt 5 ps 0.6 "
+        << "lc rgb '#d62728' title '" << simulation.label << "'\n";
+    }
+  }
+  b << "unset multiplot\n";
+  plot_png_svg(dir, id, 1000, 1000, b.str());
+}
+
+}  // namespace grainflow::compare::detail

@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Figures of the report: plots through gnuplot (PNG + SVG), images through OpenCV (PNG). Private to compare.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "grainflow/compare/fields.hpp"
+#include "grainflow/compare/report.hpp"
+
+namespace grainflow::compare::detail {
+
+/// One figure of the report.
+struct Figure {
+  std::string id;       ///< file stem in the report directory
+  std::string title;
+  std::string caption;
+  bool has_svg = false;  ///< plots: <id>.svg beside <id>.png
+};
+
+/// Run gnuplot on `script` (saved as dir/<name>.gp for the reader); throws std::runtime_error with gnuplot's
+/// messages if it fails.
+void run_gnuplot(const std::filesystem::path& dir, const std::string& name, const std::string& script);
+
+/// Per-pixel maximum of the first `count` frames of `frames_dir` (natural order), as 8-bit grey. Empty when the
+/// directory has no readable images.
+std::vector<unsigned char> streak_composite(const std::filesystem::path& frames_dir, int count, int& width,
+                                            int& height, int& used);
+
+/// Experiment above, simulation below, labelled; written as dir/<id>.png. False when neither side has frames.
+bool write_streak_figure(const std::filesystem::path& dir, const std::string& id, const Side& experiment,
+                         const Side& simulation, int count, std::string& caption);
+
+/// One side's analysed field, as the plots need it.
+struct SideFields {
+  std::string label;
+  GridField field;
+  StagnationZone zone;
+  VortexCentres vortices;
+  double punch_speed_mm_s = 0.0;
+};
+
+/// θ against Y for both sides with tan⁻¹ μ dashed (μ ≤ 0: no line).
+void plot_theta(const std::filesystem::path& dir, const std::string& id, const std::vector<ThetaPoint>& experiment,
+                const std::vector<ThetaPoint>& simulation, const std::string& label_exp, const std::string& label_sim,
+                double friction);
+
+/// A field map (`quantity`: "vorticity" or "strain_rate") for both sides, experiment above, one shared colour
+/// scale, lab-frame velocity arrows, the stagnation zone and the vortex centres marked.
+void plot_field_pair(const std::filesystem::path& dir, const std::string& id, const std::string& quantity,
+                     const SideFields& experiment, const SideFields& simulation, double half_width_mm);
+
+/// ω and ε̇S against x/D in the three grid layers under the punch face, both sides.
+void plot_layers(const std::filesystem::path& dir, const std::string& id, const SideFields& experiment,
+                 const SideFields& simulation, double half_width_mm);
+
+}  // namespace grainflow::compare::detail

@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+// The `compare` config block and the loading of one side (run directory or tracks.h5 + run.yaml).
+#include <cmath>
+
+#include "grainflow/compare/report.hpp"
+#include "grainflow/core/errors.hpp"
+
+namespace grainflow::compare {
+namespace fs = std::filesystem;
+
+CompareParams read_compare_params(const ConfigDocument& doc) {
+  CompareParams p;
+  ConfigBlock b = doc.block("compare");
+  b.get("grid_mm", p.grid_mm)
+      .get("min_samples", p.min_samples)
+      .get("window_mm", p.window_mm)
+      .get("stagnant_fraction", p.stagnant_fraction)
+      .get("streak_frames", p.streak_frames)
+      .get("ball_diameter_mm", p.ball_diameter_mm)
+      .get("punch_width_mm", p.punch_width_mm)
+      .get("friction", p.friction);
+  if (!(p.grid_mm > 0.0)) b.fail("grid_mm", "must be > 0 (1.0 = one ball diameter is a good start)");
+  if (p.min_samples < 1) b.fail("min_samples", "must be ≥ 1");
+  if (!(p.window_mm > 0.0)) b.fail("window_mm", "must be > 0");
+  if (!(p.stagnant_fraction > 0.0 && p.stagnant_fraction < 1.0)) b.fail("stagnant_fraction", "must be in (0, 1)");
+  if (p.streak_frames < 1) b.fail("streak_frames", "must be ≥ 1 (the paper stacks 100 frames)");
+  if (!(p.ball_diameter_mm > 0.0)) b.fail("ball_diameter_mm", "must be > 0");
+  if (p.punch_width_mm < 0.0) b.fail("punch_width_mm", "must be ≥ 0 (0 = take it from run.yaml)");
+  if (p.friction < 0.0) b.fail("friction", "must be ≥ 0 (0 = take it from the simulation's run.yaml)");
+  b.finish();
+  return p;
+}
+
+Side load_side(const fs::path& run, const std::string& default_label) {
+  Side side;
+  side.label = default_label;
+  side.source = run;
+  std::error_code ec;
+  fs::path tracks, yaml;
+  if (fs::is_directory(run, ec)) {
+    tracks = run / "tracks.h5";
+    yaml = run / "run.yaml";
+    if (!fs::exists(tracks, ec))
+      throw InputError("run directory '" + run.string() + "' has no tracks.h5; run `grainflow track` into it (" +
+                       tracks.string() + ") or pass the tracks file itself");
+    if (fs::is_directory(run / "frames", ec)) side.frames_dir = run / "frames";
+  } else if (fs::exists(run, ec)) {
+    tracks = run;
+    yaml = run.parent_path() / "run.yaml";
+  } else {
+    throw InputError("'" + run.string() + "' does not exist; pass a run directory (tracks.h5, run.yaml, frames/) "
+                     "or a tracks.h5 file");
+  }
+  if (!fs::exists(yaml, ec))
+    throw InputError("'" + yaml.string() + "' is missing: it says where the punch is in the images (block `run` "
+                     "with origin_x_px, origin_y_px); see docs/compare.md");
+  side.tracks = read_tracks_h5(tracks);
+  if (side.tracks.rows() == 0)
+    throw InputError("'" + tracks.string() + "' has no tracked particles (empty /tracks); check the tracking "
+                     "parameters (minmass, diameter_px) of that run");
+  std::size_t with_velocity = 0;
+  for (std::size_t r = 0; r < side.tracks.rows(); ++r)
+    if (!std::isnan(side.tracks.u[r]) && !std::isnan(side.tracks.v[r])) ++with_velocity;
+  if (with_velocity == 0)
+    throw InputError("'" + tracks.string() + "' has no velocities (u, v are NaN in every row); link the tracks "
+                     "with a frame_span shorter than the sequence");
+  if (!(side.tracks.fps > 0.0) || !(side.tracks.pixel_size_mm > 0.0))
+    throw InputError("'" + tracks.string() + "' has no valid fps or pixel_size_mm attribute");
+  if (!(std::abs(side.tracks.punch_speed_mm_s) > 0.0))
+    throw InputError("'" + tracks.string() + "' has punch_speed_mm_s = 0; the comparison works in the punch frame "
+                     "and in units of v_p: set punch.speed_mm_s when tracking");
+
+  ConfigDocument doc = ConfigDocument::load_file(yaml);
+  doc.allow_blocks({"run"});
+  ConfigBlock b = doc.block("run");
+  double pixel_size_mm = side.tracks.pixel_size_mm, fps = side.tracks.fps,
+         speed = side.tracks.punch_speed_mm_s;
+  double origin_x = std::nan(""), origin_y = std::nan("");
+  b.get("label", side.label)
+      .get("origin_x_px", origin_x)
+      .get("origin_y_px", origin_y)
+      .get("start_penetration_mm", side.view.start_penetration_mm)
+      .get("punch_width_mm", side.punch_width_mm)
+      .get("friction", side.friction)
+      .get("pixel_size_mm", pixel_size_mm)
+      .get("fps", fps)
+      .get("punch_speed_mm_s", speed);
+  if (std::isnan(origin_x) || std::isnan(origin_y))
+    b.fail("origin_x_px", "origin_x_px and origin_y_px are required: the image pixel of the midpoint of the punch's "
+                          "bottom face in the punch-frame images");
+  b.finish();
+  // run.yaml restates the scale for the reader; a disagreement with the tracks means the two were mixed up.
+  if (std::abs(pixel_size_mm - side.tracks.pixel_size_mm) > 1e-9 * pixel_size_mm)
+    b.fail("pixel_size_mm", "disagrees with the pixel_size_mm of '" + tracks.string() + "'");
+  side.view.origin_x_px = origin_x;
+  side.view.origin_y_px = origin_y;
+  return side;
+}
+
+}  // namespace grainflow::compare

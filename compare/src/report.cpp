@@ -1,0 +1,435 @@
+// SPDX-License-Identifier: MIT
+// compare_runs: analysis of both sides on one grid, the figures, metrics.json and the self-contained index.html.
+#include "grainflow/compare/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "figures.hpp"
+#include "grainflow/core/atomic_file.hpp"
+#include "grainflow/core/errors.hpp"
+
+namespace grainflow::compare {
+namespace fs = std::filesystem;
+using detail::SideFields;
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct FrameRange {
+  long long first = 0, last = 0;
+};
+
+FrameRange frame_range(const TrackTable& t) {
+  FrameRange r{t.frame.front(), t.frame.front()};
+  for (long long f : t.frame) {
+    r.first = std::min(r.first, f);
+    r.last = std::max(r.last, f);
+  }
+  return r;
+}
+
+double penetration_mm(const Side& s, double frame) {
+  return s.view.start_penetration_mm + std::abs(s.tracks.punch_speed_mm_s) * frame / s.tracks.fps;
+}
+double frame_at(const Side& s, double penetration) {
+  return (penetration - s.view.start_penetration_mm) * s.tracks.fps / std::abs(s.tracks.punch_speed_mm_s);
+}
+
+// Bounding box of the tracked positions, mm, punch frame.
+void extent_mm(const Side& s, double& xlo, double& xhi, double& ylo, double& yhi) {
+  xlo = ylo = std::numeric_limits<double>::infinity();
+  xhi = yhi = -xlo;
+  for (std::size_t r = 0; r < s.tracks.rows(); ++r) {
+    if (std::isnan(s.tracks.x[r]) || std::isnan(s.tracks.y[r])) continue;
+    double x, y;
+    image_to_mm(s.view, s.tracks.pixel_size_mm, s.tracks.x[r], s.tracks.y[r], x, y);
+    xlo = std::min(xlo, x), xhi = std::max(xhi, x), ylo = std::min(ylo, y), yhi = std::max(yhi, y);
+  }
+}
+
+std::string sanitize_label(std::string s) {
+  for (char& c : s)
+    if (c == '\'' || c == '"' || c == '<' || c == '>' || c == '&' || c == '\\') c = ' ';
+  return s;
+}
+
+std::vector<ThetaPoint> theta_series(const Side& s, const GridSpec& grid, const CompareParams& p, double D) {
+  const FrameRange r = frame_range(s.tracks);
+  const double frames_per_mm = s.tracks.fps / std::abs(s.tracks.punch_speed_mm_s);
+  const long long n = std::max(1LL, (long long)std::llround(p.window_mm * frames_per_mm));
+  std::vector<ThetaPoint> out;
+  for (long long a = r.first; a + n - 1 <= r.last; a += n) {
+    check_interrupted();
+    GridField f = grid_fields(s.tracks, s.view, grid, a, a + n - 1, p.min_samples);
+    StagnationZone z = stagnation_zone(f, D, std::abs(s.tracks.punch_speed_mm_s), p.stagnant_fraction);
+    out.push_back({penetration_mm(s, 0.5 * double(a + a + n - 1)), z.theta_deg});
+  }
+  return out;
+}
+
+// θ of `series` at Y, linear between its finite points, constant beyond them; NaN without finite points.
+double theta_at(const std::vector<ThetaPoint>& series, double y) {
+  std::vector<ThetaPoint> pts;
+  for (const ThetaPoint& p : series)
+    if (!std::isnan(p.theta_deg)) pts.push_back(p);
+  if (pts.empty()) return kNaN;
+  if (y <= pts.front().penetration_mm) return pts.front().theta_deg;
+  if (y >= pts.back().penetration_mm) return pts.back().theta_deg;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    if (y <= pts[i].penetration_mm) {
+      const double w = (y - pts[i - 1].penetration_mm) / (pts[i].penetration_mm - pts[i - 1].penetration_mm);
+      return (1.0 - w) * pts[i - 1].theta_deg + w * pts[i].theta_deg;
+    }
+  }
+  return pts.back().theta_deg;
+}
+
+double offset_d(const VortexCentre& a, const VortexCentre& b, double d) {
+  return a.found && b.found ? std::hypot(a.x_mm - b.x_mm, a.y_mm - b.y_mm) / d : kNaN;
+}
+
+// ---- output helpers ----------------------------------------------------------------------------------------
+
+std::string json_num(double v) {
+  if (std::isnan(v) || std::isinf(v)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+std::string json_str(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+template <class F>
+std::string json_array(std::size_t n, F value) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + json_num(value(i));
+  return s + "]";
+}
+std::string json_vortex(const VortexCentre& c) {
+  return c.found ? "{\"x_mm\": " + json_num(c.x_mm) + ", \"y_mm\": " + json_num(c.y_mm) + "}" : "null";
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (unsigned char)bytes[i] << 16 | (unsigned char)bytes[i + 1] << 8 | (unsigned char)bytes[i + 2];
+    out += table[v >> 18 & 63], out += table[v >> 12 & 63], out += table[v >> 6 & 63], out += table[v & 63];
+  }
+  if (i + 1 == bytes.size()) {
+    const unsigned v = (unsigned char)bytes[i] << 16;
+    out += table[v >> 18 & 63], out += table[v >> 12 & 63], out += "==";
+  } else if (i + 2 == bytes.size()) {
+    const unsigned v = (unsigned char)bytes[i] << 16 | (unsigned char)bytes[i + 1] << 8;
+    out += table[v >> 18 & 63], out += table[v >> 12 & 63], out += table[v >> 6 & 63], out += '=';
+  }
+  return out;
+}
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string fmt(double v, int digits = 3) {
+  if (std::isnan(v)) return "–";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string metrics_json(const Metrics& m, const Side& e, const Side& s) {
+  std::ostringstream j;
+  j << "{\n";
+  j << "  \"experiment\": {\"label\": " << json_str(e.label) << ", \"source\": " << json_str(e.source.string())
+    << ", \"punch_speed_mm_s\": " << json_num(m.punch_speed_experiment_mm_s) << "},\n";
+  j << "  \"simulation\": {\"label\": " << json_str(s.label) << ", \"source\": " << json_str(s.source.string())
+    << ", \"punch_speed_mm_s\": " << json_num(m.punch_speed_simulation_mm_s) << "},\n";
+  j << "  \"friction\": " << json_num(m.friction > 0 ? m.friction : kNaN) << ",\n";
+  j << "  \"common_penetration_mm\": [" << json_num(m.common_penetration_from_mm) << ", "
+    << json_num(m.common_penetration_to_mm) << "],\n";
+  const auto& te = m.theta_experiment;
+  const auto& ts = m.theta_simulation;
+  j << "  \"theta\": {\n"
+    << "    \"experiment_Y_mm\": " << json_array(te.size(), [&](std::size_t i) { return te[i].penetration_mm; }) << ",\n"
+    << "    \"experiment_deg\": " << json_array(te.size(), [&](std::size_t i) { return te[i].theta_deg; }) << ",\n"
+    << "    \"simulation_Y_mm\": " << json_array(ts.size(), [&](std::size_t i) { return ts[i].penetration_mm; }) << ",\n"
+    << "    \"simulation_deg\": " << json_array(ts.size(), [&](std::size_t i) { return ts[i].theta_deg; }) << ",\n"
+    << "    \"difference_Y_mm\": "
+    << json_array(m.theta_difference_deg.size(), [&](std::size_t i) { return m.theta_difference_penetration_mm[i]; })
+    << ",\n"
+    << "    \"difference_deg\": "
+    << json_array(m.theta_difference_deg.size(), [&](std::size_t i) { return m.theta_difference_deg[i]; }) << ",\n"
+    << "    \"mean_difference_deg\": " << json_num(m.mean_theta_difference_deg) << "\n  },\n";
+  j << "  \"vortex_centres\": {\n"
+    << "    \"experiment\": {\"left\": " << json_vortex(m.vortex_experiment.left)
+    << ", \"right\": " << json_vortex(m.vortex_experiment.right) << "},\n"
+    << "    \"simulation\": {\"left\": " << json_vortex(m.vortex_simulation.left)
+    << ", \"right\": " << json_vortex(m.vortex_simulation.right) << "},\n"
+    << "    \"offset_left_d\": " << json_num(m.vortex_offset_left_d) << ",\n"
+    << "    \"offset_right_d\": " << json_num(m.vortex_offset_right_d) << "\n  },\n";
+  j << "  \"rms_velocity_difference_over_vp\": " << json_num(m.rms_velocity_difference) << ",\n";
+  j << "  \"vorticity_correlation\": " << json_num(m.vorticity_correlation) << ",\n";
+  j << "  \"strain_rate_correlation\": " << json_num(m.strain_rate_correlation) << ",\n";
+  j << "  \"common_cells\": " << m.common_cells << "\n}\n";
+  return j.str();
+}
+
+std::string vortex_text(const VortexCentre& c, double D) {
+  return c.found ? "(" + fmt(c.x_mm / D, 2) + ", " + fmt(c.y_mm / D, 2) + ")" : "none";
+}
+
+std::string html_page(const Metrics& m, const Side& e, const Side& s, const std::vector<detail::Figure>& figures,
+                      const fs::path& dir, double D, const std::string& notes) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+    << "<title>grainflow: " << e.label << " vs " << s.label << "</title>\n"
+    << "<style>body{font-family:'DejaVu Sans',sans-serif;max-width:1100px;margin:1em auto;padding:0 1em;color:#222}"
+    << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 10px;text-align:right}"
+    << "th{background:#eee}td:first-child,th:first-child{text-align:left}figure{margin:1.5em 0}"
+    << "figure img{max-width:100%;border:1px solid #ccc}figcaption{font-size:90%;color:#444}</style>\n"
+    << "</head><body>\n";
+  h << "<h1>Experiment vs simulation</h1>\n<p><b>Experiment:</b> " << e.label << " (" << e.source.string()
+    << ")<br><b>Simulation:</b> " << s.label << " (" << s.source.string() << ")<br>Common punch penetration range: "
+    << fmt(m.common_penetration_from_mm, 2) << "–" << fmt(m.common_penetration_to_mm, 2)
+    << " mm. Coordinates in units of D (punch half-width, " << fmt(D, 2) << " mm), rates in units of v_p/d.</p>\n";
+  h << "<h2>Metrics</h2>\n<table id=\"metrics\">\n<tr><th>quantity</th><th>experiment</th><th>simulation</th>"
+    << "<th>difference</th></tr>\n";
+  for (std::size_t i = 0; i < m.theta_difference_deg.size(); ++i) {
+    const double y = m.theta_difference_penetration_mm[i];
+    const double te = theta_at(m.theta_experiment, y);
+    h << "<tr><td>θ at Y = " << fmt(y, 2) << " mm (deg)</td><td>" << fmt(te, 2) << "</td><td>"
+      << fmt(te + m.theta_difference_deg[i], 2) << "</td><td>" << fmt(m.theta_difference_deg[i], 2) << "</td></tr>\n";
+  }
+  h << "<tr><td>mean θ difference (deg)</td><td></td><td></td><td>" << fmt(m.mean_theta_difference_deg, 2)
+    << "</td></tr>\n";
+  h << "<tr><td>left vortex centre (x/D, y/D), offset in d</td><td>" << vortex_text(m.vortex_experiment.left, D)
+    << "</td><td>" << vortex_text(m.vortex_simulation.left, D) << "</td><td>" << fmt(m.vortex_offset_left_d, 2)
+    << "</td></tr>\n";
+  h << "<tr><td>right vortex centre (x/D, y/D), offset in d</td><td>" << vortex_text(m.vortex_experiment.right, D)
+    << "</td><td>" << vortex_text(m.vortex_simulation.right, D) << "</td><td>" << fmt(m.vortex_offset_right_d, 2)
+    << "</td></tr>\n";
+  h << "<tr><td>RMS velocity difference / v_p (" << m.common_cells << " common cells)</td><td></td><td></td><td>"
+    << fmt(m.rms_velocity_difference, 4) << "</td></tr>\n";
+  h << "<tr><td>correlation of ω fields</td><td></td><td></td><td>" << fmt(m.vorticity_correlation, 4)
+    << "</td></tr>\n";
+  h << "<tr><td>correlation of ε̇S fields</td><td></td><td></td><td>" << fmt(m.strain_rate_correlation, 4)
+    << "</td></tr>\n</table>\n<p>The same numbers are in <a href=\"metrics.json\">metrics.json</a>.</p>\n";
+  h << "<h2>Figures</h2>\n";
+  for (const detail::Figure& f : figures) {
+    // Plots embedded as SVG (sharp at any zoom), images as PNG; both as data URIs so that the page is offline.
+    const bool svg = f.has_svg;
+    const fs::path file = dir / (f.id + (svg ? ".svg" : ".png"));
+    h << "<figure id=\"fig-" << f.id << "\"><h3>" << f.title << "</h3>\n<img class=\"figure\" alt=\"" << f.title
+      << "\" src=\"data:" << (svg ? "image/svg+xml" : "image/png") << ";base64," << base64(read_bytes(file))
+      << "\">\n<figcaption>" << f.caption << " Files: <a href=\"" << f.id << ".png\">" << f.id << ".png</a>"
+      << (svg ? ", <a href=\"" + f.id + ".svg\">" + f.id + ".svg</a>" : std::string()) << ".</figcaption></figure>\n";
+  }
+  if (!notes.empty()) h << "<h2>Not shown</h2>\n<p>" << notes << "</p>\n";
+  // Marks how many figures decoded, for the headless-browser test (tests/compare) and for the reader.
+  h << "<p id=\"load-status\">figures: checking…</p>\n<script>\nwindow.addEventListener('load', function () {\n"
+    << "  var imgs = Array.prototype.slice.call(document.querySelectorAll('img.figure'));\n"
+    << "  var ok = imgs.filter(function (i) { return i.complete && i.naturalWidth > 0; }).length;\n"
+    << "  document.body.setAttribute('data-figures-total', imgs.length);\n"
+    << "  document.body.setAttribute('data-figures-loaded', ok);\n"
+    << "  document.getElementById('load-status').textContent = 'figures: ' + ok + ' of ' + imgs.length + ' loaded';\n"
+    << "});\n</script>\n</body></html>\n";
+  return h.str();
+}
+
+}  // namespace
+
+double correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  double sa = 0, sb = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+    if (std::isfinite(a[i]) && std::isfinite(b[i])) sa += a[i], sb += b[i], ++n;
+  if (n < 3) return kNaN;
+  const double ma = sa / double(n), mb = sb / double(n);
+  double cab = 0, caa = 0, cbb = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+    if (std::isfinite(a[i]) && std::isfinite(b[i]))
+      cab += (a[i] - ma) * (b[i] - mb), caa += (a[i] - ma) * (a[i] - ma), cbb += (b[i] - mb) * (b[i] - mb);
+  if (!(caa > 0.0) || !(cbb > 0.0)) return kNaN;
+  return cab / std::sqrt(caa * cbb);
+}
+
+Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams& p, const fs::path& report_dir,
+                     const RunOptions& options) {
+  Side e = exp_in, s = sim_in;
+  e.label = sanitize_label(e.label);
+  s.label = sanitize_label(s.label);
+  for (const Side* side : {&e, &s})
+    if (side->tracks.rows() == 0) throw InputError("'" + side->source.string() + "' has no tracked particles");
+  const double pe = e.tracks.pixel_size_mm, ps = s.tracks.pixel_size_mm;
+  if (std::abs(pe - ps) > 1e-6 * std::max(pe, ps))
+    throw InputError("different scales: the experiment '" + e.source.string() + "' has " + fmt(pe, 5) +
+                     " mm/px, the simulation '" + s.source.string() + "' " + fmt(ps, 5) +
+                     " mm/px; render the simulation at the experiment's pixel size (render.pixel_size_mm)");
+  if (e.punch_width_mm > 0 && s.punch_width_mm > 0 && std::abs(e.punch_width_mm - s.punch_width_mm) > 1e-6)
+    throw InputError("different punch widths: experiment " + fmt(e.punch_width_mm, 2) + " mm, simulation " +
+                     fmt(s.punch_width_mm, 2) + " mm (run.yaml punch_width_mm); compare runs of one geometry");
+  const double width = p.punch_width_mm > 0 ? p.punch_width_mm
+                       : e.punch_width_mm > 0 ? e.punch_width_mm
+                       : s.punch_width_mm > 0 ? s.punch_width_mm
+                                              : 35.0;
+  const double D = 0.5 * width;
+
+  // Common penetration range.
+  const FrameRange re = frame_range(e.tracks), rs = frame_range(s.tracks);
+  const double lo = std::max(penetration_mm(e, double(re.first)), penetration_mm(s, double(rs.first)));
+  const double hi = std::min(penetration_mm(e, double(re.last)), penetration_mm(s, double(rs.last)));
+  if (!(hi > lo))
+    throw InputError("no overlapping penetration range: the experiment covers Y = " +
+                     fmt(penetration_mm(e, double(re.first)), 2) + "–" + fmt(penetration_mm(e, double(re.last)), 2) +
+                     " mm, the simulation Y = " + fmt(penetration_mm(s, double(rs.first)), 2) + "–" +
+                     fmt(penetration_mm(s, double(rs.last)), 2) +
+                     " mm; check start_penetration_mm in run.yaml or simulate/track a matching stretch");
+
+  // Common grid: the intersection of both fields of view, snapped to whole cells.
+  double exl, exh, eyl, eyh, sxl, sxh, syl, syh;
+  extent_mm(e, exl, exh, eyl, eyh);
+  extent_mm(s, sxl, sxh, syl, syh);
+  const double c = p.grid_mm;
+  GridSpec grid;
+  grid.cell_mm = c;
+  grid.x0_mm = std::ceil(std::max(exl, sxl) / c) * c;
+  grid.y0_mm = std::ceil(std::max(eyl, syl) / c) * c;
+  grid.nx = int(std::floor((std::min(exh, sxh) - grid.x0_mm) / c));
+  grid.ny = int(std::floor((std::min(eyh, syh) - grid.y0_mm) / c));
+  if (grid.nx < 3 || grid.ny < 3)
+    throw InputError("the fields of view of '" + e.source.string() + "' and '" + s.source.string() +
+                     "' do not overlap by 3 grid cells (" + fmt(c, 2) +
+                     " mm); check origin_x_px/origin_y_px in run.yaml");
+
+  ProgressBar bar("compare", 8, !options.quiet);
+  Metrics m;
+  m.punch_speed_experiment_mm_s = std::abs(e.tracks.punch_speed_mm_s);
+  m.punch_speed_simulation_mm_s = std::abs(s.tracks.punch_speed_mm_s);
+  m.friction = p.friction > 0 ? p.friction : s.friction;
+  m.common_penetration_from_mm = lo;
+  m.common_penetration_to_mm = hi;
+
+  m.theta_experiment = theta_series(e, grid, p, D);
+  bar.tick();
+  m.theta_simulation = theta_series(s, grid, p, D);
+  bar.tick();
+  double sum = 0;
+  std::size_t n = 0;
+  for (const ThetaPoint& t : m.theta_experiment) {
+    if (t.penetration_mm < lo - 1e-9 || t.penetration_mm > hi + 1e-9 || std::isnan(t.theta_deg)) continue;
+    const double ts = theta_at(m.theta_simulation, t.penetration_mm);
+    if (std::isnan(ts)) continue;
+    m.theta_difference_penetration_mm.push_back(t.penetration_mm);
+    m.theta_difference_deg.push_back(ts - t.theta_deg);
+    sum += ts - t.theta_deg;
+    ++n;
+  }
+  m.mean_theta_difference_deg = n ? sum / double(n) : kNaN;
+
+  // Fields over the whole common range, one per side.
+  auto side_fields = [&](const Side& side) {
+    SideFields sf;
+    sf.label = side.label;
+    sf.punch_speed_mm_s = std::abs(side.tracks.punch_speed_mm_s);
+    sf.field = grid_fields(side.tracks, side.view, grid, (long long)std::ceil(frame_at(side, lo) - 1e-9),
+                           (long long)std::floor(frame_at(side, hi) + 1e-9), p.min_samples);
+    sf.zone = stagnation_zone(sf.field, D, sf.punch_speed_mm_s, p.stagnant_fraction);
+    sf.vortices = vortex_centres(sf.field, sf.zone);
+    return sf;
+  };
+  const SideFields fe = side_fields(e), fs_ = side_fields(s);
+  bar.tick();
+  m.vortex_experiment = fe.vortices;
+  m.vortex_simulation = fs_.vortices;
+  m.vortex_offset_left_d = offset_d(fe.vortices.left, fs_.vortices.left, p.ball_diameter_mm);
+  m.vortex_offset_right_d = offset_d(fe.vortices.right, fs_.vortices.right, p.ball_diameter_mm);
+  double sq = 0;
+  std::size_t cells = 0;
+  std::vector<double> we, ws, ee, es;
+  for (std::size_t k = 0; k < fe.field.u_mm_s.size(); ++k) {
+    if (std::isnan(fe.field.u_mm_s[k]) || std::isnan(fs_.field.u_mm_s[k])) continue;
+    // Each side in units of its own v_p, so that runs at different punch speeds compare.
+    const double du = fs_.field.u_mm_s[k] / fs_.punch_speed_mm_s - fe.field.u_mm_s[k] / fe.punch_speed_mm_s;
+    const double dv = fs_.field.v_mm_s[k] / fs_.punch_speed_mm_s - fe.field.v_mm_s[k] / fe.punch_speed_mm_s;
+    sq += du * du + dv * dv;
+    ++cells;
+    we.push_back(fe.field.vorticity[k]);
+    ws.push_back(fs_.field.vorticity[k]);
+    ee.push_back(fe.field.strain_rate[k]);
+    es.push_back(fs_.field.strain_rate[k]);
+  }
+  if (cells == 0)
+    throw InputError("the experiment and the simulation have no grid cell with data in common over Y = " + fmt(lo, 2) +
+                     "–" + fmt(hi, 2) + " mm; lower compare.min_samples or raise compare.grid_mm");
+  m.common_cells = cells;
+  m.rms_velocity_difference = std::sqrt(sq / double(cells));
+  m.vorticity_correlation = correlation(we, ws);
+  m.strain_rate_correlation = correlation(ee, es);
+
+  // Figures and page, all in a temporary directory renamed into place at the end.
+  AtomicOutput out(report_dir);
+  const fs::path dir = out.temp_path();
+  fs::create_directories(dir);
+  std::vector<detail::Figure> figures;
+  std::string caption;
+  check_interrupted();
+  if (detail::write_streak_figure(dir, "streaks", e, s, p.streak_frames, caption))
+    figures.push_back({"streaks", "Streak composites (experiment above, simulation below)", caption, false});
+  bar.tick();
+  detail::plot_theta(dir, "theta", m.theta_experiment, m.theta_simulation, e.label, s.label, m.friction);
+  figures.push_back({"theta", "Stagnation-zone angle θ against punch penetration Y",
+                     "θ from the stagnant cells under the punch (speed below " + fmt(p.stagnant_fraction, 2) +
+                         " v_p), windows of " + fmt(p.window_mm, 2) + " mm of penetration; dashed: tan⁻¹ μ.",
+                     true});
+  bar.tick();
+  detail::plot_field_pair(dir, "vorticity", "vorticity", fe, fs_, D);
+  figures.push_back({"vorticity", "Velocity over the vorticity field",
+                     "ω = ∂u/∂y − ∂v/∂x on a " + fmt(c, 2) + " mm grid, one colour scale for both; arrows: "
+                     "lab-frame velocity; green: stagnation zone; circles: vortex centres.",
+                     true});
+  detail::plot_field_pair(dir, "strain_rate", "strain_rate", fe, fs_, D);
+  figures.push_back({"strain_rate", "Velocity over the strain-rate invariant ε̇S",
+                     "ε̇S (paper Sec. 2.3) on the same grid and shared scale.", true});
+  bar.tick();
+  detail::plot_layers(dir, "layers", fe, fs_, D);
+  figures.push_back({"layers", "ω and ε̇S against x/D in the three layers under the punch",
+                     "Grid rows of " + fmt(c, 2) + " mm adjoining the punch bottom face (layer 1 on top).", true});
+  bar.tick();
+  std::string notes =
+      "Simulation-only 3D analyses (η maps, mean |v_z|/v_p against z, free-surface layer, column under the punch, "
+      "v∥ on the tilted plane) need the simulation's sim.h5 through nscd's SimReader, which this build does not "
+      "have yet.";
+  {
+    std::ofstream json(dir / "metrics.json");
+    json << metrics_json(m, e, s);
+    std::ofstream html(dir / "index.html");
+    html << html_page(m, e, s, figures, dir, D, notes);
+    if (!json || !html) throw InputError("cannot write the report into '" + report_dir.string() + "'");
+  }
+  check_interrupted();
+  out.commit();
+  bar.tick();
+  bar.finish();
+  return m;
+}
+
+}  // namespace grainflow::compare

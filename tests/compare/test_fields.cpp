@@ -1,0 +1,123 @@
+// SPDX-License-Identifier: MIT
+// Gridded fields, rate measures (paper Sec. 2.3) against analytic cases, and the analytic punch flow.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "grainflow/compare/fields.hpp"
+#include "grainflow/compare/synthetic_flow.hpp"
+
+using namespace grainflow;
+using namespace grainflow::compare;
+
+namespace {
+// A grid filled from an analytic velocity field (mm/s) sampled at the cell centres.
+template <class F>
+GridField analytic_grid(F velocity, int nx = 9, int ny = 7, double cell = 0.5) {
+  GridField g;
+  g.x0_mm = -2.0, g.y0_mm = -1.5, g.cell_mm = cell, g.nx = nx, g.ny = ny;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      double u, v;
+      velocity(g.x_mm(i), g.y_mm(j), u, v);
+      g.u_mm_s.push_back(u);
+      g.v_mm_s.push_back(v);
+      g.samples.push_back(1);
+    }
+  differentiate(g);
+  return g;
+}
+}  // namespace
+
+TEST_CASE("simple shear u = γ̇ y: ω = γ̇ and ε̇S = γ̇/√3", "[compare][validation]") {
+  const double rate = 0.3;
+  GridField g = analytic_grid([&](double, double y, double& u, double& v) { u = rate * y, v = 0.0; });
+  for (std::size_t k = 0; k < g.vorticity.size(); ++k) {
+    REQUIRE(g.dudy[k] == Approx(rate));
+    REQUIRE(g.vorticity[k] == Approx(rate));  // ω = ∂u/∂y − ∂v/∂x
+    REQUIRE(g.strain_rate[k] == Approx(rate / std::sqrt(3.0)));
+  }
+}
+
+TEST_CASE("rigid rotation has ω = −2Ω with the paper's sign and no strain rate", "[compare][validation]") {
+  const double omega = 0.7;  // counter-clockwise rotation rate
+  GridField g = analytic_grid([&](double x, double y, double& u, double& v) { u = -omega * y, v = omega * x; });
+  for (std::size_t k = 0; k < g.vorticity.size(); ++k) {
+    REQUIRE(g.vorticity[k] == Approx(-2.0 * omega));
+    REQUIRE(g.strain_rate[k] == Approx(0.0).margin(1e-12));
+  }
+}
+
+TEST_CASE("pure shear u = a x, v = −a y: ε̇S = 2a/√3", "[compare][validation]") {
+  const double a = 0.25;
+  REQUIRE(strain_rate_invariant(a, 0.0, 0.0, -a) == Approx(2.0 * a / std::sqrt(3.0)));
+  GridField g = analytic_grid([&](double x, double y, double& u, double& v) { u = a * x, v = -a * y; });
+  for (double e : g.strain_rate) REQUIRE(e == Approx(2.0 * a / std::sqrt(3.0)));
+}
+
+TEST_CASE("grid_fields bins tracked velocities into the punch frame in mm/s", "[compare]") {
+  TrackTable t;
+  t.pixel_size_mm = 0.1;
+  t.fps = 10.0;
+  t.punch_speed_mm_s = 1.0;
+  // Two particles in one cell, image velocity (u, v) = (0.5, −1) px/frame → (0.5, +1)·0.1·10 mm/s (y flipped).
+  for (int f = 0; f < 3; ++f) {
+    t.push_back(f, 0, 105.0, 195.0);
+    t.push_back(f, 1, 106.0, 196.0);
+  }
+  for (std::size_t r = 0; r < t.rows(); ++r) t.u[r] = 0.5, t.v[r] = -1.0;
+  ViewGeometry view{100.0, 200.0, 0.0};
+  GridSpec grid{0.0, 0.0, 1.0, 2, 2};
+  GridField g = grid_fields(t, view, grid, 0, 2, 3);
+  REQUIRE(g.samples[g.index(0, 0)] == 6);
+  REQUIRE(g.u_mm_s[g.index(0, 0)] == Approx(0.5));
+  REQUIRE(g.v_mm_s[g.index(0, 0)] == Approx(1.0));
+  REQUIRE(std::isnan(g.u_mm_s[g.index(1, 1)]));
+  // Frames outside the window are ignored: one frame gives 2 samples, below min_samples = 3.
+  GridField one = grid_fields(t, view, grid, 1, 1, 3);
+  REQUIRE(std::isnan(one.u_mm_s[one.index(0, 0)]));
+}
+
+TEST_CASE("the analytic punch flow is at rest in the wedge, divergence-free and uniform far away", "[compare]") {
+  PunchFlowParams flow;
+  flow.punch_speed_mm_s = 0.5;
+  double u, v;
+  punch_flow_velocity(flow, 0.0, -1.0, u, v);  // inside the wedge
+  REQUIRE(u == 0.0);
+  REQUIRE(v == 0.0);
+  punch_flow_velocity(flow, 0.0, -40.0, u, v);  // far below
+  REQUIRE(u == Approx(0.0).margin(1e-12));
+  REQUIRE(v == Approx(0.5));
+  // ∂u/∂x + ∂v/∂y = 0 (stream function), checked by central differences outside the dead region.
+  const double h = 1e-5;
+  for (double x : {-25.0, -19.0, -12.0, 5.0, 18.5, 22.0})
+    for (double y : {-12.0, -6.0, -2.0, 3.0}) {
+      if (std::abs(x) <= 17.5 && y > -8.0) continue;
+      double up, vp, um, vm, uq, vq, un, vn;
+      punch_flow_velocity(flow, x + h, y, up, vp);
+      punch_flow_velocity(flow, x - h, y, um, vm);
+      punch_flow_velocity(flow, x, y + h, uq, vq);
+      punch_flow_velocity(flow, x, y - h, un, vn);
+      REQUIRE((up - um) / (2 * h) + (vq - vn) / (2 * h) == Approx(0.0).margin(1e-5));
+    }
+}
+
+TEST_CASE("the stagnation zone of the analytic flow gives back its wedge angle", "[compare][validation]") {
+  for (double angle : {18.0, 26.0}) {
+    SyntheticRunParams p;
+    p.flow.wedge_angle_deg = angle;
+    p.frames = 20;
+    SyntheticRun run = synthesize_run(p, false, RunOptions{true, 1});
+    GridSpec grid{-38.0, -20.0, 1.0, 76, 28};
+    GridField f = grid_fields(run.tracks, p.view, grid, 0, p.frames - 1, 3);
+    StagnationZone z = stagnation_zone(f, 0.5 * p.flow.punch_width_mm, p.flow.punch_speed_mm_s, 0.1);
+    INFO("wedge " << angle << " deg, measured " << z.theta_deg);
+    REQUIRE(z.theta_deg == Approx(angle).margin(3.0));
+    VortexCentres vc = vortex_centres(f, z);
+    REQUIRE(vc.left.found);
+    REQUIRE(vc.right.found);
+    // Mirror symmetry of the flow.
+    REQUIRE(vc.left.x_mm == Approx(-vc.right.x_mm).margin(0.5));
+    REQUIRE(vc.left.y_mm == Approx(vc.right.y_mm).margin(0.5));
+  }
+}

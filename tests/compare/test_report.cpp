@@ -1,0 +1,196 @@
+// SPDX-License-Identifier: MIT
+// The comparison report: zero differences for identical inputs, the θ difference's sign, bad inputs, the page in a
+// headless browser, and the CLI.
+#include <catch2/catch.hpp>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "grainflow/compare/report.hpp"
+#include "grainflow/compare/synthetic_flow.hpp"
+#include "grainflow/core/errors.hpp"
+#include "../support/cli_run.hpp"
+
+using namespace grainflow;
+using namespace grainflow::compare;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("gf_compare_" + std::to_string(getpid())) / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+// A run directory of the analytic punch flow (frames when `frames`), cached per parameter set.
+fs::path analytic_run(const std::string& name, double wedge_deg, bool frames, double pixel_size_mm = 0.1,
+                      double start_penetration_mm = 0.0) {
+  fs::path dir = scratch(name);
+  SyntheticRunParams p;
+  p.flow.wedge_angle_deg = wedge_deg;
+  p.frames = 20;
+  p.pixel_size_mm = pixel_size_mm;
+  p.view.origin_x_px = 40.0 / pixel_size_mm;
+  p.view.origin_y_px = 10.0 / pixel_size_mm;
+  p.width_px = int(80.0 / pixel_size_mm);
+  p.height_px = int(32.0 / pixel_size_mm);
+  p.view.start_penetration_mm = start_penetration_mm;
+  SyntheticRun run = synthesize_run(p, frames, RunOptions{true, 1});
+  write_run_directory(run, p, "analytic θ = " + std::to_string(int(wedge_deg)) + "°", dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST_CASE("a report of one run against itself shows zero differences", "[compare][report]") {
+  const fs::path run = analytic_run("same", 21.8, true);
+  const fs::path report = scratch("same_report");
+  Side e = load_side(run, "experiment"), s = load_side(run, "simulation");
+  CompareParams params;
+  Metrics m = compare_runs(e, s, params, report, RunOptions{true, 1});
+  REQUIRE(m.common_cells > 500);
+  REQUIRE_FALSE(m.theta_difference_deg.empty());
+  for (double d : m.theta_difference_deg) REQUIRE(d == 0.0);
+  REQUIRE(m.mean_theta_difference_deg == 0.0);
+  REQUIRE(m.rms_velocity_difference == 0.0);
+  REQUIRE(m.vorticity_correlation == Approx(1.0).epsilon(1e-12));
+  REQUIRE(m.strain_rate_correlation == Approx(1.0).epsilon(1e-12));
+  REQUIRE(m.vortex_offset_left_d == 0.0);
+  REQUIRE(m.vortex_offset_right_d == 0.0);
+  REQUIRE(m.friction == Approx(0.4).epsilon(1e-3));  // tan 21.8°
+  for (const char* f : {"index.html", "metrics.json", "streaks.png", "theta.png", "theta.svg", "vorticity.png",
+                        "vorticity.svg", "strain_rate.png", "strain_rate.svg", "layers.png", "layers.svg"})
+    REQUIRE(fs::file_size(report / f) > 100);
+  const std::string json = slurp(report / "metrics.json");
+  REQUIRE(json.find("\"rms_velocity_difference_over_vp\": 0,") != std::string::npos);
+  REQUIRE(json.find("\"mean_difference_deg\": 0\n") != std::string::npos);
+  // metrics.json is valid JSON as far as the project's YAML reader (a JSON superset) goes.
+  ConfigDocument doc = ConfigDocument::from_string(json, "metrics.json");
+  std::vector<double> diff;
+  doc.block("theta").get("difference_deg", diff);
+  REQUIRE(diff.size() == m.theta_difference_deg.size());
+  // The page is self-contained: every figure is a data URI, nothing points to the network.
+  const std::string html = slurp(report / "index.html");
+  REQUIRE(html.find("http://") == std::string::npos);
+  REQUIRE(html.find("https://") == std::string::npos);
+  // (std::regex overflows its stack on megabytes of base64: count by hand.)
+  std::size_t count = 0;
+  for (std::size_t at = html.find("<img class=\"figure\""); at != std::string::npos;
+       at = html.find("<img class=\"figure\"", at + 1)) {
+    const std::size_t src = html.find("src=\"data:image/", at);
+    REQUIRE(src != std::string::npos);
+    REQUIRE(src < html.find(">", at));  // the src of this very <img>
+    ++count;
+  }
+  REQUIRE(count == 5);
+}
+
+TEST_CASE("a steeper stagnation zone on the simulation side gives a positive θ difference", "[compare][report]") {
+  // Stand-in for μ: the analytic flow's wedge angle (θ = tan⁻¹ μ for μ = 0.32 and 0.49).
+  const fs::path low = analytic_run("theta_low", 18.0, false), high = analytic_run("theta_high", 26.0, false);
+  Metrics m = compare_runs(load_side(low, "exp"), load_side(high, "sim"), CompareParams{}, scratch("theta_report"),
+                           RunOptions{true, 1});
+  INFO("mean θ difference " << m.mean_theta_difference_deg);
+  REQUIRE(m.mean_theta_difference_deg == Approx(8.0).margin(2.5));
+  for (double d : m.theta_difference_deg) REQUIRE(d > 0.0);
+  REQUIRE(m.rms_velocity_difference > 0.01);
+  REQUIRE(m.vorticity_correlation < 1.0);
+}
+
+TEST_CASE("bad inputs give a clear InputError and no report", "[compare][report]") {
+  const fs::path good = analytic_run("good", 21.8, false);
+  const fs::path report = scratch("bad_report");
+  CompareParams params;
+  auto no_report = [&] { REQUIRE_FALSE(fs::exists(report)); };
+
+  SECTION("missing run") {
+    REQUIRE_THROWS_WITH(load_side(scratch("nothing_here"), "exp"), Catch::Contains("does not exist"));
+  }
+  SECTION("run directory without tracks.h5") {
+    const fs::path dir = scratch("no_tracks");
+    fs::create_directories(dir);
+    REQUIRE_THROWS_WITH(load_side(dir, "exp"), Catch::Contains("has no tracks.h5"));
+  }
+  SECTION("tracks without run.yaml") {
+    fs::path dir = scratch("no_yaml");
+    fs::create_directories(dir);
+    fs::copy_file(good / "tracks.h5", dir / "tracks.h5");
+    REQUIRE_THROWS_WITH(load_side(dir / "tracks.h5", "exp"), Catch::Contains("run.yaml' is missing"));
+  }
+  SECTION("empty tracks") {
+    fs::path dir = scratch("empty");
+    fs::create_directories(dir);
+    TrackTable empty;
+    empty.punch_speed_mm_s = 0.2;
+    write_tracks_h5(empty, dir / "tracks.h5");
+    fs::copy_file(good / "run.yaml", dir / "run.yaml");
+    REQUIRE_THROWS_WITH(load_side(dir, "exp"), Catch::Contains("has no tracked particles"));
+  }
+  SECTION("different scales") {
+    const fs::path other = analytic_run("scale", 21.8, false, 0.12);
+    REQUIRE_THROWS_WITH(compare_runs(load_side(good, "e"), load_side(other, "s"), params, report, RunOptions{true, 1}),
+                        Catch::Contains("different scales") && Catch::Contains("0.12000 mm/px"));
+    no_report();
+  }
+  SECTION("no overlapping penetration range") {
+    const fs::path later = analytic_run("later", 21.8, false, 0.1, 50.0);
+    REQUIRE_THROWS_WITH(compare_runs(load_side(good, "e"), load_side(later, "s"), params, report, RunOptions{true, 1}),
+                        Catch::Contains("no overlapping penetration range"));
+    no_report();
+  }
+}
+
+TEST_CASE("every figure of the report loads in headless Chromium", "[compare][report][chromium]") {
+  const fs::path run = analytic_run("browser", 21.8, true);
+  const fs::path report = scratch("browser_report");
+  compare_runs(load_side(run, "experiment"), load_side(run, "simulation"), CompareParams{}, report,
+               RunOptions{true, 1});
+  const fs::path profile = scratch("chromium_profile");
+  fs::create_directories(profile);
+  const std::string cmd = "timeout 180 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+                          "--disable-background-networking --disable-component-update --disable-sync "
+                          "--virtual-time-budget=10000 --user-data-dir='" + profile.string() +
+                          "' --dump-dom 'file://" + (report / "index.html").string() + "' 2>/dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  REQUIRE(pipe);
+  std::string dom;
+  char buf[4096];
+  while (fgets(buf, sizeof buf, pipe)) dom += buf;
+  pclose(pipe);
+  std::smatch loaded, total;
+  REQUIRE(std::regex_search(dom, loaded, std::regex("data-figures-loaded=\"([0-9]+)\"")));
+  REQUIRE(std::regex_search(dom, total, std::regex("data-figures-total=\"([0-9]+)\"")));
+  REQUIRE(total[1] == "5");
+  REQUIRE(loaded[1] == total[1]);
+}
+
+TEST_CASE("grainflow compare: report from the CLI, exit 2 and no report on bad input", "[compare][cli]") {
+  const fs::path run = analytic_run("cli", 21.8, false);
+  const fs::path report = scratch("cli_report");
+  auto r = test::run_cli("compare --quiet --experiment '" + run.string() + "' --simulation '" + run.string() +
+                         "' -o '" + report.string() + "'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  REQUIRE(fs::exists(report / "index.html"));
+  REQUIRE(fs::exists(report / "metrics.json"));
+  const fs::path bad_report = scratch("cli_bad_report");
+  auto bad = test::run_cli("compare --quiet --experiment '" + run.string() + "' --simulation /nonexistent/run -o '" +
+                           bad_report.string() + "'");
+  INFO(bad.output);
+  REQUIRE(bad.exit_code == 2);
+  REQUIRE(bad.output.find("/nonexistent/run' does not exist") != std::string::npos);
+  REQUIRE_FALSE(fs::exists(bad_report));
+}
