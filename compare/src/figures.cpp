@@ -2,7 +2,7 @@
 #include "figures.hpp"
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // imwrite of the composed figure
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -14,6 +14,7 @@
 
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/text.hpp"
+#include "grainflow/tracking/image_io.hpp"
 
 namespace grainflow::compare::detail {
 namespace fs = std::filesystem;
@@ -147,10 +148,8 @@ std::vector<unsigned char> streak_composite(const fs::path& frames_dir, int coun
   for (const std::string& n : names) {
     if (used >= count) break;
     check_interrupted();
-    cv::Mat img = cv::imread((frames_dir / n).string(), cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
-    if (img.empty()) throw InputError("cannot read frame '" + (frames_dir / n).string() + "' for the streak image");
-    cv::Mat f;
-    img.convertTo(f, CV_32F, img.depth() == CV_16U ? 1.0 / 65535.0 : 1.0 / 255.0);
+    tracking::Image image = tracking::read_image(frames_dir / n);
+    cv::Mat f = cv::Mat(image.height, image.width, CV_32F, image.pixels.data()).clone();
     if (acc.empty()) {
       acc = f;
     } else {

@@ -10,6 +10,8 @@
 #include "grainflow/compare/fields.hpp"
 #include "grainflow/core/progress.hpp"
 #include "grainflow/core/tracks.hpp"
+#include "grainflow/tracking/image.hpp"
+#include "grainflow/tracking/synthetic.hpp"
 
 namespace grainflow::compare {
 
@@ -29,31 +31,11 @@ void punch_flow_velocity(const PunchFlowParams& flow, double x_mm, double y_mm, 
 /// True inside the punch (|x| ≤ D, y ≥ 0), where no ball can be.
 bool inside_punch(const PunchFlowParams& flow, double x_mm, double y_mm);
 
-/// How balls look in a frame (block `look` of `render`): an on-axis light gives a centred highlight.
-struct BallLook {
-  double ball_intensity = 0.55;   ///< diffuse albedo of the ball, intensity units [0,1]
-  double highlight = 0.45;        ///< peak of the specular highlight
-  double shininess = 12.0;        ///< Phong exponent of the highlight
-  std::vector<double> light = {0.0, 0.0, 1.0};  ///< direction towards the light (x right, y down, z to camera)
-  double background = 0.08;       ///< intensity between balls
-  double vignetting = 0.15;       ///< relative darkening at the image corners
-  double noise = 0.01;            ///< Gaussian sensor noise σ, intensity units
-};
-
-/// One grey frame, float intensities in [0,1], row-major.
-struct Frame {
-  int width = 0, height = 0;
-  std::vector<float> pixels;
-};
-
-/// Draw discs (centre x, y and radius in px, image coordinates) as shaded balls; `seed` drives the noise.
-Frame draw_balls(const std::vector<double>& x_px, const std::vector<double>& y_px, const std::vector<double>& radius_px,
-                 int width_px, int height_px, const BallLook& look, std::uint64_t seed);
-
 /// An experiment-like sequence of the analytic flow, in the punch frame (punch stationary in the images).
 struct SyntheticRunParams {
   PunchFlowParams flow;
-  BallLook look;
+  tracking::BallLook look;        ///< drawn by tracking's generator, as the tracking tests' frames
+  tracking::SensorParams sensor;
   int width_px = 800, height_px = 320;
   double pixel_size_mm = 0.1;
   double fps = 3.0;
@@ -68,11 +50,11 @@ struct SyntheticRunParams {
 /// Ground-truth tracks (u, v from the analytic velocity, px/frame) and, when `with_frames`, the frames.
 struct SyntheticRun {
   TrackTable tracks;
-  std::vector<Frame> frames;
+  std::vector<tracking::Image> frames;
 };
 SyntheticRun synthesize_run(const SyntheticRunParams& params, bool with_frames, const RunOptions& options);
 
-/// Write a run directory: frames/frame_NNNN.png (8 bit), tracks.h5 (the ground truth) and run.yaml (view
+/// Write a run directory: frames/frame_NNNN.png (sensor.bit_depth), tracks.h5 (the ground truth) and run.yaml (view
 /// geometry), atomically.
 void write_run_directory(const SyntheticRun& run, const SyntheticRunParams& params, const std::string& label,
                          const std::filesystem::path& dir);
