@@ -92,3 +92,27 @@ TEST_CASE("track_frames on rendered frames of a sheared, swirling dense packing"
   CHECK(t1.x == t.x);
   CHECK(t1.particle == t.particle);
 }
+
+TEST_CASE("track_frames with align: shift: material at rest streams upwards at the punch speed", "[track][align]") {
+  // Balls at rest in the lab; the punch moves down the image at 0.2 mm/s, i.e. 1.25 px/frame at 0.04 mm/px and
+  // 4 fps. In the punch frame every ball must move up the image: v = −1.25 px/frame, u = 0.
+  test::ScratchDir dir("track-align");
+  FlowField rest;
+  test::write_ball_frames(dir.path(), 6, 200, 160, 15.0, rest, 21);
+  auto doc = ConfigDocument::from_string(
+      "camera: {pixel_size_mm: 0.04, fps: 4}\n"
+      "punch: {speed_mm_s: 0.2, align: shift}\n"
+      "tracking: {diameter_px: 17, separation_px: 11}\n"
+      "linking: {search_range_px: 5}\n"
+      "velocity: {frame_span: 2}\n"
+      "input: {interpolation: cubic}\n",
+      "align.yaml");
+  const TrackTable t = track_frames(dir.path(), read_track_config(doc), RunOptions{true, 2});
+  std::size_t n = 0;
+  double su = 0, sv = 0;
+  for (std::size_t r = 0; r < t.rows(); ++r)
+    if (!std::isnan(t.v[r]) && t.y[r] > 20 && t.y[r] < 140 && t.x[r] > 15 && t.x[r] < 185) su += t.u[r], sv += t.v[r], ++n;
+  REQUIRE(n > 100);
+  CHECK(sv / double(n) == Approx(-1.25).margin(0.02));
+  CHECK(su / double(n) == Approx(0.0).margin(0.02));
+}
