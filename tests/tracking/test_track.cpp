@@ -116,3 +116,18 @@ TEST_CASE("track_frames with align: shift: material at rest streams upwards at t
   CHECK(sv / double(n) == Approx(-1.25).margin(0.02));
   CHECK(su / double(n) == Approx(0.0).margin(0.02));
 }
+
+TEST_CASE("track_frames stops at a frame boundary when interrupted, and rejects unknown blocks", "[track]") {
+  test::ScratchDir dir("track-interrupt");
+  FlowField rest;
+  test::write_ball_frames(dir.path(), 3, 120, 100, 15.0, rest, 2);
+  const TrackConfig cfg = read_track_config(ConfigDocument("<defaults>"));
+  set_interrupt_requested(true);
+  CHECK_THROWS_AS(track_frames(dir.path(), cfg, RunOptions{true, 2}), Interrupted);
+  set_interrupt_requested(false);
+  CHECK_NOTHROW(track_frames(dir.path(), cfg, RunOptions{true, 2}));
+  auto doc = ConfigDocument::from_string("simulation: {steps: 3}\n", "x.yaml");
+  CHECK_THROWS_WITH(read_track_config(doc), Catch::Contains("simulation") && Catch::Contains("linking"));
+  auto doc2 = ConfigDocument::from_string("input: {roi: [1, 2, 3]}\n", "x.yaml");
+  CHECK_THROWS_WITH(read_track_config(doc2), Catch::Contains("roi"));
+}
