@@ -61,7 +61,7 @@ struct Candidate {
 
 // Buffers reused from frame to frame on each thread, so that a sequence allocates only on its first frame.
 struct Workspace {
-  cv::Mat smooth, box, bp, is_max, positive;
+  cv::Mat smooth, box, bp;
   std::vector<Candidate> candidates;
   std::vector<float> residuals;
   CircularMask mask;
@@ -126,6 +126,40 @@ inline Moments mask_moments(const cv::Mat& bp, const cv::Mat& raw, float raw_off
     raw_sum += (acc[0] + acc[1]) + (acc[2] + acc[3]);
   }
   return {cv::v_reduce_sum(vr2), cv::v_reduce_sum(vc2), cv::v_reduce_sum(vs2), cv::v_reduce_max(vmax), raw_sum};
+}
+
+// bp = max(±(smooth − box), 0) in one pass (+ for bright particles, − for dark ones).
+void band_pass_difference(const cv::Mat& smooth, const cv::Mat& box, bool invert, cv::Mat& bp) {
+  bp.create(smooth.size(), CV_32F);
+  const cv::v_float32x4 zero = cv::v_setzero_f32();
+  for (int j = 0; j < smooth.rows; ++j) {
+    const float* a = (invert ? box : smooth).ptr<float>(j);
+    const float* b = (invert ? smooth : box).ptr<float>(j);
+    float* o = bp.ptr<float>(j);
+    int i = 0;
+    for (; i + 4 <= smooth.cols; i += 4) cv::v_store(o + i, cv::v_max(zero, cv::v_load(a + i) - cv::v_load(b + i)));
+    for (; i < smooth.cols; ++i) o[i] = std::max(0.0f, a[i] - b[i]);
+  }
+}
+
+// Pixels at least r from the border with bp > 0 and bp ≥ its 3 × 3 dilation, in raster order; four pixels are
+// tested at a time and almost all groups hold none.
+void find_maxima(const cv::Mat& bp, const cv::Mat& dilated, int r, std::vector<Candidate>& out) {
+  out.clear();
+  const cv::v_float32x4 zero = cv::v_setzero_f32();
+  for (int j = r; j < bp.rows - r; ++j) {
+    const float* v = bp.ptr<float>(j);
+    const float* d = dilated.ptr<float>(j);
+    int i = r;
+    for (; i + 4 <= bp.cols - r; i += 4) {
+      const cv::v_float32x4 vv = cv::v_load(v + i);
+      if (!cv::v_check_any((vv > zero) & (vv >= cv::v_load(d + i)))) continue;
+      for (int k = i; k < i + 4; ++k)
+        if (v[k] > 0.0f && v[k] >= d[k]) out.push_back({k, j, v[k]});
+    }
+    for (; i < bp.cols - r; ++i)
+      if (v[i] > 0.0f && v[i] >= d[i]) out.push_back({i, j, v[i]});
+  }
 }
 
 // Robust noise σ of the raw image from the residual raw − smooth (median absolute deviation on a subsample),
@@ -213,25 +247,12 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
                    cv::BORDER_REFLECT);
   cv::boxFilter(raw, ws.box, CV_32F, cv::Size(params.diameter_px, params.diameter_px), cv::Point(-1, -1), true,
                 cv::BORDER_REFLECT);
-  if (params.invert)
-    cv::subtract(ws.box, ws.smooth, ws.bp);
-  else
-    cv::subtract(ws.smooth, ws.box, ws.bp);
-  cv::max(ws.bp, 0.0, ws.bp);
+  band_pass_difference(ws.smooth, ws.box, params.invert, ws.bp);
 
   // Local maxima: pixels equal to their 3 × 3 grey dilation and > 0, at least r from the border so that the
   // mask fits. Plateaus give several candidates; the minimum separation below keeps one.
   cv::dilate(ws.bp, ws.box, cv::Mat());  // the boxcar buffer is free again
-  cv::compare(ws.bp, ws.box, ws.is_max, cv::CMP_GE);
-  cv::compare(ws.bp, 0.0, ws.positive, cv::CMP_GT);
-  cv::bitwise_and(ws.is_max, ws.positive, ws.is_max);
-  ws.candidates.clear();
-  for (int j = r; j < raw.rows - r; ++j) {
-    const unsigned char* m = ws.is_max.ptr<unsigned char>(j);
-    const float* row = ws.bp.ptr<float>(j);
-    for (int i = r; i < raw.cols - r; ++i)
-      if (m[i]) ws.candidates.push_back({i, j, row[i]});
-  }
+  find_maxima(ws.bp, ws.box, r, ws.candidates);
   const double sep = params.separation_px > 0 ? params.separation_px : params.diameter_px + 1.0;
   ws.xs.clear();
   ws.ys.clear();
