@@ -2,6 +2,7 @@
 // End to end: rendered frames of a dense sheared packing → track_frames → right links and velocities.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -19,13 +20,16 @@ TrackConfig config_for(double search_range_px) {
       "punch: {speed_mm_s: 0.2}\n"
       "tracking: {diameter_px: 17, separation_px: 11}\n"
       "linking: {search_range_px: " + std::to_string(search_range_px) + ", memory: 2}\n"
-      "velocity: {frame_span: 4}\n",
+      "velocity: {frame_span: 2}\n",
       "e2e.yaml");
   return read_track_config(doc);
 }
 }  // namespace
 
-TEST_CASE("track_frames on rendered frames of a sheared, swirling dense packing", "[track][validation]") {
+namespace {
+// Render 8 frames of a sheared, swirling dense packing whose fastest ball moves `max_step` diameters per frame,
+// track them with search range `range` diameters, and check links and velocities against the truth.
+void check_rendered(double max_step, double range) {
   test::ScratchDir dir("track-e2e");
   const double d = 15.0;
   FlowField flow;
@@ -33,9 +37,18 @@ TEST_CASE("track_frames on rendered frames of a sheared, swirling dense packing"
   flow.shear_per_frame = 0.012;  // ±1.8 px/frame at the top and bottom
   flow.swirl_amplitude_px = 2.0;
   flow.swirl_wavelength_px = 300;
+  double vmax = 0;
+  for (double y = 0; y <= 300; y += 5)
+    for (double x = 0; x <= 420; x += 5) {
+      double u, v;
+      flow.velocity(x, y, u, v);
+      vmax = std::max(vmax, std::hypot(u, v));
+    }
+  flow.shear_per_frame *= max_step * d / vmax;
+  flow.swirl_amplitude_px *= max_step * d / vmax;
   const int n_frames = 8;
   const auto truth = test::write_ball_frames(dir.path(), n_frames, 420, 300, d, flow, 11);
-  const TrackConfig cfg = config_for(0.5 * d);
+  const TrackConfig cfg = config_for(range * d);
   TrackSummary summary;
   const TrackTable t = track_frames(dir.path(), cfg, RunOptions{true, 2}, &summary);
   CHECK(summary.frames == std::size_t(n_frames));
@@ -47,8 +60,7 @@ TEST_CASE("track_frames on rendered frames of a sheared, swirling dense packing"
   // Match each feature to the nearest true disc (within 2 px) of its frame.
   std::map<std::pair<long long, std::size_t>, long long> id_of;  // (frame, true disc) → particle id
   std::size_t matched = 0, interior = 0;
-  double vel_err2 = 0;
-  std::size_t vel_n = 0;
+  std::vector<double> vel_err;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const auto& discs = truth[std::size_t(t.frame[r])];
     std::size_t best = 0;
@@ -60,11 +72,16 @@ TEST_CASE("track_frames on rendered frames of a sheared, swirling dense packing"
     if (best_d2 > 4.0) continue;
     ++matched;
     id_of[{t.frame[r], best}] = t.particle[r];
-    if (!std::isnan(t.u[r])) {
-      double u, v;
-      flow.velocity(t.x[r], t.y[r], u, v);
-      vel_err2 += (t.u[r] - u) * (t.u[r] - u) + (t.v[r] - v) * (t.v[r] - v);
-      ++vel_n;
+    // Velocities over frame_span 2: the window [f − 1, f + 1] inside the sequence; compare with the true chord
+    // (balls clear of the border, whose tracks are not cut short).
+    const long long f = t.frame[r];
+    auto inside = [&](const Disc& q) { return q.x_px > 2 * d && q.x_px < 420 - 2 * d && q.y_px > 2 * d && q.y_px < 300 - 2 * d; };
+    if (!std::isnan(t.u[r]) && f >= 1 && f + 1 < n_frames && inside(truth[std::size_t(f - 1)][best]) &&
+        inside(truth[std::size_t(f + 1)][best])) {
+      const Disc& a = truth[std::size_t(f - 1)][best];
+      const Disc& b = truth[std::size_t(f + 1)][best];
+      const double u = 0.5 * (b.x_px - a.x_px), v = 0.5 * (b.y_px - a.y_px);
+      vel_err.push_back(std::hypot(t.u[r] - u, t.v[r] - v));
     }
   }
   // Truth discs well inside the image are all found.
@@ -82,15 +99,25 @@ TEST_CASE("track_frames on rendered frames of a sheared, swirling dense packing"
   CHECK(double(matched) >= 0.97 * double(t.rows()));
   CHECK(double(links) >= 0.95 * double(interior) * (n_frames - 1));
   CHECK(double(right) >= 0.999 * double(links));
-  REQUIRE(vel_n > 1000);
-  // Velocities over 4 frames of a curved flow: the chord differs from the local velocity by a little.
-  INFO("velocity RMS error " << std::sqrt(vel_err2 / double(vel_n)) << " px/frame");
-  CHECK(std::sqrt(vel_err2 / double(vel_n)) < 0.1);
+  REQUIRE(vel_err.size() > 1000);
+  // Robust statistics: advect() does not resolve overlaps, so at 0.5 d per frame a few balls overlap in the
+  // later frames and their detected centres (not the links) are off by up to a pixel.
+  std::sort(vel_err.begin(), vel_err.end());
+  const double median = vel_err[vel_err.size() / 2], p95 = vel_err[vel_err.size() * 95 / 100];
+  INFO("velocity error: median " << median << ", 95th percentile " << p95 << " px/frame");
+  CHECK(median < 0.03);
+  CHECK(p95 < 0.08);
 
   // Deterministic: one thread gives exactly the same table.
   const TrackTable t1 = track_frames(dir.path(), cfg, RunOptions{true, 1});
   CHECK(t1.x == t.x);
   CHECK(t1.particle == t.particle);
+}
+}  // namespace
+
+TEST_CASE("track_frames on rendered frames of a sheared, swirling dense packing", "[track][validation]") {
+  SECTION("0.3 d per frame") { check_rendered(0.3, 0.5); }
+  SECTION("0.5 d per frame") { check_rendered(0.5, 0.75); }
 }
 
 TEST_CASE("track_frames with align: shift: material at rest streams upwards at the punch speed", "[track][align]") {
