@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Crocker–Grier detection against synthetic ground truth: dense disordered monolayers of 1 mm steel balls at
 // 60 µm/px (16.7 px), area fraction 0.8, specular highlights, 1.5 % noise, 8- and 16-bit quantisation.
+#include <algorithm>
 #include <cmath>
 
 #include <catch2/catch.hpp>
@@ -35,11 +36,7 @@ struct Frame {
 
 Frame make_frame(int width, int height, std::uint64_t seed, int bit_depth, bool dark_on_bright = false,
                  double noise = 0.015) {
-  Packing2DParams pk;
-  pk.width_px = width;
-  pk.height_px = height;
-  pk.seed = seed;
-  Frame f{dense_packing(pk), {}, width, height};
+  Frame f{dense_packing(grainflow::tracking::testing::packing_params(width, height, seed)), {}, width, height};
   BallLook look;
   look.dark_on_bright = dark_on_bright;
   SensorParams sensor;
@@ -213,4 +210,34 @@ TEST_CASE("read_locate_params: rejects an even or too small diameter", "[trackin
   CHECK(ok.refine == Refinement::centroid);
   CHECK(ok.invert);
   CHECK(read("tracking: { diameter_px: 17 }").refine == Refinement::radial_symmetry);
+}
+
+TEST_CASE("locate: robust to per-ball brightness scatter, vignetting and optical blur", "[tracking][locate][validation]") {
+  const Packing2DParams pk = grainflow::tracking::testing::packing_params(800, 500, 21);
+  const auto discs = dense_packing(pk);
+  BallLook look;
+  look.brightness_jitter = 0.15;
+  look.vignetting = 0.3;
+  SensorParams sensor;
+  sensor.blur_sigma_px = 0.7;
+  const Image img = render_balls(discs, pk.width_px, pk.height_px, look, sensor, 3);
+  LocateParams lp = dense_params();
+  lp.minmass = 1.0;  // dimmer, vignetted balls reach mass ≈ 7
+  check_acceptance(score(locate(img, lp), discs, pk.width_px, pk.height_px, lp.diameter_px));
+}
+
+TEST_CASE("locate: an off-centre highlight shifts every position by one constant offset", "[tracking][locate]") {
+  const Packing2DParams pk = grainflow::tracking::testing::packing_params(800, 500, 22);
+  const auto discs = dense_packing(pk);
+  BallLook look;
+  look.light_dir_x = 0.3;  // highlight 0.3 · 0.5 · 8.35 = 1.25 px to the right of the centre
+  const Image img = render_balls(discs, pk.width_px, pk.height_px, look, SensorParams{}, 3);
+  const auto s = score(locate(img, dense_params()), discs, pk.width_px, pk.height_px, 17);
+  CHECK(s.recall() >= 0.999);
+  CHECK(s.mean_x > 0.5);
+  CHECK(s.mean_x < 1.25);
+  CHECK(std::abs(s.mean_y) < 0.005);
+  // Scatter about the common offset stays at the centred-light level: velocities are unaffected.
+  CHECK(std::sqrt(std::max(0.0, s.rms_x * s.rms_x - s.mean_x * s.mean_x)) <= 0.03);
+  CHECK(s.rms_y <= 0.03);
 }

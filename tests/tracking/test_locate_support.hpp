@@ -10,6 +10,15 @@
 
 namespace grainflow::tracking::testing {
 
+/// A packing of the default 16.7 px balls at area fraction 0.8 filling a width × height image.
+inline Packing2DParams packing_params(int width, int height, std::uint64_t seed) {
+  Packing2DParams p;
+  p.width_px = width;
+  p.height_px = height;
+  p.seed = seed;
+  return p;
+}
+
 struct Score {
   std::size_t expected = 0, found = 0;      // recall = found / expected
   std::size_t detections = 0, correct = 0;  // precision = correct / detections
