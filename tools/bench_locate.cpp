@@ -71,8 +71,19 @@ void BM_locate_parallel_frames(benchmark::State& state) {
       benchmark::Counter(double(state.iterations()) * frames_per_iteration, benchmark::Counter::kIsRate);
 }
 
+// The generator itself (frames for tests and `grainflow render`): one 2000 × 830 frame of 6063 balls.
+void BM_render_frame(benchmark::State& state) {
+  static const auto discs = dense_packing(Packing2DParams{});
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    const Image img = render_balls(discs, 2000, 830, BallLook{}, SensorParams{}, seed++);
+    benchmark::DoNotOptimize(img.pixels.data());
+  }
+}
+
 }  // namespace
 
+BENCHMARK(BM_render_frame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_locate_centroid_baseline)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_locate_radial_symmetry)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_locate_parallel_frames)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

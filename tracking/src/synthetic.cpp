@@ -18,11 +18,12 @@ namespace {
 // Brightness of one ball minus the background at offset (dx, dy) from its centre, inside the disc.
 struct BallProfile {
   double inv_r2, base, rim, hs, hx, hy, inv_2sh2, bg;
-  double operator()(double dx, double dy) const {
-    const double rho2 = (dx * dx + dy * dy) * inv_r2;
+  double diffuse(double dx, double dy) const { return base * (1.0 - rim * (dx * dx + dy * dy) * inv_r2) - bg; }
+  double highlight(double dx, double dy) const {
     const double ex = dx - hx, ey = dy - hy;
-    return base * (1.0 - rim * rho2) + hs * std::exp(-(ex * ex + ey * ey) * inv_2sh2) - bg;
+    return hs * std::exp(-(ex * ex + ey * ey) * inv_2sh2);
   }
+  double operator()(double dx, double dy) const { return diffuse(dx, dy) + highlight(dx, dy); }
 };
 
 void validate(const BallLook& look, const SensorParams& sensor, int width_px, int height_px) {
@@ -76,18 +77,32 @@ Image render_balls(const std::vector<Disc>& discs, int width_px, int height_px, 
         const double dx = px - d.x_px, dy = py - d.y_px;
         const double dist = std::hypot(dx, dy);
         if (dist >= r_out) continue;
-        const bool interior = dist <= r_in;
-        const int m = interior ? ni : ns;
+        if (dist <= r_in) {  // wholly inside: the profile is smooth, 2 × 2 samples
+          double sum = 0.0;
+          for (int sy = 0; sy < ni; ++sy)
+            for (int sx = 0; sx < ni; ++sx) sum += p(dx + (sx + 0.5) / ni - 0.5, dy + (sy + 0.5) / ni - 0.5);
+          row[px] += sum / double(ni * ni);
+          continue;
+        }
+        // Crossed by the rim: ns × ns samples. Where the highlight is faint there (< 1e-3 of its peak, as for
+        // any highlight well inside the ball) it is taken once at the pixel centre times the coverage, which
+        // spares the exp per sample at an error below 1e-3 · highlight · 0.5 px · gradient (< 1e-6 of full scale
+        // for the default look).
+        const double h_centre = p.highlight(dx, dy);
+        const bool faint = h_centre <= 1e-3 * p.hs;
+        int inside = 0;
         double sum = 0.0;
-        for (int sy = 0; sy < m; ++sy) {
-          const double oy = dy + (sy + 0.5) / m - 0.5;
-          for (int sx = 0; sx < m; ++sx) {
-            const double ox = dx + (sx + 0.5) / m - 0.5;
-            if (!interior && ox * ox + oy * oy > r * r) continue;
-            sum += p(ox, oy);
+        for (int sy = 0; sy < ns; ++sy) {
+          const double oy = dy + (sy + 0.5) / ns - 0.5;
+          for (int sx = 0; sx < ns; ++sx) {
+            const double ox = dx + (sx + 0.5) / ns - 0.5;
+            if (ox * ox + oy * oy > r * r) continue;
+            ++inside;
+            sum += faint ? p.diffuse(ox, oy) : p(ox, oy);
           }
         }
-        row[px] += sum / double(m * m);
+        if (faint) sum += inside * h_centre;
+        row[px] += sum / double(ns * ns);
       }
     }
   }
