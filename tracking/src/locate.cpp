@@ -317,7 +317,7 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
       // reach it, so touching balls cannot pull the estimate (unlike the centroid's mask and boxcar). Where it
       // cannot be computed (window off the image) the centroid stays.
       double rx = x, ry = y;
-      if (ws.radial.refine(ws.smooth, refine_radius, 3, rx, ry)) {
+      if (ws.radial.refine(ws.smooth, refine_radius, 2, rx, ry)) {
         x = rx;
         y = ry;
       }
