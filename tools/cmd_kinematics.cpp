@@ -1,14 +1,35 @@
 // SPDX-License-Identifier: MIT
+// grainflow kinematics TRACKS -o fields.h5 [--csv fields.csv] [-c cfg.yaml]
 #include "cli_common.hpp"
 #include "grainflow/core/errors.hpp"
+#include "grainflow/kinematics/kinematics.hpp"
 
 namespace grainflow::cli {
 
 void register_kinematics(CLI::App& app) {
-  auto* cmd = app.add_subcommand("kinematics", "(being built) kinematics");
+  auto* cmd = app.add_subcommand(
+      "kinematics",
+      "Velocity gradients, vorticity, strain rates, accumulated strain, stagnation zone, vortices -> fields.h5");
   auto options = std::make_shared<CommonOptions>();
-  add_common_options(*cmd, *options, false, "output path");
-  cmd->callback([] { throw std::runtime_error("'grainflow kinematics' is not implemented yet"); });
+  auto input = std::make_shared<std::string>();
+  auto csv = std::make_shared<std::string>();
+  cmd->add_option("TRACKS", *input, "tracks.h5, a trackpy CSV (columns frame, particle, x, y), or a simulation's sim.h5")
+      ->required();
+  add_common_options(*cmd, *options, true, "fields.h5 to write");
+  cmd->add_option("--csv", *csv, "also write the per-particle table as CSV");
+  cmd->callback([options, input, csv] {
+    const ConfigDocument doc = options->load_config();
+    const kinematics::KinematicsParams params = kinematics::read_kinematics_params(doc);
+    kinematics::Fields fields;
+    if (kinematics::is_sim_h5(*input)) {
+      fields = kinematics::compute_fields_sim(*input, params, options->run_options());
+    } else {
+      fields = kinematics::compute_fields(kinematics::read_tracks_any(*input, params), params, options->run_options());
+      fields.meta.source = *input;
+    }
+    kinematics::write_fields_h5(fields, options->output_path);
+    if (!csv->empty()) kinematics::write_fields_csv(fields.particles, *csv);
+  });
 }
 
 }  // namespace grainflow::cli
