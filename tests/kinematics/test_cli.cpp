@@ -1,0 +1,221 @@
+// SPDX-License-Identifier: MIT
+// fields.h5 I/O and the `grainflow kinematics` command on real files: tracks.h5, trackpy CSV and sim.h5.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <unistd.h>
+
+#include "../support/cli_run.hpp"
+#include "../support/packing.hpp"
+#include "grainflow/core/errors.hpp"
+#include "grainflow/core/tracks.hpp"
+#include "grainflow/kinematics/kinematics.hpp"
+#include "grainflow/nscd/sim_file.hpp"
+
+using namespace grainflow;
+using namespace grainflow::kinematics;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path temp_dir(const std::string& name) {
+  auto d = fs::temp_directory_path() / ("grainflow_kin_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Three frames of a packing under uniform shear u = 0.002·y px/frame (image coordinates).
+TrackTable sheared_tracks(bool with_velocity) {
+  const auto p = test::jittered_packing({40 * 15.0, 30 * 15.0}, 15, 0.1, 3);
+  TrackTable t;
+  for (int frame = 0; frame < 3; ++frame)
+    for (std::size_t i = 0; i < p.x.size(); ++i) {
+      t.push_back(frame, static_cast<long long>(i), p.x[i] + 0.002 * p.y[i] * frame, p.y[i]);
+      if (with_velocity) t.u.back() = 0.002 * p.y[i], t.v.back() = 0;
+    }
+  t.pixel_size_mm = 0.06, t.fps = 50, t.punch_speed_mm_s = 0.2;
+  return t;
+}
+}  // namespace
+
+TEST_CASE("grainflow kinematics on tracks.h5 writes fields.h5 and CSV that read back", "[cli][io]") {
+  const auto dir = temp_dir("h5");
+  write_tracks_h5(sheared_tracks(true), dir / "tracks.h5");
+  const auto r = test::run_cli("kinematics --quiet " + (dir / "tracks.h5").string() + " -o " +
+                               (dir / "fields.h5").string() + " --csv " + (dir / "fields.csv").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const Fields f = read_fields_h5(dir / "fields.h5");
+  REQUIRE(f.particles.rows() == 3 * (sheared_tracks(true).rows() / 3));
+  CHECK(f.meta.position_unit == "px");
+  CHECK(f.meta.fps == 50);
+  std::size_t valid = 0;
+  for (std::size_t i = 0; i < f.particles.rows(); ++i) {
+    if (f.particles.flags[i] & kGradientInvalidMask) continue;
+    ++valid;
+    // ∂u/∂y = 0.002 /frame = 0.1 /s; ω = ∂u/∂y in image coordinates.
+    REQUIRE(f.particles.dudy[i] == Approx(0.1).epsilon(1e-9));
+    REQUIRE(f.particles.vorticity[i] == Approx(0.1).epsilon(1e-9));
+    REQUIRE(f.particles.exy[i] == Approx(0.05).epsilon(1e-9));
+  }
+  CHECK(valid > 0.99 * static_cast<double>(f.particles.rows()));
+  // Frame 2 against frame 0: simple shear γ = 0.004 → E_xy = γ/2, η = sqrt(γ²/4 + γ⁴/12).
+  const double g = 0.004;
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < f.particles.rows(); ++i)
+    if (f.particles.frame[i] == 2 && !(f.particles.flags[i] & kStrainInvalidMask)) {
+      REQUIRE(f.particles.eta[i] == Approx(std::sqrt(g * g / 4 + g * g * g * g / 12)).epsilon(1e-9));
+      REQUIRE(std::abs(f.particles.d2min[i]) < 1e-12);
+      ++checked;
+    }
+  CHECK(checked > 1000);
+  std::ifstream csv(dir / "fields.csv");
+  std::string header;
+  std::getline(csv, header);
+  CHECK(header ==
+        "frame,particle,x,y,u,v,dudx,dudy,dvdx,dvdy,vorticity,exx,eyy,exy,strain_rate_invariant,eta,d2min,"
+        "gradient_valid,strain_valid,flags");
+}
+
+TEST_CASE("a trackpy CSV without velocities gets them from positions", "[cli][io]") {
+  const auto dir = temp_dir("csv");
+  write_tracks_csv(sheared_tracks(false), dir / "tracks.csv");
+  std::ofstream(dir / "cfg.yaml") << "velocity: {frame_span: 2}\ncamera: {fps: 10}\n";
+  const auto r = test::run_cli("kinematics --quiet " + (dir / "tracks.csv").string() + " -c " +
+                               (dir / "cfg.yaml").string() + " -o " + (dir / "fields.h5").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const Fields f = read_fields_h5(dir / "fields.h5");
+  CHECK(f.meta.fps == 10);
+  std::size_t valid = 0;
+  for (std::size_t i = 0; i < f.particles.rows(); ++i)
+    if (!(f.particles.flags[i] & kGradientInvalidMask)) {
+      REQUIRE(f.particles.dudy[i] == Approx(0.02).epsilon(1e-5));  // 0.002 /frame × 10 fps (CSV: 10 digits)
+      ++valid;
+    }
+  CHECK(valid > 1000);
+}
+
+TEST_CASE("bad input: clear errors with exit code 2, or flagged rows; no output on error", "[cli][bad-input]") {
+  const auto dir = temp_dir("bad");
+  SECTION("a CSV missing a column") {
+    std::ofstream(dir / "t.csv") << "frame,particle,x\n0,1,2.5\n";
+    const auto r = test::run_cli("kinematics " + (dir / "t.csv").string() + " -o " + (dir / "f.h5").string());
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Contains("'y'") || Contains("y"));
+    CHECK(!fs::exists(dir / "f.h5"));
+  }
+  SECTION("a missing file") {
+    const auto r = test::run_cli("kinematics " + (dir / "none.h5").string() + " -o " + (dir / "f.h5").string());
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Contains("does not exist"));
+  }
+  SECTION("an unknown config key names the valid ones") {
+    std::ofstream(dir / "cfg.yaml") << "gradients: {methd: delaunay}\n";
+    write_tracks_h5(sheared_tracks(true), dir / "t.h5");
+    const auto r = test::run_cli("kinematics " + (dir / "t.h5").string() + " -c " + (dir / "cfg.yaml").string() +
+                                 " -o " + (dir / "f.h5").string());
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Contains("methd") && Contains("max_edge_d"));
+  }
+  SECTION("tiny, collinear, duplicate and NaN frames are flagged, the run succeeds") {
+    TrackTable t;
+    t.push_back(0, 0, 0, 0), t.push_back(0, 1, 15, 0);                                // < 3 particles
+    t.push_back(1, 0, 0, 0), t.push_back(1, 1, 15, 15), t.push_back(1, 2, 30, 30);   // collinear
+    t.push_back(2, 0, 0, 0), t.push_back(2, 1, 15, 0), t.push_back(2, 2, 7, 13), t.push_back(2, 3, 7, 13);  // dup
+    t.push_back(2, 4, 30, 5);
+    for (auto& u : t.u) u = 0.1;
+    for (auto& v : t.v) v = 0.0;
+    t.u[9] = std::nan("");  // NaN velocity
+    t.fps = 50, t.pixel_size_mm = 0.06;
+    write_tracks_h5(t, dir / "t.h5");
+    const auto r = test::run_cli("kinematics --quiet " + (dir / "t.h5").string() + " -o " + (dir / "f.h5").string());
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const auto f = read_fields_h5(dir / "f.h5");
+    for (std::size_t i = 0; i < 5; ++i) CHECK((f.particles.flags[i] & kFlagDegenerateFrame) != 0);
+    CHECK((f.particles.flags[9] & kFlagBadInput) != 0);
+    CHECK(((f.particles.flags[7] | f.particles.flags[8]) & kFlagDuplicate) != 0);
+    for (std::size_t i = 0; i < f.particles.rows(); ++i) {
+      if (f.particles.flags[i] & kGradientInvalidMask) CHECK(std::isnan(f.particles.dudx[i]));
+      else CHECK(f.particles.dudx[i] == Approx(0.0).margin(1e-12));  // the triangle left in frame 2 is valid
+    }
+  }
+  SECTION("empty tracks") {
+    TrackTable t;
+    CHECK_THROWS_WITH(compute_fields(t, read_kinematics_params(ConfigDocument()), {true, 1}),
+                      Contains("no rows"));
+  }
+}
+
+TEST_CASE("sim.h5: mid-plane slab, |v_z| profile, followed layers and the tilted plane", "[cli][slab3d]") {
+  const auto dir = temp_dir("sim");
+  const fs::path path = dir / "sim.h5";
+  // Jittered cubic lattice, d = 1 mm: x ∈ [−15, 15], y ∈ [−10, 0], z ∈ {0.5, 1.5, 2.5}; rigid rotation about z
+  // (counter-clockwise seen with x right, y up) at Ω = 0.01 /s plus v_z = 0.02·z.
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> jit(-0.08, 0.08);
+  std::vector<double> p0;
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j <= 10; ++j)
+      for (int i = -15; i <= 15; ++i) p0.insert(p0.end(), {i + jit(rng), -j + jit(rng), 0.5 + k});
+  const std::size_t n = p0.size() / 3;
+  const double omega = 0.01;
+  nscd::SimInfo info;
+  info.particle_count = n;
+  info.radius_mm.assign(n, 0.5);
+  info.box_length_mm = 32, info.box_height_mm = 12, info.box_thickness_mm = 3;
+  info.punch_width_mm = 10, info.punch_height_mm = 5, info.punch_thickness_mm = 3;
+  info.punch_speed_mm_s = 0.2, info.friction = 0.4, info.scenario_yaml = "box: {}\n";
+  {
+    auto w = nscd::SimWriter::create(path, info, nscd::SimParameters{});
+    const double force[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      nscd::SimFrame f;
+      f.step = k, f.time_s = k, f.punch_bottom_y_mm = -0.2 * k;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double x = p0[3 * i], y = p0[3 * i + 1], z = p0[3 * i + 2];
+        f.position_mm.insert(f.position_mm.end(), {x, y, z});
+        f.velocity_mm_s.insert(f.velocity_mm_s.end(), {-omega * y, omega * x, 0.02 * z});
+      }
+      nscd::RestartState rs;
+      rs.position = f.position_mm, rs.velocity = f.velocity_mm_s;
+      rs.angular_velocity.assign(3 * n, 0.0), rs.orientation.assign(4 * n, 0.0);
+      rs.punch_centre = {0, 0, 0}, rs.punch_velocity = {0, 0, 0};
+      w.write_frame(f, force, rs);
+    }
+  }
+  const auto r = test::run_cli("kinematics --quiet " + path.string() + " -o " + (dir / "fields.h5").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto f = read_fields_h5(dir / "fields.h5");
+  CHECK(f.has_3d);
+  CHECK(f.meta.position_unit == "mm");
+  CHECK_FALSE(f.meta.y_down);
+  REQUIRE(f.particles.rows() == 3 * 31 * 11);  // only the z = 1.5 layer lies in the 1.5 d mid-plane slab
+  std::size_t valid = 0;
+  for (std::size_t i = 0; i < f.particles.rows(); ++i)
+    if (!(f.particles.flags[i] & kGradientInvalidMask)) {
+      REQUIRE(f.particles.vorticity[i] == Approx(2 * omega).epsilon(1e-9));  // counter-clockwise: positive
+      ++valid;
+    }
+  CHECK(valid > 900);
+  REQUIRE(f.vz.z_mm.size() == 3);
+  CHECK(f.vz.mean_abs_vz_over_vp[0] == Approx(0.02 * 0.5 / 0.2));
+  CHECK(f.vz.mean_abs_vz_over_vp[2] == Approx(0.02 * 2.5 / 0.2));
+  CHECK(f.surface_layer.particle.size() == 3 * 31 * 2);  // y = 0 and y = −1 rows
+  CHECK(f.column.particle.size() >= 11);  // |x| < 1 d in the slab: at least the x = 0 column of 11
+  for (std::size_t k = 0; k < f.column.particle.size(); ++k) {
+    CHECK(std::abs(f.column.first_position_mm[3 * k]) < 1.0);
+    CHECK(f.column.first_position_mm[3 * k + 2] == Approx(1.5).margin(0.1));
+  }
+  REQUIRE(!f.plane.particle.empty());
+  const double phi = std::atan(4.0 / 3.0);
+  for (std::size_t k = 0; k < f.plane.particle.size(); ++k) {
+    const auto i = static_cast<std::size_t>(f.plane.particle[k]);
+    CHECK(f.plane.v_parallel_mm_s[k] == Approx(-omega * p0[3 * i + 1] * std::cos(phi) + omega * p0[3 * i] * std::sin(phi)));
+  }
+}
