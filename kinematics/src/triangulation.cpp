@@ -4,6 +4,9 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 
 #include "mesh.hpp"
 
@@ -24,18 +27,30 @@ Mesh triangulate(std::span<const double> x, std::span<const double> y, std::span
   points.reserve(n);
   for (std::size_t i = 0; i < n; ++i)
     if (use[i]) points.emplace_back(Kernel::Point_2(x[i], y[i]), static_cast<int>(i));
+  // Insert along a Hilbert curve (the middle policy sorts faster than the median one CGAL's range insert uses),
+  // each point located from the previous one's face, so that point location costs O(1).
+  using SortTraits = CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::First_of_pair_property_map<std::pair<Kernel::Point_2, int>>>;
+  CGAL::spatial_sort(points.begin(), points.end(), SortTraits(), CGAL::Hilbert_sort_middle_policy());
   Delaunay dt;
-  dt.insert(points.begin(), points.end());  // spatially sorted range insertion
-  mesh.dimension = dt.dimension();
-
-  // Coincident points: CGAL keeps one vertex (one info) per position; find the others' twins.
-  if (dt.number_of_vertices() != points.size()) {
-    std::vector<std::uint8_t> present(n, 0);
-    for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
-      present[static_cast<std::size_t>(v->info())] = 1;
-    for (const auto& [p, i] : points)
-      if (!present[static_cast<std::size_t>(i)]) mesh.duplicate_of[static_cast<std::size_t>(i)] = dt.nearest_vertex(p)->info();
+  Delaunay::Face_handle hint;
+  for (const auto& [p, i] : points) {
+    const std::size_t before = dt.number_of_vertices();
+    const auto v = dt.insert(p, hint);
+    if (dt.number_of_vertices() == before) {
+      // Coincident with an earlier-inserted point. Keep the row that comes first in the input (insertion
+      // order is the Hilbert order, not the input's) and record the other as its duplicate.
+      if (i < v->info()) {
+        mesh.duplicate_of[static_cast<std::size_t>(v->info())] = i;
+        v->info() = i;
+      } else {
+        mesh.duplicate_of[static_cast<std::size_t>(i)] = v->info();
+      }
+    } else {
+      v->info() = i;
+    }
+    hint = v->face();
   }
+  mesh.dimension = dt.dimension();
   if (dt.dimension() < 2) return mesh;
 
   int next = 0;

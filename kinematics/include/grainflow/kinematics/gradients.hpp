@@ -15,7 +15,7 @@ namespace grainflow::kinematics {
 /// gradients and rates; values are never invented.
 enum PointFlag : std::uint32_t {
   kFlagBadInput = 1u << 0,        ///< position or velocity not finite (e.g. NaN velocity at a track end)
-  kFlagDuplicate = 1u << 1,       ///< same position as another particle of the frame (second and later ones)
+  kFlagDuplicate = 1u << 1,       ///< same position as an earlier row of the frame (the first row is used)
   kFlagNoSupport = 1u << 2,       ///< no material triangle left around the particle after filtering
   kFlagDegenerateFrame = 1u << 3, ///< the frame has < 3 usable particles or they are all collinear
   kFlagBoundary = 1u << 4,        ///< on the material's boundary: gradient from the boundary fit (still valid)
