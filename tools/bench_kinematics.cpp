@@ -91,5 +91,5 @@ void BM_Strain3D(benchmark::State& state) {
 BENCHMARK(BM_TriangulationOnly)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GradientsRatesDelaunay)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GradientsRatesLeastSquares)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Strain3D)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Strain3D)->Arg(1)->Unit(benchmark::kMillisecond);  // one thread: per-core CPU time
 BENCHMARK_MAIN();
