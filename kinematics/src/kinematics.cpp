@@ -124,7 +124,7 @@ void fill_kinematics(FieldsTable& t, double diameter, double rate_scale, bool y_
     const auto s = compute_strain(2, ref, cur, params.strain, diameter, 1);
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t r = f.begin + i;
-      t.flags[r] |= s[i].flags & ~static_cast<std::uint32_t>(kFlagBadInput);
+      t.flags[r] |= s[i].flags;
       t.eta[r] = s[i].eta, t.d2min[r] = s[i].d2min;
     }
   });

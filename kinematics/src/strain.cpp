@@ -40,7 +40,7 @@ void strain_range(std::span<const double> ref, std::span<const double> cur, cons
   };
   for (std::size_t i = begin; i < end; ++i) {
     if (!finite_at(cur, i)) {
-      out[i] = invalid(kFlagBadInput);
+      out[i] = invalid(kFlagBadInput | kFlagStrainNoReference);
       continue;
     }
     if (!finite_at(ref, i)) {

@@ -27,9 +27,10 @@ enum PointFlag : std::uint32_t {
 /// Bits that make the gradient (and rate) values of a row invalid.
 inline constexpr std::uint32_t kGradientInvalidMask =
     kFlagBadInput | kFlagDuplicate | kFlagNoSupport | kFlagDegenerateFrame | kFlagSingularFit;
-/// Bits that make the accumulated-strain values of a row invalid.
+/// Bits that make the accumulated-strain values of a row invalid (the strain needs positions only, so a NaN
+/// velocity does not invalidate it; a non-finite position sets kFlagStrainNoReference too).
 inline constexpr std::uint32_t kStrainInvalidMask =
-    kFlagBadInput | kFlagStrainNoReference | kFlagStrainFewNeighbours | kFlagStrainSingular;
+    kFlagStrainNoReference | kFlagStrainFewNeighbours | kFlagStrainSingular;
 
 /// YAML block `gradients`.
 struct GradientParams {
