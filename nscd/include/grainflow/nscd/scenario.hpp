@@ -63,14 +63,15 @@ struct TimeParams {
 };
 
 /// Block `solver`: the Signorini–Coulomb contact solver.
-struct SolverParams {
+struct SolverSpec {
   double tolerance = 1e-4;   ///< relative change of the impulses at convergence
   int max_iterations = 1000; ///< Gauss–Seidel sweep cap per step
 };
 
 /// Block `packing`: how the initial bed is made (see packing.hpp).
 struct PackingSpec {
-  double target_fraction = 0.61;  ///< solid fraction of the geometric packing before settling (≤ 0.63)
+  double target_fraction = 0.60;  ///< solid fraction of the whole bed region before settling (≤ 0.63); the walls
+                                  ///< keep their first layer loose, so the bulk is denser (thin slices: ~0.53)
   int max_sweeps = 4000;          ///< cap on overlap-removal sweeps
 };
 
@@ -125,7 +126,7 @@ struct Scenario {
   GravityParams gravity;
   UnitsParams units;
   TimeParams time;
-  SolverParams solver;
+  SolverSpec solver;
   PackingSpec packing;
   OutputParams output;
   CameraSpec camera;
