@@ -80,9 +80,10 @@ Packing make_packing(const PackingParams& p, const RunOptions& run) {
     for (;;) {
       check_interrupted();
       if (sweeps >= p.max_sweeps)
-        throw InputError("packing: overlaps still " + std::to_string(max_overlap / d) + " d after " +
-                         std::to_string(sweeps) + " sweeps (tolerance " + std::to_string(p.overlap_tolerance) +
-                         " d); lower packing.target_fraction or raise packing.max_sweeps");
+        throw InputError("packing: the spheres jam at " + std::to_string(scale) + " of their diameter: overlaps " +
+                         "still " + std::to_string(max_overlap / d) + " d after " + std::to_string(sweeps) +
+                         " sweeps (" + std::to_string(p.count) + " spheres at a solid fraction of " +
+                         std::to_string(fraction) + "); lower packing.target_fraction or raise packing.max_sweeps");
       // Pairs closer than 0.1 d; a few Gauss–Seidel passes over them, then a fresh pair list.
       const auto pairs = pairs_within(out.position, rs, 0.1 * d, threads);
       max_overlap = 0;

@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include <catch2/catch.hpp>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
 
 #include "grainflow/core/errors.hpp"
@@ -182,4 +185,48 @@ TEST_CASE("grainflow simulate reports bad input with exit code 2", "[simulate][c
   CHECK_THAT(r.output, Contains("missing.h5"));
   r = test::run_cli("simulate '" + good.string() + "' -o /nonexistent/dir/sim.h5 --quiet");
   CHECK(r.exit_code == 2);
+}
+
+TEST_CASE("SIGINT stops grainflow simulate with its complete frames on disk; --restart finishes the run",
+          "[simulate][cli]") {
+  const fs::path dir = temp_dir();
+  std::string slow = kMicro;
+  slow.replace(slow.find("travel_mm: 0.5"), 14, "travel_mm: 2.0");  // ~2,200 steps
+  const fs::path yaml = dir / "slow.yaml", out = dir / "signal.h5";
+  std::ofstream(yaml) << slow;
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    execl(GRAINFLOW_CLI, GRAINFLOW_CLI, "simulate", yaml.c_str(), "-o", out.c_str(), "--quiet", "--threads", "1",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait for the file (first frame at the start of indentation), then a little longer, then interrupt.
+  for (int i = 0; i < 600 && !fs::exists(out); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  const int code = WEXITSTATUS(status);
+  std::size_t kept = 0;
+  {
+    SimReader reader(out);
+    kept = reader.frame_count();
+    for (std::size_t k = 0; k < kept; ++k) CHECK(reader.frame(k).position_mm.size() == 450);
+  }
+  if (code == 0) {
+    WARN("the run finished before SIGINT arrived; only the restart of a complete file is checked");
+  } else {
+    CHECK(code == 130);
+    CHECK(kept >= 1);
+  }
+  const auto r = test::run_cli("simulate '" + yaml.string() + "' -o '" + out.string() + "' --restart --quiet");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  SimReader done(out);
+  CHECK(done.frame_count() >= kept);
+  const Scenario s = scenario_from_string(slow, "slow.yaml");
+  const long long last_step = s.settle_steps() + s.indentation_steps();
+  CHECK(done.frame(done.frame_count() - 1).step == last_step);
 }
