@@ -159,109 +159,98 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
     impulse_sum += norm(P);
   };
 
-  // Sweep order: problem order, or colour-major (contacts of one colour share no sphere, so a colour's
-  // contacts may be relaxed in any order or concurrently with the same result).
-  std::vector<std::uint32_t> order(m);
-  std::vector<std::size_t> colour_start{0};
-  bool overflow = false;  // the last colour is the overflow bucket: one chunk, relaxed by one thread
-  if (params.coloured && m > 0) {
-    constexpr int serial_colour = 63;  // overflow bucket, relaxed by one thread
-    std::vector<std::uint64_t> used(problem.body_count(), 0);
-    std::vector<std::uint8_t> colour(m);
-    std::vector<std::size_t> count(64, 0);
-    for (std::size_t i = 0; i < m; ++i) {
-      const auto b = static_cast<std::size_t>(contacts[i].b);
-      std::uint64_t mask = used[b];
-      if (contacts[i].a >= 0) mask |= used[static_cast<std::size_t>(contacts[i].a)];
-      int k = std::countr_one(mask);
-      if (k >= serial_colour) k = serial_colour;
-      colour[i] = static_cast<std::uint8_t>(k);
-      ++count[static_cast<std::size_t>(k)];
-      if (k < serial_colour) {
-        used[b] |= std::uint64_t{1} << k;
-        if (contacts[i].a >= 0) used[static_cast<std::size_t>(contacts[i].a)] |= std::uint64_t{1} << k;
-      }
-    }
-    std::vector<std::size_t> fill(64, 0);
-    std::size_t total = 0;
-    for (int k = 0; k < 64; ++k) {
-      if (count[static_cast<std::size_t>(k)] == 0) continue;
-      fill[static_cast<std::size_t>(k)] = total;
-      total += count[static_cast<std::size_t>(k)];
-      colour_start.push_back(total);
-    }
-    for (std::size_t i = 0; i < m; ++i) order[fill[colour[i]]++] = static_cast<std::uint32_t>(i);
-    overflow = count[serial_colour] > 0;
+  // Sweep order and groups. Plain: one group, the problem's sweep order. Partitioned: the contacts inside
+  // each spatial domain form one group per domain (groups share no sphere, so they may be relaxed
+  // concurrently, each in its own fixed order, with the same result as one after the other), followed by the
+  // interface group of contacts joining two domains, relaxed by one thread after a barrier.
+  std::vector<std::uint32_t> base(m);
+  if (problem.sweep_order.size() == m) {
+    base = problem.sweep_order;
   } else {
-    for (std::size_t i = 0; i < m; ++i) order[i] = static_cast<std::uint32_t>(i);
-    colour_start.push_back(m);
+    for (std::size_t i = 0; i < m; ++i) base[i] = static_cast<std::uint32_t>(i);
   }
-  const std::size_t colours = colour_start.size() - 1;
-
-  // Fixed chunks: partial sums per chunk are added in chunk order, so the residual does not depend on which
-  // thread relaxed which chunk.
-  std::vector<std::size_t> chunk_size(colours, 256);
-  if (overflow) chunk_size.back() = colour_start[colours] - colour_start[colours - 1];
-  std::vector<std::size_t> chunk_start;  // per colour, index of its first chunk
-  std::size_t chunks = 0;
-  for (std::size_t k = 0; k < colours; ++k) {
-    chunk_start.push_back(chunks);
-    chunks += (colour_start[k + 1] - colour_start[k] + chunk_size[k] - 1) / chunk_size[k];
+  const bool partitioned =
+      params.partitioned && m > 0 && problem.body_domain.size() == problem.body_count() && problem.body_count() > 0;
+  std::size_t domains = 0;  // internal groups; the interface group comes after them
+  std::vector<std::uint32_t> order(m);
+  std::vector<std::size_t> group_start;
+  if (partitioned) {
+    for (const auto dom : problem.body_domain) domains = std::max<std::size_t>(domains, dom + 1u);
+    std::vector<std::uint32_t> group(m);
+    std::vector<std::size_t> count(domains + 1, 0);
+    for (const std::uint32_t i : base) {
+      const Packed& c = contacts[i];
+      const std::size_t db = problem.body_domain[static_cast<std::size_t>(c.b)];
+      const bool internal = c.a < 0 || problem.body_domain[static_cast<std::size_t>(c.a)] == db;
+      group[i] = static_cast<std::uint32_t>(internal ? db : domains);
+      ++count[group[i]];
+    }
+    group_start.assign(domains + 2, 0);
+    for (std::size_t g = 0; g <= domains; ++g) group_start[g + 1] = group_start[g] + count[g];
+    std::vector<std::size_t> fill(group_start.begin(), group_start.end() - 1);
+    for (const std::uint32_t i : base) order[fill[group[i]]++] = i;
+  } else {
+    order = base;
+    group_start = {0, m};
   }
-  chunk_start.push_back(chunks);
-  std::vector<double> chunk_delta(chunks, 0), chunk_impulse(chunks, 0);
+  const std::size_t groups = domains + 1;
+  std::vector<double> group_delta(groups, 0), group_impulse(groups, 0);
 
-  const int threads = params.coloured ? std::max(1, params.threads) : 1;
-  std::vector<std::atomic<std::size_t>> next(colours + 1);
-  for (auto& x : next) x.store(0);
+  const int threads = partitioned ? std::max(1, params.threads) : 1;
+  std::atomic<std::size_t> next{0};
   int sweep = 0;
-  std::size_t phase = 0;
+  bool interface_phase = false;
   bool done = m == 0;
   double residual = 0;
 
+  // Runs once per barrier phase: after the domains' phase it opens the interface phase; after that it closes
+  // the sweep (residual from the per-group sums, added in group order: independent of the thread count).
   auto on_phase_end = [&]() noexcept {
-    if (++phase % colours != 0) return;
+    next.store(0, std::memory_order_relaxed);
+    if (!interface_phase) {
+      interface_phase = true;
+      return;
+    }
+    interface_phase = false;
     ++sweep;
     double delta = 0, total = 0;
-    for (std::size_t c = 0; c < chunks; ++c) {
-      delta += chunk_delta[c];
-      total += chunk_impulse[c];
+    for (std::size_t g = 0; g < groups; ++g) {
+      delta += group_delta[g];
+      total += group_impulse[g];
     }
     residual = total > 0 ? delta / total : (delta > 0 ? 1.0 : 0.0);
     done = residual <= params.tolerance || sweep >= params.max_iterations;
-    for (auto& x : next) x.store(0, std::memory_order_relaxed);
   };
   std::barrier sync(threads, on_phase_end);
 
-  auto worker = [&]() {
+  auto relax_group = [&](std::size_t g, bool backward) {
+    double delta = 0, total = 0;
+    const std::size_t begin = group_start[g], end = group_start[g + 1];
+    if (backward)
+      for (std::size_t s = end; s-- > begin;) relax(contacts[order[s]], delta, total);
+    else
+      for (std::size_t s = begin; s < end; ++s) relax(contacts[order[s]], delta, total);
+    group_delta[g] = delta;
+    group_impulse[g] = total;
+  };
+  auto worker = [&](bool first) {
     while (!done) {
-      // Symmetric Gauss–Seidel: odd sweeps run backwards, which spreads load both ways along force chains.
+      // Symmetric Gauss–Seidel: odd sweeps run backwards.
       const bool backward = params.symmetric && sweep % 2 == 1;
-      for (std::size_t kk = 0; kk < colours; ++kk) {
-        const std::size_t k = backward ? colours - 1 - kk : kk;
-        const std::size_t n_chunks = chunk_start[k + 1] - chunk_start[k];
-        for (;;) {
-          const std::size_t grabbed = next[k].fetch_add(1, std::memory_order_relaxed);
-          if (grabbed >= n_chunks) break;
-          const std::size_t c = backward ? n_chunks - 1 - grabbed : grabbed;
-          const std::size_t begin = colour_start[k] + c * chunk_size[k];
-          const std::size_t end = std::min(colour_start[k + 1], begin + chunk_size[k]);
-          double delta = 0, total = 0;
-          if (backward)
-            for (std::size_t s = end; s-- > begin;) relax(contacts[order[s]], delta, total);
-          else
-            for (std::size_t s = begin; s < end; ++s) relax(contacts[order[s]], delta, total);
-          chunk_delta[chunk_start[k] + c] = delta;
-          chunk_impulse[chunk_start[k] + c] = total;
-        }
-        sync.arrive_and_wait();
+      for (;;) {
+        const std::size_t g = next.fetch_add(1, std::memory_order_relaxed);
+        if (g >= domains) break;
+        relax_group(g, backward);
       }
+      sync.arrive_and_wait();
+      if (first) relax_group(domains, backward);
+      sync.arrive_and_wait();
     }
   };
   if (!done) {
     std::vector<std::jthread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
+    for (int t = 1; t < threads; ++t) pool.emplace_back(worker, false);
+    worker(true);
   }
 
   for (const auto& c : contacts) {

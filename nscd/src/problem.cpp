@@ -18,6 +18,7 @@ void ContactProblem::resize_contacts(std::size_t n) {
   gap.resize(n);
   bias.resize(n);
   impulse.resize(n);
+  sweep_order.clear();
 }
 
 Vec3 local_velocity(const ContactProblem& p, std::size_t i) {

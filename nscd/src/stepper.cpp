@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include "broadphase.hpp"
@@ -37,6 +38,32 @@ void check_state(const World& world) {
       throw InputError("NSCD step: sphere " + std::to_string(i) +
                        " has a non-finite position or velocity (the time step blew up; lower dt)");
   }
+}
+
+/// Slabs of equal sphere count along the longest axis of the spheres' bounding box (by rank, so the split
+/// does not depend on thread counts).
+void assign_domains(const World& world, int count, std::vector<std::uint16_t>& domain) {
+  const std::size_t n = world.size();
+  Vec3 lo = world.position[0], hi = lo;
+  for (const Vec3& p : world.position) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  const Vec3 ext = hi - lo;
+  const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+  auto coord = [&](std::uint32_t i) {
+    const Vec3& p = world.position[i];
+    return axis == 0 ? p.x : (axis == 1 ? p.y : p.z);
+  };
+  std::vector<std::uint32_t> idx(n);
+  for (std::size_t i = 0; i < n; ++i) idx[i] = static_cast<std::uint32_t>(i);
+  std::sort(idx.begin(), idx.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const double ca = coord(a), cb = coord(b);
+    return ca < cb || (ca == cb && a < b);
+  });
+  const auto d = static_cast<std::size_t>(std::max(1, count));
+  domain.resize(n);
+  for (std::size_t r = 0; r < n; ++r) domain[idx[r]] = static_cast<std::uint16_t>(r * d / n);
 }
 
 }  // namespace
@@ -72,6 +99,8 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
   if (!(params.tolerance > 0)) throw InputError("NSCD step: tolerance must be > 0");
   if (params.max_iterations < 1) throw InputError("NSCD step: max_iterations must be >= 1");
   if (!(params.gap_closure >= 0)) throw InputError("NSCD step: gap_closure must be >= 0");
+  if (params.solver_domains < 1 || params.solver_domains > 1024)
+    throw InputError("NSCD step: solver_domains must be in 1..1024, got " + std::to_string(params.solver_domains));
   Impl& s = *impl_;
   if (!s.solver || s.solver_name != params.solver) {
     s.solver = make_solver(params.solver);
@@ -178,6 +207,20 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
       }
     }
   });
+  P.sweep_order.clear();
+  if (params.top_down_order && m > 0) {
+    // Highest contacts first: the weight travels down the force chains within one sweep.
+    const double g = norm(world.gravity);
+    const Vec3 up = g > 0 ? world.gravity * (-1.0 / g) : Vec3{0, 1, 0};
+    std::vector<std::pair<double, std::uint32_t>> height(m);
+    for (std::size_t i = 0; i < m; ++i)
+      height[i] = {-dot(world.position[static_cast<std::size_t>(s.all[i].b)], up), static_cast<std::uint32_t>(i)};
+    std::sort(height.begin(), height.end());
+    P.sweep_order.resize(m);
+    for (std::size_t i = 0; i < m; ++i) P.sweep_order[i] = height[i].second;
+  }
+  P.body_domain.clear();
+  if (params.parallel_solver && n > 0) assign_domains(world, params.solver_domains, P.body_domain);
   stats.assemble_s = seconds_since(t0);
 
   // Eq. 2.2: Signorini + Coulomb at velocity level at t + h/2.
@@ -186,7 +229,7 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
   sp.tolerance = params.tolerance;
   sp.max_iterations = params.max_iterations;
   sp.threads = threads;
-  sp.coloured = params.coloured_solver;
+  sp.partitioned = params.parallel_solver;
   sp.symmetric = params.symmetric_sweeps;
   const SolverResult result = s.solver->solve(P, sp);
   stats.solve_s = seconds_since(t0);

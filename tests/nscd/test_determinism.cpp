@@ -29,7 +29,7 @@ struct RunResult {
   std::size_t contacts;
 };
 
-RunResult run_bed(int threads, bool coloured, int steps) {
+RunResult run_bed(int threads, bool partitioned, int steps) {
   testing::BedSpec spec;
   spec.count = 4800;  // above the parallel grain, so both detection and the solver split work
   spec.box_x = 20;
@@ -39,7 +39,7 @@ RunResult run_bed(int threads, bool coloured, int steps) {
   Stepper stepper;
   StepParams params;
   params.dt = 5e-3;
-  params.coloured_solver = coloured;
+  params.parallel_solver = partitioned;
   RunResult r{0xcbf29ce484222325ull, 0, 0};
   for (int k = 0; k < steps; ++k) {
     const StepStats st = stepper.step(w, params, {true, threads});
@@ -57,10 +57,10 @@ RunResult run_bed(int threads, bool coloured, int steps) {
 }  // namespace
 
 TEST_CASE("The state after N steps is identical for 1 and 2 threads", "[determinism]") {
-  const bool coloured = GENERATE(false, true);
-  INFO("coloured solver: " << coloured);
-  const RunResult one = run_bed(1, coloured, 120);
-  const RunResult two = run_bed(2, coloured, 120);
+  const bool partitioned = GENERATE(false, true);
+  INFO("partitioned solver: " << partitioned);
+  const RunResult one = run_bed(1, partitioned, 120);
+  const RunResult two = run_bed(2, partitioned, 120);
   REQUIRE(one.contacts > 3000);     // the bed is in contact, the solver has work to do
   REQUIRE(one.iterations > 40);
   CHECK(one.hash == two.hash);

@@ -35,6 +35,8 @@ struct ContactProblem {
   std::vector<Vec3> angular_velocity;  ///< likewise, world frame
   std::vector<double> inv_mass;        ///< 1/m
   std::vector<double> inv_inertia;     ///< 1/I (spheres: scalar)
+  /// Spatial domain of each sphere (0..D−1) for a partitioned solve; empty: one domain.
+  std::vector<std::uint16_t> body_domain;
 
   // ---- constraints: one per contact, sorted by (kind, body_a, body_b) ----
   std::vector<ContactKind> kind;
@@ -49,6 +51,10 @@ struct ContactProblem {
   std::vector<double> gap;            ///< signed gap at the mid-point (negative = overlap)
   std::vector<double> bias;           ///< velocity added to U_n, see above
   std::vector<Vec3> impulse;          ///< local (r_n, r_t1, r_t2); on entry the warm start, on exit the solution
+
+  /// Order in which a sequential solver visits the contacts (a permutation of 0..n−1; empty: problem order).
+  /// A partitioned solve keeps this order within each group.
+  std::vector<std::uint32_t> sweep_order;
 
   std::size_t contact_count() const { return kind.size(); }
   std::size_t body_count() const { return velocity.size(); }

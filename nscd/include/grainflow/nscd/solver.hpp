@@ -11,10 +11,10 @@ namespace grainflow::nscd {
 struct SolverParams {
   double tolerance = 1e-4;    ///< stop when Σ|ΔR_i| ≤ tolerance · Σ|R_i| over one sweep (relative impulse change)
   int max_iterations = 1000;  ///< sweep cap; a run hitting it is reported (SolverResult::converged = false)
-  int threads = 1;            ///< worker threads (solvers that cannot use them ignore it)
-  /// Sweep the contacts in colour order (contacts of one colour share no sphere) so that several threads can
-  /// sweep one colour at once. The result does not depend on `threads`, only on this flag.
-  bool coloured = false;
+  int threads = 1;            ///< worker threads (used when `partitioned`)
+  /// Relax the contacts inside each spatial domain (ContactProblem::body_domain) concurrently, then the
+  /// contacts between domains on one thread. The result depends on the domains, never on `threads`.
+  bool partitioned = false;
   /// Alternate forward and backward sweeps (symmetric Gauss–Seidel).
   bool symmetric = false;
 };

@@ -29,9 +29,14 @@ struct StepParams {
   double gap_closure = 1.0;
   bool warm_start = true;     ///< start the solver from the previous step's impulses of persistent contacts
   std::string solver = "nsgs";  ///< see make_solver()
-  /// Colour the contacts so that the solver sweeps with several threads; results are identical for any
-  /// thread count once this is set (but differ from the uncoloured sweep order).
-  bool coloured_solver = false;
+  /// Solve with several threads: the spheres are cut into `solver_domains` slabs of equal count along the
+  /// bed's longest axis; contacts inside a slab are swept concurrently, those between slabs by one thread.
+  /// Results are identical for any thread count (but differ from the unpartitioned sweep order).
+  bool parallel_solver = false;
+  int solver_domains = 4;
+  /// Sweep the contacts from the top of the bed down (along gravity), so that the weight travels down the
+  /// force chains within a sweep; false: in key order (kind, a, b).
+  bool top_down_order = false;
   bool symmetric_sweeps = false; ///< alternate forward and backward solver sweeps (SolverParams::symmetric)
 };
 
@@ -67,7 +72,7 @@ class Stepper {
   Stepper& operator=(Stepper&&) noexcept;
 
   /// One step of `params.dt`. Threads from `run.threads` serve detection and assembly (and the solver if
-  /// `params.coloured_solver`). Throws InputError for dt ≤ 0 or a NaN state (naming the sphere).
+  /// `params.parallel_solver`). Throws InputError for dt ≤ 0 or a NaN state (naming the sphere).
   StepStats step(World& world, const StepParams& params, const RunOptions& run = {});
 
   /// The contact problem of the last step, with its solution (for wall and punch forces).
