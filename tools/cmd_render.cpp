@@ -1,14 +1,33 @@
 // SPDX-License-Identifier: MIT
+#include <cstdio>
+
 #include "cli_common.hpp"
+#include "grainflow/compare/render.hpp"
 #include "grainflow/core/errors.hpp"
 
 namespace grainflow::cli {
 
 void register_render(CLI::App& app) {
-  auto* cmd = app.add_subcommand("render", "(being built) render");
+  auto* cmd = app.add_subcommand(
+      "render",
+      "Render the frames a camera would record of a simulation (sim.h5) into a run directory: frames/, run.yaml "
+      "(where the punch is, for `compare`) and track.yaml (a matching tracking config). Config block `render` "
+      "(view, pixel_size_mm, field_of_view_mm, center_mm, fps, punch_frame, format, look: {...}); see "
+      "docs/compare.md.");
   auto options = std::make_shared<CommonOptions>();
-  add_common_options(*cmd, *options, false, "output path");
-  cmd->callback([] { throw std::runtime_error("'grainflow render' is not implemented yet"); });
+  auto sim = std::make_shared<std::string>();
+  cmd->add_option("SIM", *sim, "sim.h5 written by `grainflow simulate`")->required();
+  add_common_options(*cmd, *options, true, "run directory to write (replaced atomically)");
+  cmd->callback([options, sim] {
+    ConfigDocument doc = options->load_config();
+    doc.allow_blocks({"render"});
+    const compare::RenderParams params = compare::read_render_params(doc);
+    const compare::RenderSummary s = compare::render_frames(*sim, params, options->output_path, options->run_options());
+    std::printf("rendered %zu frames at %.4g fps, %.1f visible spheres per frame, into %s\n"
+                "next: grainflow track %s/frames -c %s/track.yaml -o %s/tracks.h5\n",
+                s.frames, s.fps, s.mean_visible_spheres, options->output_path.c_str(), options->output_path.c_str(),
+                options->output_path.c_str(), options->output_path.c_str());
+  });
 }
 
 }  // namespace grainflow::cli

@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: MIT
+#include "grainflow/compare/render.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "grainflow/core/atomic_file.hpp"
+#include "grainflow/core/errors.hpp"
+#include "grainflow/nscd/camera.hpp"
+#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/tracking/image_io.hpp"
+
+namespace grainflow::compare {
+namespace fs = std::filesystem;
+
+RenderParams read_render_params(const ConfigDocument& doc) {
+  RenderParams p;
+  ConfigBlock b = doc.block("render");
+  b.get_choice("view", p.view, {"front", "midplane"})
+      .get("slab_thickness_mm", p.slab_thickness_mm)
+      .get("pixel_size_mm", p.pixel_size_mm)
+      .get("field_of_view_mm", p.field_of_view_mm)
+      .get("center_mm", p.center_mm)
+      .get("fps", p.fps)
+      .get("punch_frame", p.punch_frame)
+      .get_choice("format", p.format, {"png", "tiff"})
+      .get("seed", p.seed);
+  if (!(p.pixel_size_mm > 0.0)) b.fail("pixel_size_mm", "must be > 0 (paper: 0.06)");
+  if (p.field_of_view_mm.size() != 2 || !(p.field_of_view_mm[0] > 0.0) || !(p.field_of_view_mm[1] > 0.0))
+    b.fail("field_of_view_mm", "must be [width, height] in mm, both > 0 (paper: [120, 50])");
+  if (p.center_mm.size() != 2) b.fail("center_mm", "must be [x, y] in mm");
+  if (p.fps < 0.0) b.fail("fps", "must be ≥ 0 (0 = the rate of sim.h5's frames)");
+  if (!(p.slab_thickness_mm > 0.0)) b.fail("slab_thickness_mm", "must be > 0");
+  {
+    ConfigBlock l = b.sub("look");
+    std::vector<double> light = {p.look.light_dir_x, p.look.light_dir_y};
+    l.get("light", light)
+        .get("highlight", p.look.highlight_strength)
+        .get("highlight_sigma", p.look.highlight_sigma)
+        .get("ball", p.look.base_grey)
+        .get("rim_darkening", p.look.rim_darkening)
+        .get("background", p.look.background_grey)
+        .get("vignetting", p.look.vignetting)
+        .get("noise", p.sensor.noise_sigma)
+        .get("bit_depth", p.sensor.bit_depth)
+        .get("blur_px", p.sensor.blur_sigma_px);
+    if (light.size() != 2) l.fail("light", "must be [x, y], the light direction's image-plane part (0, 0 = on axis)");
+    p.look.light_dir_x = light[0];
+    p.look.light_dir_y = light[1];
+    if (p.sensor.bit_depth != 8 && p.sensor.bit_depth != 16) l.fail("bit_depth", "must be 8 or 16");
+    if (p.sensor.noise_sigma < 0.0) l.fail("noise", "must be ≥ 0 (fraction of full scale, e.g. 0.015)");
+    if (p.look.vignetting < 0.0 || p.look.vignetting >= 1.0) l.fail("vignetting", "must be in [0, 1)");
+    l.finish();
+  }
+  b.finish();
+  return p;
+}
+
+int tracking_diameter_px(double ball_diameter_px) {
+  // A little under the ball's diameter (as tracking's default 15 px for 16.7 px balls), odd.
+  int d = int(std::lround(0.9 * ball_diameter_px));
+  if (d % 2 == 0) ++d;
+  return std::max(3, d);
+}
+
+namespace {
+
+// Linear interpolation between two frames at weight w ∈ [0, 1].
+nscd::SimFrame blend(const nscd::SimFrame& a, const nscd::SimFrame& b, double w) {
+  nscd::SimFrame f = a;
+  f.time_s = (1 - w) * a.time_s + w * b.time_s;
+  f.punch_bottom_y_mm = (1 - w) * a.punch_bottom_y_mm + w * b.punch_bottom_y_mm;
+  for (std::size_t i = 0; i < f.position_mm.size(); ++i) {
+    f.position_mm[i] = (1 - w) * a.position_mm[i] + w * b.position_mm[i];
+    f.velocity_mm_s[i] = (1 - w) * a.velocity_mm_s[i] + w * b.velocity_mm_s[i];
+  }
+  return f;
+}
+
+}  // namespace
+
+RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const fs::path& out_dir,
+                            const RunOptions& options) {
+  nscd::SimReader reader(sim_h5);
+  const nscd::SimInfo& info = reader.info();
+  const std::size_t n = reader.frame_count();
+  if (n < 2) throw InputError("'" + sim_h5.string() + "' has " + std::to_string(n) + " frame(s); rendering needs 2 or more");
+  // Indentation starts at the last frame where the punch still stands at the free surface.
+  std::size_t first = 0;
+  std::vector<double> times(n), punch_y(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const nscd::SimFrame f = reader.frame(k);
+    times[k] = f.time_s;
+    punch_y[k] = f.punch_bottom_y_mm;
+    if (f.punch_bottom_y_mm >= -1e-9) first = k;
+  }
+  if (first + 1 >= n)
+    throw InputError("'" + sim_h5.string() + "' has no frame after the punch started to move; simulate further");
+  // Output times: the file's own frames, or every 1/fps from the first indentation frame.
+  std::vector<double> out_times;
+  double fps = p.fps;
+  if (fps > 0.0) {
+    for (double t = times[first]; t <= times[n - 1] + 1e-12; t += 1.0 / fps) out_times.push_back(t);
+  } else {
+    const double dt = times[first + 1] - times[first];
+    if (!(dt > 0.0)) throw InputError("'" + sim_h5.string() + "' has frames out of time order");
+    for (std::size_t k = first + 1; k < n; ++k)
+      if (std::abs((times[k] - times[k - 1]) - dt) > 1e-6 * dt)
+        throw InputError("'" + sim_h5.string() + "' has unevenly spaced frames; set render.fps to resample them");
+    for (std::size_t k = first; k < n; ++k) out_times.push_back(times[k]);
+    fps = 1.0 / dt;
+  }
+
+  nscd::CameraModel cam;
+  cam.pixel_size_mm = p.pixel_size_mm;
+  cam.width_px = int(std::lround(p.field_of_view_mm[0] / p.pixel_size_mm));
+  cam.height_px = int(std::lround(p.field_of_view_mm[1] / p.pixel_size_mm));
+  cam.centre_x_mm = p.center_mm[0];
+  cam.centre_y_mm = p.center_mm[1];
+  cam.punch_frame = p.punch_frame;
+  double max_radius = 0.0;
+  for (double r : info.radius_mm) max_radius = std::max(max_radius, r);
+  if (p.view == "front") {
+    cam.view = nscd::CameraView::glass;
+    cam.glass_depth_mm = 2.0 * max_radius;  // centres within one diameter of the glass: the first layer
+  } else {
+    cam.view = nscd::CameraView::slab;
+    cam.slab_centre_mm = 0.5 * info.box_thickness_mm;
+    cam.slab_thickness_mm = p.slab_thickness_mm;
+  }
+
+  RenderSummary summary;
+  summary.fps = fps;
+  summary.origin_x_px = 0.5 * (cam.width_px - 1) - cam.centre_x_mm / cam.pixel_size_mm;
+  // camera.hpp: y_px = (H − 1)/2 − (y' − centre_y)/pixel; the face is y' = 0 (punch frame) or y_p (lab frame).
+  const double face_y0 = p.punch_frame ? 0.0 : punch_y[first];
+  summary.origin_y_px = 0.5 * (cam.height_px - 1) - (face_y0 - cam.centre_y_mm) / cam.pixel_size_mm;
+  summary.start_penetration_mm = -punch_y[first];
+
+  AtomicOutput out(out_dir);
+  fs::create_directories(out.temp_path() / "frames");
+  ProgressBar bar("render", out_times.size(), !options.quiet);
+  std::size_t k = first;
+  nscd::SimFrame a = reader.frame(k), b = reader.frame(std::min(k + 1, n - 1));
+  double visible = 0.0;
+  for (std::size_t i = 0; i < out_times.size(); ++i) {
+    check_interrupted();
+    const double t = out_times[i];
+    while (k + 1 < n - 1 && times[k + 1] < t - 1e-12) {
+      ++k;
+      a = std::move(b);
+      b = reader.frame(k + 1);
+    }
+    const double span = times[k + 1] - times[k];
+    const double w = span > 0.0 ? std::clamp((t - times[k]) / span, 0.0, 1.0) : 0.0;
+    const nscd::SimFrame f = w <= 0.0 ? a : w >= 1.0 ? b : blend(a, b, w);
+    const std::vector<nscd::VisibleSphere> spheres = nscd::project_visible(cam, f, info.radius_mm);
+    std::vector<tracking::Disc> discs;
+    discs.reserve(spheres.size());
+    for (const nscd::VisibleSphere& s : spheres) discs.push_back({s.x_px, s.y_px, s.radius_px});
+    visible += double(discs.size());
+    const tracking::Image img = tracking::render_balls(discs, cam.width_px, cam.height_px, p.look, p.sensor,
+                                                       std::uint64_t(p.seed) * 1000003ULL + i);
+    char name[40];
+    std::snprintf(name, sizeof name, "frame_%05zu.%s", i, p.format == "tiff" ? "tif" : "png");
+    tracking::write_image(img, out.temp_path() / "frames" / name, p.sensor.bit_depth);
+    bar.tick();
+  }
+  bar.finish();
+  summary.frames = out_times.size();
+  summary.mean_visible_spheres = visible / double(out_times.size());
+
+  const double ball_px = 2.0 * max_radius / p.pixel_size_mm;
+  {
+    std::ofstream run(out.temp_path() / "run.yaml");
+    run << "# Written by grainflow render from " << sim_h5.string() << " (see docs/compare.md).\n"
+        << "run:\n  label: \"simulation, mu = " << info.friction << "\"\n"
+        << "  origin_x_px: " << summary.origin_x_px << "\n  origin_y_px: " << summary.origin_y_px << "\n"
+        << "  start_penetration_mm: " << summary.start_penetration_mm << "\n"
+        << "  pixel_size_mm: " << p.pixel_size_mm << "\n  fps: " << fps << "\n"
+        << "  punch_speed_mm_s: " << info.punch_speed_mm_s << "\n  punch_width_mm: " << info.punch_width_mm << "\n"
+        << "  friction: " << info.friction << "\n";
+    std::ofstream track(out.temp_path() / "track.yaml");
+    track << "# Tracking config matching these frames: grainflow track frames -c track.yaml -o tracks.h5\n"
+          << "camera: { pixel_size_mm: " << p.pixel_size_mm << ", fps: " << fps << " }\n"
+          << "punch: { speed_mm_s: " << info.punch_speed_mm_s << ", width_mm: " << info.punch_width_mm
+          << ", align: none }\n"
+          << "tracking: { diameter_px: " << tracking_diameter_px(ball_px) << " }\n";
+    if (!run || !track) throw InputError("cannot write into '" + out_dir.string() + "'");
+  }
+  out.commit();
+  return summary;
+}
+
+}  // namespace grainflow::compare
