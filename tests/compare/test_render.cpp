@@ -2,11 +2,11 @@
 // Render: sim.h5 (written through nscd's writer from a prescribed analytic motion) → frames → tracking gives back
 // the projected positions and velocities.
 #include <catch2/catch.hpp>
-#include <unistd.h>
 
 #include <cmath>
 
 #include "../support/cli_run.hpp"
+#include "scratch.hpp"
 #include "grainflow/compare/render.hpp"
 #include "grainflow/compare/synthetic_flow.hpp"
 #include "grainflow/core/errors.hpp"
@@ -20,12 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("gf_render_" + std::to_string(getpid())) / name;
-  fs::remove_all(p);
-  fs::create_directories(p.parent_path());
-  return p;
-}
+using test::scratch;
 
 constexpr double kSpeed = 20.0;    // mm/s, as data_samples/scenarios/small_slice.yaml
 constexpr double kDt = 0.003;      // s between frames: 0.06 mm = 1 px of punch travel per frame at 60 µm/px

@@ -2,7 +2,6 @@
 // The comparison report: zero differences for identical inputs, the θ difference's sign, bad inputs, the page in a
 // headless browser, and the CLI.
 #include <catch2/catch.hpp>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -14,6 +13,7 @@
 #include "grainflow/compare/synthetic_flow.hpp"
 #include "grainflow/core/errors.hpp"
 #include "../support/cli_run.hpp"
+#include "scratch.hpp"
 
 using namespace grainflow;
 using namespace grainflow::compare;
@@ -21,12 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("gf_compare_" + std::to_string(getpid())) / name;
-  fs::remove_all(p);
-  fs::create_directories(p.parent_path());
-  return p;
-}
+using test::scratch;
 
 // A run directory of the analytic punch flow (frames when `frames`), cached per parameter set.
 fs::path analytic_run(const std::string& name, double wedge_deg, bool frames, double pixel_size_mm = 0.1,
