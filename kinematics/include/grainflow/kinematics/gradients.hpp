@@ -15,7 +15,7 @@ namespace grainflow::kinematics {
 /// gradients and rates; values are never invented.
 enum PointFlag : std::uint32_t {
   kFlagBadInput = 1u << 0,        ///< position or velocity not finite (e.g. NaN velocity at a track end)
-  kFlagDuplicate = 1u << 1,       ///< same position as another particle of the frame (second and later ones)
+  kFlagDuplicate = 1u << 1,       ///< same position as an earlier row of the frame (the first row is used)
   kFlagNoSupport = 1u << 2,       ///< no material triangle left around the particle after filtering
   kFlagDegenerateFrame = 1u << 3, ///< the frame has < 3 usable particles or they are all collinear
   kFlagBoundary = 1u << 4,        ///< on the material's boundary: gradient from the boundary fit (still valid)
@@ -27,9 +27,10 @@ enum PointFlag : std::uint32_t {
 /// Bits that make the gradient (and rate) values of a row invalid.
 inline constexpr std::uint32_t kGradientInvalidMask =
     kFlagBadInput | kFlagDuplicate | kFlagNoSupport | kFlagDegenerateFrame | kFlagSingularFit;
-/// Bits that make the accumulated-strain values of a row invalid.
+/// Bits that make the accumulated-strain values of a row invalid (the strain needs positions only, so a NaN
+/// velocity does not invalidate it; a non-finite position sets kFlagStrainNoReference too).
 inline constexpr std::uint32_t kStrainInvalidMask =
-    kFlagBadInput | kFlagStrainNoReference | kFlagStrainFewNeighbours | kFlagStrainSingular;
+    kFlagStrainNoReference | kFlagStrainFewNeighbours | kFlagStrainSingular;
 
 /// YAML block `gradients`.
 struct GradientParams {
