@@ -210,6 +210,11 @@ TEST_CASE("read_locate_params: rejects an even or too small diameter", "[trackin
   CHECK(ok.refine == Refinement::centroid);
   CHECK(ok.invert);
   CHECK(read("tracking: { diameter_px: 17 }").refine == Refinement::radial_symmetry);
+  const LocateParams tuned = read("tracking: { diameter_px: 17, refine_radius_px: 6.5, noise_size_px: 1.5 }");
+  CHECK(tuned.refine_radius_px == 6.5);
+  CHECK(tuned.noise_size_px == 1.5);
+  CHECK_THROWS_WITH(read("tracking: { diameter_px: 17, refine_radius_px: -1 }"), Contains("refine_radius_px"));
+  CHECK_THROWS_WITH(read("tracking: { diameter_px: 17, noise_size_px: 0 }"), Contains("noise_size_px"));
 }
 
 TEST_CASE("locate: robust to per-ball brightness scatter, vignetting and optical blur", "[tracking][locate][validation]") {
