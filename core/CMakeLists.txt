@@ -8,6 +8,7 @@ add_library(grainflow_core
   src/h5.cpp
   src/text.cpp
   src/velocity.cpp
+  src/memory.cpp
 )
 add_library(grainflow::core ALIAS grainflow_core)
 target_include_directories(grainflow_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

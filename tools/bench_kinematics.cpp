@@ -9,6 +9,7 @@
 
 #include "../kinematics/src/mesh.hpp"  // baseline: the triangulation step on its own
 #include "../tests/support/packing.hpp"
+#include "grainflow/core/memory.hpp"
 #include "grainflow/kinematics/gradients.hpp"
 #include "grainflow/kinematics/strain.hpp"
 
@@ -92,4 +93,11 @@ BENCHMARK(BM_TriangulationOnly)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GradientsRatesDelaunay)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GradientsRatesLeastSquares)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Strain3D)->Arg(1)->Unit(benchmark::kMillisecond);  // one thread: per-core CPU time
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  grainflow::retain_freed_memory();  // as `grainflow kinematics` does; see docs/BENCHMARKS.md for both settings
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
