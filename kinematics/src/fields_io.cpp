@@ -215,6 +215,12 @@ void write_fields_h5(const Fields& fields, const std::filesystem::path& path) {
       h5::write_vector(tp, "s_mm", fields.plane.s_mm);
       h5::write_vector(tp, "z_mm", fields.plane.z_mm);
       h5::write_vector(tp, "v_parallel_mm_s", fields.plane.v_parallel_mm_s);
+      H5::Group s3d = s3.createGroup("strain3d");
+      h5::write_vector(s3d, "particle", fields.strain3d.particle);
+      h5::write_vector(s3d, "eta", fields.strain3d.eta);
+      h5::write_vector(s3d, "d2min", fields.strain3d.d2min);
+      std::vector<int> fl(fields.strain3d.flags.begin(), fields.strain3d.flags.end());
+      h5::write_vector(s3d, "flags", fl);
     }
   } catch (const H5::Exception& e) {
     throw InputError("cannot write '" + path.string() + "': " + e.getDetailMsg());
@@ -269,6 +275,11 @@ Fields read_fields_h5(const std::filesystem::path& path) {
       H5::Group tp = file.openGroup("/slab3d/tilted_plane");
       f.plane = {h5::read_vector_int64(tp, "particle"), h5::read_vector_double(tp, "s_mm"),
                  h5::read_vector_double(tp, "z_mm"), h5::read_vector_double(tp, "v_parallel_mm_s")};
+      H5::Group s3d = file.openGroup("/slab3d/strain3d");
+      f.strain3d.particle = h5::read_vector_int64(s3d, "particle");
+      f.strain3d.eta = h5::read_vector_double(s3d, "eta");
+      f.strain3d.d2min = h5::read_vector_double(s3d, "d2min");
+      for (long long v : h5::read_vector_int64(s3d, "flags")) f.strain3d.flags.push_back(static_cast<std::uint32_t>(v));
     }
   } catch (const H5::Exception& e) {
     throw InputError("cannot read '" + path.string() + "': " + e.getDetailMsg());

@@ -247,6 +247,16 @@ Fields compute_fields_sim(const std::filesystem::path& sim_h5, const KinematicsP
   const double py = params.slab3d.plane_point_mm.size() == 2 ? params.slab3d.plane_point_mm[1] : 0.0;
   out.plane = tilted_plane(f1, px, py, params.slab3d.plane_angle_deg * M_PI / 180.0,
                            0.5 * params.slab3d.plane_width_d * d);
+  // 3D accumulated strain of every particle, last frame against the first.
+  StrainParams strain3d = params.strain;
+  strain3d.min_neighbours = std::max(strain3d.min_neighbours, 3);
+  const auto s3 = compute_strain(3, first.position_mm, last.position_mm, strain3d, d, resolve_threads(run));
+  for (std::size_t i = 0; i < s3.size(); ++i) {
+    out.strain3d.particle.push_back(static_cast<long long>(i));
+    out.strain3d.eta.push_back(s3[i].eta);
+    out.strain3d.d2min.push_back(s3[i].d2min);
+    out.strain3d.flags.push_back(s3[i].flags);
+  }
   return out;
 }
 

@@ -176,8 +176,9 @@ TEST_CASE("sim.h5: mid-plane slab, |v_z| profile, followed layers and the tilted
     for (int k = 0; k < 3; ++k) {
       nscd::SimFrame f;
       f.step = k, f.time_s = k, f.punch_bottom_y_mm = -0.2 * k;
+      const double c = std::cos(omega * k), sn = std::sin(omega * k);  // the bed turns rigidly
       for (std::size_t i = 0; i < n; ++i) {
-        const double x = p0[3 * i], y = p0[3 * i + 1], z = p0[3 * i + 2];
+        const double x = c * p0[3 * i] - sn * p0[3 * i + 1], y = sn * p0[3 * i] + c * p0[3 * i + 1], z = p0[3 * i + 2];
         f.position_mm.insert(f.position_mm.end(), {x, y, z});
         f.velocity_mm_s.insert(f.velocity_mm_s.end(), {-omega * y, omega * x, 0.02 * z});
       }
@@ -203,6 +204,8 @@ TEST_CASE("sim.h5: mid-plane slab, |v_z| profile, followed layers and the tilted
       ++valid;
     }
   CHECK(valid > 900);
+  for (std::size_t i = 0; i < f.particles.rows(); ++i)
+    if (!(f.particles.flags[i] & kStrainInvalidMask)) REQUIRE(std::abs(f.particles.eta[i]) < 1e-12);
   REQUIRE(f.vz.z_mm.size() == 3);
   CHECK(f.vz.mean_abs_vz_over_vp[0] == Approx(0.02 * 0.5 / 0.2));
   CHECK(f.vz.mean_abs_vz_over_vp[2] == Approx(0.02 * 2.5 / 0.2));
@@ -213,9 +216,18 @@ TEST_CASE("sim.h5: mid-plane slab, |v_z| profile, followed layers and the tilted
     CHECK(f.column.first_position_mm[3 * k + 2] == Approx(1.5).margin(0.1));
   }
   REQUIRE(!f.plane.particle.empty());
+  // Rigid rotation through 2 s at Ω = 0.01/s: F is a rotation, so E = 0, η = 0 and D²min = 0 in 3D.
+  REQUIRE(f.strain3d.particle.size() == n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(f.strain3d.flags[i] & kStrainInvalidMask)) {
+      REQUIRE(std::abs(f.strain3d.eta[i]) < 1e-12);
+      REQUIRE(std::abs(f.strain3d.d2min[i]) < 1e-24);
+    }
   const double phi = std::atan(4.0 / 3.0);
   for (std::size_t k = 0; k < f.plane.particle.size(); ++k) {
     const auto i = static_cast<std::size_t>(f.plane.particle[k]);
-    CHECK(f.plane.v_parallel_mm_s[k] == Approx(-omega * p0[3 * i + 1] * std::cos(phi) + omega * p0[3 * i] * std::sin(phi)));
+    const double c = std::cos(2 * omega), sn = std::sin(2 * omega);  // last frame: turned by 2Ω
+    const double x = c * p0[3 * i] - sn * p0[3 * i + 1], y = sn * p0[3 * i] + c * p0[3 * i + 1];
+    CHECK(f.plane.v_parallel_mm_s[k] == Approx(-omega * y * std::cos(phi) + omega * x * std::sin(phi)));
   }
 }

@@ -39,6 +39,13 @@ struct FieldsMeta {
   std::string config;                     ///< YAML actually used
 };
 
+/// 3D accumulated strain of every simulated particle, last frame against the first (`/slab3d/strain3d`).
+struct Strain3dTable {
+  std::vector<long long> particle;
+  std::vector<double> eta, d2min;      ///< NaN where flags & kStrainInvalidMask
+  std::vector<std::uint32_t> flags;    ///< PointFlag strain bits
+};
+
 /// Everything `grainflow kinematics` writes.
 struct Fields {
   FieldsMeta meta;
@@ -51,6 +58,7 @@ struct Fields {
   VzProfile vz;                              ///< `/slab3d/vz_profile` (last frame)
   FollowedParticles surface_layer, column;   ///< `/slab3d/surface_layer`, `/slab3d/column`
   TiltedPlane plane;                         ///< `/slab3d/tilted_plane` (last frame)
+  Strain3dTable strain3d;                    ///< `/slab3d/strain3d`
 };
 
 /// Column names of `/fields` and of the CSV, in order (includes gradient_valid, strain_valid, flags).
