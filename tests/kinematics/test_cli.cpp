@@ -231,3 +231,12 @@ TEST_CASE("sim.h5: mid-plane slab, |v_z| profile, followed layers and the tilted
     CHECK(f.plane.v_parallel_mm_s[k] == Approx(-omega * y * std::cos(phi) + omega * x * std::sin(phi)));
   }
 }
+
+TEST_CASE("an interrupt stops compute_fields with Interrupted", "[cli]") {
+  const auto tracks = sheared_tracks(true);
+  const auto params = read_kinematics_params(ConfigDocument());
+  set_interrupt_requested(true);
+  CHECK_THROWS_AS(compute_fields(tracks, params, {true, 2}), Interrupted);
+  set_interrupt_requested(false);
+  CHECK(compute_fields(tracks, params, {true, 2}).particles.rows() == tracks.rows());
+}
