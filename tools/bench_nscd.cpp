@@ -92,7 +92,6 @@ void settling_bed(benchmark::State& state) {
   params.tolerance = 1e-4;
   params.max_iterations = 1000;
   params.parallel_solver = partitioned;
-  params.top_down_order = state.range(5) != 0;
   const grainflow::RunOptions run{true, threads};
 
   double iterations = 0, contacts = 0, active = 0, contact_iterations = 0, solve_s = 0, total_s = 0, overlap = 0;
@@ -135,16 +134,15 @@ void settling_bed(benchmark::State& state) {
 
 }  // namespace
 
-// Args: N, threads, partitioned solver, h in 1e-4, untimed warm-up steps, top-down sweep order. Timed steps: Iterations.
+// Args: N, threads, partitioned solver, h in 1e-4, untimed warm-up steps. Timed steps: Iterations.
 BENCHMARK(settling_bed)
-    ->ArgNames({"N", "threads", "parallel", "h_1e4", "warmup", "topdown"})
-    ->Args({5000, 1, 0, 50, 100, 0})
-    ->Args({5000, 1, 0, 50, 100, 1})
-    ->Args({5000, 2, 1, 50, 100, 0})
-    ->Args({5000, 1, 0, 10, 100, 0})
-    ->Args({20000, 1, 0, 50, 60, 0})
-    ->Args({20000, 2, 1, 50, 60, 0})
-    ->Args({20000, 1, 0, 10, 60, 0})
+    ->ArgNames({"N", "threads", "parallel", "h_1e4", "warmup"})
+    ->Args({5000, 1, 0, 50, 100})
+    ->Args({5000, 2, 1, 50, 100})
+    ->Args({5000, 1, 0, 10, 100})
+    ->Args({20000, 1, 0, 50, 60})
+    ->Args({20000, 2, 1, 50, 60})
+    ->Args({20000, 1, 0, 10, 60})
     ->Iterations(20)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
@@ -152,8 +150,8 @@ BENCHMARK(settling_bed)
 static void register_full() {
   if (!std::getenv("GRAINFLOW_BENCH_FULL")) return;
   benchmark::RegisterBenchmark("settling_bed_full", settling_bed)
-      ->ArgNames({"N", "threads", "parallel", "h_1e4", "warmup", "topdown"})
-      ->Args({233069, 2, 1, 50, 5, 0})
+      ->ArgNames({"N", "threads", "parallel", "h_1e4", "warmup"})
+      ->Args({233069, 2, 1, 50, 5})
       ->Iterations(3)
       ->Unit(benchmark::kSecond)
       ->UseRealTime();

@@ -208,17 +208,6 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
     }
   });
   P.sweep_order.clear();
-  if (params.top_down_order && m > 0) {
-    // Highest contacts first: the weight travels down the force chains within one sweep.
-    const double g = norm(world.gravity);
-    const Vec3 up = g > 0 ? world.gravity * (-1.0 / g) : Vec3{0, 1, 0};
-    std::vector<std::pair<double, std::uint32_t>> height(m);
-    for (std::size_t i = 0; i < m; ++i)
-      height[i] = {-dot(world.position[static_cast<std::size_t>(s.all[i].b)], up), static_cast<std::uint32_t>(i)};
-    std::sort(height.begin(), height.end());
-    P.sweep_order.resize(m);
-    for (std::size_t i = 0; i < m; ++i) P.sweep_order[i] = height[i].second;
-  }
   P.body_domain.clear();
   if (params.parallel_solver && n > 0) assign_domains(world, params.solver_domains, P.body_domain);
   stats.assemble_s = seconds_since(t0);

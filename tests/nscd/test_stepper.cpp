@@ -30,7 +30,7 @@ TEST_CASE("A settling bed: walls and floor carry its weight, no overlap, no esca
   const double r = 0.5 * spec.diameter;
   const double weight = static_cast<double>(w.size()) * w.mass[0] * spec.g;
   StepParams params;
-  params.dt = 5e-3;  // a bundled step of the rescaled scenarios
+  params.dt = 5e-3;  // above the bundled scenarios' steps (1e-3, 2e-3): overlaps grow with h
   Stepper stepper;
   const grainflow::RunOptions run{true, 1};
   double energy = w.kinetic_energy() + w.potential_energy();

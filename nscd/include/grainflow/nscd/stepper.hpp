@@ -34,9 +34,6 @@ struct StepParams {
   /// Results are identical for any thread count (but differ from the unpartitioned sweep order).
   bool parallel_solver = false;
   int solver_domains = 4;
-  /// Sweep the contacts from the top of the bed down (along gravity), so that the weight travels down the
-  /// force chains within a sweep; false: in key order (kind, a, b).
-  bool top_down_order = false;
   bool symmetric_sweeps = false; ///< alternate forward and backward solver sweeps (SolverParams::symmetric)
 };
 
