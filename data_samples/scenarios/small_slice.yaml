@@ -8,7 +8,7 @@ materials: { ball_ball: 0.4, ball_punch: 0.4, ball_wall: 0.4 }
 gravity:   { g_m_s2: 9.81 }
 units:     { rescale: paper }
 time:      { step: 2.0e-3, settle_time: 1.0 }
-solver:    { tolerance: 1.0e-3, max_iterations: 500 }
+solver:    { tolerance: 1.0e-4, max_iterations: 1000 }
 packing:   { target_fraction: 0.50, max_sweeps: 4000 }
 output:    { every_steps: 50 }
 camera:    { pixel_size_mm: 0.06, fps: 50, field_of_view_mm: [54, 24], center_mm: [0, -10], frame: lab, view: glass }

@@ -187,7 +187,10 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   };
   // Start of indentation: the surface defines y = 0; the punch's bottom face is placed on it.
   auto start_indentation = [&] {
-    surface_y = free_surface_y(world, half_w, punch_t);
+    // The bottom face starts one step's travel above the highest sphere: a punch placed exactly on it would
+    // overlap that sphere by v_p h/2 at the first mid-point, and overlaps are never pushed apart. The gap then
+    // closes through the velocity condition. y = 0 is this starting face (v_p h ≈ 1e-3 d above the bed).
+    surface_y = free_surface_y(world, half_w, punch_t) + v_punch * sp.dt;
     world.punch = Punch{{0, surface_y + 0.5 * punch_h, 0.5 * punch_t}, {half_w, 0.5 * punch_h, 0.5 * punch_t},
                         {0, -v_punch, 0}, kPunch};
     SimInfo info;

@@ -25,7 +25,7 @@ struct PackingParams {
   double diameter = 1.0;    ///< d
   std::uint64_t seed = 1;
   int max_sweeps = 4000;             ///< cap on overlap-removal sweeps over all stages
-  double overlap_tolerance = 1e-3;   ///< accept when max overlap < tolerance · d
+  double overlap_tolerance = 1e-4;   ///< accept when max overlap < tolerance · d (settling never removes it)
 };
 
 /// A packing and its measured structure.

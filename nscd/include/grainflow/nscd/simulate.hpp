@@ -38,7 +38,8 @@ inline constexpr double kOverlapStopFraction = 0.05;
 
 /// Run `scenario`. The sphere centres are packed (packing.hpp) in x ∈ [−L/2, L/2], z ∈ [0, T] above a floor,
 /// settled for `time.settle_time`; then the free surface y_s is taken as the highest sphere top under the
-/// punch, coordinates are shifted so that y_s = 0, and the punch (bottom face at 0) moves down at
+/// punch plus one step's travel v_p h (so that the first mid-point does not overlap), coordinates are shifted
+/// so that y_s = 0, and the punch (bottom face at 0) moves down at
 /// `punch.speed_mm_s` (re-imposed every step) for `punch.travel_mm`. The first frame is written at the start of
 /// indentation, then one every `output.every_steps` steps and at the end; each frame is flushed with a restart
 /// record. Drives a ProgressBar over steps and polls check_interrupted() every step (Interrupted leaves the
