@@ -76,6 +76,7 @@ Side load_side(const fs::path& run, const std::string& default_label) {
   double pixel_size_mm = side.tracks.pixel_size_mm, fps = side.tracks.fps,
          speed = side.tracks.punch_speed_mm_s;
   double origin_x = std::nan(""), origin_y = std::nan("");
+  std::string frames;
   b.get("label", side.label)
       .get("origin_x_px", origin_x)
       .get("origin_y_px", origin_y)
@@ -84,7 +85,8 @@ Side load_side(const fs::path& run, const std::string& default_label) {
       .get("friction", side.friction)
       .get("pixel_size_mm", pixel_size_mm)
       .get("fps", fps)
-      .get("punch_speed_mm_s", speed);
+      .get("punch_speed_mm_s", speed)
+      .get("frames", frames);
   if (std::isnan(origin_x) || std::isnan(origin_y))
     b.fail("origin_x_px", "origin_x_px and origin_y_px are required: the image pixel of the midpoint of the punch's "
                           "bottom face in the punch-frame images");
@@ -92,6 +94,12 @@ Side load_side(const fs::path& run, const std::string& default_label) {
   // run.yaml restates the scale for the reader; a disagreement with the tracks means the two were mixed up.
   if (std::abs(pixel_size_mm - side.tracks.pixel_size_mm) > 1e-9 * pixel_size_mm)
     b.fail("pixel_size_mm", "disagrees with the pixel_size_mm of '" + tracks.string() + "'");
+  if (!frames.empty()) {
+    // Relative to the run.yaml's directory; the frames may live elsewhere (e.g. data_samples/).
+    const fs::path dir = fs::path(frames).is_absolute() ? fs::path(frames) : yaml.parent_path() / frames;
+    if (!fs::is_directory(dir, ec)) b.fail("frames", "'" + dir.string() + "' is not a directory of frames");
+    side.frames_dir = dir;
+  }
   side.view.origin_x_px = origin_x;
   side.view.origin_y_px = origin_y;
   return side;

@@ -4,13 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/nscd/camera.hpp"
 #include "grainflow/nscd/sim_file.hpp"
 #include "grainflow/tracking/image_io.hpp"
+#include "run_files.hpp"
 
 namespace grainflow::compare {
 namespace fs = std::filesystem;
@@ -172,24 +172,19 @@ RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const
   summary.frames = out_times.size();
   summary.mean_visible_spheres = visible / double(out_times.size());
 
-  const double ball_px = 2.0 * max_radius / p.pixel_size_mm;
-  {
-    std::ofstream run(out.temp_path() / "run.yaml");
-    run << "# Written by grainflow render from " << sim_h5.string() << " (see docs/compare.md).\n"
-        << "run:\n  label: \"simulation, mu = " << info.friction << "\"\n"
-        << "  origin_x_px: " << summary.origin_x_px << "\n  origin_y_px: " << summary.origin_y_px << "\n"
-        << "  start_penetration_mm: " << summary.start_penetration_mm << "\n"
-        << "  pixel_size_mm: " << p.pixel_size_mm << "\n  fps: " << fps << "\n"
-        << "  punch_speed_mm_s: " << info.punch_speed_mm_s << "\n  punch_width_mm: " << info.punch_width_mm << "\n"
-        << "  friction: " << info.friction << "\n";
-    std::ofstream track(out.temp_path() / "track.yaml");
-    track << "# Tracking config matching these frames: grainflow track frames -c track.yaml -o tracks.h5\n"
-          << "camera: { pixel_size_mm: " << p.pixel_size_mm << ", fps: " << fps << " }\n"
-          << "punch: { speed_mm_s: " << info.punch_speed_mm_s << ", width_mm: " << info.punch_width_mm
-          << ", align: none }\n"
-          << "tracking: { diameter_px: " << tracking_diameter_px(ball_px) << " }\n";
-    if (!run || !track) throw InputError("cannot write into '" + out_dir.string() + "'");
-  }
+  detail::RunFileInfo files;
+  files.comment = "Written by grainflow render from " + sim_h5.string() + ".";
+  files.label = "simulation, mu = " + std::to_string(info.friction).substr(0, 5);
+  files.origin_x_px = summary.origin_x_px;
+  files.origin_y_px = summary.origin_y_px;
+  files.start_penetration_mm = summary.start_penetration_mm;
+  files.pixel_size_mm = p.pixel_size_mm;
+  files.fps = fps;
+  files.punch_speed_mm_s = info.punch_speed_mm_s;
+  files.punch_width_mm = info.punch_width_mm;
+  files.friction = info.friction;
+  files.ball_diameter_px = 2.0 * max_radius / p.pixel_size_mm;
+  detail::write_run_files(out.temp_path(), files);
   out.commit();
   return summary;
 }

@@ -4,12 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <random>
 
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/tracking/image_io.hpp"
+#include "run_files.hpp"
 
 namespace grainflow::compare {
 namespace {
@@ -156,20 +156,20 @@ void write_run_directory(const SyntheticRun& run, const SyntheticRunParams& p, c
     tracking::write_image(run.frames[f], out.temp_path() / "frames" / name, p.sensor.bit_depth == 16 ? 16 : 8);
   }
   if (run.tracks.rows() > 0) write_tracks_h5(run.tracks, out.temp_path() / "tracks.h5");
-  std::ofstream yaml(out.temp_path() / "run.yaml");
-  yaml << "# Written by grainflow: where the punch is in these punch-frame images (see docs/compare.md).\n"
-       << "run:\n"
-       << "  label: \"" << label << "\"\n"
-       << "  origin_x_px: " << p.view.origin_x_px << "\n"
-       << "  origin_y_px: " << p.view.origin_y_px << "\n"
-       << "  start_penetration_mm: " << p.view.start_penetration_mm << "\n"
-       << "  pixel_size_mm: " << p.pixel_size_mm << "\n"
-       << "  fps: " << p.fps << "\n"
-       << "  punch_speed_mm_s: " << p.flow.punch_speed_mm_s << "\n"
-       << "  punch_width_mm: " << p.flow.punch_width_mm << "\n"
-       << "  friction: " << std::tan(p.flow.wedge_angle_deg * M_PI / 180.0) << "\n";
-  yaml.close();
-  if (!yaml) throw InputError("cannot write '" + (dir / "run.yaml").string() + "'");
+  detail::RunFileInfo files;
+  files.comment = "Written by grainflow: an analytic punch flow (docs/compare.md), not a recording.";
+  files.label = label;
+  files.origin_x_px = p.view.origin_x_px;
+  files.origin_y_px = p.view.origin_y_px;
+  files.start_penetration_mm = p.view.start_penetration_mm;
+  files.pixel_size_mm = p.pixel_size_mm;
+  files.fps = p.fps;
+  files.punch_speed_mm_s = p.flow.punch_speed_mm_s;
+  files.punch_width_mm = p.flow.punch_width_mm;
+  // The μ whose friction angle tan⁻¹ μ the analytic wedge has, for the θ plot's dashed line.
+  files.friction = std::tan(p.flow.wedge_angle_deg * M_PI / 180.0);
+  files.ball_diameter_px = p.ball_diameter_mm / p.pixel_size_mm;
+  detail::write_run_files(out.temp_path(), files);
   out.commit();
 }
 

@@ -31,7 +31,8 @@ CompareParams read_compare_params(const ConfigDocument& doc);
 ///
 /// A run directory holds `tracks.h5` (required), `frames/` (optional: punch-frame images for the streak
 /// composites) and `run.yaml` (block `run`: origin_x_px, origin_y_px — the pixel of the punch bottom face's
-/// midpoint —, start_penetration_mm, punch_width_mm, friction, label). A bare tracks.h5 needs a run.yaml beside it.
+/// midpoint —, start_penetration_mm, punch_width_mm, friction, label, and `frames`: a frames directory elsewhere,
+/// relative to run.yaml). A bare tracks.h5 needs a run.yaml beside it.
 struct Side {
   std::string label;
   std::filesystem::path source;

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+#include "run_files.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include "grainflow/compare/render.hpp"
+#include "grainflow/core/errors.hpp"
+
+namespace grainflow::compare::detail {
+
+void write_run_files(const std::filesystem::path& dir, const RunFileInfo& r) {
+  std::ofstream run(dir / "run.yaml");
+  run.precision(10);
+  run << "# " << r.comment << "\n# Where the punch is in these punch-frame images (see docs/compare.md).\n"
+      << "run:\n  label: \"" << r.label << "\"\n"
+      << "  origin_x_px: " << r.origin_x_px << "\n  origin_y_px: " << r.origin_y_px << "\n"
+      << "  start_penetration_mm: " << r.start_penetration_mm << "\n"
+      << "  pixel_size_mm: " << r.pixel_size_mm << "\n  fps: " << r.fps << "\n"
+      << "  punch_speed_mm_s: " << r.punch_speed_mm_s << "\n  punch_width_mm: " << r.punch_width_mm << "\n"
+      << "  friction: " << r.friction << "\n";
+  if (!r.frames_dir.empty()) run << "  frames: \"" << r.frames_dir << "\"\n";
+  std::ofstream track(dir / "track.yaml");
+  track.precision(10);
+  track << "# Tracking config matching these frames: grainflow track frames -c track.yaml -o tracks.h5\n"
+        << "camera: { pixel_size_mm: " << r.pixel_size_mm << ", fps: " << r.fps << " }\n"
+        << "punch: { speed_mm_s: " << r.punch_speed_mm_s << ", width_mm: " << r.punch_width_mm << ", align: none }\n"
+        << "tracking: { diameter_px: " << tracking_diameter_px(r.ball_diameter_px)
+        // Touching balls are one diameter apart: the default separation (diameter_px + 1) would drop some.
+        << ", separation_px: " << std::lround(0.8 * r.ball_diameter_px) << " }\n";
+  run.close();
+  track.close();
+  if (!run || !track) throw InputError("cannot write run.yaml/track.yaml into '" + dir.string() + "'");
+}
+
+}  // namespace grainflow::compare::detail

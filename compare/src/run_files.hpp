@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The small YAML files of a run directory (docs/compare.md): run.yaml (where the punch is in the images, for
+// `compare`) and track.yaml (a tracking config matching the frames). Private to compare.
+#include <filesystem>
+#include <string>
+
+namespace grainflow::compare::detail {
+
+struct RunFileInfo {
+  std::string label;
+  std::string comment;               ///< first line, after "# "
+  double origin_x_px = 0.0, origin_y_px = 0.0;
+  double start_penetration_mm = 0.0;
+  double pixel_size_mm = 0.06, fps = 50.0;
+  double punch_speed_mm_s = 0.2, punch_width_mm = 35.0;
+  double friction = 0.0;             ///< 0 = unknown
+  double ball_diameter_px = 16.7;
+  std::string frames_dir;            ///< run.yaml `frames`: empty = DIR/frames
+};
+
+/// Write DIR/run.yaml and DIR/track.yaml; throws InputError if they cannot be written.
+void write_run_files(const std::filesystem::path& dir, const RunFileInfo& info);
+
+}  // namespace grainflow::compare::detail
