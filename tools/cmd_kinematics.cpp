@@ -2,7 +2,6 @@
 // grainflow kinematics TRACKS -o fields.h5 [--csv fields.csv] [-c cfg.yaml]
 #include "cli_common.hpp"
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/memory.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
 
 namespace grainflow::cli {
@@ -19,7 +18,6 @@ void register_kinematics(CLI::App& app) {
   add_common_options(*cmd, *options, true, "fields.h5 to write");
   cmd->add_option("--csv", *csv, "also write the per-particle table as CSV");
   cmd->callback([options, input, csv] {
-    retain_freed_memory();  // per-frame triangulations would otherwise re-fault their memory every frame
     const ConfigDocument doc = options->load_config();
     const kinematics::KinematicsParams params = kinematics::read_kinematics_params(doc);
     kinematics::Fields fields;

@@ -6,6 +6,7 @@
 #include "cli_common.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/h5.hpp"
+#include "grainflow/core/memory.hpp"
 
 int main(int argc, char** argv) {
   using namespace grainflow;
@@ -20,6 +21,8 @@ int main(int argc, char** argv) {
   cli::register_demo(app);
 
   install_interrupt_handlers();
+  // Per-frame work (triangulations, frame buffers) would otherwise re-fault its freed pages every frame.
+  retain_freed_memory();
   h5::silence_errors();
   try {
     app.parse(argc, argv);

@@ -82,7 +82,10 @@ ConfigDocument ConfigDocument::load_file(const std::filesystem::path& path) {
 }
 
 void ConfigDocument::allow_blocks(std::initializer_list<const char*> valid_blocks) const {
-  std::vector<std::string> valid(valid_blocks.begin(), valid_blocks.end());
+  allow_blocks(std::vector<std::string>(valid_blocks.begin(), valid_blocks.end()));
+}
+
+void ConfigDocument::allow_blocks(const std::vector<std::string>& valid) const {
   for (const auto& kv : impl_->root) {
     const auto key = kv.first.as<std::string>();
     if (std::find(valid.begin(), valid.end(), key) == valid.end())
@@ -227,6 +230,13 @@ void ConfigBlock::finish() {
 #include "grainflow/core/params.hpp"
 
 namespace grainflow {
+
+const std::vector<std::string>& pipeline_config_blocks() {
+  static const std::vector<std::string> blocks = {
+      "camera", "punch",    "input",      "tracking", "linking", "velocity", "gradients",
+      "strain", "geometry", "stagnation", "vortices", "layers",  "grid",     "slab3d"};
+  return blocks;
+}
 
 CameraParams read_camera(const ConfigDocument& doc) {
   CameraParams p;

@@ -115,10 +115,7 @@ Slab3dParams read_slab3d_params(const ConfigDocument& doc) {
 }
 
 KinematicsParams read_kinematics_params(const ConfigDocument& doc) {
-  doc.allow_blocks({"camera", "punch", "velocity", "gradients", "strain", "geometry", "stagnation", "vortices",
-                    "layers", "grid", "slab3d",
-                    // blocks of the tracking stage, so that one config file serves the whole chain
-                    "tracking", "linking", "input"});
+  doc.allow_blocks(pipeline_config_blocks());
   KinematicsParams p;
   p.camera = read_camera(doc);
   p.punch = read_punch(doc);

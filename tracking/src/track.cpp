@@ -28,7 +28,7 @@ Roi read_roi(ConfigBlock& b, const char* key, const std::vector<double>& v) {
 }  // namespace
 
 TrackConfig read_track_config(const ConfigDocument& doc) {
-  doc.allow_blocks({"camera", "punch", "tracking", "linking", "velocity", "input"});
+  doc.allow_blocks(pipeline_config_blocks());
   TrackConfig c;
   c.camera = read_camera(doc);
   c.punch = read_punch(doc);

@@ -31,6 +31,7 @@ class ConfigDocument {
 
   /// Reject top-level keys not in `valid_blocks` (call once per command with the blocks it understands).
   void allow_blocks(std::initializer_list<const char*> valid_blocks) const;
+  void allow_blocks(const std::vector<std::string>& valid_blocks) const;
   bool has_block(const std::string& name) const;
   /// The block `name`; an absent block reads as empty, so every key takes its default.
   ConfigBlock block(const std::string& name) const;

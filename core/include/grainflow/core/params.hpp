@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 #include <string>
+#include <vector>
 
 #include "grainflow/core/config.hpp"
 
@@ -18,6 +19,10 @@ struct PunchParams {
   double width_mm = 35.0;     ///< punch width 2D (paper: 35 mm); plots use x/D with D = width_mm / 2
   std::string align = "none"; ///< none | shift | template: how frames are brought into the punch frame
 };
+
+/// The blocks of the measurement chain's config file (design.md): one file serves `track` and `kinematics`,
+/// so each of them accepts every block of the chain and reads the ones it needs.
+const std::vector<std::string>& pipeline_config_blocks();
 
 /// Read block `camera` (defaults for absent keys); validates ranges.
 CameraParams read_camera(const ConfigDocument& doc);
