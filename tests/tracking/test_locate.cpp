@@ -246,3 +246,41 @@ TEST_CASE("locate: an off-centre highlight shifts every position by one constant
   CHECK(std::sqrt(std::max(0.0, s.rms_x * s.rms_x - s.mean_x * s.mean_x)) <= 0.03);
   CHECK(s.rms_y <= 0.03);
 }
+
+TEST_CASE("locate: tiled processing gives the whole-frame result", "[tracking][locate]") {
+  const Frame& fr = full_frame();
+  for (auto refine : {Refinement::radial_symmetry, Refinement::centroid}) {
+    LocateParams tiled = dense_params();
+    tiled.refine = refine;
+    LocateParams whole = tiled;
+    whole.tile_width_px = 1 << 20;
+    whole.tile_height_px = 1 << 20;
+    LocateParams odd = tiled;  // tiles that do not divide the frame, smaller than the margin
+    odd.tile_width_px = 37;
+    odd.tile_height_px = 23;
+    const auto a = locate(fr.image, tiled);
+    const auto b = locate(fr.image, whole);
+    const auto c = locate(fr.image, odd);
+    REQUIRE(a.size_rows() == b.size_rows());
+    REQUIRE(c.size_rows() == b.size_rows());
+    auto sorted = [](const FeatureTable& f) {
+      std::vector<std::size_t> idx(f.size_rows());
+      for (std::size_t k = 0; k < idx.size(); ++k) idx[k] = k;
+      std::sort(idx.begin(), idx.end(), [&](std::size_t i, std::size_t j) {
+        return f.y[i] != f.y[j] ? f.y[i] < f.y[j] : f.x[i] < f.x[j];
+      });
+      return idx;
+    };
+    const auto ia = sorted(a), ib = sorted(b), ic = sorted(c);
+    for (std::size_t k = 0; k < ia.size(); ++k) {
+      // positions are summed from tile offsets in another order: equal to rounding
+      REQUIRE(a.x[ia[k]] == Approx(b.x[ib[k]]).margin(1e-9));
+      REQUIRE(a.y[ia[k]] == Approx(b.y[ib[k]]).margin(1e-9));
+      REQUIRE(a.mass[ia[k]] == b.mass[ib[k]]);
+      REQUIRE(a.raw_mass[ia[k]] == b.raw_mass[ib[k]]);
+      REQUIRE(a.ep[ia[k]] == b.ep[ib[k]]);
+      REQUIRE(c.x[ic[k]] == Approx(b.x[ib[k]]).margin(1e-9));
+      REQUIRE(c.y[ic[k]] == Approx(b.y[ib[k]]).margin(1e-9));
+    }
+  }
+}

@@ -61,7 +61,7 @@ struct Candidate {
 
 // Buffers reused from frame to frame on each thread, so that a sequence allocates only on its first frame.
 struct Workspace {
-  cv::Mat smooth, box, bp;
+  cv::Mat smooth_buf, box_buf, bp_buf;  // tile images (views of these)
   std::vector<Candidate> candidates;
   std::vector<float> residuals;
   CircularMask mask;
@@ -142,37 +142,42 @@ void band_pass_difference(const cv::Mat& smooth, const cv::Mat& box, bool invert
   }
 }
 
-// Pixels at least r from the border with bp > 0 and bp ≥ its 3 × 3 dilation, in raster order; four pixels are
-// tested at a time and almost all groups hold none.
-void find_maxima(const cv::Mat& bp, const cv::Mat& dilated, int r, std::vector<Candidate>& out) {
+// Pixels of `allowed` (tile coordinates) with bp > 0 and bp ≥ its 3 × 3 dilation, in raster order; four pixels
+// are tested at a time and almost all groups hold none.
+void find_maxima(const cv::Mat& bp, const cv::Mat& dilated, const cv::Rect& allowed, std::vector<Candidate>& out) {
   out.clear();
   const cv::v_float32x4 zero = cv::v_setzero_f32();
-  for (int j = r; j < bp.rows - r; ++j) {
+  const int i_end = allowed.x + allowed.width;
+  for (int j = allowed.y; j < allowed.y + allowed.height; ++j) {
     const float* v = bp.ptr<float>(j);
     const float* d = dilated.ptr<float>(j);
-    int i = r;
-    for (; i + 4 <= bp.cols - r; i += 4) {
+    int i = allowed.x;
+    for (; i + 4 <= i_end; i += 4) {
       const cv::v_float32x4 vv = cv::v_load(v + i);
       if (!cv::v_check_any((vv > zero) & (vv >= cv::v_load(d + i)))) continue;
       for (int k = i; k < i + 4; ++k)
         if (v[k] > 0.0f && v[k] >= d[k]) out.push_back({k, j, v[k]});
     }
-    for (; i < bp.cols - r; ++i)
+    for (; i < i_end; ++i)
       if (v[i] > 0.0f && v[i] >= d[i]) out.push_back({i, j, v[i]});
+  }
+}
+
+// Residuals |raw − smooth| of the noise subsample (every row_step-th row, every 3rd column) that fall in `core`
+// (image coordinates); `raw_t`, `smooth_t` are the tile images whose origin is `origin`.
+void noise_samples(const cv::Mat& raw_t, const cv::Mat& smooth_t, cv::Point origin, const cv::Rect& core,
+                   int row_step, std::vector<float>& buf) {
+  for (int j = (core.y + row_step - 1) / row_step * row_step; j < core.y + core.height; j += row_step) {
+    const float* a = raw_t.ptr<float>(j - origin.y);
+    const float* b = smooth_t.ptr<float>(j - origin.y);
+    int i = core.x + ((j % 3) - core.x % 3 + 3) % 3;  // columns i ≡ j (mod 3)
+    for (; i < core.x + core.width; i += 3) buf.push_back(std::abs(a[i - origin.x] - b[i - origin.x]));
   }
 }
 
 // Robust noise σ of the raw image from the residual raw − smooth (median absolute deviation on a subsample),
 // corrected for the part of the noise the Gaussian filter keeps: var(raw − G∗raw) = σ² (1 − 2 g₀ + Σ g²).
-double estimate_noise(const cv::Mat& raw, const cv::Mat& smooth, double noise_size_px, int ksize,
-                      std::vector<float>& buf) {
-  buf.clear();
-  const int row_step = std::max(1, raw.rows / 64);
-  for (int j = 0; j < raw.rows; j += row_step) {
-    const float* a = raw.ptr<float>(j);
-    const float* b = smooth.ptr<float>(j);
-    for (int i = j % 3; i < raw.cols; i += 3) buf.push_back(std::abs(a[i] - b[i]));
-  }
+double noise_from_samples(std::vector<float>& buf, double noise_size_px, int ksize) {
   if (buf.empty()) return 0.0;
   auto mid = buf.begin() + std::ptrdiff_t(buf.size() / 2);
   std::nth_element(buf.begin(), mid, buf.end());
@@ -240,97 +245,125 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
   if (image.width < 2 * r + 1 || image.height < 2 * r + 1) return out;
   const cv::Mat raw(image.height, image.width, CV_32F, const_cast<float*>(image.pixels.data()));
 
-  // Band-pass (Crocker & Grier eq. 1–4): Gaussian noise filter minus a boxcar background of size diameter_px,
-  // negative values clipped to 0.
   const int ksize = 2 * int(std::ceil(3.0 * params.noise_size_px)) + 1;
-  cv::GaussianBlur(raw, ws.smooth, cv::Size(ksize, ksize), params.noise_size_px, params.noise_size_px,
-                   cv::BORDER_REFLECT);
-  cv::boxFilter(raw, ws.box, CV_32F, cv::Size(params.diameter_px, params.diameter_px), cv::Point(-1, -1), true,
-                cv::BORDER_REFLECT);
-  band_pass_difference(ws.smooth, ws.box, params.invert, ws.bp);
-
-  // Local maxima: pixels equal to their 3 × 3 grey dilation and > 0, at least r from the border so that the
-  // mask fits. Plateaus give several candidates; the minimum separation below keeps one.
-  cv::dilate(ws.bp, ws.box, cv::Mat());  // the boxcar buffer is free again
-  find_maxima(ws.bp, ws.box, r, ws.candidates);
   const double sep = params.separation_px > 0 ? params.separation_px : params.diameter_px + 1.0;
-  ws.xs.clear();
-  ws.ys.clear();
-  ws.score.clear();
-  for (const Candidate& c : ws.candidates) {
-    ws.xs.push_back(c.x);
-    ws.ys.push_back(c.y);
-    ws.score.push_back(c.value);
-  }
-  suppress_close(ws, ws.xs, ws.ys, ws.score, sep, raw.cols, raw.rows);
-  for (std::size_t k = 0; k < ws.kept.size(); ++k) ws.candidates[k] = ws.candidates[ws.kept[k]];
-  ws.candidates.resize(ws.kept.size());
-  // Visit features strip by strip (32 rows), along x within a strip, so that the rows the masks touch stay in
-  // cache: in plain raster order every row of maxima sweeps the full width of 17+ rows again.
-  std::sort(ws.candidates.begin(), ws.candidates.end(), [](const Candidate& a, const Candidate& b) {
-    const int sa = a.y / 32, sb = b.y / 32;
-    return sa != sb ? sa < sb : (a.x != b.x ? a.x < b.x : a.y < b.y);
-  });
-
-  ws.mask.build(r);
-  const double noise = estimate_noise(raw, ws.smooth, params.noise_size_px, ksize, ws.residuals);
-  // trackpy's static error: ep = σ_noise / mass · noise_size · sqrt(Σ_mask x²).
-  const double ep_numerator = noise * params.noise_size_px * std::sqrt(ws.mask.sum_x2);
   const double refine_radius = params.refine_radius_px > 0 ? params.refine_radius_px : 0.3 * params.diameter_px;
   const float raw_offset = params.invert ? 1.0f : 0.0f;
-
+  ws.mask.build(r);
   FeatureTable& all = ws.all;
   for (std::vector<double>* col : {&all.x, &all.y, &all.mass, &all.size, &all.ecc, &all.signal, &all.raw_mass, &all.ep})
     col->clear();
-  for (const Candidate& c : ws.candidates) {
-    // Crocker–Grier centroid of the band-passed image in a circular mask of radius r (eq. 5), moving the mask
-    // by whole pixels while the centroid is more than 0.6 px off its centre.
-    int cx = c.x, cy = c.y;
-    double m = 0, ox = 0, oy = 0;
-    bool ok = true;
-    for (int iter = 0; iter < 10; ++iter) {
-      float sm, sx, sy;
-      centroid_sums(ws.bp, ws.mask, cx, cy, sm, sx, sy);
-      if (!(sm > 0)) {
-        ok = false;
-        break;
+  ws.residuals.clear();
+  const int row_step = std::max(1, raw.rows / 64);
+
+  // The frame is processed in tiles (cores of tile_width × tile_height px plus a margin) so that the filtered
+  // images of a tile are still in cache when its features are refined. Filters read the whole frame around a
+  // tile (OpenCV filters of a sub-matrix use the pixels outside it), so every value inside the margin equals the
+  // full-frame one. The margin holds the maxima within `sep` of the core (for the suppression), the masks and
+  // the radial-symmetry patches of the core's features, and a 1-px ring where the tile's own dilation is unsure.
+  const int tile_w = params.tile_width_px > 0 ? params.tile_width_px : 256;
+  const int tile_h = params.tile_height_px > 0 ? params.tile_height_px : 128;
+  const int patch = int(std::ceil(refine_radius + 0.5 + 1.0)) + 2;
+  const int margin = std::max({int(std::ceil(sep)) + 2, r + 4, patch + 2});
+  const cv::Rect frame(0, 0, raw.cols, raw.rows);
+  const cv::Rect searchable(r, r, raw.cols - 2 * r, raw.rows - 2 * r);  // where a maximum's mask fits
+  for (int ty = 0; ty < raw.rows; ty += tile_h)
+    for (int tx = 0; tx < raw.cols; tx += tile_w) {
+      const cv::Rect core = cv::Rect(tx, ty, tile_w, tile_h) & frame;
+      const cv::Rect ext = cv::Rect(tx - margin, ty - margin, tile_w + 2 * margin, tile_h + 2 * margin) & frame;
+      const cv::Mat raw_t = raw(ext);
+      // Tile buffers are views of frame-reused storage, so that edge tiles of other sizes do not reallocate.
+      if (ws.smooth_buf.rows < ext.height || ws.smooth_buf.cols < ext.width) {
+        const cv::Size big(std::max(ws.smooth_buf.cols, ext.width), std::max(ws.smooth_buf.rows, ext.height));
+        for (cv::Mat* m : {&ws.smooth_buf, &ws.box_buf, &ws.bp_buf}) m->create(big, CV_32F);
       }
-      m = sm;
-      ox = double(sx) / m;
-      oy = double(sy) / m;
-      const int stepx = ox > 0.6 ? 1 : (ox < -0.6 ? -1 : 0);
-      const int stepy = oy > 0.6 ? 1 : (oy < -0.6 ? -1 : 0);
-      if (stepx == 0 && stepy == 0) break;
-      const int nx = cx + stepx, ny = cy + stepy;
-      if (nx < r || ny < r || nx >= raw.cols - r || ny >= raw.rows - r) break;
-      cx = nx;
-      cy = ny;
-    }
-    if (!ok || m < params.minmass) continue;
-    double x = cx + ox, y = cy + oy;
-    // Size (radius of gyration about the centroid), eccentricity (trackpy's cos 2θ / sin 2θ moments), signal.
-    const Moments mo = mask_moments(ws.bp, raw, raw_offset, ws.mask, cx, cy);
-    const double rg2 = std::max(0.0, double(mo.r2) / m - (ox * ox + oy * oy));
-    const double ecc_den = m - double(ws.bp.at<float>(cy, cx));
-    if (params.refine == Refinement::radial_symmetry) {
-      // Radial-symmetry centre on the noise-filtered image, within the particle's own disc: neighbours do not
-      // reach it, so touching balls cannot pull the estimate (unlike the centroid's mask and boxcar). Where it
-      // cannot be computed (window off the image) the centroid stays.
-      double rx = x, ry = y;
-      if (ws.radial.refine(ws.smooth, refine_radius, 2, rx, ry)) {
-        x = rx;
-        y = ry;
+      const cv::Rect view(0, 0, ext.width, ext.height);
+      cv::Mat smooth = ws.smooth_buf(view), box = ws.box_buf(view), bp = ws.bp_buf(view);
+      // Band-pass (Crocker & Grier eq. 1–4): Gaussian noise filter minus a boxcar background of size
+      // diameter_px, negative values clipped to 0.
+      cv::GaussianBlur(raw_t, smooth, cv::Size(ksize, ksize), params.noise_size_px, params.noise_size_px,
+                       cv::BORDER_REFLECT);
+      cv::boxFilter(raw_t, box, CV_32F, cv::Size(params.diameter_px, params.diameter_px), cv::Point(-1, -1), true,
+                    cv::BORDER_REFLECT);
+      band_pass_difference(smooth, box, params.invert, bp);
+      noise_samples(raw_t, smooth, ext.tl(), core, row_step, ws.residuals);
+
+      // Local maxima: pixels equal to their 3 × 3 grey dilation and > 0, where the mask fits in the frame;
+      // then, from the brightest, maxima closer than `sep` to a kept one are dropped.
+      cv::dilate(bp, box, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);  // boxcar buffer is free
+      const cv::Rect inner(ext.x + 1, ext.y + 1, ext.width - 2, ext.height - 2);
+      const cv::Rect wanted = cv::Rect(core.x - margin + 2, core.y - margin + 2, core.width + 2 * (margin - 2),
+                                       core.height + 2 * (margin - 2)) &
+                              searchable & inner;
+      if (wanted.area() <= 0) continue;
+      find_maxima(bp, box, wanted - ext.tl(), ws.candidates);
+      ws.xs.clear();
+      ws.ys.clear();
+      ws.score.clear();
+      for (const Candidate& c : ws.candidates) {
+        ws.xs.push_back(c.x);
+        ws.ys.push_back(c.y);
+        ws.score.push_back(c.value);
+      }
+      suppress_close(ws, ws.xs, ws.ys, ws.score, sep, ext.width, ext.height);
+
+      for (std::size_t kk : ws.kept) {
+        const Candidate& c = ws.candidates[kk];
+        if (!core.contains(cv::Point(c.x + ext.x, c.y + ext.y))) continue;  // another tile's feature
+        // Crocker–Grier centroid of the band-passed image in a circular mask of radius r (eq. 5), moving the
+        // mask by whole pixels while the centroid is more than 0.6 px off its centre.
+        int cx = c.x, cy = c.y;
+        double m = 0, ox = 0, oy = 0;
+        bool ok = true;
+        for (int iter = 0; iter < 10; ++iter) {
+          float sm, sx, sy;
+          centroid_sums(bp, ws.mask, cx, cy, sm, sx, sy);
+          if (!(sm > 0)) {
+            ok = false;
+            break;
+          }
+          m = sm;
+          ox = double(sx) / m;
+          oy = double(sy) / m;
+          const int stepx = ox > 0.6 ? 1 : (ox < -0.6 ? -1 : 0);
+          const int stepy = oy > 0.6 ? 1 : (oy < -0.6 ? -1 : 0);
+          if (stepx == 0 && stepy == 0) break;
+          const int nx = cx + stepx, ny = cy + stepy;
+          if (!searchable.contains(cv::Point(nx + ext.x, ny + ext.y)) || nx < r || ny < r ||
+              nx >= ext.width - r || ny >= ext.height - r)
+            break;
+          cx = nx;
+          cy = ny;
+        }
+        if (!ok || m < params.minmass) continue;
+        double x = cx + ox, y = cy + oy;
+        // Size (radius of gyration about the centroid), eccentricity (trackpy's cos 2θ / sin 2θ moments), signal.
+        const Moments mo = mask_moments(bp, raw_t, raw_offset, ws.mask, cx, cy);
+        const double rg2 = std::max(0.0, double(mo.r2) / m - (ox * ox + oy * oy));
+        const double ecc_den = m - double(bp.at<float>(cy, cx));
+        if (params.refine == Refinement::radial_symmetry) {
+          // Radial-symmetry centre on the noise-filtered image, within the particle's own disc: neighbours do
+          // not reach it, so touching balls cannot pull the estimate (unlike the centroid's mask and boxcar).
+          // Where it cannot be computed (window off the image) the centroid stays.
+          double rx = x, ry = y;
+          if (ws.radial.refine(smooth, refine_radius, 2, rx, ry)) {
+            x = rx;
+            y = ry;
+          }
+        }
+        all.x.push_back(x + ext.x);
+        all.y.push_back(y + ext.y);
+        all.mass.push_back(m);
+        all.size.push_back(std::sqrt(rg2));
+        all.ecc.push_back(ecc_den > 0 ? std::sqrt(double(mo.c2) * mo.c2 + double(mo.s2) * mo.s2) / ecc_den : 0.0);
+        all.signal.push_back(mo.max_v);
+        all.raw_mass.push_back(mo.raw);
       }
     }
-    all.x.push_back(x);
-    all.y.push_back(y);
-    all.mass.push_back(m);
-    all.size.push_back(std::sqrt(rg2));
-    all.ecc.push_back(ecc_den > 0 ? std::sqrt(double(mo.c2) * mo.c2 + double(mo.s2) * mo.s2) / ecc_den : 0.0);
-    all.signal.push_back(mo.max_v);
-    all.raw_mass.push_back(mo.raw);
-    all.ep.push_back(ep_numerator / m);
-  }
+  // trackpy's static error: ep = σ_noise / mass · noise_size · sqrt(Σ_mask x²).
+  const double noise = noise_from_samples(ws.residuals, params.noise_size_px, ksize);
+  const double ep_numerator = noise * params.noise_size_px * std::sqrt(ws.mask.sum_x2);
+  for (double m : all.mass) all.ep.push_back(ep_numerator / m);
   // Two maxima on one ball converge to one position: keep the heavier.
   suppress_close(ws, all.x, all.y, all.mass, sep, raw.cols, raw.rows);
   auto take = [&](std::vector<double>& dst, const std::vector<double>& src) {
