@@ -275,7 +275,10 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
       // Tile buffers are views of frame-reused storage, so that edge tiles of other sizes do not reallocate.
       if (ws.smooth_buf.rows < ext.height || ws.smooth_buf.cols < ext.width) {
         const cv::Size big(std::max(ws.smooth_buf.cols, ext.width), std::max(ws.smooth_buf.rows, ext.height));
-        for (cv::Mat* m : {&ws.smooth_buf, &ws.box_buf, &ws.bp_buf}) m->create(big, CV_32F);
+        for (cv::Mat* m : {&ws.smooth_buf, &ws.box_buf, &ws.bp_buf}) {
+          m->create(big, CV_32F);
+          m->setTo(0.0f);  // never leave undefined floats (possibly NaN) next to a view
+        }
       }
       const cv::Rect view(0, 0, ext.width, ext.height);
       cv::Mat smooth = ws.smooth_buf(view), box = ws.box_buf(view), bp = ws.bp_buf(view);
@@ -290,7 +293,8 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
 
       // Local maxima: pixels equal to their 3 × 3 grey dilation and > 0, where the mask fits in the frame;
       // then, from the brightest, maxima closer than `sep` to a kept one are dropped.
-      cv::dilate(bp, box, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);  // boxcar buffer is free
+      // (BORDER_ISOLATED: the view's neighbours in the buffer are stale; the 1-px ring this affects is skipped)
+      cv::dilate(bp, box, cv::Mat(), cv::Point(-1, -1), 1, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
       const cv::Rect inner(ext.x + 1, ext.y + 1, ext.width - 2, ext.height - 2);
       const cv::Rect wanted = cv::Rect(core.x - margin + 2, core.y - margin + 2, core.width + 2 * (margin - 2),
                                        core.height + 2 * (margin - 2)) &
