@@ -34,9 +34,10 @@ LocateParams params(Refinement refine) {
   return p;
 }
 
-void run_one_core(benchmark::State& state, Refinement refine) {
+void run_one_core(benchmark::State& state, Refinement refine, bool one_tile = false) {
   const Image& img = frames().front();
-  const LocateParams p = params(refine);
+  LocateParams p = params(refine);
+  if (one_tile) p.tile_width_px = p.tile_height_px = 1 << 20;  // no tiling: the whole frame at once
   std::size_t n = 0;
   for (auto _ : state) {
     const FeatureTable f = locate(img, p);
@@ -49,6 +50,9 @@ void run_one_core(benchmark::State& state, Refinement refine) {
 
 void BM_locate_radial_symmetry(benchmark::State& state) { run_one_core(state, Refinement::radial_symmetry); }
 void BM_locate_centroid_baseline(benchmark::State& state) { run_one_core(state, Refinement::centroid); }
+void BM_locate_radial_symmetry_one_tile(benchmark::State& state) {
+  run_one_core(state, Refinement::radial_symmetry, true);
+}
 
 // Frames in parallel: each of `threads` workers locates its own frames (OpenCV single-threaded inside).
 void BM_locate_parallel_frames(benchmark::State& state) {
@@ -86,6 +90,7 @@ void BM_render_frame(benchmark::State& state) {
 BENCHMARK(BM_render_frame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_locate_centroid_baseline)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_locate_radial_symmetry)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_locate_radial_symmetry_one_tile)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_locate_parallel_frames)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
