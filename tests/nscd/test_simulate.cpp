@@ -191,7 +191,9 @@ TEST_CASE("SIGINT stops grainflow simulate with its complete frames on disk; --r
           "[simulate][cli]") {
   const fs::path dir = temp_dir();
   std::string slow = kMicro;
-  slow.replace(slow.find("travel_mm: 0.5"), 14, "travel_mm: 2.0");  // ~2,200 steps
+  // ~1,100 steps at a tight tolerance, so that the run is still going when the signal comes.
+  slow.replace(slow.find("travel_mm: 0.5"), 14, "travel_mm: 1.0");
+  slow.replace(slow.find("tolerance: 1.0e-3, max_iterations: 100"), 38, "tolerance: 1.0e-4, max_iterations: 300");
   const fs::path yaml = dir / "slow.yaml", out = dir / "signal.h5";
   std::ofstream(yaml) << slow;
   const pid_t pid = fork();
