@@ -46,7 +46,7 @@ void write_experiment_sample(const fs::path& dir, const RunOptions& options) {
 namespace {
 
 void stage(int k, const char* what) {
-  std::printf("[%d/6] %s\n", k, what);
+  std::printf("[%d/5] %s\n", k, what);
   std::fflush(stdout);
 }
 
@@ -85,7 +85,7 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
   if (ec) throw InputError("cannot create '" + out.string() + "': " + ec.message());
 
   // 1. The experiment: track the sample frames.
-  stage(1, "tracking the experiment sample frames");
+  stage(1, "tracking and kinematics of the experiment sample frames");
   const fs::path exp_dir = out / "experiment";
   fs::remove_all(exp_dir, ec);
   fs::create_directories(exp_dir);
@@ -98,11 +98,10 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
     std::fprintf(f, "  frames: \"%s\"\n", fs::absolute(exp_sample / "frames").c_str());
     std::fclose(f);
   }
-  stage(2, "kinematics of the experiment");
   track_and_analyse(exp_sample / "frames", exp_sample / "track.yaml", exp_dir, std::size_t(experiment_sample_params().frames), options);
 
   // 2. The simulation.
-  stage(3, params.short_run ? "simulating the small scenario (short: 1 mm of punch travel)"
+  stage(2, params.short_run ? "simulating the small scenario (short: 1 mm of punch travel)"
                             : "simulating the small scenario");
   nscd::Scenario scenario = nscd::load_scenario(scenario_file);
   if (params.short_run) scenario.punch.travel_mm = std::min(scenario.punch.travel_mm, 1.0);
@@ -115,7 +114,7 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
               ss.steps, ss.frames, ss.mean_iterations, ss.wall_s);
 
   // 3. Render at the experiment's scale and track the rendered frames.
-  stage(4, "rendering the simulation at the experiment's scale");
+  stage(3, "rendering the simulation at the experiment's scale");
   const SyntheticRunParams sample = experiment_sample_params();
   ConfigDocument rdoc = ConfigDocument::from_string(
       "render: { pixel_size_mm: " + std::to_string(sample.pixel_size_mm) + ", field_of_view_mm: [" +
@@ -126,11 +125,11 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
   const fs::path rendered = sim_dir / "rendered";
   const RenderSummary rs = render_frames(so.output, read_render_params(rdoc), rendered, options);
   std::printf("      %zu frames, %.0f visible spheres per frame\n", rs.frames, rs.mean_visible_spheres);
-  stage(5, "tracking and kinematics of the rendered frames");
+  stage(4, "tracking and kinematics of the rendered frames");
   track_and_analyse(rendered / "frames", rendered / "track.yaml", rendered, rs.frames, options);
 
   // 4. Compare.
-  stage(6, "comparing");
+  stage(5, "comparing");
   DemoResult result;
   result.report_dir = out / "report";
   CompareParams cp;

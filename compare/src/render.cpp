@@ -98,21 +98,20 @@ RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const
   }
   if (first + 1 >= n)
     throw InputError("'" + sim_h5.string() + "' has no frame after the punch started to move; simulate further");
-  // Output times: the file's own frames, or every 1/fps from the first indentation frame.
-  std::vector<double> out_times;
+  // Output times every 1/fps from the first indentation frame; fps 0 = the file's own frame interval (its last
+  // frame, written at the end of the run, may come sooner and is then left out).
   double fps = p.fps;
-  if (fps > 0.0) {
-    for (double t = times[first]; t <= times[n - 1] + 1e-12; t += 1.0 / fps) out_times.push_back(t);
-  } else {
+  if (!(fps > 0.0)) {
     const double dt = times[first + 1] - times[first];
     if (!(dt > 0.0)) throw InputError("'" + sim_h5.string() + "' has frames out of time order");
-    for (std::size_t k = first + 1; k < n; ++k)
-      if (std::abs((times[k] - times[k - 1]) - dt) > 1e-6 * dt)
-        throw InputError("'" + sim_h5.string() + "' has unevenly spaced frames; set render.fps to resample them");
-    for (std::size_t k = first; k < n; ++k) out_times.push_back(times[k]);
     fps = 1.0 / dt;
   }
-
+  std::vector<double> out_times;
+  for (long i = 0;; ++i) {
+    const double t = times[first] + double(i) / fps;
+    if (t > times[n - 1] + 1e-9 / fps) break;
+    out_times.push_back(t);
+  }
   nscd::CameraModel cam;
   cam.pixel_size_mm = p.pixel_size_mm;
   cam.width_px = int(std::lround(p.field_of_view_mm[0] / p.pixel_size_mm));
@@ -137,7 +136,7 @@ RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const
   // camera.hpp: y_px = (H − 1)/2 − (y' − centre_y)/pixel; the face is y' = 0 (punch frame) or y_p (lab frame).
   const double face_y0 = p.punch_frame ? 0.0 : punch_y[first];
   summary.origin_y_px = 0.5 * (cam.height_px - 1) - (face_y0 - cam.centre_y_mm) / cam.pixel_size_mm;
-  summary.start_penetration_mm = -punch_y[first];
+  summary.start_penetration_mm = 0.0 - punch_y[first] + 0.0;  // + 0.0: no "-0" in run.yaml
 
   AtomicOutput out(out_dir);
   fs::create_directories(out.temp_path() / "frames");
