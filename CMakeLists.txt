@@ -32,6 +32,15 @@ target_include_directories(grainflow_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(grainflow_hdf5 INTERFACE ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 target_compile_definitions(grainflow_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 
+# Target micro-architecture of the module libraries (-march=<value>). x86-64-v3 = AVX2 + FMA + BMI2 (every
+# machine we and CI run on); set -DGRAINFLOW_ARCH= (empty) for a portable baseline x86-64 build.
+set(GRAINFLOW_ARCH "x86-64-v3" CACHE STRING "-march for grainflow libraries (empty: compiler default, portable)")
+function(grainflow_arch target)
+  if(GRAINFLOW_ARCH)
+    target_compile_options(${target} PRIVATE -march=${GRAINFLOW_ARCH})
+  endif()
+endfunction()
+
 function(grainflow_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endfunction()
