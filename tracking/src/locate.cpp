@@ -80,33 +80,17 @@ inline cv::v_float32x4 load_partial(const float* p, int len) {
   return cv::v_load(tmp);
 }
 
-// Σ v, Σ v·dx, Σ v·dy of the band-passed image over the mask centred on pixel (cx, cy).
-inline void centroid_sums(const cv::Mat& img, const CircularMask& m, int cx, int cy, float& s, float& sx, float& sy) {
-  cv::v_float32x4 vs = cv::v_setzero_f32(), vx = vs, vy = vs;
-  for (const CircularMask::Span& sp : m.spans) {
-    const float* row = img.ptr<float>(cy + sp.dy) + cx + sp.dx0;
-    const cv::v_float32x4 dy = cv::v_setall_f32(float(sp.dy));
-    for (int k = 0; k < sp.len; k += 4) {
-      const cv::v_float32x4 v = load_partial(row + k, sp.len - k);
-      vs += v;
-      vx += v * cv::v_load(m.dx.data() + sp.coef + k);
-      vy += v * dy;
-    }
-  }
-  s = cv::v_reduce_sum(vs);
-  sx = cv::v_reduce_sum(vx);
-  sy = cv::v_reduce_sum(vy);
-}
-
 struct Moments {
   float r2, c2, s2, max_v, raw;
 };
 
-// centroid_sums and mask_moments in one pass over the mask (the band-passed pixels are loaded once): most
-// features need no centroid step, so their moments come from the same pass. Each sum is accumulated in the
-// same order as in the separate functions, so the results are bit-identical.
-inline Moments centroid_and_moments(const cv::Mat& bp, const cv::Mat& raw, float raw_offset, const CircularMask& m,
-                                    int cx, int cy, float& s, float& sx, float& sy) {
+// Σ v, Σ v·dx, Σ v·dy of the band-passed image `bp` over the mask centred on pixel (cx, cy) and, if
+// with_moments, in the same pass (each pixel loaded once) Σ v r², Σ v cos 2θ, Σ v sin 2θ and max v, and the raw
+// image's sum (inverted for dark particles: |raw_offset − raw|). Most features need no centroid step, so their
+// moments come from their first centroid pass.
+template <bool with_moments>
+inline Moments mask_sums(const cv::Mat& bp, const cv::Mat& raw, float raw_offset, const CircularMask& m, int cx,
+                         int cy, float& s, float& sx, float& sy) {
   cv::v_float32x4 vs = cv::v_setzero_f32(), vx = vs, vy = vs, vr2 = vs, vc2 = vs, vs2 = vs, vmax = vs;
   float raw_sum = 0.0f;
   for (const CircularMask::Span& sp : m.spans) {
@@ -117,48 +101,27 @@ inline Moments centroid_and_moments(const cv::Mat& bp, const cv::Mat& raw, float
       vs += v;
       vx += v * cv::v_load(m.dx.data() + sp.coef + k);
       vy += v * dy;
-      vr2 += v * cv::v_load(m.r2.data() + sp.coef + k);
-      vc2 += v * cv::v_load(m.cos2.data() + sp.coef + k);
-      vs2 += v * cv::v_load(m.sin2.data() + sp.coef + k);
-      vmax = cv::v_max(vmax, v);
+      if constexpr (with_moments) {
+        vr2 += v * cv::v_load(m.r2.data() + sp.coef + k);
+        vc2 += v * cv::v_load(m.cos2.data() + sp.coef + k);
+        vs2 += v * cv::v_load(m.sin2.data() + sp.coef + k);
+        vmax = cv::v_max(vmax, v);
+      }
     }
-    const float* rrow = raw.ptr<float>(cy + sp.dy) + cx + sp.dx0;
-    float acc[4] = {0, 0, 0, 0};
-    int k = 0;
-    for (; k + 4 <= sp.len; k += 4)
-      for (int l = 0; l < 4; ++l) acc[l] += std::abs(raw_offset - rrow[k + l]);
-    for (; k < sp.len; ++k) acc[0] += std::abs(raw_offset - rrow[k]);
-    raw_sum += (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    if constexpr (with_moments) {
+      const float* rrow = raw.ptr<float>(cy + sp.dy) + cx + sp.dx0;
+      float acc[4] = {0, 0, 0, 0};  // four chains so the compiler can overlap them
+      int k = 0;
+      for (; k + 4 <= sp.len; k += 4)
+        for (int l = 0; l < 4; ++l) acc[l] += std::abs(raw_offset - rrow[k + l]);
+      for (; k < sp.len; ++k) acc[0] += std::abs(raw_offset - rrow[k]);
+      raw_sum += (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    }
   }
   s = cv::v_reduce_sum(vs);
   sx = cv::v_reduce_sum(vx);
   sy = cv::v_reduce_sum(vy);
-  return {cv::v_reduce_sum(vr2), cv::v_reduce_sum(vc2), cv::v_reduce_sum(vs2), cv::v_reduce_max(vmax), raw_sum};
-}
-
-// Σ v r², Σ v cos 2θ, Σ v sin 2θ and max v of the band-passed image, and the raw image's sum (inverted for dark
-// particles: |raw_offset − raw|), over the mask centred on pixel (cx, cy).
-inline Moments mask_moments(const cv::Mat& bp, const cv::Mat& raw, float raw_offset, const CircularMask& m, int cx,
-                            int cy) {
-  cv::v_float32x4 vr2 = cv::v_setzero_f32(), vc2 = vr2, vs2 = vr2, vmax = vr2;
-  float raw_sum = 0.0f;
-  for (const CircularMask::Span& sp : m.spans) {
-    const float* row = bp.ptr<float>(cy + sp.dy) + cx + sp.dx0;
-    for (int k = 0; k < sp.len; k += 4) {
-      const cv::v_float32x4 v = load_partial(row + k, sp.len - k);
-      vr2 += v * cv::v_load(m.r2.data() + sp.coef + k);
-      vc2 += v * cv::v_load(m.cos2.data() + sp.coef + k);
-      vs2 += v * cv::v_load(m.sin2.data() + sp.coef + k);
-      vmax = cv::v_max(vmax, v);
-    }
-    const float* rrow = raw.ptr<float>(cy + sp.dy) + cx + sp.dx0;
-    float acc[4] = {0, 0, 0, 0};  // four chains so the compiler can overlap them
-    int k = 0;
-    for (; k + 4 <= sp.len; k += 4)
-      for (int l = 0; l < 4; ++l) acc[l] += std::abs(raw_offset - rrow[k + l]);
-    for (; k < sp.len; ++k) acc[0] += std::abs(raw_offset - rrow[k]);
-    raw_sum += (acc[0] + acc[1]) + (acc[2] + acc[3]);
-  }
+  if constexpr (!with_moments) return {};
   return {cv::v_reduce_sum(vr2), cv::v_reduce_sum(vc2), cv::v_reduce_sum(vs2), cv::v_reduce_max(vmax), raw_sum};
 }
 
@@ -358,10 +321,10 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
         for (int iter = 0; iter < 10; ++iter) {
           float sm, sx, sy;
           if (iter == 0) {
-            mo = centroid_and_moments(bp, raw_t, raw_offset, ws.mask, cx, cy, sm, sx, sy);
+            mo = mask_sums<true>(bp, raw_t, raw_offset, ws.mask, cx, cy, sm, sx, sy);
             have_moments = true;
           } else {
-            centroid_sums(bp, ws.mask, cx, cy, sm, sx, sy);
+            mask_sums<false>(bp, raw_t, raw_offset, ws.mask, cx, cy, sm, sx, sy);
           }
           if (!(sm > 0)) {
             ok = false;
@@ -384,7 +347,10 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
         if (!ok || m < params.minmass) continue;
         double x = cx + ox, y = cy + oy;
         // Size (radius of gyration about the centroid), eccentricity (trackpy's cos 2θ / sin 2θ moments), signal.
-        if (!have_moments) mo = mask_moments(bp, raw_t, raw_offset, ws.mask, cx, cy);
+        if (!have_moments) {
+          float sm, sx, sy;
+          mo = mask_sums<true>(bp, raw_t, raw_offset, ws.mask, cx, cy, sm, sx, sy);
+        }
         const double rg2 = std::max(0.0, double(mo.r2) / m - (ox * ox + oy * oy));
         const double ecc_den = m - double(bp.at<float>(cy, cx));
         if (params.refine == Refinement::radial_symmetry) {
