@@ -99,6 +99,8 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
   if (!(params.tolerance > 0)) throw InputError("NSCD step: tolerance must be > 0");
   if (params.max_iterations < 1) throw InputError("NSCD step: max_iterations must be >= 1");
   if (!(params.gap_closure >= 0)) throw InputError("NSCD step: gap_closure must be >= 0");
+  if (!(params.overlap_recovery >= 0 && params.overlap_recovery <= 1))
+    throw InputError("NSCD step: overlap_recovery must be in [0, 1]");
   if (params.solver_domains < 1 || params.solver_domains > 1024)
     throw InputError("NSCD step: solver_domains must be in 1..1024, got " + std::to_string(params.solver_domains));
   Impl& s = *impl_;
@@ -177,7 +179,9 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
       P.lever_b[i] = c.lever_b;
       P.gap[i] = c.gap;
       // Open gaps close through the velocity condition; existing overlaps are not pushed apart.
-      P.bias[i] = params.gap_closure * std::max(c.gap, 0.0) / h;
+      // An overlap left by an unconverged solve is recovered gently (a fraction per step, not a stiff push),
+      // so that it cannot creep from step to step.
+      P.bias[i] = (c.gap > 0 ? params.gap_closure : params.overlap_recovery) * c.gap / h;
       // W_ii for spheres with the lever along n: normal 1/m_a + 1/m_b, tangential adds r²/I per sphere.
       double wn = P.inv_mass[b], wt = P.inv_mass[b] + c.lever_b * c.lever_b * P.inv_inertia[b];
       int mat_a;

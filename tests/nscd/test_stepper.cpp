@@ -122,3 +122,20 @@ TEST_CASE("The punch pushes spheres at its prescribed velocity and keeps it", "[
   // The impulse the sphere exerts on the punch is zero in steady motion without gravity.
   CHECK(norm(obstacle_impulse(stepper.problem(), ContactKind::sphere_punch, 0)) < 1e-12);
 }
+
+TEST_CASE("Overlaps are not pushed apart unless overlap_recovery asks for a fraction per step", "[stepper]") {
+  const double recovery = GENERATE(0.0, 0.1);
+  World w;
+  w.gravity = {0, 0, 0};
+  w.add_plane({0, 0, 0}, {0, 1, 0});
+  w.add_sphere({0, 0.5 - 1e-4, 0}, 0.5, 1.0);  // overlapping the floor by 1e-4
+  Stepper stepper;
+  StepParams params;
+  params.dt = 1e-3;
+  params.overlap_recovery = recovery;
+  stepper.step(w, params, {true, 1});
+  // Mid-point gap −1e-4: U_n ≥ recovery · 1e-4 / h.
+  CHECK(w.velocity[0].y == Approx(recovery * 1e-4 / params.dt).margin(1e-15));
+  params.overlap_recovery = 1.5;
+  REQUIRE_THROWS_WITH(stepper.step(w, params), "NSCD step: overlap_recovery must be in [0, 1]");
+}

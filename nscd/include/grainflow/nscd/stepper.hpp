@@ -27,6 +27,10 @@ struct StepParams {
   /// at the end of this step, but the next half step carries the sphere on by h/2·u_n and that overlap
   /// then stays (measured on a settling bed at h = 1e-3: 2.1e-3 d with 2, 5.7e-6 d with 1).
   double gap_closure = 1.0;
+  /// Fraction of an existing overlap removed per step (U_n ≥ overlap_recovery·|g|/h for g < 0). 0: overlaps
+  /// are never pushed apart, so the small sinking an unconverged solve allows accumulates over long runs;
+  /// a small fraction holds overlaps at a bound set by the tolerance without a stiff correction.
+  double overlap_recovery = 0.0;
   bool warm_start = true;     ///< start the solver from the previous step's impulses of persistent contacts
   std::string solver = "nsgs";  ///< see make_solver()
   /// Solve with several threads: the spheres are cut into `solver_domains` slabs of equal count along the
