@@ -24,12 +24,23 @@ void clamp_into(Vec3& p, const Vec3& lo, const Vec3& hi) {
   p.z = clamp_axis(p.z, lo.z, hi.z);
 }
 
-std::vector<detail::Candidate> pairs_within(const std::vector<Vec3>& position, double r, double margin, int threads) {
-  std::vector<double> radius(position.size(), r);
-  std::vector<detail::Candidate> pairs;
+/// Pair search with buffers kept across the sweeps (a fresh grid per sweep costs more than the search).
+struct PairFinder {
   detail::CellGrid grid;
-  grid.find_pairs(position, radius, margin, threads, pairs);
-  return pairs;
+  std::vector<double> radius;
+  std::vector<detail::Candidate> pairs;
+
+  const std::vector<detail::Candidate>& find(const std::vector<Vec3>& position, double r, double margin,
+                                             int threads) {
+    radius.assign(position.size(), r);
+    grid.find_pairs(position, radius, margin, threads, pairs);
+    return pairs;
+  }
+};
+
+std::vector<detail::Candidate> pairs_within(const std::vector<Vec3>& position, double r, double margin, int threads) {
+  PairFinder finder;
+  return finder.find(position, r, margin, threads);
 }
 
 }  // namespace
@@ -69,6 +80,7 @@ Packing make_packing(const PackingParams& p, const RunOptions& run) {
   const double stages[] = {0.75, 0.85, 0.92, 0.96, 0.985, 1.0};
   const double stage_tolerance = 0.02 * d;
   ProgressBar bar("packing", static_cast<std::size_t>(p.max_sweeps), !run.quiet);
+  PairFinder finder;
   int sweeps = 0;
   double max_overlap = 0;
   for (double scale : stages) {
@@ -85,7 +97,7 @@ Packing make_packing(const PackingParams& p, const RunOptions& run) {
                          " sweeps (" + std::to_string(p.count) + " spheres at a solid fraction of " +
                          std::to_string(fraction) + "); lower packing.target_fraction or raise packing.max_sweeps");
       // Pairs closer than 0.1 d; a few Gauss–Seidel passes over them, then a fresh pair list.
-      const auto pairs = pairs_within(out.position, rs, 0.1 * d, threads);
+      const auto& pairs = finder.find(out.position, rs, 0.1 * d, threads);
       max_overlap = 0;
       for (int pass = 0; pass < 6; ++pass, ++sweeps) {
         double pass_max = 0;
