@@ -116,7 +116,11 @@ Scenario read_scenario(const ConfigDocument& doc) {
   }
   {
     auto b = doc.block("solver");
-    b.get("tolerance", s.solver.tolerance).get("max_iterations", s.solver.max_iterations);
+    b.get("tolerance", s.solver.tolerance)
+        .get("max_iterations", s.solver.max_iterations)
+        .get("overlap_recovery", s.solver.overlap_recovery);
+    if (!(s.solver.overlap_recovery >= 0) || s.solver.overlap_recovery >= 1)
+      b.fail("overlap_recovery", "must be in [0, 1): the fraction of an overlap removed per step (try 0.1)");
     positive(b, "tolerance", s.solver.tolerance, "relative impulse change, e.g. 1e-4");
     if (s.solver.max_iterations < 1) b.fail("max_iterations", "must be >= 1");
     b.finish();

@@ -156,6 +156,7 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   sp.dt = s.time.step;
   sp.tolerance = s.solver.tolerance;
   sp.max_iterations = s.solver.max_iterations;
+  sp.overlap_recovery = s.solver.overlap_recovery;
 
   auto frame_of = [&](long long at_step) {
     SimFrame f;

@@ -104,6 +104,9 @@ TEST_CASE("bad scenario values are rejected with advice", "[scenario]") {
   REQUIRE_THROWS_WITH(scenario_from_string("particles: {count: 10, packing_fraction: 0.5}\n", "c.yaml"),
                       Contains("give exactly one of 'count' and 'packing_fraction'"));
   REQUIRE_THROWS_WITH(scenario_from_string("time: {step: 0}\n" + ok, "t.yaml"), Contains("time.step: must be > 0"));
+  REQUIRE_THROWS_WITH(scenario_from_string("solver: {overlap_recovery: 1.5}\n" + ok, "r.yaml"),
+                      Contains("solver.overlap_recovery: must be in [0, 1)"));
+  CHECK(scenario_from_string("solver: {overlap_recovery: 0.1}\n" + ok, "r.yaml").solver.overlap_recovery == 0.1);
   REQUIRE_THROWS_WITH(scenario_from_string("output: {every_steps: 0}\n" + ok, "o.yaml"),
                       Contains("output.every_steps: must be >= 1"));
 }

@@ -66,6 +66,9 @@ struct TimeParams {
 struct SolverSpec {
   double tolerance = 1e-4;   ///< relative change of the impulses at convergence
   int max_iterations = 1000; ///< Gauss–Seidel sweep cap per step
+  /// Fraction of an existing overlap removed per step (StepParams::overlap_recovery); 0 = never push apart.
+  /// A small value (0.1) bounds the overlap creep of loose tolerances.
+  double overlap_recovery = 0.0;
 };
 
 /// Block `packing`: how the initial bed is made (see packing.hpp).
