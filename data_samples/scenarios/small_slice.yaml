@@ -1,6 +1,7 @@
 # A thin slice for tests and the demo: 3,000 spheres of d = 1 mm between the glass and a back wall 3 mm
 # behind it, a 15 mm punch pushed 2 mm into the bed. The punch is 100x faster than the paper's 0.2 mm/s so the
-# run takes minutes, not days; the flow stays quasi-static (inertial number ~1e-2).
+# run takes about a minute, not days; the flow stays quasi-static (inertial number ~1e-2). The solver tolerance
+# 1e-3 keeps it fast; overlaps then creep to ~6e-3 d (docs/nscd.md) — use 1e-4 for production runs.
 box:       { length_mm: 60, height_mm: 30, thickness_mm: 3 }
 punch:     { width_mm: 15, height_mm: 20, thickness_mm: 3, speed_mm_s: 20, travel_mm: 2 }
 particles: { diameter_mm: 1, count: 3000, density_kg_m3: 7850 }
