@@ -34,7 +34,16 @@ target_compile_definitions(grainflow_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 
 # Target micro-architecture of the module libraries (-march=<value>). x86-64-v3 = AVX2 + FMA + BMI2 (every
 # machine we and CI run on); set -DGRAINFLOW_ARCH= (empty) for a portable baseline x86-64 build.
-set(GRAINFLOW_ARCH "x86-64-v3" CACHE STRING "-march for grainflow libraries (empty: compiler default, portable)")
+# The default follows the build machine: x86-64-v3 only where its CPU has AVX2 and FMA, so that a build on an
+# older machine does not produce a binary it cannot run.
+set(_grainflow_default_arch "")
+if(EXISTS /proc/cpuinfo)
+  file(READ /proc/cpuinfo _grainflow_cpuinfo)
+  if(_grainflow_cpuinfo MATCHES " avx2" AND _grainflow_cpuinfo MATCHES " fma")
+    set(_grainflow_default_arch "x86-64-v3")
+  endif()
+endif()
+set(GRAINFLOW_ARCH "${_grainflow_default_arch}" CACHE STRING "-march for grainflow libraries (empty: compiler default, portable)")
 function(grainflow_arch target)
   if(GRAINFLOW_ARCH)
     target_compile_options(${target} PRIVATE -march=${GRAINFLOW_ARCH})
