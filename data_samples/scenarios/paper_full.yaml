@@ -10,7 +10,7 @@ gravity:   { g_m_s2: 9.81 }
 units:     { rescale: paper }
 time:      { step: 1.0e-3, settle_time: 5 }
 solver:    { tolerance: 1.0e-4, max_iterations: 1000 }
-packing:   { target_fraction: 0.60, max_sweeps: 4000 }
+packing:   { target_fraction: 0.575, max_sweeps: 4000 }
 output:    { every_steps: 5000 }
 camera:    { pixel_size_mm: 0.06, fps: 50, field_of_view_mm: [120, 50], center_mm: [0, -10], frame: lab, view: glass }
 run:       { seed: 1, threads: 0 }

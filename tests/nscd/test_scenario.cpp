@@ -32,7 +32,7 @@ TEST_CASE("the bundled paper scenario reads the paper's numbers", "[scenario]") 
   CHECK(s.camera.field_of_view_mm == std::vector<double>{120, 50});
   // The bed at 0.61 fits in the 65 mm box: 233069·π/6 / (0.61·140·25) = 57.2 mm.
   CHECK(s.bed_height_mm(0.61) == Approx(233069 * M_PI / 6 / (0.61 * 140 * 25)));
-  CHECK(s.packing.target_fraction == 0.60);
+  CHECK(s.packing.target_fraction == 0.575);
   CHECK(s.bed_height_mm(0.61) < 65);
   CHECK_THAT(s.yaml, Contains("count: 233069"));
 }
