@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "grainflow: error: %s\n", e.what());
     return 2;
   } catch (const Interrupted&) {
-    std::fprintf(stderr, "grainflow: interrupted; no output was written\n");
+    std::fprintf(stderr, "grainflow: interrupted; no partial output was left behind\n");
     return 130;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "grainflow: internal error: %s\n", e.what());
