@@ -228,7 +228,7 @@ SimReader::SimReader(const fs::path& sim_h5) : impl_(std::make_unique<Impl>()) {
     info.particle_count = info.radius_mm.size();
     impl_->position = open_element(grains, "position");
     impl_->velocity = open_element(grains, "velocity");
-    impl_->punch_y = open_element(impl_->file.openGroup("/observables/punch"), "bottom_y");
+    impl_->punch_y = open_element(impl_->file.openGroup("observables"), "punch_bottom_y");
     // A run stopped between datasets leaves them one frame apart: count only the frames complete in all.
     impl_->frames = static_cast<std::size_t>(std::min({rows_of(impl_->position.value), rows_of(impl_->position.time),
                                                        rows_of(impl_->velocity.value), rows_of(impl_->punch_y.value)}));
@@ -291,10 +291,10 @@ struct SimWriter::Impl {
     H5::Group grains = file.openGroup(kGrains);
     position = open_element(grains, "position");
     velocity = open_element(grains, "velocity");
-    H5::Group punch = file.openGroup("/observables/punch");
-    punch_y = open_element(punch, "bottom_y");
-    punch_force = open_element(punch, "force");
-    H5::Group s = file.openGroup("/observables/solver");
+    H5::Group obs = file.openGroup("observables");
+    punch_y = open_element(obs, "punch_bottom_y");
+    punch_force = open_element(obs, "punch_force");
+    H5::Group s = file.openGroup("solver");
     solver.clear();
     for (const char* c : kSolverColumns) solver.push_back(s.openDataSet(c));
     restart = file.openGroup("restart");
@@ -375,11 +375,12 @@ SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const Sim
     create_element(grains, "position", {n, 3});
     create_element(grains, "velocity", {n, 3});
 
+    // MDAnalysis's H5MD reader takes every child of /observables as a per-frame element (reads its
+    // value[frame]): so the punch's elements sit directly in it, and the per-step solver rows outside it.
     H5::Group obs = f.createGroup("observables");
-    H5::Group punch = obs.createGroup("punch");
-    create_element(punch, "bottom_y", {});
-    create_element(punch, "force", {3});
-    H5::Group solver = obs.createGroup("solver");
+    create_element(obs, "punch_bottom_y", {});
+    create_element(obs, "punch_force", {3});
+    H5::Group solver = f.createGroup("solver");
     for (const char* c : kSolverColumns)
       create_extendable(solver, c, is_integer_column(c) ? H5::PredType::NATIVE_LLONG : H5::PredType::NATIVE_DOUBLE,
                         {});
@@ -524,9 +525,9 @@ std::vector<SolverRecord> read_solver_records(const fs::path& path) {
   H5::H5File f = h5::open_read(path);
   std::vector<SolverRecord> out;
   try {
-    if (!f.nameExists("observables") || !f.nameExists("/observables/solver"))
-      throw InputError("'" + path.string() + "' has no /observables/solver; is it a grainflow sim.h5?");
-    H5::Group g = f.openGroup("/observables/solver");
+    if (!f.nameExists("solver"))
+      throw InputError("'" + path.string() + "' has no /solver; is it a grainflow sim.h5?");
+    H5::Group g = f.openGroup("solver");
     const auto i64 = H5::PredType::NATIVE_LLONG;
     const auto f64 = H5::PredType::NATIVE_DOUBLE;
     auto step = read_all<long long>(g, "step", i64);

@@ -160,7 +160,7 @@ TEST_CASE("sim.h5 follows the H5MD layout MDAnalysis reads", "[sim_file]") {
   CHECK(maxdims[1] == 5);             // fixed particle count
   CHECK(value.getCreatePlist().getLayout() == H5D_CHUNKED);
   for (const char* ds : {"particles/grains/position/value", "particles/grains/position/time",
-                         "particles/grains/velocity/value", "observables/punch/bottom_y/value"})
+                         "particles/grains/velocity/value", "observables/punch_bottom_y/value"})
     CHECK_FALSE(f.openDataSet(ds).attrExists("unit"));  // MDAnalysis does not know "mm"
   // The scenario is a variable-length UTF-8 string, the form MDAnalysis and h5py read.
   H5::Attribute scenario = f.openGroup("parameters").openAttribute("scenario");

@@ -8,10 +8,11 @@
 //   /particles/grains/{position,velocity}/{step,time,value}
 //                              step (frames) int64, time (frames) s, value (frames, N, 3), chunked, extendable
 //   /particles/grains/radius   (N) mm
-//   /observables/punch/bottom_y/{step,time,value}      y_p of the punch's bottom face, mm
-//   /observables/punch/force/{step,time,value}         (frames, 3) mean force of the grains on the punch, N
-//   /observables/solver/{step,time,iterations,residual,converged,contacts,active_contacts,max_overlap_mm,
-//                        normal_impulse_sum,wall_s}     one row per time step
+//   /observables/punch_bottom_y/{step,time,value}      y_p of the punch's bottom face, mm
+//   /observables/punch_force/{step,time,value}         (frames, 3) mean force of the grains on the punch, N
+//   /solver/{step,time,iterations,residual,converged,contacts,active_contacts,max_overlap_mm,
+//            normal_impulse_sum,wall_s}                 one row per time step (outside /observables, whose
+//                                                       children MDAnalysis reads as per-frame elements)
 //   /parameters                attrs: scenario (the YAML, variable-length UTF-8), units, geometry, μ, ...
 //   /restart                   the complete state at the last frame (see RestartState), overwritten per frame
 //
@@ -92,7 +93,7 @@ struct RestartState {
   double time = 0;              ///< World::time, simulation units
   double surface_y = 0;         ///< World y of the initial free surface (output y = 0), simulation units
   long long frame_count = 0;    ///< frames written including this one
-  long long solver_rows = 0;    ///< rows of /observables/solver written
+  long long solver_rows = 0;    ///< rows of /solver written
   std::vector<double> position, velocity, angular_velocity;  ///< 3N each
   std::vector<double> orientation;                           ///< 4N, (w, x, y, z)
   std::vector<double> punch_centre, punch_velocity;          ///< 3 each
@@ -144,7 +145,7 @@ class SimWriter {
 
 /// Read the /restart state of `path` (for tests and tools); throws InputError if absent.
 RestartState read_restart_state(const std::filesystem::path& path);
-/// Read /observables/solver (for reports and tests).
+/// Read /solver (for reports and tests).
 std::vector<SolverRecord> read_solver_records(const std::filesystem::path& path);
 
 }  // namespace grainflow::nscd
