@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Compare-stage costs: gridding + differentiation + stagnation zone of one side, and a whole report (figures by
+// Compare-stage costs: gridding + differentiation of one side, and a whole report (figures by
 // gnuplot, page, metrics) for the analytic punch flow of data_samples/experiment's geometry.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -27,17 +27,16 @@ const fs::path& analytic_run() {
 }
 }  // namespace
 
-static void BM_grid_fields_and_theta(benchmark::State& state) {
+static void BM_grid_fields(benchmark::State& state) {
   const Side side = load_side(analytic_run(), "exp");
   GridSpec grid{-26.0, -20.0, 1.0, 52, 22};
   for (auto _ : state) {
     GridField f = grid_fields(side.tracks, side.view, grid, 0, 29, 3);
-    StagnationZone z = stagnation_zone(f, 7.5, 0.2, 0.1);
-    benchmark::DoNotOptimize(z.theta_deg);
+    benchmark::DoNotOptimize(f.strain_rate.data());
   }
   state.counters["rows"] = double(side.tracks.rows());
 }
-BENCHMARK(BM_grid_fields_and_theta)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_grid_fields)->Unit(benchmark::kMillisecond);
 
 static void BM_compare_report(benchmark::State& state) {
   const Side side = load_side(analytic_run(), "exp");

@@ -103,10 +103,8 @@ void write_field_data(const fs::path& dir, const std::string& stem, const SideFi
       arrows << num(f.x_mm(i) / D) << ' ' << num(f.y_mm(j) / D) << ' ' << num(f.u_mm_s[c] / vp * len) << ' '
              << num((f.v_mm_s[c] - vp) / vp * len) << '\n';
     }
-  zone << "# stagnation-zone cells x/D y/D\n";
-  for (int j = 0; j < f.ny; ++j)
-    for (int i = 0; i < f.nx; ++i)
-      if (s.zone.stagnant[f.index(i, j)]) zone << num(f.x_mm(i) / D) << ' ' << num(f.y_mm(j) / D) << '\n';
+  zone << "# stagnation-zone outline x/D y/D (kinematics: upper corners and lowest stationary particle)\n";
+  for (std::size_t i = 0; i < s.zone_x_mm.size(); ++i) zone << num(s.zone_x_mm[i] / D) << ' ' << num(s.zone_y_mm[i] / D) << '\n';
   zone << "NaN NaN\n";  // never empty, so that gnuplot draws nothing rather than failing
   vort << "# vortex centres x/D y/D\n";
   for (const VortexCentre* c : {&s.vortices.left, &s.vortices.right})
@@ -222,13 +220,15 @@ void plot_theta(const fs::path& dir, const std::string& id, const std::vector<Th
     out << "NaN NaN\n";
   }
   std::ostringstream b;
-  b << "set xlabel 'punch penetration Y (mm)'\nset ylabel 'stagnation-zone angle θ (deg)'\n"
+  b << "set xlabel 'punch penetration Y (mm)'\nset ylabel 'stagnation-zone apex angle θ (deg)'\n"
     << "set key bottom right\nset grid\nset yrange [0:*]\n";
   b << "plot '" << id << ".exp.dat' using 1:2 with linespoints pt 7 lc rgb '#1f77b4' title '" << label_exp << "', \\\n"
     << "     '" << id << ".sim.dat' using 1:2 with linespoints pt 5 lc rgb '#d62728' title '" << label_sim << "'";
   if (friction > 0.0)
-    b << ", \\\n     " << num(std::atan(friction) * 180.0 / M_PI) << " with lines dt 2 lw 2 lc rgb 'black' title "
-      << "'tan^{-1} μ, μ = " << num(friction) << "'";
+    // kinematics' θ is the zone's apex angle; flanks inclined at tan⁻¹ μ to the punch face give 180° − 2 tan⁻¹ μ.
+    b << ", \\\n     " << num(180.0 - 2.0 * std::atan(friction) * 180.0 / M_PI)
+      << " with lines dt 2 lw 2 lc rgb 'black' title "
+      << "'180° − 2 tan^{-1} μ, μ = " << num(friction) << "'";
   b << "\n";
   plot_png_svg(dir, id, 800, 500, b.str());
 }
@@ -266,7 +266,7 @@ void plot_field_pair(const fs::path& dir, const std::string& id, const std::stri
     b << "plot '" << id << "." << tag << ".map.dat' using 1:2:3 with image notitle, \\\n"
       << "     '" << id << "." << tag << ".arrows.dat' using 1:2:3:4 with vectors head size 0.006,20 lc rgb '#333333' "
       << "notitle, \\\n"
-      << "     '" << id << "." << tag << ".zone.dat' using 1:2 with points pt 1 ps 0.5 lc rgb '#00a000' title "
+      << "     '" << id << "." << tag << ".zone.dat' using 1:2 with linespoints pt 7 ps 0.8 lw 2 lc rgb '#00a000' title "
       << "'stagnation zone', \\\n"
       << "     '" << id << "." << tag << ".vortex.dat' using 1:2 with points pt 6 ps 2.5 lw 3 lc rgb 'black' title "
       << "'vortex centre'\n";

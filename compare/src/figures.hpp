@@ -35,7 +35,9 @@ bool write_streak_figure(const std::filesystem::path& dir, const std::string& id
 struct SideFields {
   std::string label;
   GridField field;
-  StagnationZone zone;
+  /// Stagnation zone outline from kinematics (left upper corner, lowest particle, right upper corner), mm in the
+  /// punch frame; empty when kinematics found no zone.
+  std::vector<double> zone_x_mm, zone_y_mm;
   VortexCentres vortices;
   double punch_speed_mm_s = 0.0;
 };

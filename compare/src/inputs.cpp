@@ -14,7 +14,7 @@ CompareParams read_compare_params(const ConfigDocument& doc) {
   b.get("grid_mm", p.grid_mm)
       .get("min_samples", p.min_samples)
       .get("window_mm", p.window_mm)
-      .get("stagnant_fraction", p.stagnant_fraction)
+      .get("stationary_d", p.stationary_d)
       .get("streak_frames", p.streak_frames)
       .get("ball_diameter_mm", p.ball_diameter_mm)
       .get("punch_width_mm", p.punch_width_mm)
@@ -22,7 +22,7 @@ CompareParams read_compare_params(const ConfigDocument& doc) {
   if (!(p.grid_mm > 0.0)) b.fail("grid_mm", "must be > 0 (1.0 = one ball diameter is a good start)");
   if (p.min_samples < 1) b.fail("min_samples", "must be ≥ 1");
   if (!(p.window_mm > 0.0)) b.fail("window_mm", "must be > 0");
-  if (!(p.stagnant_fraction > 0.0 && p.stagnant_fraction < 1.0)) b.fail("stagnant_fraction", "must be in (0, 1)");
+  if (!(p.stationary_d > 0.0)) b.fail("stationary_d", "must be > 0 (kinematics stagnation.threshold_d; paper: 0.5)");
   if (p.streak_frames < 1) b.fail("streak_frames", "must be ≥ 1 (the paper stacks 100 frames)");
   if (!(p.ball_diameter_mm > 0.0)) b.fail("ball_diameter_mm", "must be > 0");
   if (p.punch_width_mm < 0.0) b.fail("punch_width_mm", "must be ≥ 0 (0 = take it from run.yaml)");

@@ -12,6 +12,7 @@
 #include "figures.hpp"
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
+#include "grainflow/kinematics/kinematics.hpp"
 
 namespace grainflow::compare {
 namespace fs = std::filesystem;
@@ -58,18 +59,52 @@ std::string sanitize_label(std::string s) {
   return s;
 }
 
-std::vector<ThetaPoint> theta_series(const Side& s, const GridSpec& grid, const CompareParams& p, double D) {
-  const FrameRange r = frame_range(s.tracks);
-  const double frames_per_mm = s.tracks.fps / std::abs(s.tracks.punch_speed_mm_s);
-  const long long n = std::max(1LL, (long long)std::llround(p.window_mm * frames_per_mm));
+// θ(Y) of one side from kinematics' averaged windows (average_theta), Y shifted by run.yaml's
+// start_penetration_mm; NaN where no window of the group had a zone.
+std::vector<ThetaPoint> theta_series(const Side& s, const kinematics::Fields& k) {
   std::vector<ThetaPoint> out;
-  for (long long a = r.first; a + n - 1 <= r.last; a += n) {
-    check_interrupted();
-    GridField f = grid_fields(s.tracks, s.view, grid, a, a + n - 1, p.min_samples);
-    StagnationZone z = stagnation_zone(f, D, std::abs(s.tracks.punch_speed_mm_s), p.stagnant_fraction);
-    out.push_back({penetration_mm(s, 0.5 * double(a + a + n - 1)), z.theta_deg});
+  for (const kinematics::ThetaAverage& t : k.theta)
+    out.push_back({t.penetration_mm + s.view.start_penetration_mm, t.windows > 0 ? t.theta_deg : kNaN});
+  return out;
+}
+
+bool in_range(double y, double lo, double hi) { return y >= lo - 1e-9 && y <= hi + 1e-9; }
+
+// Vortex centres of one side: mean of kinematics' valid window centres inside the common range [lo, hi] of
+// penetration, in mm (X, Y are in units of the half-width the kinematics run used).
+VortexCentres vortex_centres_of(const Side& s, const kinematics::Fields& k, double lo, double hi) {
+  const double D = 0.5 * k.meta.punch_width_mm;
+  double n[2] = {0, 0}, sx[2] = {0, 0}, sy[2] = {0, 0};
+  for (const kinematics::VortexWindow& w : k.vortices) {
+    if (!in_range(w.penetration_mm + s.view.start_penetration_mm, lo, hi)) continue;
+    if (w.left_valid) n[0] += 1, sx[0] += w.left_X, sy[0] += w.left_Y;
+    if (w.right_valid) n[1] += 1, sx[1] += w.right_X, sy[1] += w.right_Y;
+  }
+  VortexCentres out;
+  for (int side = 0; side < 2; ++side) {
+    if (n[side] == 0) continue;
+    VortexCentre& c = side == 0 ? out.left : out.right;
+    c.found = true;
+    c.x_mm = sx[side] / n[side] * D;
+    c.y_mm = sy[side] / n[side] * D;
   }
   return out;
+}
+
+// Outline of the last valid stagnation window inside [lo, hi]: upper left corner, lowest particle, upper right.
+void zone_outline(const Side& s, const kinematics::Fields& k, double lo, double hi, std::vector<double>& xs,
+                  std::vector<double>& ys) {
+  xs.clear(), ys.clear();
+  for (const kinematics::StagnationWindow& w : k.stagnation) {
+    if (!w.valid || !in_range(w.penetration_mm + s.view.start_penetration_mm, lo, hi)) continue;
+    xs.clear(), ys.clear();
+    for (const auto& [px, py] : {std::pair{w.left_x, w.left_y}, std::pair{w.bottom_x, w.bottom_y},
+                                 std::pair{w.right_x, w.right_y}}) {
+      double x, y;
+      image_to_mm(s.view, s.tracks.pixel_size_mm, px, py, x, y);
+      xs.push_back(x), ys.push_back(y);
+    }
+  }
 }
 
 // θ of `series` at Y, linear between its finite points, constant beyond them; NaN without finite points.
@@ -257,6 +292,33 @@ std::string html_page(const Metrics& m, const Side& e, const Side& s, const std:
 
 }  // namespace
 
+kinematics::Fields side_kinematics(const Side& s, const CompareParams& p, double punch_width_mm,
+                                   const RunOptions& options) {
+  std::error_code ec;
+  if (fs::is_directory(s.source, ec)) {
+    const fs::path fields_h5 = s.source / "fields.h5";
+    if (fs::is_regular_file(fields_h5, ec)) {
+      kinematics::Fields f = kinematics::read_fields_h5(fields_h5);
+      // Camera-view fields in px with a stagnation analysis: the stage's own output, used as it is.
+      if (!f.stagnation.empty() && f.meta.position_unit == "px" && f.meta.punch_width_mm > 0) return f;
+    }
+  }
+  kinematics::KinematicsParams kp;
+  kp.camera.pixel_size_mm = s.tracks.pixel_size_mm;
+  kp.camera.fps = s.tracks.fps;
+  kp.punch.speed_mm_s = std::abs(s.tracks.punch_speed_mm_s);
+  kp.punch.width_mm = punch_width_mm;
+  kp.gradients.diameter_px = p.ball_diameter_mm / s.tracks.pixel_size_mm;
+  kp.geometry.punch_bottom_px = {s.view.origin_x_px, s.view.origin_y_px};
+  kp.geometry.frame = "punch";
+  kp.geometry.start_frame = 0;
+  kp.stagnation.window_frames = int(std::max(1LL, (long long)std::llround(p.window_mm * s.tracks.fps /
+                                                                           std::abs(s.tracks.punch_speed_mm_s))));
+  kp.stagnation.windows = 1;
+  kp.stagnation.threshold_d = p.stationary_d;
+  return kinematics::compute_fields(s.tracks, kp, RunOptions{true, options.threads});
+}
+
 double correlation(const std::vector<double>& a, const std::vector<double>& b) {
   double sa = 0, sb = 0;
   std::size_t n = 0;
@@ -328,10 +390,13 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   m.common_penetration_from_mm = lo;
   m.common_penetration_to_mm = hi;
 
-  m.theta_experiment = theta_series(e, grid, p, D);
+  // θ(Y), the stagnation zone and the vortex centres are the kinematics stage's (paper's method).
+  const kinematics::Fields ke = side_kinematics(e, p, width, options);
   bar.tick();
-  m.theta_simulation = theta_series(s, grid, p, D);
+  const kinematics::Fields ks = side_kinematics(s, p, width, options);
   bar.tick();
+  m.theta_experiment = theta_series(e, ke);
+  m.theta_simulation = theta_series(s, ks);
   double sum = 0;
   std::size_t n = 0;
   for (const ThetaPoint& t : m.theta_experiment) {
@@ -346,17 +411,17 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   m.mean_theta_difference_deg = n ? sum / double(n) : kNaN;
 
   // Fields over the whole common range, one per side.
-  auto side_fields = [&](const Side& side) {
+  auto side_fields = [&](const Side& side, const kinematics::Fields& k) {
     SideFields sf;
     sf.label = side.label;
     sf.punch_speed_mm_s = std::abs(side.tracks.punch_speed_mm_s);
     sf.field = grid_fields(side.tracks, side.view, grid, (long long)std::ceil(frame_at(side, lo) - 1e-9),
                            (long long)std::floor(frame_at(side, hi) + 1e-9), p.min_samples);
-    sf.zone = stagnation_zone(sf.field, D, sf.punch_speed_mm_s, p.stagnant_fraction);
-    sf.vortices = vortex_centres(sf.field, sf.zone);
+    zone_outline(side, k, lo, hi, sf.zone_x_mm, sf.zone_y_mm);
+    sf.vortices = vortex_centres_of(side, k, lo, hi);
     return sf;
   };
-  const SideFields fe = side_fields(e), fs_ = side_fields(s);
+  const SideFields fe = side_fields(e, ke), fs_ = side_fields(s, ks);
   bar.tick();
   m.vortex_experiment = fe.vortices;
   m.vortex_simulation = fs_.vortices;
@@ -396,15 +461,17 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
     figures.push_back({"streaks", "Streak composites (experiment above, simulation below)", caption, false});
   bar.tick();
   detail::plot_theta(dir, "theta", m.theta_experiment, m.theta_simulation, e.label, s.label, m.friction);
-  figures.push_back({"theta", "Stagnation-zone angle θ against punch penetration Y",
-                     "θ from the stagnant cells under the punch (speed below " + fmt(p.stagnant_fraction, 2) +
-                         " v_p), windows of " + fmt(p.window_mm, 2) + " mm of penetration; dashed: tan⁻¹ μ.",
+  figures.push_back({"theta", "Stagnation-zone apex angle θ against punch penetration Y",
+                     "θ by the kinematics stage (paper's method: particles moving less than " +
+                         fmt(p.stationary_d, 2) + " d relative to the punch per window, angle at the lowest one "
+                         "between the lines to the two upper corners), windows of " + fmt(p.window_mm, 2) +
+                         " mm of penetration; dashed: the apex angle 180° − 2 tan⁻¹ μ of flanks at tan⁻¹ μ.",
                      true});
   bar.tick();
   detail::plot_field_pair(dir, "vorticity", "vorticity", fe, fs_, D);
   figures.push_back({"vorticity", "Velocity over the vorticity field",
                      "ω = ∂u/∂y − ∂v/∂x on a " + fmt(c, 2) + " mm grid, one colour scale for both; arrows: "
-                     "lab-frame velocity; green: stagnation zone; circles: vortex centres.",
+                     "lab-frame velocity; green: stagnation zone and circles: vortex centres (both from the kinematics stage).",
                      true});
   detail::plot_field_pair(dir, "strain_rate", "strain_rate", fe, fs_, D);
   figures.push_back({"strain_rate", "Velocity over the strain-rate invariant ε̇S",

@@ -12,6 +12,7 @@
 #include "grainflow/compare/report.hpp"
 #include "grainflow/compare/synthetic_flow.hpp"
 #include "grainflow/core/errors.hpp"
+#include "grainflow/kinematics/kinematics.hpp"
 #include "../support/cli_run.hpp"
 #include "scratch.hpp"
 
@@ -93,16 +94,71 @@ TEST_CASE("a report of one run against itself shows zero differences", "[compare
   REQUIRE(count == 5);
 }
 
-TEST_CASE("a steeper stagnation zone on the simulation side gives a positive θ difference", "[compare][report]") {
-  // Stand-in for μ: the analytic flow's wedge angle (θ = tan⁻¹ μ for μ = 0.32 and 0.49).
+TEST_CASE("a steeper stagnation zone on the simulation side gives a smaller apex angle θ", "[compare][report]") {
+  // Stand-in for μ: the analytic flow's wedge (flanks at 18° and 26° to the punch face). kinematics' θ is the
+  // zone's apex angle, 180° − 2·flank: 144° and 128°, a difference of −16° (the 0.5 d stationarity threshold and
+  // the discrete lowest particle blunt it).
   const fs::path low = analytic_run("theta_low", 18.0, false), high = analytic_run("theta_high", 26.0, false);
   Metrics m = compare_runs(load_side(low, "exp"), load_side(high, "sim"), CompareParams{}, scratch("theta_report"),
                            RunOptions{true, 1});
   INFO("mean θ difference " << m.mean_theta_difference_deg);
-  REQUIRE(m.mean_theta_difference_deg == Approx(8.0).margin(2.5));
-  for (double d : m.theta_difference_deg) REQUIRE(d > 0.0);
+  REQUIRE_FALSE(m.theta_difference_deg.empty());
+  REQUIRE(m.mean_theta_difference_deg == Approx(-16.0).margin(7.0));
+  for (double d : m.theta_difference_deg) REQUIRE(d < 0.0);
   REQUIRE(m.rms_velocity_difference > 0.01);
   REQUIRE(m.vorticity_correlation < 1.0);
+}
+
+TEST_CASE("the report's θ(Y) and vortex centres are what kinematics computes on the same tracks", "[compare][report]") {
+  const fs::path run = analytic_run("theta_low", 18.0, false);
+  const Side side = load_side(run, "exp");
+  CompareParams params;
+  Metrics m = compare_runs(side, side, params, scratch("kinematics_report"), RunOptions{true, 1});
+  // The kinematics stage run by hand, as `grainflow kinematics` would with this geometry.
+  kinematics::KinematicsParams kp;
+  kp.punch.speed_mm_s = std::abs(side.tracks.punch_speed_mm_s);
+  kp.punch.width_mm = side.punch_width_mm > 0 ? side.punch_width_mm : 35.0;
+  kp.gradients.diameter_px = params.ball_diameter_mm / side.tracks.pixel_size_mm;
+  kp.geometry.punch_bottom_px = {side.view.origin_x_px, side.view.origin_y_px};
+  kp.stagnation.window_frames = int(std::llround(params.window_mm * side.tracks.fps / kp.punch.speed_mm_s));
+  kp.stagnation.windows = 1;
+  const kinematics::Fields k = kinematics::compute_fields(side.tracks, kp, RunOptions{true, 1});
+  REQUIRE_FALSE(k.theta.empty());
+  REQUIRE(m.theta_experiment.size() == k.theta.size());
+  for (std::size_t i = 0; i < k.theta.size(); ++i) {
+    REQUIRE(m.theta_experiment[i].theta_deg == k.theta[i].theta_deg);
+    REQUIRE(m.theta_experiment[i].penetration_mm == Approx(k.theta[i].penetration_mm + side.view.start_penetration_mm));
+  }
+  // Vortex centres: the mean of kinematics' valid windows, X·D and Y·D in mm.
+  const double D = 0.5 * kp.punch.width_mm;
+  double lx = 0, ly = 0, rx = 0, ry = 0;
+  int nl = 0, nr = 0;
+  for (const kinematics::VortexWindow& w : k.vortices) {
+    if (w.left_valid) lx += w.left_X, ly += w.left_Y, ++nl;
+    if (w.right_valid) rx += w.right_X, ry += w.right_Y, ++nr;
+  }
+  REQUIRE(nl > 0);
+  REQUIRE(nr > 0);
+  REQUIRE(m.vortex_experiment.left.found);
+  REQUIRE(m.vortex_experiment.right.found);
+  CHECK(m.vortex_experiment.left.x_mm == Approx(lx / nl * D));
+  CHECK(m.vortex_experiment.left.y_mm == Approx(ly / nl * D));
+  CHECK(m.vortex_experiment.right.x_mm == Approx(rx / nr * D));
+  CHECK(m.vortex_experiment.right.y_mm == Approx(ry / nr * D));
+  // The analytic flow is mirror-symmetric: so are the centres.
+  CHECK(m.vortex_experiment.left.x_mm == Approx(-m.vortex_experiment.right.x_mm).margin(1.0));
+  CHECK(m.vortex_experiment.left.y_mm == Approx(m.vortex_experiment.right.y_mm).margin(1.0));
+  // A fields.h5 in the run directory is the stage's output and is used instead of recomputing.
+  const fs::path with_fields = scratch("run_with_fields");
+  fs::remove_all(with_fields);
+  fs::copy(run, with_fields, fs::copy_options::recursive);
+  kinematics::Fields k2 = k;
+  for (kinematics::ThetaAverage& t : k2.theta) t.theta_deg += 1.0;
+  kinematics::write_fields_h5(k2, with_fields / "fields.h5");
+  const kinematics::Fields read = side_kinematics(load_side(with_fields, "exp"), params, kp.punch.width_mm,
+                                                  RunOptions{true, 1});
+  REQUIRE(read.theta.size() == k.theta.size());
+  REQUIRE(read.theta.front().theta_deg == Approx(k.theta.front().theta_deg + 1.0));
 }
 
 TEST_CASE("bad inputs give a clear InputError and no report", "[compare][report]") {

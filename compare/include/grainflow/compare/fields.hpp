@@ -2,7 +2,8 @@
 #pragma once
 // Gridded punch-frame velocity fields and the rate measures of the paper (Sec. 2.3) computed from them, for the
 // side-by-side comparison. The per-particle Delaunay fields are the kinematics stage's job; the comparison needs
-// both sides on one common grid, which is what this file provides.
+// both sides on one common grid, which is what this file provides (used for the RMS velocity difference and the
+// field correlations only; θ, the stagnation zone and the vortex centres come from grainflow::kinematics).
 #include <vector>
 
 #include "grainflow/core/tracks.hpp"
@@ -25,8 +26,10 @@ struct GridField {
   std::vector<double> u_mm_s, v_mm_s;  ///< mean punch-frame velocity per cell (y upwards)
   std::vector<int> samples;            ///< particle-frame samples per cell
   std::vector<double> dudx, dudy, dvdx, dvdy;  ///< 1/s, central differences where both neighbours exist
-  std::vector<double> vorticity;       ///< ω = ∂u/∂y − ∂v/∂x (paper's sign), 1/s
-  std::vector<double> strain_rate;     ///< ε̇S (paper Sec. 2.3), 1/s
+  /// ω (1/s) with the kinematics stage's convention (kinematics::rates_from_gradient, y up): counter-clockwise
+  /// rotation as seen on the image is positive, ω = ∂v/∂x − ∂u/∂y here.
+  std::vector<double> vorticity;
+  std::vector<double> strain_rate;     ///< ε̇S (paper Sec. 2.3, kinematics::rates_from_gradient), 1/s
 
   std::size_t index(int i, int j) const { return std::size_t(j) * std::size_t(nx) + std::size_t(i); }
   double x_mm(int i) const { return x0_mm + (i + 0.5) * cell_mm; }
@@ -55,32 +58,15 @@ GridField grid_fields(const TrackTable& tracks, const ViewGeometry& view, const 
 /// Fill dudx … strain_rate of `field` from its u, v by central differences (one-sided at data edges).
 void differentiate(GridField& field);
 
-/// ε̇S = (2/3)·sqrt(½[(ε̇xx−ε̇yy)² + ε̇xx² + ε̇yy²] + 3ε̇xy²) (paper Sec. 2.3), ε̇xy = ½(∂u/∂y + ∂v/∂x).
-double strain_rate_invariant(double dudx, double dudy, double dvdx, double dvdy);
-
-/// Stagnation zone and its angle: cells under the punch (|x| < half_width_mm, y < 0) whose punch-frame speed is
-/// below `stagnant_fraction`·v_p, grown downwards from the punch face column by column; θ is the angle of the
-/// zone's flanks with the punch face, fitted as depth(x) = (D − |x|)·tan θ by least squares.
-struct StagnationZone {
-  double theta_deg = 0.0;              ///< NaN when no column under the punch has data
-  std::vector<double> column_x_mm;     ///< column centres under the punch
-  std::vector<double> depth_mm;        ///< stagnant depth below the punch face per column
-  std::vector<unsigned char> stagnant; ///< per grid cell, 1 inside the zone
-};
-StagnationZone stagnation_zone(const GridField& field, double half_width_mm, double punch_speed_mm_s,
-                               double stagnant_fraction);
-
 /// A vortex centre (mm, punch frame); `found` false when no swirling cell exists on that side.
 struct VortexCentre {
   bool found = false;
   double x_mm = 0.0, y_mm = 0.0;
 };
-/// The vortex centre on each side of the punch (left: x < 0, right: x > 0): the centroid, weighted by the
-/// squared swirling strength λ_ci² (imaginary part of the eigenvalues of ∇v, Zhou et al. 1999), of the cells
-/// outside the stagnation zone where the material circulates.
+/// The vortex centre on each side of the punch (left: x < 0, right: x > 0), as the report takes it from the
+/// kinematics stage (kinematics::find_vortex_centres).
 struct VortexCentres {
   VortexCentre left, right;
 };
-VortexCentres vortex_centres(const GridField& field, const StagnationZone& zone);
 
 }  // namespace grainflow::compare

@@ -9,6 +9,7 @@
 #include "grainflow/core/config.hpp"
 #include "grainflow/core/progress.hpp"
 #include "grainflow/core/tracks.hpp"
+#include "grainflow/kinematics/fields_io.hpp"
 
 namespace grainflow::compare {
 
@@ -16,8 +17,8 @@ namespace grainflow::compare {
 struct CompareParams {
   double grid_mm = 1.0;            ///< cell of the common grid the fields are compared on (mm; 1 = one d)
   int min_samples = 3;             ///< particle-frame samples a grid cell needs to carry a value
-  double window_mm = 1.0;          ///< punch penetration per θ(Y) analysis window
-  double stagnant_fraction = 0.1;  ///< a cell is stagnant when its punch-frame speed is below this × v_p
+  double window_mm = 1.0;          ///< punch penetration per θ(Y) analysis window (kinematics stagnation window)
+  double stationary_d = 0.5;       ///< stationary: displacement relative to the punch per window < this × d
   int streak_frames = 100;         ///< consecutive frames stacked in the streak composites (paper: 100)
   double ball_diameter_mm = 1.0;   ///< d, the unit of the vortex-centre offset
   double punch_width_mm = 0.0;     ///< 2D; 0 = from the runs' run.yaml, else 35
@@ -75,6 +76,14 @@ struct Metrics {
 /// penetration range, no common grid cells.
 Metrics compare_runs(const Side& experiment, const Side& simulation, const CompareParams& params,
                      const std::filesystem::path& report_dir, const RunOptions& options);
+
+/// The kinematics stage's fields of one side, from which the report takes θ(Y), the stagnation zone and the
+/// vortex centres: the run directory's fields.h5 when it has one with stagnation windows (design.md: tracks.h5 →
+/// kinematics → fields.h5 → compare), else kinematics::compute_fields on the side's tracks with block
+/// `geometry` from run.yaml (punch_bottom_px = origin, punch frame, start_frame 0), stagnation windows of
+/// window_mm of penetration (one window per θ point), d = ball_diameter_mm.
+kinematics::Fields side_kinematics(const Side& side, const CompareParams& params, double punch_width_mm,
+                                   const RunOptions& options);
 
 /// Pearson correlation of the entries where both are finite; NaN for fewer than 3 pairs or no variance.
 double correlation(const std::vector<double>& a, const std::vector<double>& b);
