@@ -17,16 +17,25 @@ void register_compare(CLI::App& app) {
   auto options = std::make_shared<CommonOptions>();
   auto experiment = std::make_shared<std::string>();
   auto simulation = std::make_shared<std::string>();
+  auto sim_h5 = std::make_shared<std::string>();
   cmd->add_option("--experiment", *experiment, "experiment run directory or tracks.h5")->required();
   cmd->add_option("--simulation", *simulation, "simulation run directory (rendered and tracked) or tracks.h5")
       ->required();
+  cmd->add_option("--sim-h5", *sim_h5,
+                  "the simulation's sim.h5 for the simulation-only 3D figures (default: run.yaml's sim_h5, "
+                  "written by grainflow render)");
   add_common_options(*cmd, *options, true, "report directory to write (replaced atomically)");
-  cmd->callback([options, experiment, simulation] {
+  cmd->callback([options, experiment, simulation, sim_h5] {
     ConfigDocument doc = options->load_config();
     doc.allow_blocks({"compare"});
     const compare::CompareParams params = compare::read_compare_params(doc);
     const compare::Side e = compare::load_side(*experiment, "experiment");
-    const compare::Side s = compare::load_side(*simulation, "simulation");
+    compare::Side s = compare::load_side(*simulation, "simulation");
+    if (!sim_h5->empty()) {
+      if (!std::filesystem::is_regular_file(*sim_h5))
+        throw InputError("--sim-h5 '" + *sim_h5 + "' does not exist; give the simulation's sim.h5");
+      s.sim_h5 = *sim_h5;
+    }
     const compare::Metrics m = compare::compare_runs(e, s, params, options->output_path, options->run_options());
     std::printf("report: %s/index.html\nmean θ difference (sim − exp): %.2f deg; RMS velocity difference: %.4f v_p; "
                 "ω correlation: %.4f; ε̇S correlation: %.4f\n",

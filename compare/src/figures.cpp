@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -311,6 +312,118 @@ void plot_layers(const fs::path& dir, const std::string& id, const SideFields& e
   }
   b << "unset multiplot\n";
   plot_png_svg(dir, id, 1000, 1000, b.str());
+}
+
+namespace {
+// Particles followed first → last frame: x/D y/D at the first (block 0) and the last frame (block 1).
+std::size_t write_followed(const fs::path& file, const kinematics::FollowedParticles& f, double D, double& mean_dy) {
+  std::ofstream out(file);
+  out << "# x/D y/D; block 0: first frame, block 1: last frame\n";
+  const std::size_t n = f.particle.size();
+  double sum = 0;
+  for (int block = 0; block < 2; ++block) {
+    const std::vector<double>& pos = block == 0 ? f.first_position_mm : f.last_position_mm;
+    for (std::size_t i = 0; i < n; ++i) out << num(pos[3 * i] / D) << ' ' << num(pos[3 * i + 1] / D) << '\n';
+    out << "NaN NaN\n\n\n";
+  }
+  for (std::size_t i = 0; i < n; ++i) sum += f.last_position_mm[3 * i + 1] - f.first_position_mm[3 * i + 1];
+  mean_dy = n ? sum / double(n) : std::numeric_limits<double>::quiet_NaN();
+  return n;
+}
+
+std::string followed_plot(const std::string& id, const std::string& what) {
+  std::ostringstream b;
+  b << "set xlabel 'x/D'\nset ylabel 'y/D'\nset grid\nset size ratio -1\nset key outside top center horizontal\n"
+    << "plot '" << id << ".dat' index 0 using 1:2 with points pt 7 ps 0.4 lc rgb '#1f77b4' title '" << what
+    << " at the start', \\\n     '" << id << ".dat' index 1 using 1:2 with points pt 7 ps 0.4 lc rgb '#d62728' "
+    << "title 'the same particles at the end'\n";
+  return b.str();
+}
+}  // namespace
+
+void plot_simulation_3d(const fs::path& dir, const kinematics::Fields& k, std::vector<Figure>& figures,
+                        Simulation3d& out) {
+  const double D = 0.5 * k.meta.punch_width_mm, vp = std::abs(k.meta.punch_speed_mm_s);
+  out.present = true;
+  out.sim_h5 = k.meta.source;
+  // 1. Mean |v_z|/v_p against z.
+  out.vz_z_mm = k.vz.z_mm;
+  out.vz_mean_abs_over_vp = k.vz.mean_abs_vz_over_vp;
+  {
+    std::ofstream f(dir / "sim_vz.dat");
+    f << "# z_mm mean|v_z|/v_p count\n";
+    for (std::size_t i = 0; i < k.vz.z_mm.size(); ++i)
+      f << num(k.vz.z_mm[i]) << ' ' << num(k.vz.mean_abs_vz_over_vp[i]) << ' ' << k.vz.count[i] << '\n';
+    f << "NaN NaN 0\n";
+  }
+  plot_png_svg(dir, "sim_vz", 700, 450,
+               "set xlabel 'z (mm from the glass)'\nset ylabel 'mean |v_z| / v_p'\nset grid\nset yrange [0:*]\n"
+               "plot 'sim_vz.dat' using 1:2 with linespoints pt 7 lc rgb '#d62728' title 'simulation, last frame'\n");
+  figures.push_back({"sim_vz", "Simulation: mean |v_z|/v_p against the distance z from the glass",
+                     "Out-of-plane speed in planes parallel to the glass (kinematics vz_profile), last frame: how "
+                     "far from plane flow the slab seen by the camera is.",
+                     true});
+  // 2./3. Free-surface layer and column under the punch, start and end.
+  out.surface_particles = write_followed(dir / "sim_surface.dat", k.surface_layer, D, out.surface_mean_dy_mm);
+  plot_png_svg(dir, "sim_surface", 900, 500, followed_plot("sim_surface", "free-surface layer"));
+  figures.push_back({"sim_surface", "Simulation: the free-surface layer at the start and the end",
+                     "Particles near the initial free surface (kinematics free_surface_layer), all z, projected "
+                     "on the x–y plane.",
+                     true});
+  out.column_particles = write_followed(dir / "sim_column.dat", k.column, D, out.column_mean_dy_mm);
+  plot_png_svg(dir, "sim_column", 900, 500, followed_plot("sim_column", "column under the punch"));
+  figures.push_back({"sim_column", "Simulation: the column under the punch at the start and the end",
+                     "Mid-plane slab particles under the punch's centre at the start (kinematics punch_column).",
+                     true});
+  // 4. v∥ on the tilted plane.
+  {
+    std::ofstream f(dir / "sim_plane.dat");
+    f << "# s/D z_mm v_parallel/v_p\n";
+    double m = 0;
+    for (std::size_t i = 0; i < k.plane.particle.size(); ++i) {
+      const double v = vp > 0 ? k.plane.v_parallel_mm_s[i] / vp : std::numeric_limits<double>::quiet_NaN();
+      if (std::isfinite(v)) m = std::max(m, std::abs(v));
+      f << num(k.plane.s_mm[i] / D) << ' ' << num(k.plane.z_mm[i]) << ' ' << num(v) << '\n';
+    }
+    f << "NaN NaN NaN\n";
+    out.plane_particles = k.plane.particle.size();
+    out.plane_max_abs_v_parallel_over_vp = m;
+  }
+  plot_png_svg(dir, "sim_plane", 900, 450,
+               "set xlabel 's/D (along the tilted plane)'\nset ylabel 'z (mm)'\nset grid\nset cblabel 'v_∥ / v_p'\n"
+               "set palette defined (0 '#2166ac', 0.5 'white', 1 '#b2182b')\n"
+               "plot 'sim_plane.dat' using 1:2:3 with points pt 7 ps 0.8 palette notitle\n");
+  figures.push_back({"sim_plane", "Simulation: in-plane velocity v∥ on the tilted plane",
+                     "Particles within half a plane width of the vertical plane through the punch corner at the "
+                     "slab3d angle (kinematics tilted_plane), last frame.",
+                     true});
+  // 5. η map of the mid-plane slab at the last frame.
+  {
+    const kinematics::FieldsTable& t = k.particles;
+    long long last = 0;
+    for (long long f : t.frame) last = std::max(last, f);
+    std::ofstream f(dir / "sim_eta.dat");
+    f << "# x/D y/D eta (mid-plane slab, last frame)\n";
+    double sum = 0, mx = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < t.rows(); ++i) {
+      if (t.frame[i] != last || !std::isfinite(t.eta[i])) continue;
+      f << num(t.x[i] / D) << ' ' << num(t.y[i] / D) << ' ' << num(t.eta[i]) << '\n';
+      sum += t.eta[i], mx = std::max(mx, t.eta[i]), ++n;
+    }
+    f << "NaN NaN NaN\n";
+    out.eta_particles = n;
+    out.eta_mean = n ? sum / double(n) : std::numeric_limits<double>::quiet_NaN();
+    out.eta_max = n ? mx : std::numeric_limits<double>::quiet_NaN();
+  }
+  plot_png_svg(dir, "sim_eta", 900, 550,
+               "set xlabel 'x/D'\nset ylabel 'y/D'\nset grid\nset size ratio -1\nset cblabel 'η'\nset cbrange [0:*]\n"
+               "set palette defined (0 'white', 0.3 '#fdae61', 0.7 '#d7191c', 1 '#67001f')\n"
+               "plot 'sim_eta.dat' using 1:2:3 with points pt 7 ps 0.5 palette notitle\n");
+  figures.push_back({"sim_eta", "Simulation: accumulated strain η in the mid-plane slab",
+                     "von Mises shear strain η of the slab particles, last frame against the first (kinematics "
+                     "accumulated strain).",
+                     true});
 }
 
 }  // namespace grainflow::compare::detail

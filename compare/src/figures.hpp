@@ -56,4 +56,9 @@ void plot_field_pair(const std::filesystem::path& dir, const std::string& id, co
 void plot_layers(const std::filesystem::path& dir, const std::string& id, const SideFields& experiment,
                  const SideFields& simulation, double half_width_mm);
 
+/// The simulation-only 3D figures from kinematics' analysis `k` of a sim.h5 (ids sim_vz, sim_surface,
+/// sim_column, sim_plane, sim_eta), appended to `figures`; fills `out` with their numbers.
+void plot_simulation_3d(const std::filesystem::path& dir, const kinematics::Fields& k, std::vector<Figure>& figures,
+                        Simulation3d& out);
+
 }  // namespace grainflow::compare::detail

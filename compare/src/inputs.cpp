@@ -76,7 +76,7 @@ Side load_side(const fs::path& run, const std::string& default_label) {
   double pixel_size_mm = side.tracks.pixel_size_mm, fps = side.tracks.fps,
          speed = side.tracks.punch_speed_mm_s;
   double origin_x = std::nan(""), origin_y = std::nan("");
-  std::string frames;
+  std::string frames, sim_h5;
   b.get("label", side.label)
       .get("origin_x_px", origin_x)
       .get("origin_y_px", origin_y)
@@ -86,7 +86,8 @@ Side load_side(const fs::path& run, const std::string& default_label) {
       .get("pixel_size_mm", pixel_size_mm)
       .get("fps", fps)
       .get("punch_speed_mm_s", speed)
-      .get("frames", frames);
+      .get("frames", frames)
+      .get("sim_h5", sim_h5);
   if (std::isnan(origin_x) || std::isnan(origin_y))
     b.fail("origin_x_px", "origin_x_px and origin_y_px are required: the image pixel of the midpoint of the punch's "
                           "bottom face in the punch-frame images");
@@ -99,6 +100,12 @@ Side load_side(const fs::path& run, const std::string& default_label) {
     const fs::path dir = fs::path(frames).is_absolute() ? fs::path(frames) : yaml.parent_path() / frames;
     if (!fs::is_directory(dir, ec)) b.fail("frames", "'" + dir.string() + "' is not a directory of frames");
     side.frames_dir = dir;
+  }
+  if (!sim_h5.empty()) {
+    const fs::path file = fs::path(sim_h5).is_absolute() ? fs::path(sim_h5) : yaml.parent_path() / sim_h5;
+    if (!fs::is_regular_file(file, ec))
+      b.fail("sim_h5", "'" + file.string() + "' does not exist (remove the key or point it at the run's sim.h5)");
+    side.sim_h5 = file;
   }
   side.view.origin_x_px = origin_x;
   side.view.origin_y_px = origin_y;

@@ -183,6 +183,7 @@ RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const
   files.punch_width_mm = info.punch_width_mm;
   files.friction = info.friction;
   files.ball_diameter_px = 2.0 * max_radius / p.pixel_size_mm;
+  files.sim_h5 = fs::absolute(sim_h5).lexically_normal().string();  // compare's simulation-only 3D figures
   detail::write_run_files(out.temp_path(), files);
   out.commit();
   return summary;

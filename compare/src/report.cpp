@@ -224,7 +224,26 @@ std::string metrics_json(const Metrics& m, const Side& e, const Side& s) {
   j << "  \"rms_velocity_difference_over_vp\": " << json_num(m.rms_velocity_difference) << ",\n";
   j << "  \"vorticity_correlation\": " << json_num(m.vorticity_correlation) << ",\n";
   j << "  \"strain_rate_correlation\": " << json_num(m.strain_rate_correlation) << ",\n";
-  j << "  \"common_cells\": " << m.common_cells << "\n}\n";
+  j << "  \"common_cells\": " << m.common_cells << ",\n";
+  const Simulation3d& d = m.simulation_3d;
+  if (!d.present) {
+    j << "  \"simulation_3d\": null\n}\n";
+  } else {
+    j << "  \"simulation_3d\": {\n"
+      << "    \"sim_h5\": " << json_str(d.sim_h5) << ",\n"
+      << "    \"vz_z_mm\": " << json_array(d.vz_z_mm.size(), [&](std::size_t i) { return d.vz_z_mm[i]; }) << ",\n"
+      << "    \"vz_mean_abs_over_vp\": "
+      << json_array(d.vz_mean_abs_over_vp.size(), [&](std::size_t i) { return d.vz_mean_abs_over_vp[i]; }) << ",\n"
+      << "    \"surface_particles\": " << d.surface_particles << ",\n"
+      << "    \"surface_mean_dy_mm\": " << json_num(d.surface_mean_dy_mm) << ",\n"
+      << "    \"column_particles\": " << d.column_particles << ",\n"
+      << "    \"column_mean_dy_mm\": " << json_num(d.column_mean_dy_mm) << ",\n"
+      << "    \"plane_particles\": " << d.plane_particles << ",\n"
+      << "    \"plane_max_abs_v_parallel_over_vp\": " << json_num(d.plane_max_abs_v_parallel_over_vp) << ",\n"
+      << "    \"eta_particles\": " << d.eta_particles << ",\n"
+      << "    \"eta_mean\": " << json_num(d.eta_mean) << ",\n"
+      << "    \"eta_max\": " << json_num(d.eta_max) << "\n  }\n}\n";
+  }
   return j.str();
 }
 
@@ -481,10 +500,21 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   figures.push_back({"layers", "ω and ε̇S against x/D in the three layers under the punch",
                      "Grid rows of " + fmt(c, 2) + " mm adjoining the punch bottom face (layer 1 on top).", true});
   bar.tick();
-  std::string notes =
-      "Simulation-only 3D analyses (η maps, mean |v_z|/v_p against z, free-surface layer, column under the punch, "
-      "v∥ on the tilted plane) need the simulation's sim.h5 through nscd's SimReader, which this build does not "
-      "have yet.";
+  std::string notes;
+  if (!s.sim_h5.empty()) {
+    // Simulation-only 3D analyses: the kinematics stage on the simulation's sim.h5 (slab3d defaults).
+    check_interrupted();
+    if (!kinematics::is_sim_h5(s.sim_h5))
+      throw InputError("'" + s.sim_h5.string() + "' is not a simulation's sim.h5 (run.yaml sim_h5 / --sim-h5)");
+    kinematics::KinematicsParams kp;
+    kp.punch.width_mm = width;
+    const kinematics::Fields k3 = kinematics::compute_fields_sim(s.sim_h5, kp, RunOptions{true, options.threads});
+    detail::plot_simulation_3d(dir, k3, figures, m.simulation_3d);
+  } else {
+    notes = "Simulation-only 3D analyses (η map, mean |v_z|/v_p against z, free-surface layer, column under the "
+            "punch, v∥ on the tilted plane) need the simulation's sim.h5: give --sim-h5 or a run directory made "
+            "by grainflow render (run.yaml sim_h5).";
+  }
   {
     std::ofstream json(dir / "metrics.json");
     json << metrics_json(m, e, s);

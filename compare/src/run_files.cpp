@@ -20,6 +20,7 @@ void write_run_files(const std::filesystem::path& dir, const RunFileInfo& r) {
       << "  punch_speed_mm_s: " << r.punch_speed_mm_s << "\n  punch_width_mm: " << r.punch_width_mm << "\n"
       << "  friction: " << r.friction << "\n";
   if (!r.frames_dir.empty()) run << "  frames: \"" << r.frames_dir << "\"\n";
+  if (!r.sim_h5.empty()) run << "  sim_h5: \"" << r.sim_h5 << "\"\n";
   std::ofstream track(dir / "track.yaml");
   track.precision(10);
   track << "# Tracking config matching these frames: grainflow track frames -c track.yaml -o tracks.h5\n"

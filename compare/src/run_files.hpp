@@ -17,6 +17,7 @@ struct RunFileInfo {
   double friction = 0.0;             ///< 0 = unknown
   double ball_diameter_px = 16.7;
   std::string frames_dir;            ///< run.yaml `frames`: empty = DIR/frames
+  std::string sim_h5;                ///< run.yaml `sim_h5`: the simulation rendered (absolute); empty = none
 };
 
 /// Write DIR/run.yaml and DIR/track.yaml; throws InputError if they cannot be written.

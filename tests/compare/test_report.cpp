@@ -13,6 +13,7 @@
 #include "grainflow/compare/synthetic_flow.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
+#include "grainflow/nscd/sim_file.hpp"
 #include "../support/cli_run.hpp"
 #include "scratch.hpp"
 
@@ -40,6 +41,51 @@ fs::path analytic_run(const std::string& name, double wedge_deg, bool frames, do
   SyntheticRun run = synthesize_run(p, frames, RunOptions{true, 1});
   write_run_directory(run, p, "analytic θ = " + std::to_string(int(wedge_deg)) + "°", dir);
   return dir;
+}
+
+// A small sim.h5: a cubic lattice (1 mm spheres, 3 layers from the glass) flowing away from under a punch that
+// moves down at 20 mm/s; v_z = 0.1·v_p·sin(x) so that the |v_z| profile is not zero.
+fs::path small_sim() {
+  const fs::path path = scratch("small_sim.h5");
+  if (fs::exists(path)) return path;
+  const double vp = 20.0, dt = 0.005;
+  std::vector<double> x0, y0, z0;
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 15; ++j)
+      for (int i = -20; i <= 20; ++i) x0.push_back(i), y0.push_back(-0.5 - j), z0.push_back(0.5 + k);
+  const std::size_t n = x0.size();
+  nscd::SimInfo info;
+  info.particle_count = n;
+  info.radius_mm.assign(n, 0.5);
+  info.box_length_mm = 42, info.box_height_mm = 16, info.box_thickness_mm = 3;
+  info.punch_width_mm = 35, info.punch_height_mm = 10, info.punch_thickness_mm = 3;
+  info.punch_speed_mm_s = vp;
+  info.friction = 0.4;
+  info.scenario_yaml = "# lattice test motion\n";
+  nscd::SimWriter writer = nscd::SimWriter::create(path, info, nscd::SimParameters{});
+  std::vector<double> pos(3 * n), vel(3 * n);
+  for (std::size_t i = 0; i < n; ++i) pos[3 * i] = x0[i], pos[3 * i + 1] = y0[i], pos[3 * i + 2] = z0[i];
+  const double force[3] = {0, 0, 0};
+  for (int f = 0; f < 12; ++f) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = pos[3 * i], y = pos[3 * i + 1];
+      const double under = std::exp(-(x * x) / 100.0) * std::exp(y / 5.0);  // fast near the punch
+      vel[3 * i] = 0.5 * vp * x / 17.5 * under, vel[3 * i + 1] = -vp * under;
+      vel[3 * i + 2] = 0.1 * vp * std::sin(x);
+    }
+    nscd::SimFrame frame;
+    frame.step = f, frame.time_s = f * dt, frame.punch_bottom_y_mm = -vp * frame.time_s;
+    frame.position_mm = pos, frame.velocity_mm_s = vel;
+    nscd::RestartState restart;
+    restart.step = f, restart.time = frame.time_s, restart.position = pos, restart.velocity = vel;
+    restart.angular_velocity.assign(3 * n, 0.0), restart.orientation.assign(4 * n, 0.0);
+    restart.punch_centre = {0, 0, 0}, restart.punch_velocity = {0, -vp, 0};
+    writer.write_frame(frame, force, restart);
+    for (std::size_t i = 0; i < 3 * n; ++i)
+      if (i % 3 != 2) pos[i] += dt * vel[i];  // in-plane motion only: the layers stay apart
+  }
+  writer.flush();
+  return path;
 }
 
 std::string slurp(const fs::path& p) {
@@ -161,6 +207,40 @@ TEST_CASE("the report's θ(Y) and vortex centres are what kinematics computes on
   REQUIRE(read.theta.front().theta_deg == Approx(k.theta.front().theta_deg + 1.0));
 }
 
+TEST_CASE("with the simulation's sim.h5 the report shows kinematics' 3D analyses", "[compare][report]") {
+  const fs::path run = analytic_run("good", 21.8, false);
+  Side sim = load_side(run, "simulation");
+  sim.sim_h5 = small_sim();
+  const fs::path report = scratch("sim3d_report");
+  const Metrics m = compare_runs(load_side(run, "experiment"), sim, CompareParams{}, report, RunOptions{true, 1});
+  const Simulation3d& d = m.simulation_3d;
+  REQUIRE(d.present);
+  kinematics::KinematicsParams kp;
+  const kinematics::Fields k = kinematics::compute_fields_sim(sim.sim_h5, kp, RunOptions{true, 1});
+  REQUIRE(d.vz_z_mm == k.vz.z_mm);
+  REQUIRE(d.vz_mean_abs_over_vp == k.vz.mean_abs_vz_over_vp);
+  REQUIRE(d.vz_mean_abs_over_vp.size() == 3);
+  // |v_z|/v_p = 0.1·|sin x| over x = −20 … 20 mm: mean 0.1·(2/π) roughly, in every plane.
+  for (double v : d.vz_mean_abs_over_vp) REQUIRE(v == Approx(0.1 * 2 / M_PI).margin(0.01));
+  REQUIRE(d.surface_particles == k.surface_layer.particle.size());
+  REQUIRE(d.surface_particles > 0);
+  REQUIRE(d.column_particles == k.column.particle.size());
+  REQUIRE(d.column_particles > 0);
+  REQUIRE(d.column_mean_dy_mm < 0.0);  // the column under the punch is pushed down
+  REQUIRE(d.plane_particles == k.plane.particle.size());
+  REQUIRE(d.eta_particles > 0);
+  REQUIRE(d.eta_max > 0.0);
+  for (const char* f : {"sim_vz.svg", "sim_surface.svg", "sim_column.svg", "sim_plane.svg", "sim_eta.svg",
+                        "sim_eta.png"})
+    REQUIRE(fs::file_size(report / f) > 100);
+  const std::string json = slurp(report / "metrics.json");
+  ConfigDocument doc = ConfigDocument::from_string(json, "metrics.json");
+  std::vector<double> vz;
+  doc.block("simulation_3d").get("vz_mean_abs_over_vp", vz);
+  REQUIRE(vz.size() == 3);
+  REQUIRE(slurp(report / "index.html").find("id=\"fig-sim_eta\"") != std::string::npos);
+}
+
 TEST_CASE("bad inputs give a clear InputError and no report", "[compare][report]") {
   const fs::path good = analytic_run("good", 21.8, false);
   const fs::path report = scratch("bad_report");
@@ -207,8 +287,9 @@ TEST_CASE("bad inputs give a clear InputError and no report", "[compare][report]
 TEST_CASE("every figure of the report loads in headless Chromium", "[compare][report][chromium]") {
   const fs::path run = analytic_run("browser", 21.8, true);
   const fs::path report = scratch("browser_report");
-  compare_runs(load_side(run, "experiment"), load_side(run, "simulation"), CompareParams{}, report,
-               RunOptions{true, 1});
+  Side sim = load_side(run, "simulation");
+  sim.sim_h5 = small_sim();  // the five simulation-only 3D figures too
+  compare_runs(load_side(run, "experiment"), sim, CompareParams{}, report, RunOptions{true, 1});
   const fs::path profile = scratch("chromium_profile");
   fs::create_directories(profile);
   const std::string cmd = "timeout 180 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
@@ -224,7 +305,7 @@ TEST_CASE("every figure of the report loads in headless Chromium", "[compare][re
   std::smatch loaded, total;
   REQUIRE(std::regex_search(dom, loaded, std::regex("data-figures-loaded=\"([0-9]+)\"")));
   REQUIRE(std::regex_search(dom, total, std::regex("data-figures-total=\"([0-9]+)\"")));
-  REQUIRE(total[1] == "5");
+  REQUIRE(total[1] == "10");
   REQUIRE(loaded[1] == total[1]);
 }
 

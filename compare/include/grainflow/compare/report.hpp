@@ -42,6 +42,9 @@ struct Side {
   std::filesystem::path frames_dir;  ///< empty when the run has no frames
   double punch_width_mm = 0.0;       ///< 0 when not stated
   double friction = 0.0;             ///< 0 when not stated
+  /// The simulation's sim.h5 (run.yaml `sim_h5`, written by `grainflow render`, or `compare --sim-h5`): empty =
+  /// none; the report then has no simulation-only 3D figures.
+  std::filesystem::path sim_h5;
 };
 
 /// Load one side; throws InputError naming the missing file, key or empty table and how to fix it.
@@ -51,6 +54,18 @@ Side load_side(const std::filesystem::path& run, const std::string& default_labe
 struct ThetaPoint {
   double penetration_mm = 0.0;
   double theta_deg = 0.0;  ///< NaN when the window had no stagnation zone data
+};
+
+/// Numbers of the simulation-only 3D analyses (kinematics::compute_fields_sim on the simulation's sim.h5).
+struct Simulation3d {
+  bool present = false;
+  std::string sim_h5;
+  std::vector<double> vz_z_mm, vz_mean_abs_over_vp;  ///< mean |v_z|/v_p against z (last frame)
+  std::size_t surface_particles = 0, column_particles = 0, plane_particles = 0, eta_particles = 0;
+  double surface_mean_dy_mm = 0.0;   ///< mean y displacement of the free-surface layer, first → last frame
+  double column_mean_dy_mm = 0.0;    ///< mean y displacement of the column under the punch
+  double plane_max_abs_v_parallel_over_vp = 0.0;  ///< max |v∥|/v_p on the tilted plane (last frame)
+  double eta_mean = 0.0, eta_max = 0.0;  ///< mid-plane slab accumulated strain η at the last frame
 };
 
 /// The numbers of a comparison (also written to metrics.json).
@@ -69,6 +84,7 @@ struct Metrics {
   double common_penetration_from_mm = 0.0, common_penetration_to_mm = 0.0;
   double punch_speed_experiment_mm_s = 0.0, punch_speed_simulation_mm_s = 0.0;
   double friction = 0.0;
+  Simulation3d simulation_3d;  ///< present when the simulation side has a sim.h5
 };
 
 /// Compare `experiment` with `simulation` and write the report directory `report_dir` atomically (nothing is
