@@ -364,17 +364,23 @@ void plot_simulation_3d(const fs::path& dir, const kinematics::Fields& k, std::v
                      "far from plane flow the slab seen by the camera is.",
                      true});
   // 2./3. Free-surface layer and column under the punch, start and end.
-  out.surface_particles = write_followed(dir / "sim_surface.dat", k.surface_layer, D, out.surface_mean_dy_mm);
-  plot_png_svg(dir, "sim_surface", 900, 500, followed_plot("sim_surface", "free-surface layer"));
-  figures.push_back({"sim_surface", "Simulation: the free-surface layer at the start and the end",
-                     "Particles near the initial free surface (kinematics free_surface_layer), all z, projected "
-                     "on the x–y plane.",
-                     true});
-  out.column_particles = write_followed(dir / "sim_column.dat", k.column, D, out.column_mean_dy_mm);
-  plot_png_svg(dir, "sim_column", 900, 500, followed_plot("sim_column", "column under the punch"));
-  figures.push_back({"sim_column", "Simulation: the column under the punch at the start and the end",
-                     "Mid-plane slab particles under the punch's centre at the start (kinematics punch_column).",
-                     true});
+  auto followed = [&](const std::string& id, const std::string& what, const kinematics::FollowedParticles& f,
+                      const std::string& title, const std::string& caption, double& mean_dy) {
+    const std::size_t n = write_followed(dir / (id + ".dat"), f, D, mean_dy);
+    plot_png_svg(dir, id, 900, 500, followed_plot(id, what));
+    figures.push_back({id, title, caption, true});
+    return n;
+  };
+  out.surface_particles = followed("sim_surface", "free-surface layer", k.surface_layer,
+                                   "Simulation: the free-surface layer at the start and the end",
+                                   "Particles near the initial free surface (kinematics free_surface_layer), all z, "
+                                   "projected on the x–y plane.",
+                                   out.surface_mean_dy_mm);
+  out.column_particles = followed("sim_column", "column under the punch", k.column,
+                                  "Simulation: the column under the punch at the start and the end",
+                                  "Mid-plane slab particles under the punch's centre at the start (kinematics "
+                                  "punch_column).",
+                                  out.column_mean_dy_mm);
   // 4. v∥ on the tilted plane.
   {
     std::ofstream f(dir / "sim_plane.dat");
