@@ -22,7 +22,10 @@ TEST_CASE("grainflow demo --short runs the whole chain and writes a sane report"
     REQUIRE(r.output.find(stage) != std::string::npos);
   for (const char* f : {"experiment/tracks.h5", "experiment/fields.h5", "simulation/sim.h5",
                         "simulation/rendered/tracks.h5", "simulation/rendered/fields.h5", "report/index.html",
-                        "report/metrics.json", "report/streaks.png", "report/theta.svg"})
+                        "report/metrics.json", "report/streaks.png", "report/theta.svg",
+                        // render's run.yaml names the sim.h5: the simulation-only 3D figures are there
+                        "report/sim_vz.svg", "report/sim_surface.svg", "report/sim_column.svg",
+                        "report/sim_plane.svg", "report/sim_eta.svg"})
     REQUIRE(fs::exists(out / f));
   std::ifstream in(out / "report" / "metrics.json");
   std::stringstream ss;
@@ -48,4 +51,8 @@ TEST_CASE("grainflow demo --short runs the whole chain and writes a sane report"
   REQUIRE(rms < 3.0);
   REQUIRE(corr >= -1.0);
   REQUIRE(corr <= 1.0);
+  std::vector<double> vz;
+  doc.block("simulation_3d").get("vz_mean_abs_over_vp", vz);
+  REQUIRE_FALSE(vz.empty());
+  for (double v : vz) REQUIRE(v >= 0.0);
 }

@@ -325,4 +325,16 @@ TEST_CASE("grainflow compare: report from the CLI, exit 2 and no report on bad i
   REQUIRE(bad.exit_code == 2);
   REQUIRE(bad.output.find("/nonexistent/run' does not exist") != std::string::npos);
   REQUIRE_FALSE(fs::exists(bad_report));
+  // --sim-h5: a missing file is exit 2; a real one adds the 3D figures.
+  auto no_sim = test::run_cli("compare --quiet --experiment '" + run.string() + "' --simulation '" + run.string() +
+                              "' --sim-h5 /nonexistent/sim.h5 -o '" + bad_report.string() + "'");
+  INFO(no_sim.output);
+  REQUIRE(no_sim.exit_code == 2);
+  REQUIRE(no_sim.output.find("--sim-h5 '/nonexistent/sim.h5' does not exist") != std::string::npos);
+  REQUIRE_FALSE(fs::exists(bad_report));
+  auto with_sim = test::run_cli("compare --quiet --experiment '" + run.string() + "' --simulation '" + run.string() +
+                                "' --sim-h5 '" + small_sim().string() + "' -o '" + report.string() + "'");
+  INFO(with_sim.output);
+  REQUIRE(with_sim.exit_code == 0);
+  REQUIRE(fs::file_size(report / "sim_vz.svg") > 100);
 }
