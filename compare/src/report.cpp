@@ -91,6 +91,51 @@ VortexCentres vortex_centres_of(const Side& s, const kinematics::Fields& k, doub
   return out;
 }
 
+// Kinematics' per-particle ω and ε̇S (Delaunay gradients) interpolated onto the common grid's cell centres with
+// kinematics::interpolate_to_grid (inside the material only) and averaged over up to 20 evenly spread frames of
+// [f0, f1]; they replace the grid's finite-difference ω and ε̇S (maps, layers and correlations).
+void kinematics_rates_on_grid(const Side& s, const kinematics::Fields& k, long long f0, long long f1, GridField& g) {
+  const kinematics::FieldsTable& t = k.particles;
+  std::vector<std::pair<std::size_t, std::size_t>> frames;  // row ranges of the frames in [f0, f1]
+  for (std::size_t r = 0; r < t.rows();) {
+    std::size_t e = r;
+    while (e < t.rows() && t.frame[e] == t.frame[r]) ++e;
+    if (t.frame[r] >= f0 && t.frame[r] <= f1) frames.push_back({r, e});
+    r = e;
+  }
+  const std::size_t cells = std::size_t(g.nx) * std::size_t(g.ny), use = std::min<std::size_t>(20, frames.size());
+  std::vector<double> sum_w(cells, 0.0), sum_e(cells, 0.0);
+  std::vector<int> n_w(cells, 0), n_e(cells, 0);
+  const kinematics::GradientParams filter;  // the stage's default material-triangle filter
+  const double d_mm = k.meta.diameter * s.tracks.pixel_size_mm;
+  for (std::size_t q = 0; q < use; ++q) {
+    check_interrupted();
+    const auto [r0, r1] = frames[use > 1 ? q * (frames.size() - 1) / (use - 1) : 0];
+    std::vector<double> x, y, w, e;
+    for (std::size_t r = r0; r < r1; ++r) {
+      double xm, ym;
+      image_to_mm(s.view, s.tracks.pixel_size_mm, t.x[r], t.y[r], xm, ym);
+      x.push_back(xm), y.push_back(ym), w.push_back(t.vorticity[r]), e.push_back(t.strain_rate_invariant[r]);
+    }
+    for (int which = 0; which < 2; ++which) {
+      kinematics::Grid grid;
+      grid.x0 = g.x_mm(0), grid.y0 = g.y_mm(0), grid.spacing = g.cell_mm;
+      grid.nx = std::size_t(g.nx), grid.ny = std::size_t(g.ny);
+      grid.values.assign(cells, kNaN);
+      kinematics::interpolate_to_grid(x, y, which == 0 ? w : e, filter, d_mm, grid);
+      std::vector<double>& sum = which == 0 ? sum_w : sum_e;
+      std::vector<int>& n = which == 0 ? n_w : n_e;
+      for (std::size_t c = 0; c < cells; ++c)
+        if (std::isfinite(grid.values[c])) sum[c] += grid.values[c], ++n[c];
+    }
+  }
+  for (std::size_t c = 0; c < cells; ++c) {
+    const bool data = !std::isnan(g.u_mm_s[c]);  // compare only where the velocity grid has data too
+    g.vorticity[c] = data && n_w[c] ? sum_w[c] / n_w[c] : kNaN;
+    g.strain_rate[c] = data && n_e[c] ? sum_e[c] / n_e[c] : kNaN;
+  }
+}
+
 // Outline of the last valid stagnation window inside [lo, hi]: upper left corner, lowest particle, upper right.
 void zone_outline(const Side& s, const kinematics::Fields& k, double lo, double hi, std::vector<double>& xs,
                   std::vector<double>& ys) {
@@ -434,8 +479,10 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
     SideFields sf;
     sf.label = side.label;
     sf.punch_speed_mm_s = std::abs(side.tracks.punch_speed_mm_s);
-    sf.field = grid_fields(side.tracks, side.view, grid, (long long)std::ceil(frame_at(side, lo) - 1e-9),
-                           (long long)std::floor(frame_at(side, hi) + 1e-9), p.min_samples);
+    const long long f0 = (long long)std::ceil(frame_at(side, lo) - 1e-9);
+    const long long f1 = (long long)std::floor(frame_at(side, hi) + 1e-9);
+    sf.field = grid_fields(side.tracks, side.view, grid, f0, f1, p.min_samples);
+    kinematics_rates_on_grid(side, k, f0, f1, sf.field);
     zone_outline(side, k, lo, hi, sf.zone_x_mm, sf.zone_y_mm);
     sf.vortices = vortex_centres_of(side, k, lo, hi);
     return sf;
