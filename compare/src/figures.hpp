@@ -35,7 +35,9 @@ bool write_streak_figure(const std::filesystem::path& dir, const std::string& id
 struct SideFields {
   std::string label;
   GridField field;
-  StagnationZone zone;
+  /// Stagnation zone outline from kinematics (left upper corner, lowest particle, right upper corner), mm in the
+  /// punch frame; empty when kinematics found no zone.
+  std::vector<double> zone_x_mm, zone_y_mm;
   VortexCentres vortices;
   double punch_speed_mm_s = 0.0;
 };
@@ -53,5 +55,10 @@ void plot_field_pair(const std::filesystem::path& dir, const std::string& id, co
 /// ω and ε̇S against x/D in the three grid layers under the punch face, both sides.
 void plot_layers(const std::filesystem::path& dir, const std::string& id, const SideFields& experiment,
                  const SideFields& simulation, double half_width_mm);
+
+/// The simulation-only 3D figures from kinematics' analysis `k` of a sim.h5 (ids sim_vz, sim_surface,
+/// sim_column, sim_plane, sim_eta), appended to `figures`; fills `out` with their numbers.
+void plot_simulation_3d(const std::filesystem::path& dir, const kinematics::Fields& k, std::vector<Figure>& figures,
+                        Simulation3d& out);
 
 }  // namespace grainflow::compare::detail

@@ -12,6 +12,7 @@
 #include "figures.hpp"
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
+#include "grainflow/kinematics/kinematics.hpp"
 
 namespace grainflow::compare {
 namespace fs = std::filesystem;
@@ -58,18 +59,97 @@ std::string sanitize_label(std::string s) {
   return s;
 }
 
-std::vector<ThetaPoint> theta_series(const Side& s, const GridSpec& grid, const CompareParams& p, double D) {
-  const FrameRange r = frame_range(s.tracks);
-  const double frames_per_mm = s.tracks.fps / std::abs(s.tracks.punch_speed_mm_s);
-  const long long n = std::max(1LL, (long long)std::llround(p.window_mm * frames_per_mm));
+// θ(Y) of one side from kinematics' averaged windows (average_theta), Y shifted by run.yaml's
+// start_penetration_mm; NaN where no window of the group had a zone.
+std::vector<ThetaPoint> theta_series(const Side& s, const kinematics::Fields& k) {
   std::vector<ThetaPoint> out;
-  for (long long a = r.first; a + n - 1 <= r.last; a += n) {
-    check_interrupted();
-    GridField f = grid_fields(s.tracks, s.view, grid, a, a + n - 1, p.min_samples);
-    StagnationZone z = stagnation_zone(f, D, std::abs(s.tracks.punch_speed_mm_s), p.stagnant_fraction);
-    out.push_back({penetration_mm(s, 0.5 * double(a + a + n - 1)), z.theta_deg});
+  for (const kinematics::ThetaAverage& t : k.theta)
+    out.push_back({t.penetration_mm + s.view.start_penetration_mm, t.windows > 0 ? t.theta_deg : kNaN});
+  return out;
+}
+
+bool in_range(double y, double lo, double hi) { return y >= lo - 1e-9 && y <= hi + 1e-9; }
+
+// Vortex centres of one side: mean of kinematics' valid window centres inside the common range [lo, hi] of
+// penetration, in mm (X, Y are in units of the half-width the kinematics run used).
+VortexCentres vortex_centres_of(const Side& s, const kinematics::Fields& k, double lo, double hi) {
+  const double D = 0.5 * k.meta.punch_width_mm;
+  double n[2] = {0, 0}, sx[2] = {0, 0}, sy[2] = {0, 0};
+  for (const kinematics::VortexWindow& w : k.vortices) {
+    if (!in_range(w.penetration_mm + s.view.start_penetration_mm, lo, hi)) continue;
+    if (w.left_valid) n[0] += 1, sx[0] += w.left_X, sy[0] += w.left_Y;
+    if (w.right_valid) n[1] += 1, sx[1] += w.right_X, sy[1] += w.right_Y;
+  }
+  VortexCentres out;
+  for (int side = 0; side < 2; ++side) {
+    if (n[side] == 0) continue;
+    VortexCentre& c = side == 0 ? out.left : out.right;
+    c.found = true;
+    c.x_mm = sx[side] / n[side] * D;
+    c.y_mm = sy[side] / n[side] * D;
   }
   return out;
+}
+
+// Kinematics' per-particle ω and ε̇S (Delaunay gradients) interpolated onto the common grid's cell centres with
+// kinematics::interpolate_to_grid (inside the material only) and averaged over up to 20 evenly spread frames of
+// [f0, f1]; they replace the grid's finite-difference ω and ε̇S (maps, layers and correlations).
+void kinematics_rates_on_grid(const Side& s, const kinematics::Fields& k, long long f0, long long f1, GridField& g) {
+  const kinematics::FieldsTable& t = k.particles;
+  std::vector<std::pair<std::size_t, std::size_t>> frames;  // row ranges of the frames in [f0, f1]
+  for (std::size_t r = 0; r < t.rows();) {
+    std::size_t e = r;
+    while (e < t.rows() && t.frame[e] == t.frame[r]) ++e;
+    if (t.frame[r] >= f0 && t.frame[r] <= f1) frames.push_back({r, e});
+    r = e;
+  }
+  const std::size_t cells = std::size_t(g.nx) * std::size_t(g.ny), use = std::min<std::size_t>(20, frames.size());
+  std::vector<double> sum_w(cells, 0.0), sum_e(cells, 0.0);
+  std::vector<int> n_w(cells, 0), n_e(cells, 0);
+  const kinematics::GradientParams filter;  // the stage's default material-triangle filter
+  const double d_mm = k.meta.diameter * s.tracks.pixel_size_mm;
+  for (std::size_t q = 0; q < use; ++q) {
+    check_interrupted();
+    const auto [r0, r1] = frames[use > 1 ? q * (frames.size() - 1) / (use - 1) : 0];
+    std::vector<double> x, y, w, e;
+    for (std::size_t r = r0; r < r1; ++r) {
+      double xm, ym;
+      image_to_mm(s.view, s.tracks.pixel_size_mm, t.x[r], t.y[r], xm, ym);
+      x.push_back(xm), y.push_back(ym), w.push_back(t.vorticity[r]), e.push_back(t.strain_rate_invariant[r]);
+    }
+    for (int which = 0; which < 2; ++which) {
+      kinematics::Grid grid;
+      grid.x0 = g.x_mm(0), grid.y0 = g.y_mm(0), grid.spacing = g.cell_mm;
+      grid.nx = std::size_t(g.nx), grid.ny = std::size_t(g.ny);
+      grid.values.assign(cells, kNaN);
+      kinematics::interpolate_to_grid(x, y, which == 0 ? w : e, filter, d_mm, grid);
+      std::vector<double>& sum = which == 0 ? sum_w : sum_e;
+      std::vector<int>& n = which == 0 ? n_w : n_e;
+      for (std::size_t c = 0; c < cells; ++c)
+        if (std::isfinite(grid.values[c])) sum[c] += grid.values[c], ++n[c];
+    }
+  }
+  for (std::size_t c = 0; c < cells; ++c) {
+    const bool data = !std::isnan(g.u_mm_s[c]);  // compare only where the velocity grid has data too
+    g.vorticity[c] = data && n_w[c] ? sum_w[c] / n_w[c] : kNaN;
+    g.strain_rate[c] = data && n_e[c] ? sum_e[c] / n_e[c] : kNaN;
+  }
+}
+
+// Outline of the last valid stagnation window inside [lo, hi]: upper left corner, lowest particle, upper right.
+void zone_outline(const Side& s, const kinematics::Fields& k, double lo, double hi, std::vector<double>& xs,
+                  std::vector<double>& ys) {
+  xs.clear(), ys.clear();
+  for (const kinematics::StagnationWindow& w : k.stagnation) {
+    if (!w.valid || !in_range(w.penetration_mm + s.view.start_penetration_mm, lo, hi)) continue;
+    xs.clear(), ys.clear();
+    for (const auto& [px, py] : {std::pair{w.left_x, w.left_y}, std::pair{w.bottom_x, w.bottom_y},
+                                 std::pair{w.right_x, w.right_y}}) {
+      double x, y;
+      image_to_mm(s.view, s.tracks.pixel_size_mm, px, py, x, y);
+      xs.push_back(x), ys.push_back(y);
+    }
+  }
 }
 
 // θ of `series` at Y, linear between its finite points, constant beyond them; NaN without finite points.
@@ -189,7 +269,26 @@ std::string metrics_json(const Metrics& m, const Side& e, const Side& s) {
   j << "  \"rms_velocity_difference_over_vp\": " << json_num(m.rms_velocity_difference) << ",\n";
   j << "  \"vorticity_correlation\": " << json_num(m.vorticity_correlation) << ",\n";
   j << "  \"strain_rate_correlation\": " << json_num(m.strain_rate_correlation) << ",\n";
-  j << "  \"common_cells\": " << m.common_cells << "\n}\n";
+  j << "  \"common_cells\": " << m.common_cells << ",\n";
+  const Simulation3d& d = m.simulation_3d;
+  if (!d.present) {
+    j << "  \"simulation_3d\": null\n}\n";
+  } else {
+    j << "  \"simulation_3d\": {\n"
+      << "    \"sim_h5\": " << json_str(d.sim_h5) << ",\n"
+      << "    \"vz_z_mm\": " << json_array(d.vz_z_mm.size(), [&](std::size_t i) { return d.vz_z_mm[i]; }) << ",\n"
+      << "    \"vz_mean_abs_over_vp\": "
+      << json_array(d.vz_mean_abs_over_vp.size(), [&](std::size_t i) { return d.vz_mean_abs_over_vp[i]; }) << ",\n"
+      << "    \"surface_particles\": " << d.surface_particles << ",\n"
+      << "    \"surface_mean_dy_mm\": " << json_num(d.surface_mean_dy_mm) << ",\n"
+      << "    \"column_particles\": " << d.column_particles << ",\n"
+      << "    \"column_mean_dy_mm\": " << json_num(d.column_mean_dy_mm) << ",\n"
+      << "    \"plane_particles\": " << d.plane_particles << ",\n"
+      << "    \"plane_max_abs_v_parallel_over_vp\": " << json_num(d.plane_max_abs_v_parallel_over_vp) << ",\n"
+      << "    \"eta_particles\": " << d.eta_particles << ",\n"
+      << "    \"eta_mean\": " << json_num(d.eta_mean) << ",\n"
+      << "    \"eta_max\": " << json_num(d.eta_max) << "\n  }\n}\n";
+  }
   return j.str();
 }
 
@@ -256,6 +355,33 @@ std::string html_page(const Metrics& m, const Side& e, const Side& s, const std:
 }
 
 }  // namespace
+
+kinematics::Fields side_kinematics(const Side& s, const CompareParams& p, double punch_width_mm,
+                                   const RunOptions& options) {
+  std::error_code ec;
+  if (fs::is_directory(s.source, ec)) {
+    const fs::path fields_h5 = s.source / "fields.h5";
+    if (fs::is_regular_file(fields_h5, ec)) {
+      kinematics::Fields f = kinematics::read_fields_h5(fields_h5);
+      // Camera-view fields in px with a stagnation analysis: the stage's own output, used as it is.
+      if (!f.stagnation.empty() && f.meta.position_unit == "px" && f.meta.punch_width_mm > 0) return f;
+    }
+  }
+  kinematics::KinematicsParams kp;
+  kp.camera.pixel_size_mm = s.tracks.pixel_size_mm;
+  kp.camera.fps = s.tracks.fps;
+  kp.punch.speed_mm_s = std::abs(s.tracks.punch_speed_mm_s);
+  kp.punch.width_mm = punch_width_mm;
+  kp.gradients.diameter_px = p.ball_diameter_mm / s.tracks.pixel_size_mm;
+  kp.geometry.punch_bottom_px = {s.view.origin_x_px, s.view.origin_y_px};
+  kp.geometry.frame = "punch";
+  kp.geometry.start_frame = 0;
+  kp.stagnation.window_frames = int(std::max(1LL, (long long)std::llround(p.window_mm * s.tracks.fps /
+                                                                           std::abs(s.tracks.punch_speed_mm_s))));
+  kp.stagnation.windows = 1;
+  kp.stagnation.threshold_d = p.stationary_d;
+  return kinematics::compute_fields(s.tracks, kp, RunOptions{true, options.threads});
+}
 
 double correlation(const std::vector<double>& a, const std::vector<double>& b) {
   double sa = 0, sb = 0;
@@ -328,10 +454,13 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   m.common_penetration_from_mm = lo;
   m.common_penetration_to_mm = hi;
 
-  m.theta_experiment = theta_series(e, grid, p, D);
+  // θ(Y), the stagnation zone and the vortex centres are the kinematics stage's (paper's method).
+  const kinematics::Fields ke = side_kinematics(e, p, width, options);
   bar.tick();
-  m.theta_simulation = theta_series(s, grid, p, D);
+  const kinematics::Fields ks = side_kinematics(s, p, width, options);
   bar.tick();
+  m.theta_experiment = theta_series(e, ke);
+  m.theta_simulation = theta_series(s, ks);
   double sum = 0;
   std::size_t n = 0;
   for (const ThetaPoint& t : m.theta_experiment) {
@@ -346,17 +475,19 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   m.mean_theta_difference_deg = n ? sum / double(n) : kNaN;
 
   // Fields over the whole common range, one per side.
-  auto side_fields = [&](const Side& side) {
+  auto side_fields = [&](const Side& side, const kinematics::Fields& k) {
     SideFields sf;
     sf.label = side.label;
     sf.punch_speed_mm_s = std::abs(side.tracks.punch_speed_mm_s);
-    sf.field = grid_fields(side.tracks, side.view, grid, (long long)std::ceil(frame_at(side, lo) - 1e-9),
-                           (long long)std::floor(frame_at(side, hi) + 1e-9), p.min_samples);
-    sf.zone = stagnation_zone(sf.field, D, sf.punch_speed_mm_s, p.stagnant_fraction);
-    sf.vortices = vortex_centres(sf.field, sf.zone);
+    const long long f0 = (long long)std::ceil(frame_at(side, lo) - 1e-9);
+    const long long f1 = (long long)std::floor(frame_at(side, hi) + 1e-9);
+    sf.field = grid_fields(side.tracks, side.view, grid, f0, f1, p.min_samples);
+    kinematics_rates_on_grid(side, k, f0, f1, sf.field);
+    zone_outline(side, k, lo, hi, sf.zone_x_mm, sf.zone_y_mm);
+    sf.vortices = vortex_centres_of(side, k, lo, hi);
     return sf;
   };
-  const SideFields fe = side_fields(e), fs_ = side_fields(s);
+  const SideFields fe = side_fields(e, ke), fs_ = side_fields(s, ks);
   bar.tick();
   m.vortex_experiment = fe.vortices;
   m.vortex_simulation = fs_.vortices;
@@ -396,15 +527,17 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
     figures.push_back({"streaks", "Streak composites (experiment above, simulation below)", caption, false});
   bar.tick();
   detail::plot_theta(dir, "theta", m.theta_experiment, m.theta_simulation, e.label, s.label, m.friction);
-  figures.push_back({"theta", "Stagnation-zone angle θ against punch penetration Y",
-                     "θ from the stagnant cells under the punch (speed below " + fmt(p.stagnant_fraction, 2) +
-                         " v_p), windows of " + fmt(p.window_mm, 2) + " mm of penetration; dashed: tan⁻¹ μ.",
+  figures.push_back({"theta", "Stagnation-zone apex angle θ against punch penetration Y",
+                     "θ by the kinematics stage (paper's method: particles moving less than " +
+                         fmt(p.stationary_d, 2) + " d relative to the punch per window, angle at the lowest one "
+                         "between the lines to the two upper corners), windows of " + fmt(p.window_mm, 2) +
+                         " mm of penetration; dashed: the apex angle 180° − 2 tan⁻¹ μ of flanks at tan⁻¹ μ.",
                      true});
   bar.tick();
   detail::plot_field_pair(dir, "vorticity", "vorticity", fe, fs_, D);
   figures.push_back({"vorticity", "Velocity over the vorticity field",
                      "ω = ∂u/∂y − ∂v/∂x on a " + fmt(c, 2) + " mm grid, one colour scale for both; arrows: "
-                     "lab-frame velocity; green: stagnation zone; circles: vortex centres.",
+                     "lab-frame velocity; green: stagnation zone and circles: vortex centres (both from the kinematics stage).",
                      true});
   detail::plot_field_pair(dir, "strain_rate", "strain_rate", fe, fs_, D);
   figures.push_back({"strain_rate", "Velocity over the strain-rate invariant ε̇S",
@@ -414,10 +547,21 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   figures.push_back({"layers", "ω and ε̇S against x/D in the three layers under the punch",
                      "Grid rows of " + fmt(c, 2) + " mm adjoining the punch bottom face (layer 1 on top).", true});
   bar.tick();
-  std::string notes =
-      "Simulation-only 3D analyses (η maps, mean |v_z|/v_p against z, free-surface layer, column under the punch, "
-      "v∥ on the tilted plane) need the simulation's sim.h5 through nscd's SimReader, which this build does not "
-      "have yet.";
+  std::string notes;
+  if (!s.sim_h5.empty()) {
+    // Simulation-only 3D analyses: the kinematics stage on the simulation's sim.h5 (slab3d defaults).
+    check_interrupted();
+    if (!kinematics::is_sim_h5(s.sim_h5))
+      throw InputError("'" + s.sim_h5.string() + "' is not a simulation's sim.h5 (run.yaml sim_h5 / --sim-h5)");
+    kinematics::KinematicsParams kp;
+    kp.punch.width_mm = width;
+    const kinematics::Fields k3 = kinematics::compute_fields_sim(s.sim_h5, kp, RunOptions{true, options.threads});
+    detail::plot_simulation_3d(dir, k3, figures, m.simulation_3d);
+  } else {
+    notes = "Simulation-only 3D analyses (η map, mean |v_z|/v_p against z, free-surface layer, column under the "
+            "punch, v∥ on the tilted plane) need the simulation's sim.h5: give --sim-h5 or a run directory made "
+            "by grainflow render (run.yaml sim_h5).";
+  }
   {
     std::ofstream json(dir / "metrics.json");
     json << metrics_json(m, e, s);

@@ -9,6 +9,7 @@
 #include "grainflow/core/config.hpp"
 #include "grainflow/core/progress.hpp"
 #include "grainflow/core/tracks.hpp"
+#include "grainflow/kinematics/fields_io.hpp"
 
 namespace grainflow::compare {
 
@@ -16,8 +17,8 @@ namespace grainflow::compare {
 struct CompareParams {
   double grid_mm = 1.0;            ///< cell of the common grid the fields are compared on (mm; 1 = one d)
   int min_samples = 3;             ///< particle-frame samples a grid cell needs to carry a value
-  double window_mm = 1.0;          ///< punch penetration per θ(Y) analysis window
-  double stagnant_fraction = 0.1;  ///< a cell is stagnant when its punch-frame speed is below this × v_p
+  double window_mm = 1.0;          ///< punch penetration per θ(Y) analysis window (kinematics stagnation window)
+  double stationary_d = 0.5;       ///< stationary: displacement relative to the punch per window < this × d
   int streak_frames = 100;         ///< consecutive frames stacked in the streak composites (paper: 100)
   double ball_diameter_mm = 1.0;   ///< d, the unit of the vortex-centre offset
   double punch_width_mm = 0.0;     ///< 2D; 0 = from the runs' run.yaml, else 35
@@ -41,6 +42,9 @@ struct Side {
   std::filesystem::path frames_dir;  ///< empty when the run has no frames
   double punch_width_mm = 0.0;       ///< 0 when not stated
   double friction = 0.0;             ///< 0 when not stated
+  /// The simulation's sim.h5 (run.yaml `sim_h5`, written by `grainflow render`, or `compare --sim-h5`): empty =
+  /// none; the report then has no simulation-only 3D figures.
+  std::filesystem::path sim_h5;
 };
 
 /// Load one side; throws InputError naming the missing file, key or empty table and how to fix it.
@@ -50,6 +54,18 @@ Side load_side(const std::filesystem::path& run, const std::string& default_labe
 struct ThetaPoint {
   double penetration_mm = 0.0;
   double theta_deg = 0.0;  ///< NaN when the window had no stagnation zone data
+};
+
+/// Numbers of the simulation-only 3D analyses (kinematics::compute_fields_sim on the simulation's sim.h5).
+struct Simulation3d {
+  bool present = false;
+  std::string sim_h5;
+  std::vector<double> vz_z_mm, vz_mean_abs_over_vp;  ///< mean |v_z|/v_p against z (last frame)
+  std::size_t surface_particles = 0, column_particles = 0, plane_particles = 0, eta_particles = 0;
+  double surface_mean_dy_mm = 0.0;   ///< mean y displacement of the free-surface layer, first → last frame
+  double column_mean_dy_mm = 0.0;    ///< mean y displacement of the column under the punch
+  double plane_max_abs_v_parallel_over_vp = 0.0;  ///< max |v∥|/v_p on the tilted plane (last frame)
+  double eta_mean = 0.0, eta_max = 0.0;  ///< mid-plane slab accumulated strain η at the last frame
 };
 
 /// The numbers of a comparison (also written to metrics.json).
@@ -68,6 +84,7 @@ struct Metrics {
   double common_penetration_from_mm = 0.0, common_penetration_to_mm = 0.0;
   double punch_speed_experiment_mm_s = 0.0, punch_speed_simulation_mm_s = 0.0;
   double friction = 0.0;
+  Simulation3d simulation_3d;  ///< present when the simulation side has a sim.h5
 };
 
 /// Compare `experiment` with `simulation` and write the report directory `report_dir` atomically (nothing is
@@ -75,6 +92,14 @@ struct Metrics {
 /// penetration range, no common grid cells.
 Metrics compare_runs(const Side& experiment, const Side& simulation, const CompareParams& params,
                      const std::filesystem::path& report_dir, const RunOptions& options);
+
+/// The kinematics stage's fields of one side, from which the report takes θ(Y), the stagnation zone and the
+/// vortex centres: the run directory's fields.h5 when it has one with stagnation windows (design.md: tracks.h5 →
+/// kinematics → fields.h5 → compare), else kinematics::compute_fields on the side's tracks with block
+/// `geometry` from run.yaml (punch_bottom_px = origin, punch frame, start_frame 0), stagnation windows of
+/// window_mm of penetration (one window per θ point), d = ball_diameter_mm.
+kinematics::Fields side_kinematics(const Side& side, const CompareParams& params, double punch_width_mm,
+                                   const RunOptions& options);
 
 /// Pearson correlation of the entries where both are finite; NaN for fewer than 3 pairs or no variance.
 double correlation(const std::vector<double>& a, const std::vector<double>& b);
