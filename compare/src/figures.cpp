@@ -221,15 +221,15 @@ void plot_theta(const fs::path& dir, const std::string& id, const std::vector<Th
     out << "NaN NaN\n";
   }
   std::ostringstream b;
-  b << "set xlabel 'punch penetration Y (mm)'\nset ylabel 'stagnation-zone apex angle θ (deg)'\n"
+  b << "set xlabel 'punch penetration Y (mm)'\nset ylabel 'stagnation-zone base angle θ (deg)'\n"
     << "set key bottom right\nset grid\nset yrange [0:*]\n";
   b << "plot '" << id << ".exp.dat' using 1:2 with linespoints pt 7 lc rgb '#1f77b4' title '" << label_exp << "', \\\n"
     << "     '" << id << ".sim.dat' using 1:2 with linespoints pt 5 lc rgb '#d62728' title '" << label_sim << "'";
   if (friction > 0.0)
-    // kinematics' θ is the zone's apex angle; flanks inclined at tan⁻¹ μ to the punch face give 180° − 2 tan⁻¹ μ.
-    b << ", \\\n     " << num(180.0 - 2.0 * std::atan(friction) * 180.0 / M_PI)
+    // θ is the zone's base angle (kinematics), set beside tan⁻¹ μ as in the paper.
+    b << ", \\\n     " << num(std::atan(friction) * 180.0 / M_PI)
       << " with lines dt 2 lw 2 lc rgb 'black' title "
-      << "'180° − 2 tan^{-1} μ, μ = " << num(friction) << "'";
+      << "'tan^{-1} μ, μ = " << num(friction) << "'";
   b << "\n";
   plot_png_svg(dir, id, 800, 500, b.str());
 }

@@ -86,13 +86,17 @@ std::vector<StagnationWindow> find_stagnation_zones(const FieldsTable& t, const 
     }
     w.valid = w.stationary >= 3;
     if (w.valid) {
-      // θ: angle at the lowest particle between the lines to the two upper corners. Angles do not depend on the
-      // orientation of the y axis, so data coordinates serve.
+      // The zone is the triangle of the lowest particle and the two upper corners (the lines from the lowest to
+      // the corners are its flanks). θ is its base angle: the mean of the angles the flanks make with the base
+      // joining the two upper corners (the punch face), which the paper sets beside tan⁻¹ μ. The three angles
+      // sum to 180°, so the mean base angle is (180° − apex)/2. Angles do not depend on the orientation of the
+      // y axis, so data coordinates serve.
       const double lx = w.left_x - w.bottom_x, ly = w.left_y - w.bottom_y;
       const double rx = w.right_x - w.bottom_x, ry = w.right_y - w.bottom_y;
       const double cross = lx * ry - ly * rx, dot = lx * rx + ly * ry;
       w.valid = std::hypot(lx, ly) > 0 && std::hypot(rx, ry) > 0;
-      w.theta_deg = w.valid ? std::abs(std::atan2(cross, dot)) * 180.0 / M_PI : kNaN;
+      const double apex_deg = std::abs(std::atan2(cross, dot)) * 180.0 / M_PI;
+      w.theta_deg = w.valid ? 0.5 * (180.0 - apex_deg) : kNaN;
     } else {
       w.theta_deg = kNaN;
     }

@@ -140,17 +140,17 @@ TEST_CASE("a report of one run against itself shows zero differences", "[compare
   REQUIRE(count == 5);
 }
 
-TEST_CASE("a steeper stagnation zone on the simulation side gives a smaller apex angle θ", "[compare][report]") {
+TEST_CASE("a steeper stagnation zone on the simulation side gives a larger base angle θ", "[compare][report]") {
   // Stand-in for μ: the analytic flow's wedge (flanks at 18° and 26° to the punch face). kinematics' θ is the
-  // zone's apex angle, 180° − 2·flank: 144° and 128°, a difference of −16° (the 0.5 d stationarity threshold and
-  // the discrete lowest particle blunt it).
+  // zone's base angle, ideally 18° and 26°: a difference of +8° (the 0.5 d stationarity threshold and the
+  // discrete lowest particle blunt the zone and shrink the difference).
   const fs::path low = analytic_run("theta_low", 18.0, false), high = analytic_run("theta_high", 26.0, false);
   Metrics m = compare_runs(load_side(low, "exp"), load_side(high, "sim"), CompareParams{}, scratch("theta_report"),
                            RunOptions{true, 1});
   INFO("mean θ difference " << m.mean_theta_difference_deg);
   REQUIRE_FALSE(m.theta_difference_deg.empty());
-  REQUIRE(m.mean_theta_difference_deg == Approx(-16.0).margin(7.0));
-  for (double d : m.theta_difference_deg) REQUIRE(d < 0.0);
+  REQUIRE(m.mean_theta_difference_deg == Approx(8.0).margin(3.5));
+  for (double d : m.theta_difference_deg) REQUIRE(d > 0.0);
   REQUIRE(m.rms_velocity_difference > 0.01);
   REQUIRE(m.vorticity_correlation < 1.0);
 }

@@ -19,11 +19,11 @@ struct Scene {
 
 TEST_CASE("theta of a stationary triangle inside a uniformly moving packing", "[features][validation]") {
   const double d = 10, D = 100 * d;
-  for (double theta0 : {70.0, 90.0, 115.0}) {
+  for (double theta0 : {20.0, 32.5, 45.0}) {  // base angles (flank against the punch face)
     // Material below the punch: X in [−2, 2], Y in [−2, 0] (image: x = cx + X·D, y = by − Y·D).
     const double cx = 2 * D, by = 0;
     const auto p = test::jittered_packing({4 * D, 2 * D}, d, 0.1, 21);
-    const double apex_depth = D / std::tan(theta0 / 2 * M_PI / 180);  // apex angle θ0 at (cx, by + apex_depth)
+    const double apex_depth = D * std::tan(theta0 * M_PI / 180);  // flanks at θ0 to the face, apex below its middle
     FieldsTable t;
     for (int frame : {0, 99})
       for (std::size_t i = 0; i < p.x.size(); ++i) {

@@ -60,7 +60,7 @@ struct StagnationWindow {
   double penetration_mm = 0;                 ///< Y at the window's middle
   std::size_t stationary = 0;                ///< stationary particles found
   double left_x = 0, left_y = 0, right_x = 0, right_y = 0, bottom_x = 0, bottom_y = 0;
-  double theta_deg = 0;                      ///< angle at the lowest particle between the lines to the corners
+  double theta_deg = 0;  ///< base angle: mean angle of the flanks (lowest particle → upper corners) with the base
   bool valid = false;                        ///< false if fewer than 3 stationary particles
 };
 /// θ averaged over a group of windows.
