@@ -3,6 +3,7 @@
 // the punch that moves with it, and material rising beside it.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <unistd.h>
@@ -22,8 +23,8 @@ const char* kTinySlice = R"(
 box:       { length_mm: 24, height_mm: 14, thickness_mm: 2 }
 punch:     { width_mm: 6, height_mm: 10, thickness_mm: 2, speed_mm_s: 15, travel_mm: 2 }
 particles: { diameter_mm: 1, count: 450 }
-time:      { step: 2.0e-3, settle_time: 1.0 }
-solver:    { tolerance: 1.0e-3, max_iterations: 200 }
+time:      { step: 1.25e-3, settle_time: 1.0 }
+solver:    { tolerance: 1.0e-3, max_iterations: 200, overlap_recovery: 0.1 }
 packing:   { target_fraction: 0.5 }
 output:    { every_steps: 100 }
 )";
@@ -37,9 +38,14 @@ TEST_CASE("the punch makes a stagnation zone and lifts the material beside it", 
   opt.output = dir / "sim.h5";
   const SimulateSummary summary = simulate(s, opt, RunOptions{true, 0});
   INFO("packing " << summary.packing_fraction << ", iterations/step " << summary.mean_iterations);
-  // Overlaps are never pushed apart, so the solver's tolerance sets how fast they creep while the punch loads the
-  // bed: about 1e-3 d over this run at the test's tolerance 1e-3 (the bundled scenarios use 1e-4).
-  CHECK(summary.max_overlap_mm < 2e-3 * s.particles.diameter_mm);
+  // Issue 5: interpenetration below 1e-3 d at the bundled settings (small_slice.yaml's step, tolerance and
+  // overlap_recovery), as the largest overlap of any step, settling included (the solver statistics).
+  CHECK(summary.max_overlap_mm < 1e-3 * s.particles.diameter_mm);
+  double recorded_max_mm = 0;
+  for (const SolverRecord& r : read_solver_records(opt.output))
+    recorded_max_mm = std::max(recorded_max_mm, r.max_overlap_mm);
+  CHECK(recorded_max_mm == Approx(summary.max_overlap_mm));
+  CHECK(recorded_max_mm < 1e-3 * s.particles.diameter_mm);
 
   SimReader reader(opt.output);
   REQUIRE(reader.frame_count() >= 3);
