@@ -18,6 +18,7 @@
 
 #include "grainflow/nscd/sim_file.hpp"
 #include "../support/cli_run.hpp"
+#include "../support/nscd_scenarios.hpp"
 
 using namespace grainflow;
 using namespace grainflow::nscd;
@@ -25,17 +26,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// 150 spheres, 12 frames: under a second of simulation.
-const char* kTiny = R"(
-box:       { length_mm: 12, height_mm: 10, thickness_mm: 2 }
-punch:     { width_mm: 4, height_mm: 6, thickness_mm: 2, speed_mm_s: 15, travel_mm: 0.5 }
-particles: { diameter_mm: 1, count: 150 }
-time:      { step: 2.0e-3, settle_time: 0.1 }
-solver:    { tolerance: 1.0e-3, max_iterations: 100 }
-packing:   { target_fraction: 0.45 }
-output:    { every_steps: 50 }
-run:       { seed: 11 }
-)";
+const std::string kTiny = test::micro_scenario_yaml(11);
 
 const std::vector<std::size_t> kSample = {0, 77, 149};  // particles whose values the readers print
 

@@ -15,6 +15,7 @@
 #include "grainflow/nscd/sim_file.hpp"
 #include "grainflow/nscd/simulate.hpp"
 #include "../support/cli_run.hpp"
+#include "../support/nscd_scenarios.hpp"
 
 using namespace grainflow;
 using namespace grainflow::nscd;
@@ -22,17 +23,7 @@ using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
 
 namespace {
-// 150 spheres, ~600 steps: a few seconds.
-const char* kMicro = R"(
-box:       { length_mm: 12, height_mm: 10, thickness_mm: 2 }
-punch:     { width_mm: 4, height_mm: 6, thickness_mm: 2, speed_mm_s: 15, travel_mm: 0.5 }
-particles: { diameter_mm: 1, count: 150 }
-time:      { step: 2.0e-3, settle_time: 0.1 }
-solver:    { tolerance: 1.0e-3, max_iterations: 100 }
-packing:   { target_fraction: 0.45 }
-output:    { every_steps: 50 }
-run:       { seed: 5 }
-)";
+const std::string kMicro = test::micro_scenario_yaml(5);
 
 fs::path temp_dir() {
   fs::path dir = fs::temp_directory_path() / ("grainflow_simulate_" + std::to_string(getpid()));
@@ -107,7 +98,7 @@ TEST_CASE("a restart with another scenario is refused", "[simulate]") {
   };
   REQUIRE_THROWS_AS(simulate(s, opt, RunOptions{true, 0}), Interrupted);
   set_interrupt_requested(false);
-  Scenario changed = scenario_from_string(std::string(kMicro) + "materials: { ball_ball: 0.2 }\n", "changed.yaml");
+  Scenario changed = scenario_from_string(kMicro + "materials: { ball_ball: 0.2 }\n", "changed.yaml");
   opt.restart = true;
   opt.on_frame = nullptr;
   REQUIRE_THROWS_WITH(simulate(changed, opt, RunOptions{true, 0}), Contains("written with a different scenario"));
