@@ -10,28 +10,11 @@
 #include "grainflow/kinematics/flow_features.hpp"
 #include "grainflow/kinematics/gradients.hpp"
 #include "grainflow/kinematics/grid.hpp"
+#include "frame_rows.hpp"
 
 namespace grainflow::kinematics {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-struct FrameRows {
-  long long frame;
-  std::size_t begin, end;
-};
-// Rows of each frame (the table is sorted by frame).
-std::vector<FrameRows> frame_rows(const FieldsTable& t) {
-  std::vector<FrameRows> out;
-  for (std::size_t i = 0; i < t.rows();) {
-    std::size_t j = i;
-    while (j < t.rows() && t.frame[j] == t.frame[i]) ++j;
-    if (!out.empty() && t.frame[i] < out.back().frame)
-      throw InputError("fields rows are not sorted by frame (frame " + std::to_string(t.frame[i]) + ")");
-    out.push_back({t.frame[i], i, j});
-    i = j;
-  }
-  return out;
-}
 
 // Analysis windows of `window_frames` frames starting at the first frame: indices into `frames` of each
 // window's first and last available frame.

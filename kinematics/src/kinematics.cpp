@@ -18,25 +18,10 @@
 #include "grainflow/core/velocity.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
 #include "grainflow/nscd/sim_file.hpp"
+#include "frame_rows.hpp"
 
 namespace grainflow::kinematics {
 namespace {
-
-struct FrameSpan {
-  long long frame;
-  std::size_t begin, end;
-};
-
-std::vector<FrameSpan> frames_of(const FieldsTable& t) {
-  std::vector<FrameSpan> out;
-  for (std::size_t i = 0; i < t.rows();) {
-    std::size_t j = i;
-    while (j < t.rows() && t.frame[j] == t.frame[i]) ++j;
-    out.push_back({t.frame[i], i, j});
-    i = j;
-  }
-  return out;
-}
 
 // Run fn(k) for k in [0, count) on `threads` workers; the calling thread draws the progress bar and polls for
 // interrupts (an interrupt stops the workers and is rethrown here). Work items write disjoint outputs, so the
@@ -78,7 +63,7 @@ void parallel_for(std::size_t count, int threads, ProgressBar& bar, Fn fn) {
 // Gradients, rates (scaled to 1/s by rate_scale) and accumulated strain of every row of `t` (sorted by frame).
 void fill_kinematics(FieldsTable& t, double diameter, double rate_scale, bool y_down, const KinematicsParams& params,
                      const RunOptions& run) {
-  const auto frames = frames_of(t);
+  const auto frames = frame_rows(t);
   const int threads = resolve_threads(run);
   {
     ProgressBar bar("gradients", frames.size(), !run.quiet);
