@@ -128,6 +128,9 @@ Scenario read_scenario(const ConfigDocument& doc) {
   {
     auto b = doc.block("packing");
     b.get("target_fraction", s.packing.target_fraction).get("max_sweeps", s.packing.max_sweeps);
+    b.get("settle_friction", s.packing.settle_friction);
+    if (std::isnan(s.packing.settle_friction))
+      b.fail("settle_friction", "must be a number: >= 0 for the settling friction, or negative for the materials' own");
     if (!(s.packing.target_fraction > 0.3) || s.packing.target_fraction > 0.63)
       b.fail("target_fraction", "must be in (0.3, 0.63]; overlap removal jams above ~0.63");
     if (s.packing.max_sweeps < 1) b.fail("max_sweeps", "must be >= 1");

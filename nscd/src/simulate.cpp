@@ -20,13 +20,24 @@ constexpr int kBall = 0, kWall = 1, kPunch = 2;
 
 /// The box, gravity and friction of a scenario, in simulation units, without spheres. World frame: floor at
 /// y = 0, x ∈ [−L/2, L/2], glass at z = 0, back wall at z = T, open top.
+void set_materials(World& w, const MaterialParams& m) {
+  w.set_friction(kBall, kBall, m.ball_ball);
+  w.set_friction(kBall, kWall, m.ball_wall);
+  w.set_friction(kBall, kPunch, m.ball_punch);
+}
+
+/// The friction in force while the bed settles (packing.settle_friction, else the materials').
+MaterialParams settling_materials(const Scenario& s) {
+  if (s.packing.settle_friction < 0) return s.materials;
+  const double mu = s.packing.settle_friction;
+  return MaterialParams{mu, mu, mu};
+}
+
 World make_empty_world(const Scenario& s, const UnitSystem& u) {
   World w;
   w.gravity = {0, -u.gravity, 0};
   w.set_material_count(3, s.materials.ball_ball);
-  w.set_friction(kBall, kBall, s.materials.ball_ball);
-  w.set_friction(kBall, kWall, s.materials.ball_wall);
-  w.set_friction(kBall, kPunch, s.materials.ball_punch);
+  set_materials(w, settling_materials(s));
   const double half_l = 0.5 * u.length(s.box.length_mm), t = u.length(s.box.thickness_mm);
   w.add_plane({0, 0, 0}, {0, 1, 0}, kWall);        // floor
   w.add_plane({-half_l, 0, 0}, {1, 0, 0}, kWall);  // left wall
@@ -130,6 +141,7 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
                         {half_w, 0.5 * punch_h, 0.5 * punch_t},
                         {st.punch_velocity.at(0), st.punch_velocity.at(1), st.punch_velocity.at(2)},
                         kPunch};
+    set_materials(world, s.materials);  // frames, and so restarts, exist only from the indentation on
     stepper.set_cache(ContactCache{st.cache_key, unflatten(st.cache_impulse)});
     std::istringstream in(st.rng_state);
     in >> rng;
@@ -188,6 +200,7 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   };
   // Start of indentation: the surface defines y = 0; the punch's bottom face is placed on it.
   auto start_indentation = [&] {
+    set_materials(world, s.materials);
     // The bottom face starts one step's travel above the highest sphere: a punch placed exactly on it would
     // overlap that sphere by v_p h/2 at the first mid-point, and overlaps are never pushed apart. The gap then
     // closes through the velocity condition. y = 0 is this starting face (v_p h ≈ 1e-3 d above the bed).

@@ -223,3 +223,47 @@ TEST_CASE("SIGINT stops grainflow simulate with its complete frames on disk; --r
   const long long last_step = s.settle_steps() + s.indentation_steps();
   CHECK(done.frame(done.frame_count() - 1).step == last_step);
 }
+
+TEST_CASE("packing.settle_friction settles the bed with its own friction; the materials' apply from indentation on",
+          "[simulate]") {
+  const fs::path dir = temp_dir();
+  // The micro scenario with longer settling (frictionless spheres need time to compact) and a chosen friction.
+  auto run = [&](const std::string& name, const std::string& materials, const std::string& packing) {
+    std::string yaml = kMicro;
+    yaml.replace(yaml.find("settle_time: 0.1"), 16, "settle_time: 0.5");
+    // A compacted frictional bed resists the punch far more: the solver needs more sweeps to keep overlaps small.
+    yaml.replace(yaml.find("max_iterations: 100"), 19, "max_iterations: 300, overlap_recovery: 0.1");
+    yaml.replace(yaml.find("packing:   { target_fraction: 0.45 }"), 36, "packing:   { target_fraction: 0.45" + packing + " }");
+    yaml += "materials: " + materials + "\n";
+    SimulateOptions opt;
+    opt.output = dir / (name + ".h5");
+    simulate(scenario_from_string(yaml, name + ".yaml"), opt, RunOptions{true, 1});
+    return SimReader(opt.output);
+  };
+  auto bed_height = [](const SimFrame& f) {  // lowest to highest centre, mm
+    double lo = INFINITY, hi = -INFINITY;
+    for (std::size_t i = 1; i < f.position_mm.size(); i += 3) lo = std::min(lo, f.position_mm[i]), hi = std::max(hi, f.position_mm[i]);
+    return hi - lo;
+  };
+  const std::string rough = "{ ball_ball: 0.8, ball_punch: 0.8, ball_wall: 0.8 }";
+  const std::string smooth = "{ ball_ball: 0.1, ball_punch: 0.1, ball_wall: 0.1 }";
+  const SimReader frictional = run("frictional", rough, "");
+  const SimReader compacted_rough = run("compacted_rough", rough, ", settle_friction: 0");
+  const SimReader compacted_smooth = run("compacted_smooth", smooth, ", settle_friction: 0");
+  const double h_frictional = bed_height(frictional.frame(0)), h_compacted = bed_height(compacted_rough.frame(0));
+  INFO("settled bed: mu 0.8 " << h_frictional << " mm, frictionless " << h_compacted << " mm");
+  CHECK(h_compacted < h_frictional - 0.1);  // frictionless settling packs denser
+  // Settling did not depend on the materials: the first frames are bitwise equal ...
+  REQUIRE(compacted_rough.frame(0).position_mm == compacted_smooth.frame(0).position_mm);
+  // ... and the indentation did.
+  const std::size_t last = compacted_rough.frame_count() - 1;
+  REQUIRE(last == compacted_smooth.frame_count() - 1);
+  CHECK(compacted_rough.frame(last).position_mm != compacted_smooth.frame(last).position_mm);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("packing.settle_friction rejects a value that is not a number", "[simulate][scenario]") {
+  std::string yaml = kMicro;
+  yaml.replace(yaml.find("target_fraction: 0.45"), 21, "target_fraction: 0.45, settle_friction: nan");
+  REQUIRE_THROWS_WITH(scenario_from_string(yaml, "bad.yaml"), Contains("settle_friction"));
+}

@@ -76,6 +76,12 @@ struct PackingSpec {
   double target_fraction = 0.60;  ///< solid fraction of the whole bed region before settling (≤ 0.63); the walls
                                   ///< keep their first layer loose, so the bulk is denser (thin slices: ~0.53)
   int max_sweeps = 4000;          ///< cap on overlap-removal sweeps
+  /// Coulomb μ of every pair while the bed settles under gravity; the `materials` values apply from the first
+  /// indentation step on. Negative (the default) = settle with the `materials` values. A low value (0 =
+  /// frictionless) lets the bed compact towards random close packing before friction locks it, the usual way
+  /// to prepare a dense frictional bed in DEM; a loose bed is compacted by the punch instead of forming a
+  /// stagnation zone under it.
+  double settle_friction = -1;
 };
 
 /// Block `output`.
