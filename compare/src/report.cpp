@@ -136,12 +136,13 @@ void kinematics_rates_on_grid(const Side& s, const kinematics::Fields& k, long l
   }
 }
 
-// Outline of the last valid stagnation window inside [lo, hi]: upper left corner, lowest particle, upper right.
+// Outline of the last stagnation window inside [lo, hi] with a zone (3 or more stationary particles): the
+// extreme stationary particles, upper left, lowest, upper right.
 void zone_outline(const Side& s, const kinematics::Fields& k, double lo, double hi, std::vector<double>& xs,
                   std::vector<double>& ys) {
   xs.clear(), ys.clear();
   for (const kinematics::StagnationWindow& w : k.stagnation) {
-    if (!w.valid || !in_range(w.penetration_mm + s.view.start_penetration_mm, lo, hi)) continue;
+    if (w.stationary < 3 || !in_range(w.penetration_mm + s.view.start_penetration_mm, lo, hi)) continue;
     xs.clear(), ys.clear();
     for (const auto& [px, py] : {std::pair{w.left_x, w.left_y}, std::pair{w.bottom_x, w.bottom_y},
                                  std::pair{w.right_x, w.right_y}}) {
@@ -527,11 +528,12 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
     figures.push_back({"streaks", "Streak composites (experiment above, simulation below)", caption, false});
   bar.tick();
   detail::plot_theta(dir, "theta", m.theta_experiment, m.theta_simulation, e.label, s.label, m.friction);
-  figures.push_back({"theta", "Stagnation-zone apex angle θ against punch penetration Y",
-                     "θ by the kinematics stage (paper's method: particles moving less than " +
-                         fmt(p.stationary_d, 2) + " d relative to the punch per window, angle at the lowest one "
-                         "between the lines to the two upper corners), windows of " + fmt(p.window_mm, 2) +
-                         " mm of penetration; dashed: the apex angle 180° − 2 tan⁻¹ μ of flanks at tan⁻¹ μ.",
+  figures.push_back({"theta", "Stagnation-zone base angle θ against punch penetration Y",
+                     "θ by the kinematics stage: the base angle of the isosceles triangle on the punch face that has "
+                     "the area of the particles moving less than " + fmt(p.stationary_d, 2) +
+                         " d relative to the punch per window (stagnation.method: corners takes the extreme "
+                         "ones, as the paper), windows of " + fmt(p.window_mm, 2) +
+                         " mm of penetration; dashed: tan⁻¹ μ.",
                      true});
   bar.tick();
   detail::plot_field_pair(dir, "vorticity", "vorticity", fe, fs_, D);

@@ -91,8 +91,11 @@ const std::initializer_list<Member<SW>>& stagnation_members() {
   static const std::initializer_list<Member<SW>> m = {
       {"start_frame", nullptr, &SW::start_frame}, {"end_frame", nullptr, &SW::end_frame},
       {"penetration_mm", &SW::penetration_mm},   {"stationary", nullptr, nullptr, nullptr, &SW::stationary},
+      {"candidates", nullptr, nullptr, nullptr, &SW::candidates},
       {"left_x", &SW::left_x},   {"left_y", &SW::left_y},   {"right_x", &SW::right_x},
       {"right_y", &SW::right_y}, {"bottom_x", &SW::bottom_x}, {"bottom_y", &SW::bottom_y},
+      {"area_D2", &SW::area_D2}, {"theta_area_deg", &SW::theta_area_deg},
+      {"theta_corners_deg", &SW::theta_corners_deg},
       {"theta_deg", &SW::theta_deg}, {"valid", nullptr, nullptr, &SW::valid}};
   return m;
 }

@@ -17,7 +17,9 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Analysis windows of `window_frames` frames starting at the first frame: indices into `frames` of each
-// window's first and last available frame.
+// window's first and last available frame. A trailing window that spans less than 80 % of a full one is dropped
+// when a full one exists: the punch travels less in it, so a displacement threshold would call far more
+// material stationary there than in the others.
 std::vector<std::pair<std::size_t, std::size_t>> windows_of(const std::vector<FrameRows>& frames, int window_frames) {
   std::vector<std::pair<std::size_t, std::size_t>> out;
   if (frames.empty()) return out;
@@ -30,6 +32,10 @@ std::vector<std::pair<std::size_t, std::size_t>> windows_of(const std::vector<Fr
     if (e > k) out.emplace_back(k, e);
     k = e + 1;
   }
+  const auto span = [&](const std::pair<std::size_t, std::size_t>& ab) {
+    return static_cast<double>(frames[ab.second].frame - frames[ab.first].frame);
+  };
+  if (out.size() > 1 && span(out.back()) < 0.8 * span(out.front())) out.pop_back();
   return out;
 }
 }  // namespace
@@ -54,35 +60,48 @@ std::vector<StagnationWindow> find_stagnation_zones(const FieldsTable& t, const 
     for (std::size_t r = fb.begin; r < fb.end; ++r)
       if (t.particle[r] >= 0) end_row.emplace(t.particle[r], r);
     double best_left = INFINITY, best_right = -INFINITY, best_low = INFINITY;
+    std::size_t stationary_in_region = 0;
+    double deepest = 0;  // of the candidates, in D: the region ends there when the data do (view, floor)
     for (std::size_t r = fa.begin; r < fa.end; ++r) {
       if (t.particle[r] < 0 || !std::isfinite(t.x[r]) || !std::isfinite(t.y[r])) continue;
+      const double X = punch.X(t.x[r]), Y = punch.Y(t.y[r], fa.frame);
+      // The outline takes particles just past the corners and the face (a ball touching the face has Y ≈ −d/2D,
+      // one at the corner |X| ≈ 1 + d/2D); the area counts the region exactly, so that the share is unbiased.
+      if (std::abs(X) > 1.05 || Y > 0.05 || Y < -params.depth_D) continue;
+      const bool in_region = std::abs(X) <= 1.0 && Y <= 0.0;
+      // A candidate gone by the window's end has moved out of view: it counts, as a moving one.
+      if (in_region) ++w.candidates, deepest = std::max(deepest, -Y);
       const auto it = end_row.find(t.particle[r]);
       if (it == end_row.end()) continue;
-      const double X = punch.X(t.x[r]), Y = punch.Y(t.y[r], fa.frame);
-      if (std::abs(X) > 1.05 || Y > 0.05 || Y < -params.depth_D) continue;
       const double dx = t.x[it->second] - t.x[r], dy = t.y[it->second] - t.y[r] - punch_dy;
       if (!(std::hypot(dx, dy) < threshold)) continue;
       ++w.stationary;
+      if (in_region) ++stationary_in_region;
       if (X < best_left) best_left = X, w.left_x = t.x[r], w.left_y = t.y[r];
       if (X > best_right) best_right = X, w.right_x = t.x[r], w.right_y = t.y[r];
       if (Y < best_low) best_low = Y, w.bottom_x = t.x[r], w.bottom_y = t.y[r];
     }
-    w.valid = w.stationary >= 3;
-    if (w.valid) {
-      // The zone is the triangle of the lowest particle and the two upper corners (the lines from the lowest to
-      // the corners are its flanks). θ is its base angle: the mean of the angles the flanks make with the base
-      // joining the two upper corners (the punch face), which the paper sets beside tan⁻¹ μ. The three angles
-      // sum to 180°, so the mean base angle is (180° − apex)/2. Angles do not depend on the orientation of the
-      // y axis, so data coordinates serve.
+    // Area: the candidates fill the region (2 × its depth, in D²) evenly, so the stationary ones cover their
+    // share of it. The region is depth_D deep, or less where the data end (the view's edge, the floor). The
+    // isosceles triangle on the face (base 2D) with that area has height A / D, so tan θ = A / D².
+    const double region_D2 = 2.0 * std::min(params.depth_D, deepest + 0.5 * diameter / punch.half_width);
+    w.area_D2 = w.candidates > 0 ? region_D2 * static_cast<double>(stationary_in_region) /
+                                       static_cast<double>(w.candidates)
+                                 : kNaN;
+    w.theta_area_deg = w.candidates >= 3 ? std::atan(w.area_D2) * 180.0 / M_PI : kNaN;
+    // Corners: the triangle of the lowest particle and the two upper corners; its base angle is the mean of the
+    // angles its flanks make with the base joining the corners (the punch face): the three angles sum to 180°,
+    // so it is (180° − apex)/2. Angles do not depend on the orientation of the y axis, so data coordinates serve.
+    w.theta_corners_deg = kNaN;
+    if (w.stationary >= 3) {
       const double lx = w.left_x - w.bottom_x, ly = w.left_y - w.bottom_y;
       const double rx = w.right_x - w.bottom_x, ry = w.right_y - w.bottom_y;
       const double cross = lx * ry - ly * rx, dot = lx * rx + ly * ry;
-      w.valid = std::hypot(lx, ly) > 0 && std::hypot(rx, ry) > 0;
-      const double apex_deg = std::abs(std::atan2(cross, dot)) * 180.0 / M_PI;
-      w.theta_deg = w.valid ? 0.5 * (180.0 - apex_deg) : kNaN;
-    } else {
-      w.theta_deg = kNaN;
+      if (std::hypot(lx, ly) > 0 && std::hypot(rx, ry) > 0)
+        w.theta_corners_deg = 0.5 * (180.0 - std::abs(std::atan2(cross, dot)) * 180.0 / M_PI);
     }
+    w.theta_deg = params.method == "corners" ? w.theta_corners_deg : w.theta_area_deg;
+    w.valid = !std::isnan(w.theta_deg);
     out.push_back(w);
   }
   return out;

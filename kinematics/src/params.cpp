@@ -58,6 +58,9 @@ StagnationParams read_stagnation_params(const ConfigDocument& doc) {
   if (p.windows < 1) b.fail("windows", "must be >= 1 (paper: 10)");
   if (!(p.threshold_d > 0)) b.fail("threshold_d", "must be > 0 (displacement threshold in d)");
   if (!(p.depth_D > 0)) b.fail("depth_D", "must be > 0 (search depth under the punch in D)");
+  b.get("method", p.method);
+  if (p.method != "area" && p.method != "corners")
+    b.fail("method", "must be `area` (equal-area triangle, default) or `corners` (extreme stationary particles)");
   b.finish();
   return p;
 }

@@ -142,8 +142,9 @@ TEST_CASE("a report of one run against itself shows zero differences", "[compare
 
 TEST_CASE("a steeper stagnation zone on the simulation side gives a larger base angle θ", "[compare][report]") {
   // Stand-in for μ: the analytic flow's wedge (flanks at 18° and 26° to the punch face). kinematics' θ is the
-  // zone's base angle, ideally 18° and 26°: a difference of +8° (the 0.5 d stationarity threshold and the
-  // discrete lowest particle blunt the zone and shrink the difference).
+  // base angle of the equal-area triangle, ideally 18° and 26°: a difference of +8° (the flow slows over 8 mm
+  // towards the wedge, so the 0.5 d stationarity threshold takes in a band around it; measured 23.4° and
+  // 31.9°). Real simulations at two μ: tools/bench_friction_theta.sh.
   const fs::path low = analytic_run("theta_low", 18.0, false), high = analytic_run("theta_high", 26.0, false);
   Metrics m = compare_runs(load_side(low, "exp"), load_side(high, "sim"), CompareParams{}, scratch("theta_report"),
                            RunOptions{true, 1});

@@ -38,14 +38,48 @@ TEST_CASE("theta of a stationary triangle inside a uniformly moving packing", "[
     const auto w = find_stagnation_zones(t, params, punch, d);
     REQUIRE(w.size() == 1);
     REQUIRE(w[0].valid);
-    INFO("constructed " << theta0 << " measured " << w[0].theta_deg);
-    CHECK(std::abs(w[0].theta_deg - theta0) < 1.0);
+    INFO("constructed " << theta0 << " area " << w[0].theta_area_deg << " corners " << w[0].theta_corners_deg);
+    CHECK(std::abs(w[0].theta_area_deg - theta0) < 1.0);
+    CHECK(std::abs(w[0].theta_corners_deg - theta0) < 1.0);
+    CHECK(w[0].theta_deg == w[0].theta_area_deg);  // the default method
+    CHECK(w[0].area_D2 == Approx(std::tan(theta0 * M_PI / 180)).epsilon(0.03));
     CHECK(w[0].start_frame == 0);
     CHECK(w[0].end_frame == 99);
     const auto avg = average_theta(w, params);
     REQUIRE(avg.size() == 1);
     CHECK(avg[0].theta_deg == Approx(w[0].theta_deg));
+    params.method = "corners";
+    CHECK(find_stagnation_zones(t, params, punch, d)[0].theta_deg == w[0].theta_corners_deg);
   }
+}
+
+TEST_CASE("theta by area is 0 when nothing under the punch moves with it; by corners it is undefined",
+          "[features]") {
+  const double d = 10, D = 20 * d, cx = 2 * D, by = 0;
+  const auto p = test::jittered_packing({4 * D, 2 * D}, d, 0.1, 5);
+  FieldsTable t;
+  for (int frame : {0, 99})
+    for (std::size_t i = 0; i < p.x.size(); ++i)
+      t.push_back(frame, static_cast<long long>(i), p.x[i], p.y[i] + (frame == 99 ? -3 * d : 0.0), 0, 0);
+  PunchFrame punch;
+  punch.centre_x = cx, punch.bottom_y = by, punch.half_width = D, punch.y_down = true;
+  StagnationParams params;
+  const auto w = find_stagnation_zones(t, params, punch, d);
+  REQUIRE(w.size() == 1);
+  CHECK(w[0].stationary == 0);
+  CHECK(w[0].candidates > 100);
+  CHECK(w[0].valid);
+  CHECK(w[0].theta_deg == 0.0);
+  CHECK(std::isnan(w[0].theta_corners_deg));
+  params.method = "corners";
+  CHECK_FALSE(find_stagnation_zones(t, params, punch, d)[0].valid);
+}
+
+TEST_CASE("stagnation.method accepts area and corners only", "[features][config]") {
+  CHECK(read_stagnation_params(ConfigDocument::from_string("stagnation: { method: corners }\n", "k.yaml")).method ==
+        "corners");
+  CHECK_THROWS_WITH(read_stagnation_params(ConfigDocument::from_string("stagnation: { method: apex }\n", "k.yaml")),
+                    Catch::Matchers::Contains("method"));
 }
 
 TEST_CASE("theta is averaged over groups of windows and reported against penetration", "[features]") {

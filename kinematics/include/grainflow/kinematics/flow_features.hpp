@@ -51,6 +51,13 @@ struct StagnationParams {
   /// Only particles within this many D below the punch's bottom face and |X| ≤ 1 + margin are candidates, so
   /// that stationary particles far away (the floor, the corners of the box) are not taken for the zone.
   double depth_D = 2.0;
+  /// How θ is read from the stationary particles:
+  /// - `area` (default): the base angle of the isosceles triangle on the punch face that has the zone's area,
+  ///   tan θ = A / D², A = (stationary / candidates) × the candidate region's area. Every stationary particle
+  ///   counts, so θ is stable in small systems and is 0 when nothing sticks to the punch.
+  /// - `corners`: the paper's reading, from the three extreme stationary particles (leftmost, rightmost,
+  ///   lowest); its resolution is about d / (zone size) and one stray particle moves it.
+  std::string method = "area";
 };
 StagnationParams read_stagnation_params(const ConfigDocument& doc);
 
@@ -59,9 +66,15 @@ struct StagnationWindow {
   long long start_frame = 0, end_frame = 0;  ///< inclusive frames whose positions are compared
   double penetration_mm = 0;                 ///< Y at the window's middle
   std::size_t stationary = 0;                ///< stationary particles found
+  std::size_t candidates = 0;                ///< particles in the candidate region |X| ≤ 1, −depth_D ≤ Y ≤ 0
+  /// Extreme stationary particles (the zone's outline), data coordinates.
   double left_x = 0, left_y = 0, right_x = 0, right_y = 0, bottom_x = 0, bottom_y = 0;
-  double theta_deg = 0;  ///< base angle: mean angle of the flanks (lowest particle → upper corners) with the base
-  bool valid = false;                        ///< false if fewer than 3 stationary particles
+  double area_D2 = 0;            ///< zone area in D² (stationary share of the candidate region's area)
+  double theta_area_deg = 0;     ///< atan(area_D2): base angle of the equal-area triangle on the punch face
+  double theta_corners_deg = 0;  ///< mean angle of the flanks (lowest particle → upper corners) with the face
+  double theta_deg = 0;          ///< the base angle `method` selects
+  /// `area`: at least 3 candidates; `corners`: at least 3 stationary particles spanning a triangle.
+  bool valid = false;
 };
 /// θ averaged over a group of windows.
 struct ThetaAverage {
