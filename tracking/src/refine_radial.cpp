@@ -1,72 +1,79 @@
 // SPDX-License-Identifier: MIT
 #include <algorithm>
 #include <cmath>
-
-#include <opencv2/core/hal/intrin.hpp>
+#include <vector>
 
 #include "refine.hpp"
+#include "simd.hpp"
 
 namespace grainflow::tracking::detail {
 
-bool RadialSymmetry::refine(const cv::Mat& img, double radius_px, int max_iterations, double& x, double& y) {
-  // A square patch of grid points (i + 0.5, j + 0.5) between pixels (i, j) … (i+1, j+1), covering the window
-  // while the estimate moves by up to `reach` px from the start; rows padded to a multiple of 4 lanes with zero
-  // weights so that the iterations run 4 points at a time.
+bool radial_symmetry_centre(const RowRing& img, const cv::Rect& allowed, double radius_px, int max_iterations,
+                            double min_shift_px, double& x, double& y) {
+  // Grid points (i + 0.5, j + 0.5) lie between pixels (i, j) … (i+1, j+1). The pixels used while the estimate
+  // moves by up to `reach` from the start must lie in `allowed`.
   const double reach = 1.0;
   const double r_w = radius_px + 0.5;  // window radius (weights fall to 0 there)
   const int half = int(std::ceil(r_w + reach));
   const int ci = int(std::floor(x)), cj = int(std::floor(y));
   const int i0 = ci - half, i1 = ci + half, j0 = cj - half, j1 = cj + half;
-  if (i0 < 0 || j0 < 0 || i1 + 1 >= img.cols || j1 + 1 >= img.rows) return false;
-  const int row_len = i1 - i0 + 1;
-  const int stride = (row_len + 3) / 4 * 4;
-  const std::size_t n = std::size_t(stride) * std::size_t(j1 - j0 + 1);
-  for (auto* v : {&px_, &py_, &wxx_, &wxy_, &wyy_}) v->assign(n, 0.0f);
-  for (int j = j0; j <= j1; ++j) {
-    const float* r0 = img.ptr<float>(j) + i0;
-    const float* r1 = img.ptr<float>(j + 1) + i0;
-    const std::size_t base = std::size_t(j - j0) * std::size_t(stride);
-    float* px = px_.data() + base;
-    float* py = py_.data() + base;
-    float* wxx = wxx_.data() + base;
-    float* wxy = wxy_.data() + base;
-    float* wyy = wyy_.data() + base;
-    const float gy_pos = float(j - cj) + 0.5f;  // relative to (ci, cj) for float precision
-    for (int k = 0; k < row_len; ++k) {
-      const float gx = 0.5f * ((r0[k + 1] + r1[k + 1]) - (r0[k] + r1[k]));
-      const float gy = 0.5f * ((r1[k] + r1[k + 1]) - (r0[k] + r0[k + 1]));
-      // The distance of c from the line through p along g is |(c − p) · t| with t = (−gy, gx) (|g|² folded in).
-      px[k] = float(i0 - ci + k) + 0.5f;
-      py[k] = gy_pos;
-      wxx[k] = gy * gy;
-      wxy[k] = -gx * gy;
-      wyy[k] = gx * gx;
-    }
-  }
+  if (i0 < allowed.x || j0 < allowed.y || i1 + 1 >= allowed.x + allowed.width || j1 + 1 >= allowed.y + allowed.height)
+    return false;
   // Window weight: Epanechnikov taper in the squared distance, w = (1 − d²/r_w²)₊, which like Parthasarathy's
   // 1/d weighting favours gradients near the centre, goes smoothly to 0 at the window edge and needs no sqrt.
+  // Each pass computes the gradients of the grid points within r_w of the estimate on the fly, 8 at a time;
+  // lanes past the window get weight 0. Coordinates are relative to (ci, cj) for float precision. The gradient
+  // is the 2 × 2 difference without its factor ½, which scales the normal equations and not their solution.
+  // With t = (−gy, gx) the normal equations are Σ w t tᵀ c = Σ w t tᵀ p; the py-terms are summed per row.
   const double sx0 = x - ci, sy0 = y - cj;
   double cx = sx0, cy = sy0;
-  const cv::v_float32x4 zero = cv::v_setzero_f32(), one = cv::v_setall_f32(1.0f);
-  const cv::v_float32x4 inv_rw2 = cv::v_setall_f32(float(1.0 / (r_w * r_w)));
+  const v8f zero = splat8(0.0f), lanes = lane_index8() + splat8(0.5f);
+  const float inv_rw2 = float(1.0 / (r_w * r_w));
+  thread_local std::vector<v8f> px_ux;  // per 8-lane group of a row: p_x, then 1 − (p_x − c_x)² / r_w²
   for (int iter = 0; iter < max_iterations; ++iter) {
-    const cv::v_float32x4 vcx = cv::v_setall_f32(float(cx)), vcy = cv::v_setall_f32(float(cy));
-    cv::v_float32x4 a11 = zero, a12 = zero, a22 = zero, b1 = zero, b2 = zero;
-    for (std::size_t k = 0; k < n; k += 4) {
-      const cv::v_float32x4 px = cv::v_load(px_.data() + k), py = cv::v_load(py_.data() + k);
-      const cv::v_float32x4 ex = px - vcx, ey = py - vcy;
-      const cv::v_float32x4 w = cv::v_max(zero, one - (ex * ex + ey * ey) * inv_rw2);
-      const cv::v_float32x4 wxx = w * cv::v_load(wxx_.data() + k);
-      const cv::v_float32x4 wxy = w * cv::v_load(wxy_.data() + k);
-      const cv::v_float32x4 wyy = w * cv::v_load(wyy_.data() + k);
-      a11 += wxx;
-      a12 += wxy;
-      a22 += wyy;
-      b1 += wxx * px + wxy * py;
-      b2 += wxy * px + wyy * py;
+    const int ia = std::max(i0, ci + int(std::ceil(cx - r_w - 0.5)));
+    const int ib = std::min(i1, ci + int(std::floor(cx + r_w - 0.5)));
+    const int ja = std::max(j0, cj + int(std::ceil(cy - r_w - 0.5)));
+    const int jb = std::min(j1, cj + int(std::floor(cy + r_w - 0.5)));
+    const int groups = (ib - ia + 8) / 8;
+    px_ux.resize(2 * std::size_t(groups));
+    for (int g = 0; g < groups; ++g) {
+      const v8f px = splat8(float(ia + 8 * g - ci)) + lanes;
+      const v8f ex = px - splat8(float(cx));
+      px_ux[2 * std::size_t(g)] = px;
+      px_ux[2 * std::size_t(g) + 1] = splat8(1.0f) - ex * ex * splat8(inv_rw2);
     }
-    const double s11 = cv::v_reduce_sum(a11), s12 = cv::v_reduce_sum(a12), s22 = cv::v_reduce_sum(a22);
-    const double t1 = cv::v_reduce_sum(b1), t2 = cv::v_reduce_sum(b2);
+    v8f a11 = zero, a12 = zero, a22 = zero, b1 = zero, b2 = zero, c12 = zero, c22 = zero;
+    for (int j = ja; j <= jb; ++j) {
+      const float* r0 = img.row(j) + ia;
+      const float* r1 = img.row(j + 1) + ia;
+      const float py = float(j - cj) + 0.5f;
+      const float ey = py - float(cy);
+      const v8f uy = splat8(ey * ey * inv_rw2);
+      v8f row12 = zero, row22 = zero;
+      for (int g = 0; g < groups; ++g) {
+        const v8f d1 = load8(r1 + 8 * g + 1) - load8(r0 + 8 * g);   // p11 − p00
+        const v8f d2 = load8(r0 + 8 * g + 1) - load8(r1 + 8 * g);   // p10 − p01
+        const v8f gx = d1 + d2, gy = d1 - d2;
+        const v8f w = max8(zero, px_ux[2 * std::size_t(g) + 1] - uy);
+        const v8f wgx = w * gx;
+        const v8f t11 = (w * gy) * gy, t12 = wgx * gy, t22 = wgx * gx;  // w·gy², w·gx·gy, w·gx²
+        const v8f px = px_ux[2 * std::size_t(g)];
+        a11 += t11;
+        row12 += t12;
+        row22 += t22;
+        b1 = fma8(t11, px, b1);
+        b2 = fma8(t12, px, b2);
+      }
+      a12 += row12;
+      a22 += row22;
+      c12 = fma8(row12, splat8(py), c12);
+      c22 = fma8(row22, splat8(py), c22);
+    }
+    // A = Σ w t tᵀ = [[Σ w gy², −Σ w gx gy], [−Σ w gx gy, Σ w gx²]]; rhs = Σ w t tᵀ p.
+    const double s11 = hsum8(a11), s12 = -double(hsum8(a12)), s22 = hsum8(a22);
+    const double t1 = double(hsum8(b1)) - double(hsum8(c12));
+    const double t2 = -double(hsum8(b2)) + double(hsum8(c22));
     const double det = s11 * s22 - s12 * s12;
     const double scale = s11 + s22;
     if (!(scale > 0) || !(det > 1e-6 * scale * scale)) return false;
@@ -74,7 +81,7 @@ bool RadialSymmetry::refine(const cv::Mat& img, double radius_px, int max_iterat
     const double ny = (s11 * t2 - s12 * t1) / det;
     if (!std::isfinite(nx) || !std::isfinite(ny) || std::abs(nx - sx0) > reach || std::abs(ny - sy0) > reach)
       return false;
-    const bool converged = std::abs(nx - cx) < 1e-3 && std::abs(ny - cy) < 1e-3;
+    const bool converged = std::abs(nx - cx) < min_shift_px && std::abs(ny - cy) < min_shift_px;
     cx = nx;
     cy = ny;
     if (converged) break;

@@ -1,0 +1,221 @@
+// SPDX-License-Identifier: MIT
+#include "bandpass.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <utility>
+#include <cmath>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "simd.hpp"
+
+namespace grainflow::tracking::detail {
+namespace {
+
+// Kernels with the tap count as a template parameter (0: the runtime count n) so that the common sizes are
+// fully unrolled with their taps in registers.
+template <int KS>
+void gauss_vertical(const float* const* rows, const float* g, int n, float* out, int w8) {
+  const int ks = KS > 0 ? KS : n;
+  for (int x = 0; x < w8; x += 8) {
+    v8f acc = splat8(g[0]) * load8(rows[0] + x);
+    for (int k = 1; k < ks; ++k) acc = fma8(splat8(g[k]), load8(rows[k] + x), acc);
+    store8(out + x, acc);
+  }
+}
+
+// `in` padded by ks / 2 on both sides; writes w px (rounded up to 8).
+template <int KS>
+void gauss_horizontal(const float* in, const float* g, int n, float* out, int w) {
+  const int ks = KS > 0 ? KS : n;
+  in -= ks / 2;
+  for (int x = 0; x < w; x += 8) {
+    v8f s = splat8(g[0]) * load8(in + x);
+    for (int k = 1; k < ks; ++k) s = fma8(splat8(g[k]), load8(in + x + k), s);
+    store8(out + x, s);
+  }
+}
+
+// bp = max(±(smooth − box), 0) with box the horizontal mean of d values of `vb` (padded by d / 2 on both sides).
+template <int D>
+void box_band_pass(const float* vb, int n, bool invert, const float* smooth, float* bp, int w) {
+  const int d = D > 0 ? D : n;
+  const v8f inv_area = splat8(1.0f / float(d * d)), zero = splat8(0.0f);
+  vb -= d / 2;
+  for (int x = 0; x < w; x += 8) {
+    v8f b0 = load8(vb + x), b1 = load8(vb + x + 1);  // two chains of additions
+    int k = 2;
+    for (; k + 1 < d; k += 2) {
+      b0 += load8(vb + x + k);
+      b1 += load8(vb + x + k + 1);
+    }
+    if (k < d) b0 += load8(vb + x + k);
+    const v8f b = (b0 + b1) * inv_area, s = load8(smooth + x);
+    store8(bp + x, max8(zero, invert ? b - s : s - b));
+  }
+}
+
+template <typename F, std::size_t... I>
+constexpr auto table(std::index_sequence<I...>, F make) {
+  return std::array{make(std::integral_constant<int, int(I)>{})...};
+}
+using GaussV = void (*)(const float* const*, const float*, int, float*, int);
+using GaussH = void (*)(const float*, const float*, int, float*, int);
+using BoxBP = void (*)(const float*, int, bool, const float*, float*, int);
+constexpr auto gauss_v_table =
+    table(std::make_index_sequence<16>{}, [](auto n) -> GaussV { return &gauss_vertical<decltype(n)::value>; });
+constexpr auto gauss_h_table =
+    table(std::make_index_sequence<16>{}, [](auto n) -> GaussH { return &gauss_horizontal<decltype(n)::value>; });
+constexpr auto box_table =
+    table(std::make_index_sequence<42>{}, [](auto n) -> BoxBP { return &box_band_pass<decltype(n)::value>; });
+template <typename T, std::size_t N>
+T pick(const std::array<T, N>& t, int n) {
+  return n < int(N) ? t[std::size_t(n)] : t[0];
+}
+
+}  // namespace
+
+void RowRing::reset(int width, int rows) {
+  const int stride = (width + pad_px + 7) / 8 * 8;
+  const int n = int(std::bit_ceil(unsigned(std::max(1, rows))));
+  const std::size_t size = std::size_t(stride) * std::size_t(n);
+  if (stride != stride_ || size > data_.size()) data_.assign(size, 0.0f);
+  stride_ = stride;
+  mask_ = n - 1;
+}
+
+void BandPass::start(const float* raw, int width, int height, int diameter_px, double noise_size_px, bool invert,
+                     int ring_rows, int noise_row_step) {
+  raw_ = raw;
+  width_ = width;
+  height_ = height;
+  r_ = diameter_px / 2;
+  invert_ = invert;
+  noise_row_step_ = std::max(1, noise_row_step);
+  filtered_ = maxima_done_ = 0;
+  const int ksize = 2 * int(std::ceil(3.0 * noise_size_px)) + 1;
+  if (int(gauss_.size()) != ksize || gauss_sigma_ != noise_size_px) {
+    const cv::Mat g = cv::getGaussianKernel(ksize, noise_size_px, CV_32F);
+    gauss_.assign(g.ptr<float>(), g.ptr<float>() + ksize);
+    gauss_sigma_ = noise_size_px;
+  }
+  pad_ = std::max(ksize / 2, r_ + 1);
+  // Rows and columns are padded by pad_ on the left and pad_ + 8 on the right (the last 8-lane group may run
+  // past the width); never-written floats stay 0 so that no lane ever holds a NaN.
+  const std::size_t padded = std::size_t(width + 2 * pad_ + 16);
+  if (vg_.size() < padded) {
+    vg_.assign(padded, 0.0f);
+    vb_.assign(padded, 0.0f);
+  }
+  row_index_.resize(std::size_t(height + 2 * pad_));
+  for (int k = -pad_; k < height + pad_; ++k)
+    row_index_[std::size_t(k + pad_)] = cv::borderInterpolate(k, height, cv::BORDER_REFLECT);
+  const int ring = std::min(ring_rows, height) + 2;
+  smooth_.reset(width, ring);
+  bp_.reset(width, ring);
+  candidates_.clear();
+  row_first_.assign(std::size_t(height) + 1, 0);
+  residuals_.clear();
+}
+
+void BandPass::advance(int y_end) {
+  y_end = std::min(y_end, height_);
+  while (filtered_ < y_end) {
+    filter_row(filtered_++);
+    // The maxima of row y need the band-pass of rows y − 1 … y + 1.
+    while (maxima_done_ + 1 < filtered_) maxima_row(maxima_done_++);
+  }
+  if (filtered_ == height_ && maxima_done_ < height_) maxima_row(maxima_done_++);
+}
+
+void BandPass::filter_row(int y) {
+  const int w = width_, r = r_, ks = int(gauss_.size()), kg = ks / 2;
+  const int w8 = w / 8 * 8;
+  auto src = [&](int k) { return raw_ + std::size_t(row_index_[std::size_t(k + pad_)]) * std::size_t(w); };
+  float* vg = vg_.data() + pad_;
+  float* vb = vb_.data() + pad_;
+
+  // Vertical Gaussian of this row.
+  const float* rows[64];
+  const float* const* gr = rows;
+  std::vector<const float*> many;
+  if (ks <= 64) {
+    for (int k = 0; k < ks; ++k) rows[k] = src(y - kg + k);
+  } else {
+    many.resize(std::size_t(ks));
+    for (int k = 0; k < ks; ++k) many[std::size_t(k)] = src(y - kg + k);
+    gr = many.data();
+  }
+  const float* g = gauss_.data();
+  pick(gauss_v_table, ks)(gr, g, ks, vg, w8);
+  for (int x = w8; x < w; ++x) {
+    float acc = g[0] * gr[0][x];
+    for (int k = 1; k < ks; ++k) acc += g[k] * gr[k][x];
+    vg[x] = acc;
+  }
+
+  // Vertical boxcar sums: a running sum, restarted from the 2r + 1 rows every 32 rows (rounding stays at the
+  // level of a direct sum; the restart rows depend on y only, so every tiling gives the same values).
+  if (y % 32 == 0) {
+    std::fill(vb, vb + w, 0.0f);
+    for (int k = -r; k <= r; ++k) {
+      const float* s = src(y + k);
+      for (int x = 0; x < w8; x += 8) store8(vb + x, load8(vb + x) + load8(s + x));
+      for (int x = w8; x < w; ++x) vb[x] += s[x];
+    }
+  } else {
+    const float* in = src(y + r);
+    const float* out = src(y - r - 1);
+    for (int x = 0; x < w8; x += 8) store8(vb + x, (load8(vb + x) + load8(in + x)) - load8(out + x));
+    for (int x = w8; x < w; ++x) vb[x] = (vb[x] + in[x]) - out[x];
+  }
+  for (int k = 1; k <= pad_; ++k) {
+    const int left = cv::borderInterpolate(-k, w, cv::BORDER_REFLECT);
+    const int right = cv::borderInterpolate(w - 1 + k, w, cv::BORDER_REFLECT);
+    vg[-k] = vg[left];
+    vb[-k] = vb[left];
+    vg[w - 1 + k] = vg[right];
+    vb[w - 1 + k] = vb[right];
+  }
+
+  // Horizontal passes, then bp = max(±(smooth − box), 0), 8 px at a time (the last group runs into the padding).
+  float* so = smooth_.row(y);
+  pick(gauss_h_table, ks)(vg, g, ks, so, w);
+  pick(box_table, 2 * r + 1)(vb, 2 * r + 1, invert_, so, bp_.row(y), w);
+
+  // Noise residuals: every noise_row_step-th row, columns x ≡ y (mod 3).
+  if (y % noise_row_step_ == 0) {
+    const float* a = raw_ + std::size_t(y) * std::size_t(w);
+    for (int x = y % 3; x < w; x += 3) residuals_.push_back(std::abs(a[x] - so[x]));
+  }
+}
+
+void BandPass::maxima_row(int y) {
+  row_first_[std::size_t(y)] = candidates_.size();
+  row_first_[std::size_t(y) + 1] = candidates_.size();
+  const int r = r_;
+  if (y < r || y >= height_ - r) return;
+  const float* a = bp_.row(y - 1);
+  const float* b = bp_.row(y);
+  const float* c = bp_.row(y + 1);
+  const int x_end = width_ - r;
+  const v8f zero = splat8(0.0f);
+  for (int x = r; x < x_end; x += 8) {
+    const v8f v = load8(b + x);
+    const v8f m = max8(max8(max8(load8(a + x - 1), load8(a + x)), max8(load8(a + x + 1), load8(b + x - 1))),
+                       max8(max8(load8(b + x + 1), load8(c + x - 1)), max8(load8(c + x), load8(c + x + 1))));
+    unsigned bits = movemask8((v > zero) & (v >= m));
+    if (x + 8 > x_end) bits &= (1u << (x_end - x)) - 1u;
+    while (bits) {
+      const int l = std::countr_zero(bits);
+      bits &= bits - 1;
+      candidates_.push_back({x + l, y, b[x + l]});
+    }
+  }
+  row_first_[std::size_t(y) + 1] = candidates_.size();
+}
+
+}  // namespace grainflow::tracking::detail

@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Private: the Crocker–Grier band-pass and its local maxima, computed row by row over the whole frame width
+// into rings of rows, so that every pixel is filtered once and the rows in use stay in cache.
+#include <cstddef>
+#include <vector>
+
+namespace grainflow::tracking::detail {
+
+/// Frame-wide rows kept in a ring of 2^k rows; row y lives in slot y mod 2^k. Rows are padded past the frame
+/// width (never NaN: zero-initialised) so that 8-lane loads may run over the last column.
+class RowRing {
+ public:
+  static constexpr int pad_px = 32;  // floats readable past the frame width
+  /// Make room for `rows` consecutive rows of `width` px (allocates only when growing).
+  void reset(int width, int rows);
+  float* row(int y) { return data_.data() + std::size_t(y & mask_) * std::size_t(stride_); }
+  const float* row(int y) const { return data_.data() + std::size_t(y & mask_) * std::size_t(stride_); }
+
+ private:
+  std::vector<float> data_;
+  int stride_ = 0, mask_ = 0;
+};
+
+struct Candidate {
+  int x, y;  // frame pixel
+  float value;
+};
+
+/// Streams a frame through the band-pass (C&G eqs. 1–4): Gaussian of σ noise_size_px (kernel 2⌈3σ⌉+1) minus the
+/// normalised diameter_px boxcar, negative values clipped (sign swapped for `invert`), reflecting borders; finds
+/// the local maxima (bp > 0 and ≥ its 8 neighbours) at least r = diameter_px / 2 px from every border; collects
+/// the noise residuals |raw − smooth| of every noise_row_step-th row, every 3rd column.
+class BandPass {
+ public:
+  /// Begin a frame (`raw`: width × height floats, row-major). `ring_rows`: how many consecutive rows the caller
+  /// needs at a time.
+  void start(const float* raw, int width, int height, int diameter_px, double noise_size_px, bool invert,
+             int ring_rows, int noise_row_step);
+  /// Filter the rows < y_end and find the maxima of the rows < y_end − 1 (no-op for rows already done). Rows
+  /// before y_end − ring_rows are overwritten.
+  void advance(int y_end);
+
+  const RowRing& smooth() const { return smooth_; }
+  const RowRing& bp() const { return bp_; }
+  /// Maxima in raster order; those of row y are [row_begin(y), row_begin(y + 1)) (rows whose maxima are done).
+  const std::vector<Candidate>& candidates() const { return candidates_; }
+  std::size_t row_begin(int y) const { return row_first_[std::size_t(y)]; }
+  std::vector<float>& residuals() { return residuals_; }
+  int gaussian_ksize() const { return int(gauss_.size()); }
+
+ private:
+  void filter_row(int y);
+  void maxima_row(int y);
+
+  const float* raw_ = nullptr;
+  int width_ = 0, height_ = 0, r_ = 0, noise_row_step_ = 1;
+  bool invert_ = false;
+  int filtered_ = 0, maxima_done_ = 0;  // rows done
+  std::vector<float> gauss_;             // taps
+  double gauss_sigma_ = 0.0;
+  std::vector<float> vg_, vb_;           // vertical Gaussian and boxcar sums of the current row, padded
+  int pad_ = 0;                          // left padding of vg_, vb_ (≥ both kernel half widths)
+  std::vector<int> row_index_;           // reflected row of y + k for k in [-pad_, height + pad_)
+  RowRing smooth_, bp_;
+  std::vector<Candidate> candidates_;
+  std::vector<std::size_t> row_first_;
+  std::vector<float> residuals_;
+};
+
+}  // namespace grainflow::tracking::detail

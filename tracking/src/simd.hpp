@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Private: 8-lane float vectors for the detection kernels. GCC vector extensions give one code path: 256-bit AVX
+// instructions with GRAINFLOW_ARCH=x86-64-v3, pairs of SSE2 instructions in the portable build. FMA is used
+// where the target has it (results then differ from the portable build in the last bits, never run to run).
+#include <cstring>
+
+#if defined(__AVX__) || defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
+namespace grainflow::tracking::detail {
+
+typedef float v8f __attribute__((vector_size(32)));
+typedef int v8i __attribute__((vector_size(32)));
+
+inline v8f load8(const float* p) {
+  v8f v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store8(float* p, v8f v) { std::memcpy(p, &v, sizeof v); }
+inline v8f splat8(float x) { return v8f{x, x, x, x, x, x, x, x}; }
+/// Lanes 0, 1, …, 7.
+inline v8f lane_index8() { return v8f{0, 1, 2, 3, 4, 5, 6, 7}; }
+
+/// a · b + c (fused where the target has FMA).
+inline v8f fma8(v8f a, v8f b, v8f c) {
+#if defined(__FMA__)
+  return (v8f)_mm256_fmadd_ps((__m256)a, (__m256)b, (__m256)c);
+#else
+  return a * b + c;
+#endif
+}
+
+inline v8f max8(v8f a, v8f b) {
+#if defined(__AVX__)
+  return (v8f)_mm256_max_ps((__m256)a, (__m256)b);
+#else
+  return a > b ? a : b;
+#endif
+}
+
+/// Keep the lanes of v where m is all ones, zero the others (bitwise, so any finite or not value is cleared).
+inline v8f select8(v8i m, v8f v) { return (v8f)(m & (v8i)v); }
+inline v8f abs8(v8f v) { return (v8f)((v8i)v & 0x7fffffff); }
+
+/// Bit l set where lane l of the comparison result m is true.
+inline unsigned movemask8(v8i m) {
+#if defined(__AVX__)
+  return unsigned(_mm256_movemask_ps((__m256)m));
+#else
+  unsigned bits = 0;
+  for (int l = 0; l < 8; ++l) bits |= unsigned(m[l] < 0) << l;
+  return bits;
+#endif
+}
+
+/// Sum of the 8 lanes in a fixed order (pairs of halves), so results do not depend on the compiler.
+inline float hsum8(v8f v) {
+  const float a = (v[0] + v[4]) + (v[2] + v[6]);
+  const float b = (v[1] + v[5]) + (v[3] + v[7]);
+  return a + b;
+}
+inline float hmax8(v8f v) {
+  float m = v[0];
+  for (int l = 1; l < 8; ++l) m = v[l] > m ? v[l] : m;
+  return m;
+}
+
+}  // namespace grainflow::tracking::detail
