@@ -18,23 +18,39 @@ namespace {
 // Kernels with the tap count as a template parameter (0: the runtime count n) so that the common sizes are
 // fully unrolled with their taps in registers.
 template <int KS>
-void gauss_vertical(const float* const* rows, const float* g, int n, float* out, int w8) {
+void gauss_vertical(const float* const* rows_in, const float* g_in, int n, float* out, int w8) {
   const int ks = KS > 0 ? KS : n;
+  // Local copies: `out` could alias the caller's arrays, which would reload the taps and rows every iteration.
+  constexpr int cap = KS > 0 ? KS : 1;
+  const float* rows_local[cap];
+  v8f g_local[cap];
+  if constexpr (KS > 0)
+    for (int k = 0; k < KS; ++k) {
+      rows_local[k] = rows_in[k];
+      g_local[k] = splat8(g_in[k]);
+    }
+  auto row = [&](int k) { return KS > 0 ? rows_local[k] : rows_in[k]; };
+  auto tap = [&](int k) { return KS > 0 ? g_local[k] : splat8(g_in[k]); };
   for (int x = 0; x < w8; x += 8) {
-    v8f acc = splat8(g[0]) * load8(rows[0] + x);
-    for (int k = 1; k < ks; ++k) acc = fma8(splat8(g[k]), load8(rows[k] + x), acc);
+    v8f acc = tap(0) * load8(row(0) + x);
+    for (int k = 1; k < ks; ++k) acc = fma8(tap(k), load8(row(k) + x), acc);
     store8(out + x, acc);
   }
 }
 
 // `in` padded by ks / 2 on both sides; writes w px (rounded up to 8).
 template <int KS>
-void gauss_horizontal(const float* in, const float* g, int n, float* out, int w) {
+void gauss_horizontal(const float* in, const float* g_in, int n, float* out, int w) {
   const int ks = KS > 0 ? KS : n;
+  constexpr int cap = KS > 0 ? KS : 1;
+  v8f g_local[cap];
+  if constexpr (KS > 0)
+    for (int k = 0; k < KS; ++k) g_local[k] = splat8(g_in[k]);
+  auto tap = [&](int k) { return KS > 0 ? g_local[k] : splat8(g_in[k]); };
   in -= ks / 2;
   for (int x = 0; x < w; x += 8) {
-    v8f s = splat8(g[0]) * load8(in + x);
-    for (int k = 1; k < ks; ++k) s = fma8(splat8(g[k]), load8(in + x + k), s);
+    v8f s = tap(0) * load8(in + x);
+    for (int k = 1; k < ks; ++k) s = fma8(tap(k), load8(in + x + k), s);
     store8(out + x, s);
   }
 }

@@ -20,30 +20,31 @@ namespace {
 /// The circular mask x² + y² ≤ r² as groups of 8 lanes along its rows, each with its in-mask lanes and per-lane
 /// coefficients, so that the sums over the mask run 8 pixels at a time (31 groups for r = 8).
 struct CircularMask {
-  int radius = -1;
+  int radius = -1, width = -1;  // width: of the raw image, for raw_offset
   struct Group {
-    int dy, dx0;                    // row offset, offset of lane 0
+    int row, dx0;                   // mask row (dy + r), offset of lane 0
+    std::ptrdiff_t raw_offset;      // of lane 0 from the centre pixel in the raw image
+    float dy_value;
     detail::v8i in;                 // all ones where the lane is in the mask
-    detail::v8f dx, dy_f, r2, cos2, sin2;  // cos 2θ, sin 2θ of the offset (0 at the centre), for the eccentricity
+    detail::v8f dx, r2, cos2, sin2;  // cos 2θ, sin 2θ of the offset (0 at the centre), for the eccentricity
   };
   std::vector<Group> groups;
   double sum_x2 = 0.0;  // Σ_mask dx², for the static error
 
-  void build(int r) {
-    if (radius == r) return;
+  void build(int r, int image_width) {
+    if (radius == r && width == image_width) return;
     groups.clear();
     sum_x2 = 0.0;
     for (int dy = -r; dy <= r; ++dy) {
       const int w = int(std::floor(std::sqrt(double(r * r - dy * dy))));
       for (int g0 = -w; g0 <= w; g0 += 8) {
-        Group g{dy, g0, {}, {}, {}, {}, {}, {}};
+        Group g{dy + r, g0, std::ptrdiff_t(dy) * image_width + g0, float(dy), {}, {}, {}, {}, {}};
         for (int l = 0; l < 8; ++l) {
           const int x = g0 + l;
           const bool in = x <= w;
           const double rr2 = double(x * x + dy * dy);
           g.in[l] = in ? -1 : 0;
           g.dx[l] = in ? float(x) : 0.0f;
-          g.dy_f[l] = float(dy);
           g.r2[l] = in ? float(rr2) : 0.0f;
           g.cos2[l] = in && rr2 > 0 ? float((x * x - dy * dy) / rr2) : 0.0f;
           g.sin2[l] = in && rr2 > 0 ? float(2.0 * x * dy / rr2) : 0.0f;
@@ -53,6 +54,7 @@ struct CircularMask {
       }
     }
     radius = r;
+    width = image_width;
   }
 };
 
@@ -64,6 +66,7 @@ struct Workspace {
   std::vector<double> xs, ys, score;
   std::vector<std::size_t> cand, order, kept, cell_head, cell_next;
   std::vector<int> cell_of;
+  std::vector<const float*> rows;  // of the mask about the current feature
   std::vector<char> state;
 };
 thread_local Workspace workspace;
@@ -72,30 +75,30 @@ struct Moments {
   float r2, c2, s2, max_v, raw;
 };
 
-// Σ v, Σ v·dx, Σ v·dy of the band-passed rows `bp` over the mask centred on pixel (cx, cy) and, if with_moments,
-// in the same pass (each pixel loaded once) Σ v r², Σ v cos 2θ, Σ v sin 2θ and max v, and the raw image's sum
-// (inverted for dark particles: |raw_offset − raw|). Most features need no centroid step, so their moments come
-// from their first centroid pass.
-template <bool with_moments>
-inline Moments mask_sums(const detail::RowRing& bp, const Image& raw, float raw_offset, const CircularMask& m,
-                         int cx, int cy, float& s, float& sx, float& sy) {
+// Σ v, Σ v·dx, Σ v·dy of the band-passed image over the mask centred on pixel (cx, cy) (`rows`: its rows cy − r …
+// cy + r) and, if with_moments, in the same pass (each pixel loaded once) Σ v r², Σ v cos 2θ, Σ v sin 2θ and max v,
+// and the raw image's sum (inverted for dark particles: |raw_offset − raw|; `raw_c` points at pixel (cx, cy),
+// and if !raw_safe the last 8-lane loads are clipped at raw_end). Most features need no centroid step, so their
+// moments come from their first centroid pass.
+template <bool with_moments, bool raw_safe = true>
+inline Moments mask_sums(const float* const* rows, const float* raw_c, const float* raw_end, float raw_offset,
+                         const CircularMask& m, int cx, float& s, float& sx, float& sy) {
   using namespace detail;
   const v8f zero = splat8(0.0f), off = splat8(raw_offset);
   v8f vs = zero, vx = zero, vy = zero, vr2 = zero, vc2 = zero, vs2 = zero, vmax = zero, vraw = zero;
-  const float* raw_end = raw.pixels.data() + raw.pixels.size();
   for (const CircularMask::Group& g : m.groups) {
-    const v8f v = select8(g.in, load8(bp.row(cy + g.dy) + cx + g.dx0));
+    const v8f v = select8(g.in, load8(rows[g.row] + cx + g.dx0));
     vs += v;
     vx = fma8(v, g.dx, vx);
-    vy = fma8(v, g.dy_f, vy);
+    vy = fma8(v, splat8(g.dy_value), vy);
     if constexpr (with_moments) {
       vr2 = fma8(v, g.r2, vr2);
       vc2 = fma8(v, g.cos2, vc2);
       vs2 = fma8(v, g.sin2, vs2);
       vmax = max8(vmax, v);
-      const float* rr = raw.pixels.data() + std::size_t(cy + g.dy) * std::size_t(raw.width) + std::size_t(cx + g.dx0);
+      const float* rr = raw_c + g.raw_offset;
       v8f rv;
-      if (rr + 8 <= raw_end) {
+      if (raw_safe || rr + 8 <= raw_end) {
         rv = load8(rr);
       } else {  // the frame's last pixels: do not read past the image
         float tmp[8] = {0, 0, 0, 0, 0, 0, 0, 0};
@@ -194,7 +197,7 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
   const double sep = params.separation_px > 0 ? params.separation_px : params.diameter_px + 1.0;
   const double refine_radius = params.refine_radius_px > 0 ? params.refine_radius_px : 0.3 * params.diameter_px;
   const float raw_offset = params.invert ? 1.0f : 0.0f;
-  ws.mask.build(r);
+  ws.mask.build(r, width);
   FeatureTable& all = ws.all;
   for (std::vector<double>* col : {&all.x, &all.y, &all.mass, &all.size, &all.ecc, &all.signal, &all.raw_mass, &all.ep})
     col->clear();
@@ -211,6 +214,8 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
   band.start(image.pixels.data(), width, height, params.diameter_px, params.noise_size_px, params.invert,
              std::min(tile_h, height) + 2 * margin, std::max(1, height / 64));
   const detail::RowRing& bp = band.bp();
+  ws.rows.resize(std::size_t(2 * r + 1));
+  const float* raw_end = image.pixels.data() + image.pixels.size();
   const std::vector<detail::Candidate>& candidates = band.candidates();
   const cv::Rect frame(0, 0, width, height);
   const cv::Rect searchable(r, r, width - 2 * r, height - 2 * r);  // where a maximum's mask fits
@@ -251,13 +256,24 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
         bool ok = true;
         Moments mo{};
         bool have_moments = false;  // mo belongs to (cx, cy)
+        const float** rows = ws.rows.data();
+        auto set_rows = [&] {
+          for (int k = 0; k <= 2 * r; ++k) rows[k] = bp.row(cy - r + k);
+        };
+        // Moments at (cx, cy); the raw image's 8-lane loads may run up to 7 px past the mask's last row.
+        auto moments = [&](float& sm, float& sx, float& sy) {
+          const float* raw_c = image.pixels.data() + std::size_t(cy) * std::size_t(width) + std::size_t(cx);
+          return cy + r + 1 < height ? mask_sums<true>(rows, raw_c, raw_end, raw_offset, ws.mask, cx, sm, sx, sy)
+                                     : mask_sums<true, false>(rows, raw_c, raw_end, raw_offset, ws.mask, cx, sm, sx, sy);
+        };
+        set_rows();
         for (int iter = 0; iter < 10; ++iter) {
           float sm, sx, sy;
           if (iter == 0) {
-            mo = mask_sums<true>(bp, image, raw_offset, ws.mask, cx, cy, sm, sx, sy);
+            mo = moments(sm, sx, sy);
             have_moments = true;
           } else {
-            mask_sums<false>(bp, image, raw_offset, ws.mask, cx, cy, sm, sx, sy);
+            mask_sums<false>(rows, nullptr, nullptr, raw_offset, ws.mask, cx, sm, sx, sy);
           }
           if (!(sm > 0)) {
             ok = false;
@@ -275,6 +291,7 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
             break;
           cx = nx;
           cy = ny;
+          set_rows();
           have_moments = false;
         }
         if (!ok || m < params.minmass) continue;
@@ -282,7 +299,7 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
         // Size (radius of gyration about the centroid), eccentricity (trackpy's cos 2θ / sin 2θ moments), signal.
         if (!have_moments) {
           float sm, sx, sy;
-          mo = mask_sums<true>(bp, image, raw_offset, ws.mask, cx, cy, sm, sx, sy);
+          mo = moments(sm, sx, sy);
         }
         const double rg2 = std::max(0.0, double(mo.r2) / m - (ox * ox + oy * oy));
         const double ecc_den = m - double(bp.row(cy)[cx]);
