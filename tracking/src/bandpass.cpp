@@ -95,7 +95,8 @@ T pick(const std::array<T, N>& t, int n) {
 }  // namespace
 
 void RowRing::reset(int width, int rows) {
-  const int stride = (width + pad_px + 7) / 8 * 8;
+  // The stride only grows, so that strips of different widths reuse the storage.
+  const int stride = std::max(stride_, (width + pad_px + 7) / 8 * 8);
   const int n = int(std::bit_ceil(unsigned(std::max(1, rows))));
   const std::size_t size = std::size_t(stride) * std::size_t(n);
   if (stride != stride_ || size > data_.size()) data_.assign(size, 0.0f);
@@ -103,11 +104,14 @@ void RowRing::reset(int width, int rows) {
   mask_ = n - 1;
 }
 
-void BandPass::start(const float* raw, int width, int height, int diameter_px, double noise_size_px, bool invert,
-                     int ring_rows, int noise_row_step) {
+void BandPass::start(const float* raw, int width, int height, Columns out, Columns maxima, Columns noise,
+                     int diameter_px, double noise_size_px, bool invert, int ring_rows, int noise_row_step) {
   raw_ = raw;
   width_ = width;
   height_ = height;
+  out_ = out;
+  maxima_ = maxima;
+  noise_ = noise;
   r_ = diameter_px / 2;
   invert_ = invert;
   noise_row_step_ = std::max(1, noise_row_step);
@@ -119,22 +123,27 @@ void BandPass::start(const float* raw, int width, int height, int diameter_px, d
     gauss_sigma_ = noise_size_px;
   }
   pad_ = std::max(ksize / 2, r_ + 1);
-  // Rows and columns are padded by pad_ on the left and pad_ + 8 on the right (the last 8-lane group may run
-  // past the width); never-written floats stay 0 so that no lane ever holds a NaN.
-  const std::size_t padded = std::size_t(width + 2 * pad_ + 16);
+  // The vertical passes run over the output columns ± pad_ inside the frame; the columns of that range outside
+  // the frame are filled by reflection. Buffers have 16 more columns on the right (the last 8-lane group may run
+  // past the end); never-written floats stay 0 so that no lane ever holds a NaN.
+  in_ = {std::max(0, out.begin - pad_), std::min(width, out.end + pad_)};
+  const std::size_t padded = std::size_t(out.width() + 2 * pad_ + 16);
   if (vg_.size() < padded) {
     vg_.assign(padded, 0.0f);
     vb_.assign(padded, 0.0f);
   }
+  col_fill_.clear();
+  for (int x = out.begin - pad_; x < out.end + pad_; ++x)
+    if (x < 0 || x >= width)
+      col_fill_.push_back({x - out.begin + pad_, cv::borderInterpolate(x, width, cv::BORDER_REFLECT) - out.begin + pad_});
   row_index_.resize(std::size_t(height + 2 * pad_));
   for (int k = -pad_; k < height + pad_; ++k)
     row_index_[std::size_t(k + pad_)] = cv::borderInterpolate(k, height, cv::BORDER_REFLECT);
   const int ring = std::min(ring_rows, height) + 2;
-  smooth_.reset(width, ring);
-  bp_.reset(width, ring);
+  smooth_.reset(out.width(), ring);
+  bp_.reset(out.width(), ring);
   candidates_.clear();
   row_first_.assign(std::size_t(height) + 1, 0);
-  residuals_.clear();
 }
 
 void BandPass::advance(int y_end) {
@@ -148,26 +157,29 @@ void BandPass::advance(int y_end) {
 }
 
 void BandPass::filter_row(int y) {
-  const int w = width_, r = r_, ks = int(gauss_.size()), kg = ks / 2;
-  const int w8 = w / 8 * 8;
-  auto src = [&](int k) { return raw_ + std::size_t(row_index_[std::size_t(k + pad_)]) * std::size_t(w); };
-  float* vg = vg_.data() + pad_;
-  float* vb = vb_.data() + pad_;
+  const int w = width_, r = r_, ks = int(gauss_.size());
+  const int n_in = in_.width(), n8 = n_in / 8 * 8;
+  auto src = [&](int k) {
+    return raw_ + std::size_t(row_index_[std::size_t(k + pad_)]) * std::size_t(w) + std::size_t(in_.begin);
+  };
+  // vg, vb: element 0 is column in_.begin.
+  float* vg = vg_.data() + (in_.begin - out_.begin + pad_);
+  float* vb = vb_.data() + (in_.begin - out_.begin + pad_);
 
   // Vertical Gaussian of this row.
   const float* rows[64];
   const float* const* gr = rows;
   std::vector<const float*> many;
   if (ks <= 64) {
-    for (int k = 0; k < ks; ++k) rows[k] = src(y - kg + k);
+    for (int k = 0; k < ks; ++k) rows[k] = src(y - ks / 2 + k);
   } else {
     many.resize(std::size_t(ks));
-    for (int k = 0; k < ks; ++k) many[std::size_t(k)] = src(y - kg + k);
+    for (int k = 0; k < ks; ++k) many[std::size_t(k)] = src(y - ks / 2 + k);
     gr = many.data();
   }
   const float* g = gauss_.data();
-  pick(gauss_v_table, ks)(gr, g, ks, vg, w8);
-  for (int x = w8; x < w; ++x) {
+  pick(gauss_v_table, ks)(gr, g, ks, vg, n8);
+  for (int x = n8; x < n_in; ++x) {
     float acc = g[0] * gr[0][x];
     for (int k = 1; k < ks; ++k) acc += g[k] * gr[k][x];
     vg[x] = acc;
@@ -176,36 +188,35 @@ void BandPass::filter_row(int y) {
   // Vertical boxcar sums: a running sum, restarted from the 2r + 1 rows every 32 rows (rounding stays at the
   // level of a direct sum; the restart rows depend on y only, so every tiling gives the same values).
   if (y % 32 == 0) {
-    std::fill(vb, vb + w, 0.0f);
+    std::fill(vb, vb + n_in, 0.0f);
     for (int k = -r; k <= r; ++k) {
       const float* s = src(y + k);
-      for (int x = 0; x < w8; x += 8) store8(vb + x, load8(vb + x) + load8(s + x));
-      for (int x = w8; x < w; ++x) vb[x] += s[x];
+      for (int x = 0; x < n8; x += 8) store8(vb + x, load8(vb + x) + load8(s + x));
+      for (int x = n8; x < n_in; ++x) vb[x] += s[x];
     }
   } else {
     const float* in = src(y + r);
     const float* out = src(y - r - 1);
-    for (int x = 0; x < w8; x += 8) store8(vb + x, (load8(vb + x) + load8(in + x)) - load8(out + x));
-    for (int x = w8; x < w; ++x) vb[x] = (vb[x] + in[x]) - out[x];
+    for (int x = 0; x < n8; x += 8) store8(vb + x, (load8(vb + x) + load8(in + x)) - load8(out + x));
+    for (int x = n8; x < n_in; ++x) vb[x] = (vb[x] + in[x]) - out[x];
   }
-  for (int k = 1; k <= pad_; ++k) {
-    const int left = cv::borderInterpolate(-k, w, cv::BORDER_REFLECT);
-    const int right = cv::borderInterpolate(w - 1 + k, w, cv::BORDER_REFLECT);
-    vg[-k] = vg[left];
-    vb[-k] = vb[left];
-    vg[w - 1 + k] = vg[right];
-    vb[w - 1 + k] = vb[right];
+  for (const auto& [to, from] : col_fill_) {
+    vg_[std::size_t(to)] = vg_[std::size_t(from)];
+    vb_[std::size_t(to)] = vb_[std::size_t(from)];
   }
 
   // Horizontal passes, then bp = max(±(smooth − box), 0), 8 px at a time (the last group runs into the padding).
   float* so = smooth_.row(y);
-  pick(gauss_h_table, ks)(vg, g, ks, so, w);
-  pick(box_table, 2 * r + 1)(vb, 2 * r + 1, invert_, so, bp_.row(y), w);
+  const int n_out = out_.width();
+  pick(gauss_h_table, ks)(vg_.data() + pad_, g, ks, so, n_out);
+  pick(box_table, 2 * r + 1)(vb_.data() + pad_, 2 * r + 1, invert_, so, bp_.row(y), n_out);
 
   // Noise residuals: every noise_row_step-th row, columns x ≡ y (mod 3).
   if (y % noise_row_step_ == 0) {
     const float* a = raw_ + std::size_t(y) * std::size_t(w);
-    for (int x = y % 3; x < w; x += 3) residuals_.push_back(std::abs(a[x] - so[x]));
+    const float* sm = so - out_.begin;
+    for (int x = noise_.begin + ((y % 3) - noise_.begin % 3 + 3) % 3; x < noise_.end; x += 3)
+      residuals_.push_back(std::abs(a[x] - sm[x]));
   }
 }
 
@@ -214,12 +225,13 @@ void BandPass::maxima_row(int y) {
   row_first_[std::size_t(y) + 1] = candidates_.size();
   const int r = r_;
   if (y < r || y >= height_ - r) return;
+  // Strip coordinates: element 0 is column out_.begin.
   const float* a = bp_.row(y - 1);
   const float* b = bp_.row(y);
   const float* c = bp_.row(y + 1);
-  const int x_end = width_ - r;
+  const int x0 = std::max(maxima_.begin, r) - out_.begin, x_end = std::min(maxima_.end, width_ - r) - out_.begin;
   const v8f zero = splat8(0.0f);
-  for (int x = r; x < x_end; x += 8) {
+  for (int x = x0; x < x_end; x += 8) {
     const v8f v = load8(b + x);
     const v8f m = max8(max8(max8(load8(a + x - 1), load8(a + x)), max8(load8(a + x + 1), load8(b + x - 1))),
                        max8(max8(load8(b + x + 1), load8(c + x - 1)), max8(load8(c + x), load8(c + x + 1))));
@@ -228,7 +240,7 @@ void BandPass::maxima_row(int y) {
     while (bits) {
       const int l = std::countr_zero(bits);
       bits &= bits - 1;
-      candidates_.push_back({x + l, y, b[x + l]});
+      candidates_.push_back({out_.begin + x + l, y, b[x + l]});
     }
   }
   row_first_[std::size_t(y) + 1] = candidates_.size();

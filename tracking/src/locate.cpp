@@ -75,19 +75,19 @@ struct Moments {
   float r2, c2, s2, max_v, raw;
 };
 
-// Σ v, Σ v·dx, Σ v·dy of the band-passed image over the mask centred on pixel (cx, cy) (`rows`: its rows cy − r …
-// cy + r) and, if with_moments, in the same pass (each pixel loaded once) Σ v r², Σ v cos 2θ, Σ v sin 2θ and max v,
+// Σ v, Σ v·dx, Σ v·dy of the band-passed image over the mask centred on pixel (cx, cy) (`rows`: pointers to column
+// cx of its rows cy − r … cy + r) and, if with_moments, in the same pass (each pixel loaded once) Σ v r², Σ v cos 2θ, Σ v sin 2θ and max v,
 // and the raw image's sum (inverted for dark particles: |raw_offset − raw|; `raw_c` points at pixel (cx, cy),
 // and if !raw_safe the last 8-lane loads are clipped at raw_end). Most features need no centroid step, so their
 // moments come from their first centroid pass.
 template <bool with_moments, bool raw_safe = true>
 inline Moments mask_sums(const float* const* rows, const float* raw_c, const float* raw_end, float raw_offset,
-                         const CircularMask& m, int cx, float& s, float& sx, float& sy) {
+                         const CircularMask& m, float& s, float& sx, float& sy) {
   using namespace detail;
   const v8f zero = splat8(0.0f), off = splat8(raw_offset);
   v8f vs = zero, vx = zero, vy = zero, vr2 = zero, vc2 = zero, vs2 = zero, vmax = zero, vraw = zero;
   for (const CircularMask::Group& g : m.groups) {
-    const v8f v = select8(g.in, load8(rows[g.row] + cx + g.dx0));
+    const v8f v = select8(g.in, load8(rows[g.row] + g.dx0));
     vs += v;
     vx = fma8(v, g.dx, vx);
     vy = fma8(v, splat8(g.dy_value), vy);
@@ -202,26 +202,33 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
   for (std::vector<double>* col : {&all.x, &all.y, &all.mass, &all.size, &all.ecc, &all.signal, &all.raw_mass, &all.ep})
     col->clear();
 
-  // The band-pass is streamed over the frame row by row (each pixel filtered once); features are found and
-  // refined in tiles (cores of tile_width × tile_height px plus a margin) as soon as the rows of a tile row are
-  // filtered, while those rows are still in cache. The margin holds the maxima within `sep` of the core (for the
-  // suppression), the masks and the radial-symmetry windows of the core's features.
-  const int tile_w = params.tile_width_px > 0 ? params.tile_width_px : 256;
-  const int tile_h = params.tile_height_px > 0 ? params.tile_height_px : 128;
+  // The frame is processed in vertical strips (tile_width px plus a margin each side). Down each strip the
+  // band-pass is streamed row by row (every pixel filtered once per strip, the filters reading the frame around
+  // it), and features are found and refined in tiles (the strip's core × tile_height rows, plus the margin) as
+  // soon as their rows are filtered, while those rows are still in cache. The margin holds the maxima within
+  // `sep` of the core (for the suppression), the masks and the radial-symmetry windows of the core's features.
+  const int tile_w = params.tile_width_px > 0 ? params.tile_width_px : 512;
+  const int tile_h = params.tile_height_px > 0 ? params.tile_height_px : 64;
   const int patch = int(std::ceil(refine_radius + 0.5 + 1.0)) + 2;
   const int margin = std::max({int(std::ceil(sep)) + 2, r + 4, patch + 2});
   detail::BandPass& band = ws.band;
-  band.start(image.pixels.data(), width, height, params.diameter_px, params.noise_size_px, params.invert,
-             std::min(tile_h, height) + 2 * margin, std::max(1, height / 64));
+  band.residuals().clear();
   const detail::RowRing& bp = band.bp();
   ws.rows.resize(std::size_t(2 * r + 1));
   const float* raw_end = image.pixels.data() + image.pixels.size();
   const std::vector<detail::Candidate>& candidates = band.candidates();
   const cv::Rect frame(0, 0, width, height);
   const cv::Rect searchable(r, r, width - 2 * r, height - 2 * r);  // where a maximum's mask fits
-  for (int ty = 0; ty < height; ty += tile_h) {
-    band.advance(std::min(height, ty + tile_h + margin));
-    for (int tx = 0; tx < width; tx += tile_w) {
+  for (int tx = 0; tx < width; tx += tile_w) {
+    const detail::Columns core_cols{tx, std::min(width, tx + tile_w)};
+    const detail::Columns ext_cols{std::max(0, tx - margin), std::min(width, tx + tile_w + margin)};
+    const detail::Columns maxima_cols{std::max(0, tx - margin + 2), std::min(width, tx + tile_w + margin - 2)};
+    band.start(image.pixels.data(), width, height, ext_cols, maxima_cols, core_cols, params.diameter_px,
+               params.noise_size_px, params.invert, std::min(tile_h, height) + 2 * margin,
+               std::max(1, height / 64));
+    const int x_origin = ext_cols.begin;  // column of element 0 of the strip's rows
+    for (int ty = 0; ty < height; ty += tile_h) {
+      band.advance(std::min(height, ty + tile_h + margin));
       const cv::Rect core = cv::Rect(tx, ty, tile_w, tile_h) & frame;
       const cv::Rect ext = cv::Rect(tx - margin, ty - margin, tile_w + 2 * margin, tile_h + 2 * margin) & frame;
       // Local maxima near the core, then, from the brightest, maxima closer than `sep` to a kept one are dropped.
@@ -257,14 +264,14 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
         Moments mo{};
         bool have_moments = false;  // mo belongs to (cx, cy)
         const float** rows = ws.rows.data();
-        auto set_rows = [&] {
-          for (int k = 0; k <= 2 * r; ++k) rows[k] = bp.row(cy - r + k);
+        auto set_rows = [&] {  // rows[k] points at column cx of row cy − r + k
+          for (int k = 0; k <= 2 * r; ++k) rows[k] = bp.row(cy - r + k) + (cx - x_origin);
         };
         // Moments at (cx, cy); the raw image's 8-lane loads may run up to 7 px past the mask's last row.
         auto moments = [&](float& sm, float& sx, float& sy) {
           const float* raw_c = image.pixels.data() + std::size_t(cy) * std::size_t(width) + std::size_t(cx);
-          return cy + r + 1 < height ? mask_sums<true>(rows, raw_c, raw_end, raw_offset, ws.mask, cx, sm, sx, sy)
-                                     : mask_sums<true, false>(rows, raw_c, raw_end, raw_offset, ws.mask, cx, sm, sx, sy);
+          return cy + r + 1 < height ? mask_sums<true>(rows, raw_c, raw_end, raw_offset, ws.mask, sm, sx, sy)
+                                     : mask_sums<true, false>(rows, raw_c, raw_end, raw_offset, ws.mask, sm, sx, sy);
         };
         set_rows();
         for (int iter = 0; iter < 10; ++iter) {
@@ -273,7 +280,7 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
             mo = moments(sm, sx, sy);
             have_moments = true;
           } else {
-            mask_sums<false>(rows, nullptr, nullptr, raw_offset, ws.mask, cx, sm, sx, sy);
+            mask_sums<false>(rows, nullptr, nullptr, raw_offset, ws.mask, sm, sx, sy);
           }
           if (!(sm > 0)) {
             ok = false;
@@ -302,7 +309,7 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
           mo = moments(sm, sx, sy);
         }
         const double rg2 = std::max(0.0, double(mo.r2) / m - (ox * ox + oy * oy));
-        const double ecc_den = m - double(bp.row(cy)[cx]);
+        const double ecc_den = m - double(bp.row(cy)[cx - x_origin]);
         if (params.refine == Refinement::radial_symmetry) {
           // Radial-symmetry centre on the noise-filtered image, within the particle's own disc: neighbours do
           // not reach it, so touching balls cannot pull the estimate (unlike the centroid's mask and boxcar).
@@ -310,7 +317,7 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
           // about the first estimate, runs only where that moved the window by ≥ 0.2 px (a poor start): from
           // the centroid (0.07 px off in dense packings) one pass gives the same RMS error to 0.0001 px.
           double rx = x, ry = y;
-          if (detail::radial_symmetry_centre(band.smooth(), ext, refine_radius, 2, 0.2, rx, ry)) {
+          if (detail::radial_symmetry_centre(band.smooth(), x_origin, ext, refine_radius, 2, 0.2, rx, ry)) {
             x = rx;
             y = ry;
           }

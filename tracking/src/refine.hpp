@@ -14,10 +14,11 @@ namespace grainflow::tracking::detail {
 /// about the current estimate c₀ (r_w = radius_px + 0.5), iterated with c₀ ← c (at most max_iterations passes,
 /// stopping when a pass moves c by less than min_shift_px in x and y). The window is kept inside the
 /// particle's own disc, where the pattern is symmetric about the true centre whatever the neighbours do.
+/// Element 0 of the rows of `img` is column x_origin.
 /// Refines (x, y) (frame px) in place; returns false (leaving x, y unchanged) if the pixels the window may use
 /// (it may move 1 px from the start) leave `allowed`, it holds no usable gradient, or the centre runs off by more
 /// than 1 px.
-bool radial_symmetry_centre(const RowRing& img, const cv::Rect& allowed, double radius_px, int max_iterations,
+bool radial_symmetry_centre(const RowRing& img, int x_origin, const cv::Rect& allowed, double radius_px, int max_iterations,
                             double min_shift_px, double& x, double& y);
 
 }  // namespace grainflow::tracking::detail

@@ -8,7 +8,7 @@
 
 namespace grainflow::tracking::detail {
 
-bool radial_symmetry_centre(const RowRing& img, const cv::Rect& allowed, double radius_px, int max_iterations,
+bool radial_symmetry_centre(const RowRing& img, int x_origin, const cv::Rect& allowed, double radius_px, int max_iterations,
                             double min_shift_px, double& x, double& y) {
   // Grid points (i + 0.5, j + 0.5) lie between pixels (i, j) … (i+1, j+1). The pixels used while the estimate
   // moves by up to `reach` from the start must lie in `allowed`.
@@ -45,8 +45,8 @@ bool radial_symmetry_centre(const RowRing& img, const cv::Rect& allowed, double 
     }
     v8f a11 = zero, a12 = zero, a22 = zero, b1 = zero, b2 = zero, c12 = zero, c22 = zero;
     for (int j = ja; j <= jb; ++j) {
-      const float* r0 = img.row(j) + ia;
-      const float* r1 = img.row(j + 1) + ia;
+      const float* r0 = img.row(j) + (ia - x_origin);
+      const float* r1 = img.row(j + 1) + (ia - x_origin);
       const float py = float(j - cj) + 0.5f;
       const float ey = py - float(cy);
       const v8f uy = splat8(ey * ey * inv_rw2);

@@ -25,9 +25,10 @@ struct LocateParams {
   Refinement refine = Refinement::radial_symmetry;
   double refine_radius_px = 0.0;  ///< radial-symmetry window radius; 0 = auto (0.3 × diameter_px)
   double noise_size_px = 1.0;     ///< σ of the Gaussian noise filter of the band-pass, px
-  /// Performance only (not read from YAML): the frame is processed in tiles of this core size, px (0 = 256 ×
-  /// 128) so that a tile's filtered images stay in cache while its features are refined. Results equal those
-  /// of one whole-frame tile (tested), barring suppression chains longer than the tile margin.
+  /// Performance only (not read from YAML): the frame is processed in vertical strips of tile_width_px, the
+  /// band-pass streamed down each strip, and features found and refined in tiles of this core size, px
+  /// (0 = 512 × 64), so that a tile's filtered rows are still in cache while its features are refined. Results
+  /// equal those of one whole-frame tile (tested), barring suppression chains longer than the tile margin.
   int tile_width_px = 0;
   int tile_height_px = 0;
 };
