@@ -18,7 +18,7 @@ namespace {
 // Kernels with the tap count as a template parameter (0: the runtime count n) so that the common sizes are
 // fully unrolled with their taps in registers.
 template <int KS>
-void gauss_vertical(const float* const* rows_in, const float* g_in, int n, float* out, int w8) {
+void gauss_vertical(const float* const* rows_in, const float* g_in, int n, float* out, int w) {
   const int ks = KS > 0 ? KS : n;
   // Local copies: `out` could alias the caller's arrays, which would reload the taps and rows every iteration.
   constexpr int cap = KS > 0 ? KS : 1;
@@ -31,7 +31,9 @@ void gauss_vertical(const float* const* rows_in, const float* g_in, int n, float
     }
   auto row = [&](int k) { return KS > 0 ? rows_local[k] : rows_in[k]; };
   auto tap = [&](int k) { return KS > 0 ? g_local[k] : splat8(g_in[k]); };
-  for (int x = 0; x < w8; x += 8) {
+  // n columns; a last partial group is computed as the group ending at column n (overlapping, same values).
+  for (int x = 0; x < w; x += 8) {
+    if (x + 8 > w) x = w - 8;
     v8f acc = tap(0) * load8(row(0) + x);
     for (int k = 1; k < ks; ++k) acc = fma8(tap(k), load8(row(k) + x), acc);
     store8(out + x, acc);
@@ -142,6 +144,7 @@ void BandPass::start(const float* raw, int width, int height, Columns out, Colum
   const int ring = std::min(ring_rows, height) + 2;
   smooth_.reset(out.width(), ring);
   bp_.reset(out.width(), ring);
+  hmax_.reset(out.width(), 4);
   candidates_.clear();
   row_first_.assign(std::size_t(height) + 1, 0);
 }
@@ -178,13 +181,21 @@ void BandPass::filter_row(int y) {
     gr = many.data();
   }
   const float* g = gauss_.data();
-  pick(gauss_v_table, ks)(gr, g, ks, vg, n8);
-  for (int x = n8; x < n_in; ++x) {
-    float acc = g[0] * gr[0][x];
-    for (int k = 1; k < ks; ++k) acc += g[k] * gr[k][x];
-    vg[x] = acc;
+  if (n_in >= 8) {
+    pick(gauss_v_table, ks)(gr, g, ks, vg, n_in);
+  } else {
+    for (int x = 0; x < n_in; ++x) {
+      float acc = g[0] * gr[0][x];
+      for (int k = 1; k < ks; ++k) acc += g[k] * gr[k][x];
+      vg[x] = acc;
+    }
   }
 
+  // The row the boxcar reads first is new to the cache: prefetch the strip's part of a row 4 rows ahead.
+  if (y + r + 4 < height_) {
+    const float* ahead = raw_ + std::size_t(y + r + 4) * std::size_t(w) + std::size_t(in_.begin);
+    for (int x = 0; x < n_in; x += 16) __builtin_prefetch(ahead + x);
+  }
   // Vertical boxcar sums: a running sum, restarted from the 2r + 1 rows every 32 rows (rounding stays at the
   // level of a direct sum; the restart rows depend on y only, so every tiling gives the same values).
   if (y % 32 == 0) {
@@ -209,7 +220,12 @@ void BandPass::filter_row(int y) {
   float* so = smooth_.row(y);
   const int n_out = out_.width();
   pick(gauss_h_table, ks)(vg_.data() + pad_, g, ks, so, n_out);
-  pick(box_table, 2 * r + 1)(vb_.data() + pad_, 2 * r + 1, invert_, so, bp_.row(y), n_out);
+  float* bo = bp_.row(y);
+  pick(box_table, 2 * r + 1)(vb_.data() + pad_, 2 * r + 1, invert_, so, bo, n_out);
+  // 3-px horizontal maxima for the maxima test (the columns it uses are ≥ 1 from the strip's ends).
+  float* ho = hmax_.row(y);
+  for (int x = maxima_x0(), x_end = maxima_x1(); x < x_end; x += 8)
+    store8(ho + x, max8(max8(load8(bo + x - 1), load8(bo + x)), load8(bo + x + 1)));
 
   // Noise residuals: every noise_row_step-th row, columns x ≡ y (mod 3).
   if (y % noise_row_step_ == 0) {
@@ -225,16 +241,16 @@ void BandPass::maxima_row(int y) {
   row_first_[std::size_t(y) + 1] = candidates_.size();
   const int r = r_;
   if (y < r || y >= height_ - r) return;
-  // Strip coordinates: element 0 is column out_.begin.
-  const float* a = bp_.row(y - 1);
+  // Strip coordinates: element 0 is column out_.begin. hmax_ holds the 3-px horizontal maxima of each row.
   const float* b = bp_.row(y);
-  const float* c = bp_.row(y + 1);
-  const int x0 = std::max(maxima_.begin, r) - out_.begin, x_end = std::min(maxima_.end, width_ - r) - out_.begin;
+  const float* h0 = hmax_.row(y - 1);
+  const float* h1 = hmax_.row(y);
+  const float* h2 = hmax_.row(y + 1);
+  const int x0 = maxima_x0(), x_end = maxima_x1();
   const v8f zero = splat8(0.0f);
   for (int x = x0; x < x_end; x += 8) {
     const v8f v = load8(b + x);
-    const v8f m = max8(max8(max8(load8(a + x - 1), load8(a + x)), max8(load8(a + x + 1), load8(b + x - 1))),
-                       max8(max8(load8(b + x + 1), load8(c + x - 1)), max8(load8(c + x), load8(c + x + 1))));
+    const v8f m = max8(max8(load8(h0 + x), load8(h1 + x)), load8(h2 + x));
     unsigned bits = movemask8((v > zero) & (v >= m));
     if (x + 8 > x_end) bits &= (1u << (x_end - x)) - 1u;
     while (bits) {

@@ -2,6 +2,7 @@
 #pragma once
 // Private: the Crocker–Grier band-pass and its local maxima, computed row by row over the whole frame width
 // into rings of rows, so that every pixel is filtered once and the rows in use stay in cache.
+#include <algorithm>
 #include <cstddef>
 #include <utility>
 #include <vector>
@@ -65,6 +66,9 @@ class BandPass {
  private:
   void filter_row(int y);
   void maxima_row(int y);
+  // Strip columns (element indices) where maxima are tested.
+  int maxima_x0() const { return std::max(maxima_.begin, r_) - out_.begin; }
+  int maxima_x1() const { return std::min(maxima_.end, width_ - r_) - out_.begin; }
 
   const float* raw_ = nullptr;
   int width_ = 0, height_ = 0, r_ = 0, noise_row_step_ = 1;
@@ -77,7 +81,7 @@ class BandPass {
   int pad_ = 0;                          // columns of vg_, vb_ left of out_.begin (≥ both kernel half widths)
   std::vector<int> row_index_;           // reflected row of y + k for k in [-pad_, height + pad_)
   std::vector<std::pair<int, int>> col_fill_;  // (to, from) indices of vg_/vb_ filled by reflection
-  RowRing smooth_, bp_;
+  RowRing smooth_, bp_, hmax_;
   std::vector<Candidate> candidates_;
   std::vector<std::size_t> row_first_;
   std::vector<float> residuals_;

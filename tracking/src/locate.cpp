@@ -225,7 +225,7 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
     const detail::Columns maxima_cols{std::max(0, tx - margin + 2), std::min(width, tx + tile_w + margin - 2)};
     band.start(image.pixels.data(), width, height, ext_cols, maxima_cols, core_cols, params.diameter_px,
                params.noise_size_px, params.invert, std::min(tile_h, height) + 2 * margin,
-               std::max(1, height / 64));
+               std::max(1, height / 32));
     const int x_origin = ext_cols.begin;  // column of element 0 of the strip's rows
     for (int ty = 0; ty < height; ty += tile_h) {
       band.advance(std::min(height, ty + tile_h + margin));
