@@ -57,21 +57,21 @@ void gauss_horizontal(const float* in, const float* g_in, int n, float* out, int
   }
 }
 
-// bp = max(±(smooth − box), 0) with box the horizontal mean of d values of `vb` (padded by d / 2 on both sides).
+// bp = max(±(smooth − box), 0) with box the horizontal mean of d values of `vb`; `p4[i]` = vb[i] + … + vb[i + 3]
+// (both padded by d / 2 on the left), so that a box of 17 is 4 sums of 4 and one value: 5 loads, not 17.
 template <int D>
-void box_band_pass(const float* vb, int n, bool invert, const float* smooth, float* bp, int w) {
+void box_band_pass(const float* vb, const float* p4, int n, bool invert, const float* smooth, float* bp, int w) {
   const int d = D > 0 ? D : n;
+  const int q = d / 4, rem = d % 4;
   const v8f inv_area = splat8(1.0f / float(d * d)), zero = splat8(0.0f);
   vb -= d / 2;
+  p4 -= d / 2;
   for (int x = 0; x < w; x += 8) {
-    v8f b0 = load8(vb + x), b1 = load8(vb + x + 1);  // two chains of additions
-    int k = 2;
-    for (; k + 1 < d; k += 2) {
-      b0 += load8(vb + x + k);
-      b1 += load8(vb + x + k + 1);
-    }
-    if (k < d) b0 += load8(vb + x + k);
-    const v8f b = (b0 + b1) * inv_area, s = load8(smooth + x);
+    v8f b = load8(p4 + x);
+    for (int j = 1; j < q; ++j) b += load8(p4 + x + 4 * j);
+    for (int t = 0; t < rem; ++t) b += load8(vb + x + 4 * q + t);
+    b *= inv_area;
+    const v8f s = load8(smooth + x);
     store8(bp + x, max8(zero, invert ? b - s : s - b));
   }
 }
@@ -82,7 +82,7 @@ constexpr auto table(std::index_sequence<I...>, F make) {
 }
 using GaussV = void (*)(const float* const*, const float*, int, float*, int);
 using GaussH = void (*)(const float*, const float*, int, float*, int);
-using BoxBP = void (*)(const float*, int, bool, const float*, float*, int);
+using BoxBP = void (*)(const float*, const float*, int, bool, const float*, float*, int);
 constexpr auto gauss_v_table =
     table(std::make_index_sequence<16>{}, [](auto n) -> GaussV { return &gauss_vertical<decltype(n)::value>; });
 constexpr auto gauss_h_table =
@@ -133,6 +133,7 @@ void BandPass::start(const float* raw, int width, int height, Columns out, Colum
   if (vg_.size() < padded) {
     vg_.assign(padded, 0.0f);
     vb_.assign(padded, 0.0f);
+    p4_.assign(padded, 0.0f);
   }
   col_fill_.clear();
   for (int x = out.begin - pad_; x < out.end + pad_; ++x)
@@ -221,7 +222,15 @@ void BandPass::filter_row(int y) {
   const int n_out = out_.width();
   pick(gauss_h_table, ks)(vg_.data() + pad_, g, ks, so, n_out);
   float* bo = bp_.row(y);
-  pick(box_table, 2 * r + 1)(vb_.data() + pad_, 2 * r + 1, invert_, so, bo, n_out);
+  {
+    // Sums of 4 for the boxcar, over the columns its groups read (to the padding's end, in 8-lane groups).
+    const float* v = vb_.data();
+    float* p = p4_.data();
+    for (int i = 0; i < n_out + 2 * r; i += 8)
+      store8(p + (pad_ - r) + i, (load8(v + (pad_ - r) + i) + load8(v + (pad_ - r) + i + 1)) +
+                                   (load8(v + (pad_ - r) + i + 2) + load8(v + (pad_ - r) + i + 3)));
+  }
+  pick(box_table, 2 * r + 1)(vb_.data() + pad_, p4_.data() + pad_, 2 * r + 1, invert_, so, bo, n_out);
   // 3-px horizontal maxima for the maxima test (the columns it uses are ≥ 1 from the strip's ends).
   float* ho = hmax_.row(y);
   for (int x = maxima_x0(), x_end = maxima_x1(); x < x_end; x += 8)

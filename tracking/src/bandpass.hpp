@@ -77,7 +77,8 @@ class BandPass {
   int filtered_ = 0, maxima_done_ = 0;  // rows done
   std::vector<float> gauss_;             // taps
   double gauss_sigma_ = 0.0;
-  std::vector<float> vg_, vb_;           // vertical Gaussian and boxcar sums of the current row, padded
+  std::vector<float> vg_, vb_, p4_;      // vertical Gaussian and boxcar sums of the current row, padded;
+                                         // sums of 4 consecutive vb_
   int pad_ = 0;                          // columns of vg_, vb_ left of out_.begin (≥ both kernel half widths)
   std::vector<int> row_index_;           // reflected row of y + k for k in [-pad_, height + pad_)
   std::vector<std::pair<int, int>> col_fill_;  // (to, from) indices of vg_/vb_ filled by reflection

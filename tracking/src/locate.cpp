@@ -64,7 +64,7 @@ struct Workspace {
   CircularMask mask;
   FeatureTable all;
   std::vector<double> xs, ys, score;
-  std::vector<std::size_t> cand, order, kept, cell_head, cell_next;
+  std::vector<std::size_t> cand, order, kept, cell_start, cell_fill, bucket;
   std::vector<int> cell_of;
   std::vector<const float*> rows;  // of the mask about the current feature
   std::vector<char> state;
@@ -129,36 +129,39 @@ double noise_from_samples(std::vector<float>& buf, double noise_size_px, int ksi
 
 // Keep, greedily by decreasing score, only points at least `sep` apart; ws.kept gets the kept indices in input
 // order. Points with no other within `sep` are kept whatever their score, so only the others (few: maxima of
-// touching balls are a diameter apart) are sorted and decided in score order. Cells of size ≥ sep hold linked
-// lists of the points (no allocation after the first frame).
+// touching balls are a diameter apart) are sorted and decided in score order. The points are bucketed in cells
+// of size ≥ sep by a counting sort, so that the 3 × 3 cells around a point are 3 contiguous runs (no allocation
+// after the first frame).
 void suppress_close(Workspace& ws, const std::vector<double>& xs, const std::vector<double>& ys,
                     const std::vector<double>& score, double sep, int width, int height) {
   const std::size_t n = xs.size();
-  const std::size_t none = std::size_t(-1);
   const double cell = std::max(1.0, sep);
   const int ncx = int(width / cell) + 1, ncy = int(height / cell) + 1;
-  ws.cell_head.assign(std::size_t(ncx) * std::size_t(ncy), none);
-  ws.cell_next.resize(n);
+  const std::size_t ncells = std::size_t(ncx) * std::size_t(ncy);
   ws.cell_of.resize(n);
-  for (std::size_t k = n; k-- > 0;) {
+  ws.cell_start.assign(ncells + 1, 0);
+  for (std::size_t k = 0; k < n; ++k) {
     const int cx = std::clamp(int(xs[k] / cell), 0, ncx - 1), cy = std::clamp(int(ys[k] / cell), 0, ncy - 1);
-    const std::size_t c = std::size_t(cy) * std::size_t(ncx) + std::size_t(cx);
-    ws.cell_of[k] = int(c);
-    ws.cell_next[k] = ws.cell_head[c];
-    ws.cell_head[c] = k;
+    ws.cell_of[k] = cy * ncx + cx;
+    ++ws.cell_start[std::size_t(ws.cell_of[k]) + 1];
   }
+  for (std::size_t c = 0; c < ncells; ++c) ws.cell_start[c + 1] += ws.cell_start[c];
+  ws.bucket.resize(n);  // point indices by cell, in input order within a cell
+  ws.cell_fill.assign(ws.cell_start.begin(), ws.cell_start.end() - 1);
+  for (std::size_t k = 0; k < n; ++k) ws.bucket[ws.cell_fill[std::size_t(ws.cell_of[k])]++] = k;
   const double sep2 = sep * sep;
-  // Calls f(o) for every point o ≠ k closer than sep to point k until f returns true; returns whether it did.
-  auto any_close = [&](std::size_t k, auto&& f) {
-    const int cx = ws.cell_of[k] % ncx, cy = ws.cell_of[k] / ncx;
-    for (int gy = std::max(0, cy - 1); gy <= std::min(ncy - 1, cy + 1); ++gy)
-      for (int gx = std::max(0, cx - 1); gx <= std::min(ncx - 1, cx + 1); ++gx)
-        for (std::size_t o = ws.cell_head[std::size_t(gy) * std::size_t(ncx) + std::size_t(gx)]; o != none;
-             o = ws.cell_next[o]) {
-          if (o == k) continue;
-          const double dx = xs[o] - xs[k], dy = ys[o] - ys[k];
-          if (dx * dx + dy * dy < sep2 && f(o)) return true;
-        }
+  // Whether some point o ≠ k closer than sep to point k satisfies pred(o).
+  auto any_close = [&](std::size_t k, auto&& pred) {
+    const int c = ws.cell_of[k], cx = c % ncx, cy = c / ncx;
+    const int gx0 = std::max(0, cx - 1), gx1 = std::min(ncx - 1, cx + 1);
+    for (int gy = std::max(0, cy - 1); gy <= std::min(ncy - 1, cy + 1); ++gy) {
+      const std::size_t row = std::size_t(gy) * std::size_t(ncx);
+      for (std::size_t i = ws.cell_start[row + std::size_t(gx0)]; i < ws.cell_start[row + std::size_t(gx1) + 1]; ++i) {
+        const std::size_t o = ws.bucket[i];
+        const double dx = xs[o] - xs[k], dy = ys[o] - ys[k];
+        if (o != k && dx * dx + dy * dy < sep2 && pred(o)) return true;
+      }
+    }
     return false;
   };
   enum : char { undecided, keep, drop };
