@@ -8,6 +8,11 @@
 #if defined(__AVX__) || defined(__SSE2__)
 #include <immintrin.h>
 #endif
+#if !defined(__AVX__)
+// 32-byte vectors passed without AVX change the calling convention; these are private inline helpers of the
+// tracking library (no call crosses a library boundary), so GCC's note about it is noise.
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
 
 namespace grainflow::tracking::detail {
 
