@@ -40,6 +40,39 @@ void gauss_vertical(const float* const* rows_in, const float* g_in, int n, float
   }
 }
 
+// Rows y and y + 1 at once from the ks + 1 rows y − ks/2 … y + 1 + ks/2: each row loaded once for both (same
+// operations per output as gauss_vertical, so the same values).
+template <int KS>
+void gauss_vertical_pair(const float* const* rows_in, const float* g_in, int n, float* out0, float* out1, int w) {
+  const int ks = KS > 0 ? KS : n;
+  constexpr int cap = KS > 0 ? KS + 1 : 1;
+  const float* rows_local[cap];
+  v8f g_local[cap];
+  if constexpr (KS > 0)
+    for (int k = 0; k <= KS; ++k) {
+      rows_local[k] = rows_in[k];
+      if (k < KS) g_local[k] = splat8(g_in[k]);
+    }
+  auto row = [&](int k) { return KS > 0 ? rows_local[k] : rows_in[k]; };
+  auto tap = [&](int k) { return KS > 0 ? g_local[k] : splat8(g_in[k]); };
+  for (int x = 0; x < w; x += 8) {
+    if (x + 8 > w) x = w - 8;
+    v8f prev = load8(row(0) + x);
+    v8f acc0 = tap(0) * prev, acc1 = splat8(0.0f);
+    for (int k = 1; k < ks; ++k) {
+      const v8f v = load8(row(k) + x);
+      if (k == 1)
+        acc1 = tap(0) * v;
+      else
+        acc1 = fma8(tap(k - 1), v, acc1);
+      acc0 = fma8(tap(k), v, acc0);
+    }
+    acc1 = fma8(tap(ks - 1), load8(row(ks) + x), acc1);
+    store8(out0 + x, acc0);
+    store8(out1 + x, acc1);
+  }
+}
+
 // `in` padded by ks / 2 on both sides; writes w px (rounded up to 8).
 template <int KS>
 void gauss_horizontal(const float* in, const float* g_in, int n, float* out, int w) {
@@ -82,9 +115,12 @@ constexpr auto table(std::index_sequence<I...>, F make) {
 }
 using GaussV = void (*)(const float* const*, const float*, int, float*, int);
 using GaussH = void (*)(const float*, const float*, int, float*, int);
+using GaussV2 = void (*)(const float* const*, const float*, int, float*, float*, int);
 using BoxBP = void (*)(const float*, const float*, int, bool, const float*, float*, int);
 constexpr auto gauss_v_table =
     table(std::make_index_sequence<16>{}, [](auto n) -> GaussV { return &gauss_vertical<decltype(n)::value>; });
+constexpr auto gauss_v2_table =
+    table(std::make_index_sequence<16>{}, [](auto n) -> GaussV2 { return &gauss_vertical_pair<decltype(n)::value>; });
 constexpr auto gauss_h_table =
     table(std::make_index_sequence<16>{}, [](auto n) -> GaussH { return &gauss_horizontal<decltype(n)::value>; });
 constexpr auto box_table =
@@ -118,6 +154,7 @@ void BandPass::start(const float* raw, int width, int height, Columns out, Colum
   invert_ = invert;
   noise_row_step_ = std::max(1, noise_row_step);
   filtered_ = maxima_done_ = 0;
+  vg_next_row_ = -1;
   const int ksize = 2 * int(std::ceil(3.0 * noise_size_px)) + 1;
   if (int(gauss_.size()) != ksize || gauss_sigma_ != noise_size_px) {
     const cv::Mat g = cv::getGaussianKernel(ksize, noise_size_px, CV_32F);
@@ -132,6 +169,7 @@ void BandPass::start(const float* raw, int width, int height, Columns out, Colum
   const std::size_t padded = std::size_t(out.width() + 2 * pad_ + 16);
   if (vg_.size() < padded) {
     vg_.assign(padded, 0.0f);
+    vg_next_.assign(padded, 0.0f);
     vb_.assign(padded, 0.0f);
     p4_.assign(padded, 0.0f);
   }
@@ -166,31 +204,32 @@ void BandPass::filter_row(int y) {
   auto src = [&](int k) {
     return raw_ + std::size_t(row_index_[std::size_t(k + pad_)]) * std::size_t(w) + std::size_t(in_.begin);
   };
-  // vg, vb: element 0 is column in_.begin.
-  float* vg = vg_.data() + (in_.begin - out_.begin + pad_);
-  float* vb = vb_.data() + (in_.begin - out_.begin + pad_);
-
-  // Vertical Gaussian of this row.
-  const float* rows[64];
-  const float* const* gr = rows;
-  std::vector<const float*> many;
-  if (ks <= 64) {
-    for (int k = 0; k < ks; ++k) rows[k] = src(y - ks / 2 + k);
-  } else {
-    many.resize(std::size_t(ks));
-    for (int k = 0; k < ks; ++k) many[std::size_t(k)] = src(y - ks / 2 + k);
-    gr = many.data();
-  }
+  // Vertical Gaussian of this row (computed with the previous row when that was done as a pair).
   const float* g = gauss_.data();
-  if (n_in >= 8) {
-    pick(gauss_v_table, ks)(gr, g, ks, vg, n_in);
+  if (vg_next_row_ == y) {
+    std::swap(vg_, vg_next_);
   } else {
-    for (int x = 0; x < n_in; ++x) {
-      float acc = g[0] * gr[0][x];
-      for (int k = 1; k < ks; ++k) acc += g[k] * gr[k][x];
-      vg[x] = acc;
+    const bool pair = y + 1 < height_ && n_in >= 8;
+    const int nrows = ks + (pair ? 1 : 0);
+    rows_.resize(std::size_t(nrows));
+    for (int k = 0; k < nrows; ++k) rows_[std::size_t(k)] = src(y - ks / 2 + k);
+    const float* const* gr = rows_.data();
+    float* out0 = vg_.data() + (in_.begin - out_.begin + pad_);
+    if (pair) {
+      pick(gauss_v2_table, ks)(gr, g, ks, out0, vg_next_.data() + (in_.begin - out_.begin + pad_), n_in);
+      vg_next_row_ = y + 1;
+    } else if (n_in >= 8) {
+      pick(gauss_v_table, ks)(gr, g, ks, out0, n_in);
+    } else {
+      for (int x = 0; x < n_in; ++x) {
+        float acc = g[0] * gr[0][x];
+        for (int k = 1; k < ks; ++k) acc += g[k] * gr[k][x];
+        out0[x] = acc;
+      }
     }
   }
+  // vb: element 0 is column in_.begin.
+  float* vb = vb_.data() + (in_.begin - out_.begin + pad_);
 
   // The row the boxcar reads first is new to the cache: prefetch the strip's part of a row 4 rows ahead.
   if (y + r + 4 < height_) {

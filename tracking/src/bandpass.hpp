@@ -79,6 +79,9 @@ class BandPass {
   double gauss_sigma_ = 0.0;
   std::vector<float> vg_, vb_, p4_;      // vertical Gaussian and boxcar sums of the current row, padded;
                                          // sums of 4 consecutive vb_
+  std::vector<float> vg_next_;           // vertical Gaussian of row vg_next_row_ (computed in a pair)
+  int vg_next_row_ = -1;
+  std::vector<const float*> rows_;       // input rows of the vertical Gaussian
   int pad_ = 0;                          // columns of vg_, vb_ left of out_.begin (≥ both kernel half widths)
   std::vector<int> row_index_;           // reflected row of y + k for k in [-pad_, height + pad_)
   std::vector<std::pair<int, int>> col_fill_;  // (to, from) indices of vg_/vb_ filled by reflection
