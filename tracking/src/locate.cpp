@@ -2,6 +2,9 @@
 // Crocker & Grier (1996) feature detection: band-pass, local maxima with a minimum separation, centroid
 // refinement, then (by default) a radial-symmetry refinement that is free of the crowding bias of centroids.
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstring>
 #include <cmath>
 #include <string>
 
@@ -68,6 +71,7 @@ struct Workspace {
   std::vector<int> cell_of;
   std::vector<const float*> rows;  // of the mask about the current feature
   std::vector<char> state;
+  std::vector<float> select_tmp;
 };
 thread_local Workspace workspace;
 
@@ -117,14 +121,35 @@ inline Moments mask_sums(const float* const* rows, const float* raw_c, const flo
 
 // Robust noise σ of the raw image from the residual raw − smooth (median absolute deviation on a subsample),
 // corrected for the part of the noise the Gaussian filter keeps: var(raw − G∗raw) = σ² (1 − 2 g₀ + Σ g²).
-double noise_from_samples(std::vector<float>& buf, double noise_size_px, int ksize) {
+// The element of rank k of non-negative floats, exactly: a histogram of the top 12 bits of their patterns (which
+// order like the values) finds the bin holding rank k without branches; nth_element runs on that bin only
+// (nth_element on all ~20,000 samples was 4 % of locate(), mostly branch misses).
+float select_rank(const std::vector<float>& v, std::size_t k, std::vector<float>& tmp) {
+  auto key = [](float f) {
+    std::uint32_t b;
+    std::memcpy(&b, &f, sizeof b);
+    return b >> 19;  // sign (0) + 8 exponent bits + 3 mantissa bits
+  };
+  std::array<std::uint32_t, 4096> hist{};
+  for (float f : v) ++hist[key(f)];
+  std::uint32_t bin = 0;
+  std::size_t before = 0;
+  while (before + hist[bin] <= k) before += hist[bin++];
+  tmp.clear();
+  for (float f : v)
+    if (key(f) == bin) tmp.push_back(f);
+  const auto it = tmp.begin() + std::ptrdiff_t(k - before);
+  std::nth_element(tmp.begin(), it, tmp.end());
+  return *it;
+}
+
+double noise_from_samples(std::vector<float>& buf, std::vector<float>& tmp, double noise_size_px, int ksize) {
   if (buf.empty()) return 0.0;
-  auto mid = buf.begin() + std::ptrdiff_t(buf.size() / 2);
-  std::nth_element(buf.begin(), mid, buf.end());
+  const float median = select_rank(buf, buf.size() / 2, tmp);
   const cv::Mat g = cv::getGaussianKernel(ksize, noise_size_px, CV_64F);
   const double g0 = std::pow(g.at<double>(ksize / 2), 2);
   const double sum_g2 = std::pow(g.dot(g), 2);
-  return 1.4826 * double(*mid) / std::sqrt(std::max(1e-6, 1.0 - 2.0 * g0 + sum_g2));
+  return 1.4826 * double(median) / std::sqrt(std::max(1e-6, 1.0 - 2.0 * g0 + sum_g2));
 }
 
 // Keep, greedily by decreasing score, only points at least `sep` apart; ws.kept gets the kept indices in input
@@ -336,7 +361,7 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
     }
   }
   // trackpy's static error: ep = σ_noise / mass · noise_size · sqrt(Σ_mask x²).
-  const double noise = noise_from_samples(band.residuals(), params.noise_size_px, band.gaussian_ksize());
+  const double noise = noise_from_samples(band.residuals(), ws.select_tmp, params.noise_size_px, band.gaussian_ksize());
   const double ep_numerator = noise * params.noise_size_px * std::sqrt(ws.mask.sum_x2);
   for (double m : all.mass) all.ep.push_back(ep_numerator / m);
   // Two maxima on one ball converge to one position: keep the heavier.
