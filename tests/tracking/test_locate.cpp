@@ -3,6 +3,7 @@
 // 60 µm/px (16.7 px), area fraction 0.8, specular highlights, 1.5 % noise, 8- and 16-bit quantisation.
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include <catch2/catch.hpp>
 
@@ -180,6 +181,49 @@ TEST_CASE("locate: same input gives the same output", "[tracking][locate]") {
   CHECK(f1.x == f2.x);
   CHECK(f1.y == f2.y);
   CHECK(f1.mass == f2.mass);
+}
+
+TEST_CASE("locate: bitwise the same on any thread and after other frames", "[tracking][locate]") {
+  // Per-thread buffers are reused from frame to frame (strips of other widths, other sizes): no result may
+  // depend on what a thread located before, nor on which thread runs.
+  const Frame a = make_frame(640, 410, 12, 8);
+  const Frame wide = make_frame(1500, 90, 13, 16);
+  const Frame small = make_frame(120, 300, 14, 8);
+  for (auto refine : {Refinement::radial_symmetry, Refinement::centroid}) {
+    LocateParams lp = dense_params();
+    lp.refine = refine;
+    FeatureTable ref;
+    std::thread([&] { ref = locate(a.image, lp); }).join();  // a fresh thread: fresh buffers
+    REQUIRE(ref.size_rows() > 500);
+    auto same = [&](const FeatureTable& f) {
+      REQUIRE(f.size_rows() == ref.size_rows());
+      CHECK(f.x == ref.x);
+      CHECK(f.y == ref.y);
+      CHECK(f.mass == ref.mass);
+      CHECK(f.size == ref.size);
+      CHECK(f.ecc == ref.ecc);
+      CHECK(f.signal == ref.signal);
+      CHECK(f.raw_mass == ref.raw_mass);
+      CHECK(f.ep == ref.ep);
+    };
+    (void)locate(wide.image, lp);
+    same(locate(a.image, lp));
+    (void)locate(small.image, lp);
+    same(locate(a.image, lp));
+    FeatureTable t1, t2;
+    std::thread th1([&] {
+      (void)locate(small.image, lp);
+      t1 = locate(a.image, lp);
+    });
+    std::thread th2([&] {
+      (void)locate(wide.image, lp);
+      t2 = locate(a.image, lp);
+    });
+    th1.join();
+    th2.join();
+    same(t1);
+    same(t2);
+  }
 }
 
 TEST_CASE("locate: bad input", "[tracking][locate]") {
