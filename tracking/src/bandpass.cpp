@@ -177,9 +177,13 @@ void BandPass::start(const float* raw, int width, int height, Columns out, Colum
   for (int x = out.begin - pad_; x < out.end + pad_; ++x)
     if (x < 0 || x >= width)
       col_fill_.push_back({x - out.begin + pad_, cv::borderInterpolate(x, width, cv::BORDER_REFLECT) - out.begin + pad_});
-  row_index_.resize(std::size_t(height + 2 * pad_));
-  for (int k = -pad_; k < height + pad_; ++k)
-    row_index_[std::size_t(k + pad_)] = cv::borderInterpolate(k, height, cv::BORDER_REFLECT);
+  if (row_index_height_ != height || row_index_pad_ != pad_) {  // same for every strip of a frame size
+    row_index_.resize(std::size_t(height + 2 * pad_));
+    for (int k = -pad_; k < height + pad_; ++k)
+      row_index_[std::size_t(k + pad_)] = cv::borderInterpolate(k, height, cv::BORDER_REFLECT);
+    row_index_height_ = height;
+    row_index_pad_ = pad_;
+  }
   const int ring = std::min(ring_rows, height) + 2;
   smooth_.reset(out.width(), ring);
   bp_.reset(out.width(), ring);

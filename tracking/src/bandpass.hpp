@@ -84,6 +84,7 @@ class BandPass {
   std::vector<const float*> rows_;       // input rows of the vertical Gaussian
   int pad_ = 0;                          // columns of vg_, vb_ left of out_.begin (≥ both kernel half widths)
   std::vector<int> row_index_;           // reflected row of y + k for k in [-pad_, height + pad_)
+  int row_index_height_ = -1, row_index_pad_ = -1;  // what row_index_ was computed for
   std::vector<std::pair<int, int>> col_fill_;  // (to, from) indices of vg_/vb_ filled by reflection
   RowRing smooth_, bp_, hmax_;
   std::vector<Candidate> candidates_;
