@@ -4,7 +4,8 @@
 // 464 sweeps/step and 640 ns per contact-iteration at N = 20,000, h = 1e-3).
 //
 //   build/bin/bench_nscd --benchmark_counters_tabular=true [--benchmark_out=nscd.csv --benchmark_out_format=csv]
-//   GRAINFLOW_BENCH_FULL=1 adds the paper's 233,069 spheres (a few steps only).
+//   GRAINFLOW_BENCH_FULL=1 adds the paper's 233,069 spheres (a few steps only; the bed is a packed block of
+//   19,423 spheres replicated 12 times, see replicated_bed).
 //
 // Start: a random jammed packing (nscd's make_packing, bulk fraction ≈ 0.58–0.6, no order) filling an open box,
 // settled for `warmup` untimed steps under gravity so that the contacts carry the weight and the warm start
@@ -42,6 +43,39 @@ struct SettledBed {
   double packing_fraction = 0;
 };
 
+/// The centres of a random packing of `count` spheres d = 1 in [0, box_x] × [0, height] × [0, box_z] (nscd's
+/// make_packing, seed 11), height chosen for a fraction of 0.58.
+std::vector<Vec3> packed_block(std::size_t count, double box_x, double box_z, double& height, double& fraction) {
+  PackingParams packing;
+  packing.count = count;
+  packing.diameter = 1;
+  height = static_cast<double>(count) * std::numbers::pi / 6 / 0.58 / (box_x * box_z);
+  packing.lower = {0, 0, 0};
+  packing.upper = {box_x, height, box_z};
+  packing.seed = 11;
+  const Packing pack = make_packing(packing, {true, 2});
+  fraction = pack.packing_fraction;
+  return pack.position;
+}
+
+/// The paper's 233,069 spheres in its 140 × 25 d footprint without the LS packer's ~17 minutes: one packed
+/// block of 35 × 25 d holding 19,423 spheres, replicated 4 × along x and 3 × up (12 blocks, the last 7
+/// spheres dropped). Each block keeps its spheres inside its own walls, so the copies do not overlap; the
+/// seams are flat, slightly looser layers. Centres then renumbered bottom up (sort_into_layers).
+std::vector<Vec3> replicated_bed(std::size_t count, double& fraction) {
+  constexpr std::size_t kBlock = 19423;
+  double height = 0;
+  const std::vector<Vec3> block = packed_block(kBlock, 35, 25, height, fraction);
+  std::vector<Vec3> centres;
+  centres.reserve(12 * kBlock);
+  for (int layer = 0; layer < 3; ++layer)
+    for (int column = 0; column < 4; ++column)
+      for (const Vec3& q : block) centres.push_back(q + Vec3{35.0 * column, height * layer, 0});
+  centres.resize(count);
+  sort_into_layers(centres, 1.0);
+  return centres;
+}
+
 /// The bed of `count` spheres after `warmup` settling steps (h = 5e-3, 2 threads), built once per size so
 /// that every configuration of that size starts from the same state.
 const SettledBed& settled_bed(std::size_t count, int warmup) {
@@ -49,17 +83,12 @@ const SettledBed& settled_bed(std::size_t count, int warmup) {
   if (auto it = beds.find(count); it != beds.end()) return it->second;
   const BedSize size = bed_size(count);
   // d = 1, ρ = 1, g = 10, μ = 0.4 for every pair.
-  PackingParams packing;
-  packing.count = count;
-  packing.diameter = 1;
-  const double height = static_cast<double>(count) * std::numbers::pi / 6 / 0.58 / (size.box_x * size.box_z);
-  packing.lower = {0, 0, 0};
-  packing.upper = {size.box_x, height, size.box_z};
-  packing.seed = 11;
   const grainflow::RunOptions run{true, 2};
-  const Packing pack = make_packing(packing, run);
+  double height = 0, fraction = 0;
+  const std::vector<Vec3> centres =
+      count > 20000 ? replicated_bed(count, fraction) : packed_block(count, size.box_x, size.box_z, height, fraction);
   SettledBed bed;
-  bed.packing_fraction = pack.packing_fraction;
+  bed.packing_fraction = fraction;
   World& world = bed.world;
   world.gravity = {0, -10, 0};
   world.set_friction(0, 0, 0.4);
@@ -68,7 +97,7 @@ const SettledBed& settled_bed(std::size_t count, int warmup) {
   world.add_plane({size.box_x, 0, 0}, {-1, 0, 0});
   world.add_plane({0, 0, 0}, {0, 0, 1});
   world.add_plane({0, 0, size.box_z}, {0, 0, -1});
-  for (const Vec3& p : pack.position) world.add_sphere(p, 0.5, 1.0);
+  for (const Vec3& p : centres) world.add_sphere(p, 0.5, 1.0);
   Stepper stepper;
   StepParams params;
   params.dt = 5e-3;
@@ -140,9 +169,10 @@ BENCHMARK(settling_bed)
     ->Args({5000, 1, 0, 50, 100})
     ->Args({5000, 2, 1, 50, 100})
     ->Args({5000, 1, 0, 10, 100})
+    ->Args({5000, 1, 0, 100, 100})
     ->Args({20000, 1, 0, 50, 60})
-    ->Args({20000, 2, 1, 50, 60})
     ->Args({20000, 1, 0, 10, 60})
+    ->Args({20000, 1, 0, 100, 60})
     ->Iterations(20)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
@@ -151,7 +181,7 @@ static void register_full() {
   if (!std::getenv("GRAINFLOW_BENCH_FULL")) return;
   benchmark::RegisterBenchmark("settling_bed_full", settling_bed)
       ->ArgNames({"N", "threads", "parallel", "h_1e4", "warmup"})
-      ->Args({233069, 2, 1, 50, 5})
+      ->Args({233069, 1, 0, 50, 5})
       ->Iterations(3)
       ->Unit(benchmark::kSecond)
       ->UseRealTime();

@@ -5,6 +5,7 @@
 #include <barrier>
 #include <bit>
 #include <cmath>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -50,13 +51,22 @@ Vec3 project_cone(const Vec3& r, double mu) {
 
 struct Packed {
   Vec3 n;
-  Vec3 obstacle_velocity;
   Vec3 impulse;  // global
-  double lever_a, lever_b, wn, wt, mu, bias;
+  double lever_a, lever_b;
+  double inv_wn, inv_wt;  // 1 / W_ii diagonal (isotropic blocks)
+  double mu, bias;
   std::int32_t a;  // −1 for an obstacle
   std::int32_t b;
   std::uint32_t index;  // into the problem
-  bool isotropic;
+  std::uint8_t isotropic;
+  std::uint8_t moving_obstacle;  // the punch: subtract its velocity
+};
+
+/// Velocities and inverse inertias of one sphere in one cache line: a contact-iteration reads and writes two
+/// of these and nothing else (besides its own contact record).
+struct alignas(64) Body {
+  Vec3 v, w;
+  double inv_mass, inv_inertia;
 };
 
 }  // namespace
@@ -81,83 +91,16 @@ Vec3 solve_local_coulomb(const std::array<double, 9>& W, const Vec3& q, double m
 
 SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& params) {
   GF_ASSERT(params.max_iterations >= 1);
+  if (!(params.relaxation > 0 && params.relaxation < 2))
+    throw InputError("NSGS: relaxation must be in (0, 2), got " + std::to_string(params.relaxation));
   SolverResult result;
   const std::size_t m = problem.contact_count();
-  auto& v = problem.velocity;
-  auto& w = problem.angular_velocity;
-  const auto& inv_mass = problem.inv_mass;
-  const auto& inv_inertia = problem.inv_inertia;
+  const std::size_t nb = problem.body_count();
+  const double omega = params.relaxation;
 
-  std::vector<Packed> contacts(m);
-  for (std::size_t i = 0; i < m; ++i) {
-    const auto& f = problem.frame[i];
-    const auto& W = problem.delassus[i];
-    const Vec3& r = problem.impulse[i];
-    contacts[i] = {f[0],
-                   problem.obstacle_velocity[i],
-                   r.x * f[0] + r.y * f[1] + r.z * f[2],
-                   problem.lever_a[i],
-                   problem.lever_b[i],
-                   W[0],
-                   W[4],
-                   problem.mu[i],
-                   problem.bias[i],
-                   problem.kind[i] == ContactKind::sphere_sphere ? problem.body_a[i] : -1,
-                   problem.body_b[i],
-                   static_cast<std::uint32_t>(i),
-                   is_isotropic(W)};
-  }
-
-  // u = u_free + M⁻¹ Hᵀ ΔP, applied in place for one contact.
-  auto apply = [&](const Packed& c, const Vec3& dP) {
-    const auto b = static_cast<std::size_t>(c.b);
-    const Vec3 ndp = cross(c.n, dP);
-    v[b] += inv_mass[b] * dP;
-    w[b] -= (inv_inertia[b] * c.lever_b) * ndp;
-    if (c.a >= 0) {
-      const auto a = static_cast<std::size_t>(c.a);
-      v[a] -= inv_mass[a] * dP;
-      w[a] -= (inv_inertia[a] * c.lever_a) * ndp;
-    }
-  };
-  // Warm start: the velocities that go with the initial impulses.
-  for (const auto& c : contacts) apply(c, c.impulse);
-
-  // One contact: exact local solve given every other contact's current impulse.
-  auto relax = [&](Packed& c, double& delta_sum, double& impulse_sum) {
-    const auto b = static_cast<std::size_t>(c.b);
-    Vec3 U = v[b] - c.lever_b * cross(w[b], c.n) - c.obstacle_velocity;
-    if (c.a >= 0) {
-      const auto a = static_cast<std::size_t>(c.a);
-      U -= v[a] + c.lever_a * cross(w[a], c.n);
-    }
-    Vec3 P;
-    if (c.isotropic) {
-      // In the global frame: q = U − W P_old + bias n, split into normal and tangential parts.
-      const double un = dot(U, c.n), pn = dot(c.impulse, c.n);
-      const double qn = un - c.wn * pn + c.bias;
-      const Vec3 qt = (U - un * c.n) - c.wt * (c.impulse - pn * c.n);
-      const double rn = qn < 0 ? -qn / c.wn : 0.0;
-      const double lim = c.mu * rn;
-      Vec3 rt = qt * (-1.0 / c.wt);
-      if (norm2(rt) > lim * lim) rt = qt * (-lim / norm(qt));
-      P = rn * c.n + rt;
-    } else {
-      const auto& f = problem.frame[c.index];
-      const auto& W = problem.delassus[c.index];
-      const Vec3 r0{dot(c.impulse, f[0]), dot(c.impulse, f[1]), dot(c.impulse, f[2])};
-      const Vec3 q{dot(U, f[0]) - (W[0] * r0.x + W[1] * r0.y + W[2] * r0.z) + c.bias,
-                   dot(U, f[1]) - (W[3] * r0.x + W[4] * r0.y + W[5] * r0.z),
-                   dot(U, f[2]) - (W[6] * r0.x + W[7] * r0.y + W[8] * r0.z)};
-      const Vec3 r = solve_local_coulomb(W, q, c.mu);
-      P = r.x * f[0] + r.y * f[1] + r.z * f[2];
-    }
-    const Vec3 dP = P - c.impulse;
-    c.impulse = P;
-    apply(c, dP);
-    delta_sum += norm(dP);
-    impulse_sum += norm(P);
-  };
+  std::vector<Body> bodies(nb);
+  for (std::size_t i = 0; i < nb; ++i)
+    bodies[i] = {problem.velocity[i], problem.angular_velocity[i], problem.inv_mass[i], problem.inv_inertia[i]};
 
   // Sweep order and groups. Plain: one group, the problem's sweep order. Partitioned: the contacts inside
   // each spatial domain form one group per domain (groups share no sphere, so they may be relaxed
@@ -170,7 +113,7 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
     for (std::size_t i = 0; i < m; ++i) base[i] = static_cast<std::uint32_t>(i);
   }
   const bool partitioned =
-      params.partitioned && m > 0 && problem.body_domain.size() == problem.body_count() && problem.body_count() > 0;
+      params.partitioned && m > 0 && problem.body_domain.size() == nb && nb > 0;
   std::size_t domains = 0;  // internal groups; the interface group comes after them
   std::vector<std::uint32_t> order(m);
   std::vector<std::size_t> group_start;
@@ -179,9 +122,9 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
     std::vector<std::uint32_t> group(m);
     std::vector<std::size_t> count(domains + 1, 0);
     for (const std::uint32_t i : base) {
-      const Packed& c = contacts[i];
-      const std::size_t db = problem.body_domain[static_cast<std::size_t>(c.b)];
-      const bool internal = c.a < 0 || problem.body_domain[static_cast<std::size_t>(c.a)] == db;
+      const std::size_t db = problem.body_domain[static_cast<std::size_t>(problem.body_b[i])];
+      const bool internal = problem.kind[i] != ContactKind::sphere_sphere ||
+                            problem.body_domain[static_cast<std::size_t>(problem.body_a[i])] == db;
       group[i] = static_cast<std::uint32_t>(internal ? db : domains);
       ++count[group[i]];
     }
@@ -190,18 +133,108 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
     std::vector<std::size_t> fill(group_start.begin(), group_start.end() - 1);
     for (const std::uint32_t i : base) order[fill[group[i]]++] = i;
   } else {
-    order = base;
+    order = std::move(base);
     group_start = {0, m};
   }
+
+  // The contacts are stored in sweep order, so that a sweep streams through them.
+  std::vector<Packed> contacts(m);
+  for (std::size_t s = 0; s < m; ++s) {
+    const std::size_t i = order[s];
+    const auto& f = problem.frame[i];
+    const auto& W = problem.delassus[i];
+    const Vec3& r = problem.impulse[i];
+    const bool iso = is_isotropic(W);
+    contacts[s] = {f[0],
+                   r.x * f[0] + r.y * f[1] + r.z * f[2],
+                   problem.lever_a[i],
+                   problem.lever_b[i],
+                   iso ? 1.0 / W[0] : 0.0,
+                   iso ? 1.0 / W[4] : 0.0,
+                   problem.mu[i],
+                   problem.bias[i],
+                   problem.kind[i] == ContactKind::sphere_sphere ? problem.body_a[i] : -1,
+                   problem.body_b[i],
+                   static_cast<std::uint32_t>(i),
+                   static_cast<std::uint8_t>(iso),
+                   static_cast<std::uint8_t>(problem.kind[i] == ContactKind::sphere_punch)};
+  }
+
+  // u = u_free + M⁻¹ Hᵀ ΔP, applied in place for one contact.
+  auto apply = [&](const Packed& c, const Vec3& dP) {
+    Body& B = bodies[static_cast<std::size_t>(c.b)];
+    const Vec3 ndp = cross(c.n, dP);
+    B.v += B.inv_mass * dP;
+    B.w -= (B.inv_inertia * c.lever_b) * ndp;
+    if (c.a >= 0) {
+      Body& A = bodies[static_cast<std::size_t>(c.a)];
+      A.v -= A.inv_mass * dP;
+      A.w -= (A.inv_inertia * c.lever_a) * ndp;
+    }
+  };
+  // Warm start: the velocities that go with the initial impulses.
+  for (const auto& c : contacts) apply(c, c.impulse);
+
+  // One contact: exact local solve given every other contact's current impulse, then over-relaxation of the
+  // normal part, r_n ← max(0, r_n,old + ω (r_n,GS − r_n,old)), with the tangential part projected on the
+  // resulting cone (ω = 1: plain Gauss–Seidel).
+  auto relax = [&](Packed& c, double& delta_sum, double& impulse_sum, double& approach_max) {
+    const Body& B = bodies[static_cast<std::size_t>(c.b)];
+    Vec3 U = B.v - c.lever_b * cross(B.w, c.n);
+    if (c.a >= 0) {
+      const Body& A = bodies[static_cast<std::size_t>(c.a)];
+      U -= A.v + c.lever_a * cross(A.w, c.n);
+    } else if (c.moving_obstacle) {
+      U -= problem.obstacle_velocity[c.index];
+    }
+    // How fast the contact closes beyond what its gap allows, before this update (0 once converged).
+    approach_max = std::max(approach_max, -(dot(U, c.n) + c.bias));
+    Vec3 P;
+    if (c.isotropic) {
+      // In the global frame, with W = diag(w_n, w_t, w_t): r_n,GS = p_n − (u_n + bias)/w_n and the sticking
+      // tangential impulse p_t − u_t/w_t, projected onto the disc |r_t| ≤ μ r_n (exact for W_t ∝ I).
+      const double un = dot(U, c.n), pn = dot(c.impulse, c.n);
+      const double rn = std::max(0.0, pn - omega * (un + c.bias) * c.inv_wn);
+      const double lim = c.mu * rn;
+      Vec3 rt = (c.impulse - pn * c.n) - (U - un * c.n) * c.inv_wt;
+      const double rt2 = norm2(rt);
+      if (rt2 > lim * lim) rt *= lim / std::sqrt(rt2);
+      P = rn * c.n + rt;
+    } else {
+      const auto& f = problem.frame[c.index];
+      const auto& W = problem.delassus[c.index];
+      const Vec3 r0{dot(c.impulse, f[0]), dot(c.impulse, f[1]), dot(c.impulse, f[2])};
+      const Vec3 q{dot(U, f[0]) - (W[0] * r0.x + W[1] * r0.y + W[2] * r0.z) + c.bias,
+                   dot(U, f[1]) - (W[3] * r0.x + W[4] * r0.y + W[5] * r0.z),
+                   dot(U, f[2]) - (W[6] * r0.x + W[7] * r0.y + W[8] * r0.z)};
+      Vec3 r = solve_local_coulomb(W, q, c.mu);
+      if (omega != 1.0) {
+        r.x = std::max(0.0, r0.x + omega * (r.x - r0.x));
+        const double lim = c.mu * r.x, rt2 = r.y * r.y + r.z * r.z;
+        if (rt2 > lim * lim) {
+          const double s = lim / std::sqrt(rt2);
+          r.y *= s;
+          r.z *= s;
+        }
+      }
+      P = r.x * f[0] + r.y * f[1] + r.z * f[2];
+    }
+    const Vec3 dP = P - c.impulse;
+    c.impulse = P;
+    apply(c, dP);
+    delta_sum += norm(dP);
+    impulse_sum += norm(P);
+  };
+
   const std::size_t groups = domains + 1;
-  std::vector<double> group_delta(groups, 0), group_impulse(groups, 0);
+  std::vector<double> group_delta(groups, 0), group_impulse(groups, 0), group_approach(groups, 0);
 
   const int threads = partitioned ? std::max(1, params.threads) : 1;
   std::atomic<std::size_t> next{0};
   int sweep = 0;
   bool interface_phase = false;
   bool done = m == 0;
-  double residual = 0;
+  double residual = 0, approach_ = 0;
 
   // Runs once per barrier phase: after the domains' phase it opens the interface phase; after that it closes
   // the sweep (residual from the per-group sums, added in group order: independent of the thread count).
@@ -213,41 +246,53 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
     }
     interface_phase = false;
     ++sweep;
-    double delta = 0, total = 0;
+    double delta = 0, total = 0, approach = 0;
     for (std::size_t g = 0; g < groups; ++g) {
       delta += group_delta[g];
       total += group_impulse[g];
+      approach = std::max(approach, group_approach[g]);
     }
+    approach_ = approach;
     residual = total > 0 ? delta / total : (delta > 0 ? 1.0 : 0.0);
-    done = residual <= params.tolerance || sweep >= params.max_iterations;
+    done = (residual <= params.tolerance && approach <= params.approach_tolerance) || sweep >= params.max_iterations;
   };
-  std::barrier sync(threads, on_phase_end);
 
   auto relax_group = [&](std::size_t g, bool backward) {
-    double delta = 0, total = 0;
+    double delta = 0, total = 0, approach = 0;
     const std::size_t begin = group_start[g], end = group_start[g + 1];
     if (backward)
-      for (std::size_t s = end; s-- > begin;) relax(contacts[order[s]], delta, total);
+      for (std::size_t s = end; s-- > begin;) relax(contacts[s], delta, total, approach);
     else
-      for (std::size_t s = begin; s < end; ++s) relax(contacts[order[s]], delta, total);
+      for (std::size_t s = begin; s < end; ++s) relax(contacts[s], delta, total, approach);
     group_delta[g] = delta;
     group_impulse[g] = total;
+    group_approach[g] = approach;
   };
-  auto worker = [&](bool first) {
+  if (!done && threads == 1) {
+    // One thread: the same phases without barriers.
     while (!done) {
-      // Symmetric Gauss–Seidel: odd sweeps run backwards.
       const bool backward = params.symmetric && sweep % 2 == 1;
-      for (;;) {
-        const std::size_t g = next.fetch_add(1, std::memory_order_relaxed);
-        if (g >= domains) break;
-        relax_group(g, backward);
-      }
-      sync.arrive_and_wait();
-      if (first) relax_group(domains, backward);
-      sync.arrive_and_wait();
+      for (std::size_t g = 0; g < domains; ++g) relax_group(g, backward);
+      on_phase_end();
+      relax_group(domains, backward);
+      on_phase_end();
     }
-  };
-  if (!done) {
+  } else if (!done) {
+    std::barrier sync(threads, on_phase_end);
+    auto worker = [&](bool first) {
+      while (!done) {
+        // Symmetric Gauss–Seidel: odd sweeps run backwards.
+        const bool backward = params.symmetric && sweep % 2 == 1;
+        for (;;) {
+          const std::size_t g = next.fetch_add(1, std::memory_order_relaxed);
+          if (g >= domains) break;
+          relax_group(g, backward);
+        }
+        sync.arrive_and_wait();
+        if (first) relax_group(domains, backward);
+        sync.arrive_and_wait();
+      }
+    };
     std::vector<std::jthread> pool;
     for (int t = 1; t < threads; ++t) pool.emplace_back(worker, false);
     worker(true);
@@ -257,9 +302,14 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
     const auto& f = problem.frame[c.index];
     problem.impulse[c.index] = {dot(c.impulse, f[0]), dot(c.impulse, f[1]), dot(c.impulse, f[2])};
   }
+  for (std::size_t i = 0; i < nb; ++i) {
+    problem.velocity[i] = bodies[i].v;
+    problem.angular_velocity[i] = bodies[i].w;
+  }
   result.iterations = sweep;
   result.residual = residual;
-  result.converged = residual <= params.tolerance;
+  result.converged = residual <= params.tolerance && approach_ <= params.approach_tolerance;
+  result.approach = approach_;
   return result;
 }
 

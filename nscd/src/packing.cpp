@@ -45,6 +45,34 @@ std::vector<detail::Candidate> pairs_within(const std::vector<Vec3>& position, d
 
 }  // namespace
 
+void sort_into_layers(std::vector<Vec3>& position, double cell) {
+  GF_ASSERT(cell > 0);
+  const std::size_t n = position.size();
+  if (n == 0) return;
+  Vec3 lo = position[0];
+  for (const Vec3& q : position) lo = {std::min(lo.x, q.x), std::min(lo.y, q.y), std::min(lo.z, q.z)};
+  struct Key {
+    std::int64_t layer, row;
+    double x;
+    std::size_t index;
+  };
+  std::vector<Key> keys(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& q = position[i];
+    keys[i] = {static_cast<std::int64_t>(std::floor((q.y - lo.y) / cell)),
+               static_cast<std::int64_t>(std::floor((q.z - lo.z) / cell)), q.x, i};
+  }
+  std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+    if (a.layer != b.layer) return a.layer < b.layer;
+    if (a.row != b.row) return a.row < b.row;
+    if (a.x != b.x) return a.x < b.x;
+    return a.index < b.index;
+  });
+  std::vector<Vec3> sorted(n);
+  for (std::size_t i = 0; i < n; ++i) sorted[i] = position[keys[i].index];
+  position = std::move(sorted);
+}
+
 Packing make_packing(const PackingParams& p, const RunOptions& run) {
   const double d = p.diameter;
   // Packed at a diameter inflated by 1 %: the sweeps then only need to bring the inflated overlaps below
@@ -124,6 +152,7 @@ Packing make_packing(const PackingParams& p, const RunOptions& run) {
     }
   }
   bar.finish();
+  sort_into_layers(out.position, d);
   out.sweeps = sweeps;
   out.max_overlap = 0;
   for (const auto& c : pairs_within(out.position, 0.5 * d, 0.0, threads))

@@ -118,7 +118,12 @@ Scenario read_scenario(const ConfigDocument& doc) {
     auto b = doc.block("solver");
     b.get("tolerance", s.solver.tolerance)
         .get("max_iterations", s.solver.max_iterations)
-        .get("overlap_recovery", s.solver.overlap_recovery);
+        .get("overlap_recovery", s.solver.overlap_recovery)
+        .get_choice("sweep_order", s.solver.sweep_order, {"key", "height"})
+        .get("symmetric", s.solver.symmetric)
+        .get("relaxation", s.solver.relaxation);
+    if (!(s.solver.relaxation > 0 && s.solver.relaxation < 2))
+      b.fail("relaxation", "must be in (0, 2): over-relaxation of the normal impulses (1 = plain Gauss–Seidel)");
     if (!(s.solver.overlap_recovery >= 0) || s.solver.overlap_recovery >= 1)
       b.fail("overlap_recovery", "must be in [0, 1): the fraction of an overlap removed per step (try 0.1)");
     positive(b, "tolerance", s.solver.tolerance, "relative impulse change, e.g. 1e-4");

@@ -157,6 +157,9 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   sp.tolerance = s.solver.tolerance;
   sp.max_iterations = s.solver.max_iterations;
   sp.overlap_recovery = s.solver.overlap_recovery;
+  sp.sweep_order = s.solver.sweep_order == "height" ? SweepOrder::height : SweepOrder::key;
+  sp.symmetric_sweeps = s.solver.symmetric;
+  sp.relaxation = s.solver.relaxation;
 
   auto frame_of = [&](long long at_step) {
     SimFrame f;

@@ -66,6 +66,40 @@ void assign_domains(const World& world, int count, std::vector<std::uint16_t>& d
   for (std::size_t r = 0; r < n; ++r) domain[idx[r]] = static_cast<std::uint16_t>(r * d / n);
 }
 
+/// The contacts top down: counting sort of the contact points' heights (along −gravity) into layers one
+/// radius thick, stable, so that within a layer the key order (and its memory locality) is kept.
+void height_order(const World& world, const std::vector<detail::Candidate>& contacts, std::vector<std::uint32_t>& order,
+                  std::vector<std::uint32_t>& layer) {
+  const std::size_t m = contacts.size();
+  order.resize(m);
+  if (m == 0) return;
+  const double g = norm(world.gravity);
+  const Vec3 up = g > 0 ? world.gravity * (-1.0 / g) : Vec3{0, 1, 0};
+  double r_max = 0;
+  for (const double r : world.radius) r_max = std::max(r_max, r);
+  std::vector<double> height(m);
+  double lo = 0, hi = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    const detail::Candidate& c = contacts[i];
+    const Vec3 point = world.position[static_cast<std::size_t>(c.b)] - c.lever_b * c.normal;
+    height[i] = dot(point, up);
+    lo = i == 0 ? height[i] : std::min(lo, height[i]);
+    hi = i == 0 ? height[i] : std::max(hi, height[i]);
+  }
+  const double cell = r_max > 0 ? r_max : 1.0;
+  const auto layers = static_cast<std::size_t>(std::min((hi - lo) / cell, 1e7)) + 1;
+  std::vector<std::size_t> start(layers + 1, 0);
+  layer.resize(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    // Layer 0 is the top one.
+    const auto l = std::min(layers - 1, static_cast<std::size_t>((hi - height[i]) / cell));
+    layer[i] = static_cast<std::uint32_t>(l);
+    ++start[l + 1];
+  }
+  for (std::size_t l = 0; l < layers; ++l) start[l + 1] += start[l];
+  for (std::size_t i = 0; i < m; ++i) order[start[layer[i]]++] = static_cast<std::uint32_t>(i);
+}
+
 }  // namespace
 
 struct Stepper::Impl {
@@ -75,6 +109,7 @@ struct Stepper::Impl {
   ContactCache cache;
   std::unique_ptr<ContactSolver> solver;
   std::string solver_name;
+  std::vector<std::uint32_t> layer;
 };
 
 Stepper::Stepper() : impl_(std::make_unique<Impl>()) {}
@@ -98,6 +133,7 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
   if (!(params.dt > 0)) throw InputError("NSCD step: dt must be > 0, got " + std::to_string(params.dt));
   if (!(params.tolerance > 0)) throw InputError("NSCD step: tolerance must be > 0");
   if (params.max_iterations < 1) throw InputError("NSCD step: max_iterations must be >= 1");
+  if (!(params.sink_tolerance >= 0)) throw InputError("NSCD step: sink_tolerance must be >= 0");
   if (!(params.gap_closure >= 0)) throw InputError("NSCD step: gap_closure must be >= 0");
   if (!(params.overlap_recovery >= 0 && params.overlap_recovery <= 1))
     throw InputError("NSCD step: overlap_recovery must be in [0, 1]");
@@ -154,6 +190,20 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
   s.all.insert(s.all.end(), s.pairs.begin(), s.pairs.end());
   s.all.insert(s.all.end(), s.plane_contacts.begin(), s.plane_contacts.end());
   s.all.insert(s.all.end(), s.punch_contacts.begin(), s.punch_contacts.end());
+  if (params.local_margin && params.contact_margin < 0) {
+    // The automatic margin per contact: the same 2.2 h |u| but with the faster of the contact's own spheres
+    // (free velocities) instead of the fastest sphere of the whole bed, so that one rattler does not admit
+    // every near neighbour of a resting bed. A falling bed moves as a whole and keeps the global margin.
+    const double floor_margin = 0.01 * r_min;
+    std::size_t kept = 0;
+    for (const detail::Candidate& c : s.all) {
+      double speed = norm(P.velocity[static_cast<std::size_t>(c.b)]);
+      if (c.kind == ContactKind::sphere_sphere) speed = std::max(speed, norm(P.velocity[static_cast<std::size_t>(c.a)]));
+      else if (c.kind == ContactKind::sphere_punch) speed += 0.5 * punch_speed;
+      if (c.gap < std::max(floor_margin, 2.2 * h * speed)) s.all[kept++] = c;
+    }
+    s.all.resize(kept);
+  }
   stats.detect_s = seconds_since(t0);
 
   // Assembly of the contact problem: frames, Delassus blocks, μ, gap bias, warm start.
@@ -212,6 +262,7 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
     }
   });
   P.sweep_order.clear();
+  if (params.sweep_order == SweepOrder::height) height_order(world, s.all, P.sweep_order, s.layer);
   P.body_domain.clear();
   if (params.parallel_solver && n > 0) assign_domains(world, params.solver_domains, P.body_domain);
   stats.assemble_s = seconds_since(t0);
@@ -224,6 +275,8 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
   sp.threads = threads;
   sp.partitioned = params.parallel_solver;
   sp.symmetric = params.symmetric_sweeps;
+  sp.relaxation = params.relaxation;
+  if (params.sink_tolerance > 0) sp.approach_tolerance = params.sink_tolerance / h;
   const SolverResult result = s.solver->solve(P, sp);
   stats.solve_s = seconds_since(t0);
 

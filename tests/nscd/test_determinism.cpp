@@ -29,7 +29,7 @@ struct RunResult {
   std::size_t contacts;
 };
 
-RunResult run_bed(int threads, bool partitioned, int steps) {
+RunResult run_bed(int threads, int variant, int steps) {
   testing::BedSpec spec;
   spec.count = 4800;  // above the parallel grain, so both detection and the solver split work
   spec.box_x = 20;
@@ -39,7 +39,13 @@ RunResult run_bed(int threads, bool partitioned, int steps) {
   Stepper stepper;
   StepParams params;
   params.dt = 5e-3;
-  params.parallel_solver = partitioned;
+  params.parallel_solver = variant >= 1;
+  if (variant == 2) {
+    // The tuned sweeps: top-down order, symmetric, over-relaxed.
+    params.sweep_order = SweepOrder::height;
+    params.symmetric_sweeps = true;
+    params.relaxation = 1.2;
+  }
   RunResult r{0xcbf29ce484222325ull, 0, 0};
   for (int k = 0; k < steps; ++k) {
     const StepStats st = stepper.step(w, params, {true, threads});
@@ -57,10 +63,11 @@ RunResult run_bed(int threads, bool partitioned, int steps) {
 }  // namespace
 
 TEST_CASE("The state after N steps is identical for 1 and 2 threads", "[determinism]") {
-  const bool partitioned = GENERATE(false, true);
-  INFO("partitioned solver: " << partitioned);
-  const RunResult one = run_bed(1, partitioned, 120);
-  const RunResult two = run_bed(2, partitioned, 120);
+  // 0: plain; 1: partitioned solver; 2: partitioned with height order, symmetric sweeps and ω = 1.2.
+  const int variant = GENERATE(0, 1, 2);
+  INFO("variant: " << variant);
+  const RunResult one = run_bed(1, variant, 120);
+  const RunResult two = run_bed(2, variant, 120);
   REQUIRE(one.contacts > 3000);     // the bed is in contact, the solver has work to do
   REQUIRE(one.iterations > 40);
   CHECK(one.hash == two.hash);

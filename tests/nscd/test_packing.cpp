@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "grainflow/core/errors.hpp"
@@ -84,3 +85,17 @@ TEST_CASE("packing rejects more spheres than fit", "[packing]") {
   REQUIRE_THROWS_WITH(make_packing(p, RunOptions{true, 1}), Contains("lower packing.target_fraction"));
 }
 
+
+TEST_CASE("sort_into_layers numbers the centres bottom up, row by row", "[packing]") {
+  // Hand-made: two layers (y in [0, 1) and [1, 2)), rows along z, x ascending within a row.
+  std::vector<Vec3> p{{2.0, 1.5, 0.2}, {0.5, 0.1, 0.3}, {0.1, 0.2, 1.4}, {0.3, 0.9, 0.1}, {1.0, 1.2, 0.0}};
+  sort_into_layers(p, 1.0);
+  const std::vector<Vec3> expected{{0.3, 0.9, 0.1}, {0.5, 0.1, 0.3}, {0.1, 0.2, 1.4}, {1.0, 1.2, 0.0}, {2.0, 1.5, 0.2}};
+  CHECK(p == expected);
+  // A packing comes out in that order: the layer index never decreases along the index.
+  const Packing pack = make_packing(cube(6, 0.5, 3), {true, 1});
+  double y0 = pack.position[0].y;
+  for (const Vec3& q : pack.position) y0 = std::min(y0, q.y);
+  for (std::size_t i = 1; i < pack.position.size(); ++i)
+    REQUIRE(std::floor(pack.position[i].y - y0) >= std::floor(pack.position[i - 1].y - y0));
+}

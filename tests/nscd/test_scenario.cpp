@@ -107,6 +107,13 @@ TEST_CASE("bad scenario values are rejected with advice", "[scenario]") {
   REQUIRE_THROWS_WITH(scenario_from_string("solver: {overlap_recovery: 1.5}\n" + ok, "r.yaml"),
                       Contains("solver.overlap_recovery: must be in [0, 1)"));
   CHECK(scenario_from_string("solver: {overlap_recovery: 0.1}\n" + ok, "r.yaml").solver.overlap_recovery == 0.1);
+  REQUIRE_THROWS_WITH(scenario_from_string("solver: {relaxation: 2}\n" + ok, "r.yaml"),
+                      Contains("solver.relaxation: must be in (0, 2)"));
+  REQUIRE_THROWS_WITH(scenario_from_string("solver: {sweep_order: random}\n" + ok, "r.yaml"), Contains("sweep_order"));
+  const Scenario tuned = scenario_from_string("solver: {sweep_order: height, symmetric: true, relaxation: 1.3}\n" + ok, "r.yaml");
+  CHECK(tuned.solver.sweep_order == "height");
+  CHECK(tuned.solver.symmetric);
+  CHECK(tuned.solver.relaxation == 1.3);
   REQUIRE_THROWS_WITH(scenario_from_string("output: {every_steps: 0}\n" + ok, "o.yaml"),
                       Contains("output.every_steps: must be >= 1"));
 }

@@ -46,13 +46,21 @@ TEST_CASE("A settling bed: walls and floor carry its weight, no overlap, no esca
     }
     return st;
   };
+  // Translational kinetic energy: a sphere left spinning about the floor normal keeps its spin for ever
+  // (point contacts exert no torsional friction, see docs/nscd.md, limitations) without moving or changing
+  // the load, so the rotational part is no measure of rest.
+  auto translational_energy = [&] {
+    double e = 0;
+    for (std::size_t i = 0; i < w.size(); ++i) e += 0.5 * w.mass[i] * norm2(w.velocity[i]);
+    return e;
+  };
   int steps = 0;
   // Settle until the bed is still (kinetic energy below 1e-6 of m g d per sphere) or 3000 steps.
-  while (steps < 3000 && !(w.kinetic_energy() < 1e-6 * weight * spec.diameter && steps > 200)) {
+  while (steps < 3000 && !(translational_energy() < 1e-6 * weight * spec.diameter && steps > 200)) {
     advance();
     ++steps;
   }
-  INFO("settled after " << steps << " steps, kinetic energy " << w.kinetic_energy());
+  INFO("settled after " << steps << " steps, translational kinetic energy " << translational_energy());
   REQUIRE(steps < 3000);
   double load = 0;
   const int window = 100;

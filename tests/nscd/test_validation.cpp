@@ -113,6 +113,16 @@ TEST_CASE("A column of 10 spheres: the force under the j-th from the top is j m 
   Stepper stepper;
   StepParams params;
   params.dt = 1e-3;
+  // The sweep variants converge to the same statically determinate impulses. (Not symmetric sweeps: a
+  // backward sweep starts with the contacts the forward sweep has just relaxed, so the relative impulse
+  // change looks small too early and the column is left 0.2 % short; see docs/nscd.md.)
+  const int variant = GENERATE(0, 1, 2);
+  if (variant == 1) {
+    params.sweep_order = SweepOrder::height;
+  } else if (variant == 2) {
+    params.relaxation = 1.4;
+  }
+  INFO("sweep variant " << variant);
   for (int k = 0; k < 300; ++k) stepper.step(w, params, {true, 1});
   const ContactProblem& p = stepper.problem();
   const double mgh = w.mass[0] * g * params.dt;

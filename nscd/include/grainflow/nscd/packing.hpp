@@ -40,7 +40,12 @@ struct Packing {
   int sweeps = 0;               ///< overlap-removal sweeps used
 };
 
-/// Build a packing; throws InputError if the spheres cannot fit (N v above 0.64 of the region) or the
+/// Reorder `position` bottom up (along +y) in layers of thickness `cell`, each layer in rows along z, each row
+/// along x: index order then follows height and neighbours lie close in memory, which is what the NSCD solver's
+/// top-down sweeps need to stay cache-local. Deterministic (ties by the old index).
+void sort_into_layers(std::vector<Vec3>& position, double cell);
+
+/// Build a packing (centres in sort_into_layers order, cell d); throws InputError if the spheres cannot fit (N v above 0.64 of the region) or the
 /// overlaps do not fall below the tolerance within `max_sweeps` (advice: lower the target fraction).
 /// Drives a ProgressBar over sweeps and polls check_interrupted().
 Packing make_packing(const PackingParams& params, const RunOptions& run = {});

@@ -69,6 +69,11 @@ struct SolverSpec {
   /// Fraction of an existing overlap removed per step (StepParams::overlap_recovery); 0 = never push apart.
   /// A small value (0.1) bounds the overlap creep of loose tolerances.
   double overlap_recovery = 0.0;
+  /// Contact visiting order: "key" (by body pair; the bodies are numbered bottom up by the packing) or
+  /// "height" (contact points top down, StepParams::sweep_order).
+  std::string sweep_order = "key";
+  bool symmetric = false;    ///< alternate forward and backward sweeps (symmetric Gauss–Seidel)
+  double relaxation = 1.0;   ///< over-relaxation ω of the normal impulses, in (0, 2); 1 = plain Gauss–Seidel
 };
 
 /// Block `packing`: how the initial bed is made (see packing.hpp).

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -17,13 +18,22 @@ struct SolverParams {
   bool partitioned = false;
   /// Alternate forward and backward sweeps (symmetric Gauss–Seidel).
   bool symmetric = false;
+  /// Over-relaxation ω of the normal impulses, in (0, 2): r_n ← max(0, r_n,old + ω (r_n,GS − r_n,old)), the
+  /// tangential part then projected on the cone μ r_n. 1 is plain Gauss–Seidel.
+  double relaxation = 1.0;
+  /// Also require, in the last sweep, that no contact closes faster than its gap allows by more than this
+  /// velocity: max_i −(U_n + bias) before its update. The relative impulse change is a global measure and can
+  /// stop while a few loaded contacts still sink; this bounds their sinking to approach_tolerance · h per
+  /// step. Infinity (default): impulse change only.
+  double approach_tolerance = std::numeric_limits<double>::infinity();
 };
 
 /// What a solve did.
 struct SolverResult {
   int iterations = 0;     ///< sweeps done
   double residual = 0;    ///< relative impulse change of the last sweep
-  bool converged = false; ///< residual ≤ tolerance within max_iterations
+  bool converged = false; ///< residual ≤ tolerance (and approach ≤ approach_tolerance) within max_iterations
+  double approach = 0;    ///< largest closing velocity beyond the gap's allowance in the last sweep
 };
 
 /// One interface for every contact solver: it reads the assembled problem (warm-start impulses included) and

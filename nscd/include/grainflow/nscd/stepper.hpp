@@ -13,6 +13,13 @@
 
 namespace grainflow::nscd {
 
+/// Order in which the solver sweeps the contacts.
+enum class SweepOrder : std::uint8_t {
+  key,     ///< by body pair (kind, a, b): spheres first, then planes, then the punch
+  height,  ///< by the height of the contact point (along −gravity), top down, in layers of one radius;
+           ///< within a layer by body pair. Follows the force path of a bed under gravity.
+};
+
 /// Parameters of one Moreau–Jean step. Units are the World's.
 struct StepParams {
   double dt = 1e-3;           ///< time step h (> 0)
@@ -21,6 +28,10 @@ struct StepParams {
   /// A pair becomes a contact when its mid-point gap is below this margin. < 0: automatic, the distance two
   /// spheres can close in one step (2.2 h max|u_free|), at least 1 % of the smallest radius.
   double contact_margin = -1;
+  /// With the automatic margin, judge each contact by the faster of its own spheres, 2.2 h max(|u_a|, |u_b|)
+  /// (at least 1 % of the smallest radius), not by the fastest sphere of the bed: in a resting bed one
+  /// rattler then does not turn every near neighbour pair into a contact.
+  bool local_margin = true;
   /// Open gaps close through U_n + gap_closure · g⁺/h ≥ 0; overlaps are never pushed apart.
   /// 1 (default): the gap seen at this mid-point closes exactly at the next mid-point, where the next
   /// detection looks, so a landing contact ends with zero overlap. 2 (the brief's u_n + 2g⁺/h): it closes
@@ -39,6 +50,11 @@ struct StepParams {
   bool parallel_solver = false;
   int solver_domains = 4;
   bool symmetric_sweeps = false; ///< alternate forward and backward solver sweeps (SolverParams::symmetric)
+  SweepOrder sweep_order = SweepOrder::key;  ///< see SweepOrder
+  double relaxation = 1.0;       ///< over-relaxation of the normal impulses (SolverParams::relaxation)
+  /// Largest sinking per step the solver may leave at a contact, as a length (0: off): the solve also runs
+  /// until no contact closes faster than sink_tolerance / h beyond its gap (SolverParams::approach_tolerance).
+  double sink_tolerance = 0;
 };
 
 /// What one step did.
