@@ -76,8 +76,9 @@ std::vector<Vec3> replicated_bed(std::size_t count, double& fraction) {
   return centres;
 }
 
-/// The bed of `count` spheres after `warmup` settling steps (h = 5e-3, 2 threads), built once per size so
-/// that every configuration of that size starts from the same state.
+/// The bed of `count` spheres after `warmup` settling steps (h = 5e-3, 2 threads; h = 2e-2 for the full bed,
+/// so that a few steps bring its spheres into loaded contact), built once per size so that every
+/// configuration of that size starts from the same state.
 const SettledBed& settled_bed(std::size_t count, int warmup) {
   static std::map<std::size_t, SettledBed> beds;
   if (auto it = beds.find(count); it != beds.end()) return it->second;
@@ -100,7 +101,7 @@ const SettledBed& settled_bed(std::size_t count, int warmup) {
   for (const Vec3& p : centres) world.add_sphere(p, 0.5, 1.0);
   Stepper stepper;
   StepParams params;
-  params.dt = 5e-3;
+  params.dt = count > 20000 ? 2e-2 : 5e-3;
   for (int k = 0; k < warmup; ++k) stepper.step(world, params, run);
   bed.cache = stepper.cache();
   return beds.emplace(count, std::move(bed)).first->second;
@@ -181,7 +182,7 @@ static void register_full() {
   if (!std::getenv("GRAINFLOW_BENCH_FULL")) return;
   benchmark::RegisterBenchmark("settling_bed_full", settling_bed)
       ->ArgNames({"N", "threads", "parallel", "h_1e4", "warmup"})
-      ->Args({233069, 1, 0, 50, 5})
+      ->Args({233069, 1, 0, 200, 10})
       ->Iterations(3)
       ->Unit(benchmark::kSecond)
       ->UseRealTime();

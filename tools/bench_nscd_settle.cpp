@@ -14,7 +14,8 @@
 //
 // `run` prints one `key value` line per figure: CPU seconds (process CPU time, all threads), steps, sweeps per
 // step, capped steps, CPU ns per contact-iteration of the solve, the largest interpenetration over the run,
-// the final floor force and wall forces against the bed weight, the final rms and max speed (in √(g d)) and
+// the final floor force and wall forces against the bed weight, the final rms, 99th-percentile and max speed
+// (in √(g d)) and
 // the bed's top height and mean centre height.
 #include <time.h>
 
@@ -184,6 +185,13 @@ int run(const std::string& path, double duration, const std::vector<std::string>
   }
   const double v_ref = std::sqrt(10.0);  // √(g d)
   const double rms = std::sqrt(v2 / static_cast<double>(world.size()));
+  // A few rattlers (loose spheres rolling on the surface) dominate rms and max speed; the 99th percentile
+  // says whether the bed as a whole is at rest.
+  std::vector<double> speed(world.size());
+  for (std::size_t i = 0; i < world.size(); ++i) speed[i] = norm(world.velocity[i]);
+  const std::size_t p99 = (99 * speed.size()) / 100;
+  std::nth_element(speed.begin(), speed.begin() + static_cast<std::ptrdiff_t>(p99), speed.end());
+  const double speed_p99 = speed[p99];
 
   std::cout << "spheres " << world.size() << "\nsimulated_time " << static_cast<double>(steps) * params.dt
             << "\nh " << params.dt << "\nsteps " << steps << "\ncpu_s " << cpu_s << "\nsolve_share " << (step_wall_s > 0 ? solve_wall_s / step_wall_s : 0.0)
@@ -192,7 +200,8 @@ int run(const std::string& path, double duration, const std::vector<std::string>
             << (contact_iterations > 0 ? 1e9 * solve_cpu_s / contact_iterations : 0.0) << "\nmax_overlap_d "
             << max_overlap << "\nweight " << weight << "\nfloor_force " << floor_force << "\nwall_force_y "
             << wall_force << "\nfloor_plus_walls_over_weight " << (floor_force + wall_force) / weight
-            << "\nrms_speed_sqrt_gd " << rms / v_ref << "\nmax_speed_sqrt_gd " << v_max / v_ref << "\ntop_y " << top << "\nmean_y " << mean_y
+            << "\nrms_speed_sqrt_gd " << rms / v_ref << "\nmax_speed_sqrt_gd " << v_max / v_ref
+            << "\np99_speed_sqrt_gd " << speed_p99 / v_ref << "\ntop_y " << top << "\nmean_y " << mean_y
             << '\n';
   return 0;
 }
