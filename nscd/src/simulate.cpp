@@ -18,8 +18,7 @@ namespace {
 // Material ids of the World's friction table.
 constexpr int kBall = 0, kWall = 1, kPunch = 2;
 
-/// The box, gravity and friction of a scenario, in simulation units, without spheres. World frame: floor at
-/// y = 0, x ∈ [−L/2, L/2], glass at z = 0, back wall at z = T, open top.
+/// Coulomb μ of the ball–ball, ball–wall and ball–punch pairs.
 void set_materials(World& w, const MaterialParams& m) {
   w.set_friction(kBall, kBall, m.ball_ball);
   w.set_friction(kBall, kWall, m.ball_wall);
@@ -33,6 +32,8 @@ MaterialParams settling_materials(const Scenario& s) {
   return MaterialParams{mu, mu, mu};
 }
 
+/// The box, gravity and friction of a scenario, in simulation units, without spheres. World frame: floor at
+/// y = 0, x ∈ [−L/2, L/2], glass at z = 0, back wall at z = T, open top.
 World make_empty_world(const Scenario& s, const UnitSystem& u) {
   World w;
   w.gravity = {0, -u.gravity, 0};
