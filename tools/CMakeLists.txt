@@ -8,6 +8,10 @@ target_link_libraries(grainflow PRIVATE grainflow::core grainflow::tracking grai
 target_compile_definitions(grainflow PRIVATE GRAINFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 grainflow_warnings(grainflow)
 
+# The closed-loop θ study (docs/BENCHMARKS.md).
+add_executable(study_theta study_theta.cpp)
+target_link_libraries(study_theta PRIVATE grainflow::core grainflow::compare)
+
 # Benchmarks: one binary per tools/bench_<name>.cpp, Google Benchmark.
 if(GRAINFLOW_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

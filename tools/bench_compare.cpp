@@ -42,7 +42,7 @@ static void BM_compare_report(benchmark::State& state) {
   const Side side = load_side(analytic_run(), "exp");
   const fs::path report = analytic_run().parent_path() / ("gf_bench_report_" + std::to_string(getpid()));
   CompareParams p;
-  p.window_mm = 0.5;
+  p.stagnation.window_mm = 0.5;
   for (auto _ : state) {
     Metrics m = compare_runs(side, side, p, report, RunOptions{true, 1});
     benchmark::DoNotOptimize(m.common_cells);

@@ -27,7 +27,7 @@ void register_compare(CLI::App& app) {
   add_common_options(*cmd, *options, true, "report directory to write (replaced atomically)");
   cmd->callback([options, experiment, simulation, sim_h5] {
     ConfigDocument doc = options->load_config();
-    doc.allow_blocks({"compare"});
+    doc.allow_blocks({"compare", "stagnation"});
     const compare::CompareParams params = compare::read_compare_params(doc);
     const compare::Side e = compare::load_side(*experiment, "experiment");
     compare::Side s = compare::load_side(*simulation, "simulation");

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 // grainflow kinematics TRACKS -o fields.h5 [--csv fields.csv] [-c cfg.yaml]
+#include <cstdio>
+
 #include "cli_common.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
@@ -24,11 +26,16 @@ void register_kinematics(CLI::App& app) {
     if (kinematics::is_sim_h5(*input)) {
       fields = kinematics::compute_fields_sim(*input, params, options->run_options());
     } else {
-      fields = kinematics::compute_fields(kinematics::read_tracks_any(*input, params), params, options->run_options());
+      std::vector<std::string> read_warnings;
+      fields = kinematics::compute_fields(kinematics::read_tracks_any(*input, params, &read_warnings), params,
+                                          options->run_options());
+      fields.warnings.insert(fields.warnings.begin(), read_warnings.begin(), read_warnings.end());
       fields.meta.source = *input;
     }
+    for (const std::string& w : fields.warnings) std::fprintf(stderr, "grainflow kinematics: warning: %s\n", w.c_str());
     kinematics::write_fields_h5(fields, options->output_path);
     if (!csv->empty()) kinematics::write_fields_csv(fields.particles, *csv);
+    std::printf("%s -> %s\n", kinematics::summary_line(fields).c_str(), options->output_path.c_str());
   });
 }
 

@@ -45,6 +45,10 @@ void write_experiment_sample(const fs::path& dir, const RunOptions& options) {
 
 namespace {
 
+// The demo's one stagnation definition, given to the kinematics stage of both sides and to the comparison:
+// windows of 0.5 mm of punch travel (5 frames of the experiment sample).
+constexpr const char* kDemoStagnation = "stagnation: { window_mm: 0.5 }\n";
+
 void stage(int k, const char* what) {
   std::printf("[%d/5] %s\n", k, what);
   std::fflush(stdout);
@@ -63,7 +67,7 @@ void track_and_analyse(const fs::path& frames, const fs::path& track_yaml, const
   std::printf("      tracked: %s\n", summary.line().c_str());
   ConfigDocument kdoc = ConfigDocument::from_string(
       "punch: { speed_mm_s: " + std::to_string(tc.punch.speed_mm_s) + ", width_mm: " +
-          std::to_string(tc.punch.width_mm) + " }\nstagnation: { window_frames: 10, windows: 1 }\n",
+          std::to_string(tc.punch.width_mm) + " }\n" + kDemoStagnation,
       "demo kinematics");
   kinematics::Fields fields = kinematics::compute_fields(tracks, kinematics::read_kinematics_params(kdoc), options);
   kinematics::write_fields_h5(fields, run_dir / "fields.h5");
@@ -133,7 +137,7 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
   DemoResult result;
   result.report_dir = out / "report";
   CompareParams cp;
-  cp.window_mm = 0.5;
+  cp.stagnation = kinematics::read_stagnation_params(ConfigDocument::from_string(kDemoStagnation, "demo"));
   result.metrics = compare_runs(load_side(exp_dir, "experiment"), load_side(rendered, "simulation"), cp,
                                 result.report_dir, options);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -5,9 +5,15 @@
 #include <opencv2/imgcodecs.hpp>  // imwrite of the composed figure
 #include <opencv2/imgproc.hpp>
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -104,9 +110,14 @@ void write_field_data(const fs::path& dir, const std::string& stem, const SideFi
       arrows << num(f.x_mm(i) / D) << ' ' << num(f.y_mm(j) / D) << ' ' << num(f.u_mm_s[c] / vp * len) << ' '
              << num((f.v_mm_s[c] - vp) / vp * len) << '\n';
     }
-  zone << "# stagnation-zone outline x/D y/D (kinematics: upper corners and lowest stationary particle)\n";
+  zone << "# stagnation-zone outline x/D y/D (kinematics: punch corner, apex, punch corner)\n";
   for (std::size_t i = 0; i < s.zone_x_mm.size(); ++i) zone << num(s.zone_x_mm[i] / D) << ' ' << num(s.zone_y_mm[i] / D) << '\n';
   zone << "NaN NaN\n";  // never empty, so that gnuplot draws nothing rather than failing
+  // The reference arrow, one v_p long, downwards in the lower right corner (the punch's own lab-frame velocity).
+  std::ofstream ref(dir / (stem + ".ref.dat"));
+  ref << "# x/D y/D du dv: the reference arrow of length v_p\n"
+      << num((f.x0_mm + (f.nx - 3) * f.cell_mm) / D) << ' ' << num((f.y0_mm + 4 * f.cell_mm) / D) << ' ' << 0 << ' '
+      << num(-len) << '\n';
   vort << "# vortex centres x/D y/D\n";
   for (const VortexCentre* c : {&s.vortices.left, &s.vortices.right})
     if (c->found) vort << num(c->x_mm / D) << ' ' << num(c->y_mm / D) << '\n';
@@ -122,15 +133,30 @@ void run_gnuplot(const fs::path& dir, const std::string& name, const std::string
     if (!out) throw std::runtime_error("cannot write gnuplot script " + (dir / (name + ".gp")).string());
   }
   const fs::path log = dir / ("." + name + ".gnuplot.log");
-  const std::string cmd = "cd '" + dir.string() + "' && gnuplot '" + name + ".gp' > '" + log.filename().string() +
-                          "' 2>&1";
-  const int rc = std::system(cmd.c_str());
+  // An argument vector, not a shell line: any folder name (quotes, spaces) is passed through as it is.
+  const std::string script_name = name + ".gp";
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("cannot start gnuplot: fork failed: ") + std::strerror(errno));
+  if (pid == 0) {
+    if (chdir(dir.c_str()) != 0) _exit(126);
+    const int fd = open(log.filename().c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0) _exit(126);
+    dup2(fd, STDOUT_FILENO), dup2(fd, STDERR_FILENO), close(fd);
+    execlp("gnuplot", "gnuplot", script_name.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
   std::string messages = read_text(log);
   std::error_code ec;
   fs::remove(log, ec);
-  if (rc != 0)
-    throw std::runtime_error("gnuplot failed on " + name + ".gp (is gnuplot installed? scripts/install-deps.sh): " +
-                             messages);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("gnuplot failed on " + name + ".gp" +
+                             (WIFEXITED(status) && WEXITSTATUS(status) == 127
+                                  ? std::string(" (gnuplot is not installed: scripts/install-deps.sh)")
+                                  : std::string()) +
+                             ": " + messages);
 }
 
 std::vector<unsigned char> streak_composite(const fs::path& frames_dir, int count, int& width, int& height, int& used) {
@@ -185,9 +211,20 @@ bool write_streak_figure(const fs::path& dir, const std::string& id, const Side&
     cv::rectangle(colour, cv::Point(int(std::lround(s->view.origin_x_px - half_px)), -10),
                   cv::Point(int(std::lround(s->view.origin_x_px + half_px)), int(std::lround(s->view.origin_y_px))),
                   cv::Scalar(40, 40, 220), 2);
+    // Scale bar: 5 mm (or 1 mm on a narrow view), white on a dark box in the lower left corner.
+    const double bar_mm = w * s->tracks.pixel_size_mm >= 20.0 ? 5.0 : 1.0;
+    const int bar_px = int(std::lround(bar_mm / s->tracks.pixel_size_mm)), y0 = h - 14;
+    cv::rectangle(colour, cv::Point(4, y0 - 22), cv::Point(16 + bar_px + 70, h - 4), cv::Scalar(0, 0, 0), cv::FILLED);
+    cv::line(colour, cv::Point(10, y0), cv::Point(10 + bar_px, y0), cv::Scalar(255, 255, 255), 3);
+    cv::putText(colour, (bar_mm >= 5 ? "5 mm" : "1 mm"), cv::Point(16 + bar_px, y0 + 5), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    // The label is shrunk until it fits the panel's width, so that it is never cut off.
+    const std::string text = ascii(s->label) + " (" + std::to_string(used) + " frames stacked)";
+    double font = 0.7;
+    int base = 0;
+    while (font > 0.3 && cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, font, 2, &base).width > w - 16) font -= 0.05;
     cv::Mat band(34, w, CV_8UC3, cv::Scalar(255, 255, 255));
-    cv::putText(band, ascii(s->label) + " (" + std::to_string(used) + " frames stacked)", cv::Point(8, 24),
-                cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+    cv::putText(band, text, cv::Point(8, 24), cv::FONT_HERSHEY_SIMPLEX, font, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
     cv::Mat panel;
     cv::vconcat(band, colour, panel);
     panels.push_back(panel);
@@ -207,7 +244,7 @@ bool write_streak_figure(const fs::path& dir, const std::string& id, const Side&
   if (!cv::imwrite((dir / (id + ".png")).string(), all))
     throw std::runtime_error("cannot write " + (dir / (id + ".png")).string());
   caption = "Per-pixel maximum of consecutive punch-frame frames (bright balls trace their pathlines; the "
-            "stagnation zone under the punch stays sharp). Punch outlined in red. " + cap.str();
+            "stagnation zone under the punch stays sharp). Punch outlined in red; scale bar lower left. " + cap.str();
   return true;
 }
 
@@ -216,15 +253,16 @@ void plot_theta(const fs::path& dir, const std::string& id, const std::vector<Th
                 double friction) {
   for (const auto& [name, pts] : {std::pair{"exp", &experiment}, std::pair{"sim", &simulation}}) {
     std::ofstream out(dir / (id + "." + name + ".dat"));
-    out << "# Y_mm theta_deg\n";
-    for (const ThetaPoint& p : *pts) out << num(p.penetration_mm) << ' ' << num(p.theta_deg) << '\n';
-    out << "NaN NaN\n";
+    out << "# Y_mm theta_deg theta_sd_deg\n";
+    for (const ThetaPoint& p : *pts)
+      out << num(p.penetration_mm) << ' ' << num(p.theta_deg) << ' ' << num(p.theta_sd_deg) << '\n';
+    out << "NaN NaN NaN\n";
   }
   std::ostringstream b;
   b << "set xlabel 'punch penetration Y (mm)'\nset ylabel 'stagnation-zone base angle θ (deg)'\n"
-    << "set key bottom right\nset grid\nset yrange [0:*]\n";
-  b << "plot '" << id << ".exp.dat' using 1:2 with linespoints pt 7 lc rgb '#1f77b4' title '" << label_exp << "', \\\n"
-    << "     '" << id << ".sim.dat' using 1:2 with linespoints pt 5 lc rgb '#d62728' title '" << label_sim << "'";
+    << "set key outside bottom center horizontal\nset grid\nset yrange [0:*]\nset offsets graph 0.02, graph 0.02, 0, 0\n";
+  b << "plot '" << id << ".exp.dat' using 1:2:3 with yerrorlines pt 7 lc rgb '#1f77b4' title '" << label_exp << "', \\\n"
+    << "     '" << id << ".sim.dat' using 1:2:3 with yerrorlines pt 5 lc rgb '#d62728' title '" << label_sim << "'";
   if (friction > 0.0)
     // θ is the zone's base angle (kinematics), set beside tan⁻¹ μ as in the paper.
     b << ", \\\n     " << num(std::atan(friction) * 180.0 / M_PI)
@@ -249,7 +287,7 @@ void plot_field_pair(const fs::path& dir, const std::string& id, const std::stri
   const GridField& f = experiment.field;
   const double D = half_width_mm;
   std::ostringstream b;
-  b << "set multiplot layout 2,1\nset size ratio -1\n";
+  b << "set multiplot layout 2,1\nset size ratio -1\nset key outside right top vertical font ',9'\n";
   b << "set xrange [" << num(f.x0_mm / D) << ":" << num((f.x0_mm + f.nx * f.cell_mm) / D) << "]\n";
   b << "set yrange [" << num(f.y0_mm / D) << ":" << num((f.y0_mm + f.ny * f.cell_mm) / D) << "]\n";
   b << "set xlabel 'x/D'\nset ylabel 'y/D'\n";
@@ -265,12 +303,46 @@ void plot_field_pair(const fs::path& dir, const std::string& id, const std::stri
   for (const auto& [tag, s] : {std::pair{"exp", &experiment}, std::pair{"sim", &simulation}}) {
     b << "set title '" << s->label << "'\n";
     b << "plot '" << id << "." << tag << ".map.dat' using 1:2:3 with image notitle, \\\n"
-      << "     '" << id << "." << tag << ".arrows.dat' using 1:2:3:4 with vectors head size 0.006,20 lc rgb '#333333' "
-      << "notitle, \\\n"
+      << "     '" << id << "." << tag << ".arrows.dat' using 1:2:3:4 with vectors head filled size screen 0.008,20 "
+      << "lw 1.2 lc rgb '#222222' notitle, \\\n"
+      << "     '" << id << "." << tag << ".ref.dat' using 1:2:3:4 with vectors head filled size screen 0.008,20 lw 2.5 "
+      << "lc rgb 'black' title 'v_p (lab frame)', \\\n"
       << "     '" << id << "." << tag << ".zone.dat' using 1:2 with linespoints pt 7 ps 0.8 lw 2 lc rgb '#00a000' title "
       << "'stagnation zone', \\\n"
       << "     '" << id << "." << tag << ".vortex.dat' using 1:2 with points pt 6 ps 2.5 lw 3 lc rgb 'black' title "
       << "'vortex centre'\n";
+  }
+  b << "unset multiplot\nunset object 1\n";
+  plot_png_svg(dir, id, 900, 900, b.str());
+}
+
+void plot_eta_pair(const fs::path& dir, const std::string& id, const EtaSnapshot& experiment,
+                   const EtaSnapshot& simulation, double half_width_mm) {
+  const double D = half_width_mm;
+  std::vector<double> all;
+  double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY;
+  for (const auto& [tag, s] : {std::pair{"exp", &experiment}, std::pair{"sim", &simulation}}) {
+    std::ofstream out(dir / (id + "." + tag + ".dat"));
+    out << "# x/D y/D eta (accumulated strain from the side's first frame)\n";
+    for (std::size_t i = 0; i < s->eta.size(); ++i) {
+      out << num(s->x_mm[i] / D) << ' ' << num(s->y_mm[i] / D) << ' ' << num(s->eta[i]) << '\n';
+      all.push_back(s->eta[i]);
+      xlo = std::min(xlo, s->x_mm[i] / D), xhi = std::max(xhi, s->x_mm[i] / D), ylo = std::min(ylo, s->y_mm[i] / D);
+    }
+    out << "NaN NaN NaN\n";
+  }
+  double m = percentile_abs(all, 0.98);
+  if (!(m > 0.0)) m = 1.0;
+  if (!(xlo < xhi)) xlo = -2, xhi = 2, ylo = -2;
+  std::ostringstream b;
+  b << "set multiplot layout 2,1\nset size ratio -1\nset xlabel 'x/D'\nset ylabel 'y/D'\n"
+    << "set xrange [" << num(xlo) << ":" << num(xhi) << "]\nset yrange [" << num(ylo) << ":0.3]\n"
+    << "set cbrange [0:" << num(m) << "]\nset cblabel 'η'\n"
+    << "set palette defined (0 'white', 0.3 '#9ecae1', 0.7 '#3182bd', 1 '#08306b')\n"
+    << "set object 1 rectangle from -1,0 to 1,0.3 fc rgb '#888888' fs solid 0.6 front\n";
+  for (const auto& [tag, s] : {std::pair{"exp", &experiment}, std::pair{"sim", &simulation}}) {
+    b << "set title '" << s->label << ", Y = " << num(s->penetration_mm) << " mm'\n"
+      << "plot '" << id << "." << tag << ".dat' using 1:2:3 with points pt 7 ps 0.35 lc palette notitle\n";
   }
   b << "unset multiplot\nunset object 1\n";
   plot_png_svg(dir, id, 900, 900, b.str());
@@ -298,7 +370,7 @@ void plot_layers(const fs::path& dir, const std::string& id, const SideFields& e
     out << "0 NaN NaN NaN\n";
   }
   std::ostringstream b;
-  b << "set multiplot layout 3,2\nset grid\nset xrange [-1.5:1.5]\nset key top right font ',8'\n";
+  b << "set multiplot layout 3,2\nset grid\nset xrange [-1.5:1.5]\nset key outside bottom center horizontal font ',8'\n";
   for (int layer = 1; layer <= 3; ++layer) {
     for (int col = 0; col < 2; ++col) {
       const int c = col == 0 ? 3 : 4;

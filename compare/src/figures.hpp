@@ -52,6 +52,16 @@ void plot_theta(const std::filesystem::path& dir, const std::string& id, const s
 void plot_field_pair(const std::filesystem::path& dir, const std::string& id, const std::string& quantity,
                      const SideFields& experiment, const SideFields& simulation, double half_width_mm);
 
+/// One side's accumulated strain η (kinematics, from its tracks) at one frame: positions mm in the punch frame.
+struct EtaSnapshot {
+  std::string label;
+  double penetration_mm = 0;
+  std::vector<double> x_mm, y_mm, eta;
+};
+/// η maps of both sides, experiment above, one colour scale, the punch drawn.
+void plot_eta_pair(const std::filesystem::path& dir, const std::string& id, const EtaSnapshot& experiment,
+                   const EtaSnapshot& simulation, double half_width_mm);
+
 /// ω and ε̇S against x/D in the three grid layers under the punch face, both sides.
 void plot_layers(const std::filesystem::path& dir, const std::string& id, const SideFields& experiment,
                  const SideFields& simulation, double half_width_mm);

@@ -12,22 +12,21 @@ CompareParams read_compare_params(const ConfigDocument& doc) {
   CompareParams p;
   ConfigBlock b = doc.block("compare");
   b.get("grid_mm", p.grid_mm)
-      .get("min_samples", p.min_samples)
-      .get("window_mm", p.window_mm)
-      .get("stationary_d", p.stationary_d)
+      .get("min_particles_per_frame", p.min_particles_per_frame)
       .get("streak_frames", p.streak_frames)
       .get("ball_diameter_mm", p.ball_diameter_mm)
       .get("punch_width_mm", p.punch_width_mm)
       .get("friction", p.friction);
   if (!(p.grid_mm > 0.0)) b.fail("grid_mm", "must be > 0 (1.0 = one ball diameter is a good start)");
-  if (p.min_samples < 1) b.fail("min_samples", "must be ≥ 1");
-  if (!(p.window_mm > 0.0)) b.fail("window_mm", "must be > 0");
-  if (!(p.stationary_d > 0.0)) b.fail("stationary_d", "must be > 0 (kinematics stagnation.threshold_d; paper: 0.5)");
+  if (!(p.min_particles_per_frame > 0 && p.min_particles_per_frame <= 10))
+    b.fail("min_particles_per_frame", "must be in (0, 10] (mean particles per frame in a grid cell; default 0.5)");
   if (p.streak_frames < 1) b.fail("streak_frames", "must be ≥ 1 (the paper stacks 100 frames)");
   if (!(p.ball_diameter_mm > 0.0)) b.fail("ball_diameter_mm", "must be > 0");
   if (p.punch_width_mm < 0.0) b.fail("punch_width_mm", "must be ≥ 0 (0 = take it from run.yaml)");
   if (p.friction < 0.0) b.fail("friction", "must be ≥ 0 (0 = take it from the simulation's run.yaml)");
   b.finish();
+  p.stagnation = kinematics::read_stagnation_params(doc);
+  p.effective_yaml = doc.effective_yaml();
   return p;
 }
 

@@ -9,6 +9,8 @@
 #include <limits>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "figures.hpp"
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
@@ -53,10 +55,26 @@ void extent_mm(const Side& s, double& xlo, double& xhi, double& ylo, double& yhi
   }
 }
 
-std::string sanitize_label(std::string s) {
+// gnuplot strings are single-quoted in the scripts: labels lose the characters that would end or escape them.
+std::string plot_label(std::string s) {
   for (char& c : s)
-    if (c == '\'' || c == '"' || c == '<' || c == '>' || c == '&' || c == '\\') c = ' ';
+    if (c == '\'' || c == '"' || c == '\\' || c == '\t' || c == '\n' || c == '\r') c = ' ';
   return s;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
 }
 
 // θ(Y) of one side from kinematics' averaged windows (average_theta), Y shifted by run.yaml's
@@ -64,7 +82,7 @@ std::string sanitize_label(std::string s) {
 std::vector<ThetaPoint> theta_series(const Side& s, const kinematics::Fields& k) {
   std::vector<ThetaPoint> out;
   for (const kinematics::ThetaAverage& t : k.theta)
-    out.push_back({t.penetration_mm + s.view.start_penetration_mm, t.windows > 0 ? t.theta_deg : kNaN});
+    out.push_back({t.penetration_mm + s.view.start_penetration_mm, t.windows > 0 ? t.theta_deg : kNaN, t.theta_std_deg});
   return out;
 }
 
@@ -94,13 +112,14 @@ VortexCentres vortex_centres_of(const Side& s, const kinematics::Fields& k, doub
 // Kinematics' per-particle ω and ε̇S (Delaunay gradients) interpolated onto the common grid's cell centres with
 // kinematics::interpolate_to_grid (inside the material only) and averaged over up to 20 evenly spread frames of
 // [f0, f1]; they replace the grid's finite-difference ω and ε̇S (maps, layers and correlations).
-void kinematics_rates_on_grid(const Side& s, const kinematics::Fields& k, long long f0, long long f1, GridField& g) {
+void kinematics_rates_on_grid(const Side& s, const kinematics::Fields& k, long long f0, long long f1, int parity,
+                              GridField& g) {
   const kinematics::FieldsTable& t = k.particles;
   std::vector<std::pair<std::size_t, std::size_t>> frames;  // row ranges of the frames in [f0, f1]
   for (std::size_t r = 0; r < t.rows();) {
     std::size_t e = r;
     while (e < t.rows() && t.frame[e] == t.frame[r]) ++e;
-    if (t.frame[r] >= f0 && t.frame[r] <= f1) frames.push_back({r, e});
+    if (t.frame[r] >= f0 && t.frame[r] <= f1 && (parity < 0 || (t.frame[r] & 1) == parity)) frames.push_back({r, e});
     r = e;
   }
   const std::size_t cells = std::size_t(g.nx) * std::size_t(g.ny), use = std::min<std::size_t>(20, frames.size());
@@ -136,20 +155,17 @@ void kinematics_rates_on_grid(const Side& s, const kinematics::Fields& k, long l
   }
 }
 
-// Outline of the last stagnation window inside [lo, hi] with a zone (3 or more stationary particles): the
-// extreme stationary particles, upper left, lowest, upper right.
+// Outline of the last stagnation window inside [lo, hi] with a zone: the punch's left bottom corner, the apex as
+// kinematics' θ method reads it, the right bottom corner — attached to the punch face.
 void zone_outline(const Side& s, const kinematics::Fields& k, double lo, double hi, std::vector<double>& xs,
                   std::vector<double>& ys) {
   xs.clear(), ys.clear();
+  const double D = 0.5 * k.meta.punch_width_mm;
   for (const kinematics::StagnationWindow& w : k.stagnation) {
-    if (w.stationary < 3 || !in_range(w.penetration_mm + s.view.start_penetration_mm, lo, hi)) continue;
-    xs.clear(), ys.clear();
-    for (const auto& [px, py] : {std::pair{w.left_x, w.left_y}, std::pair{w.bottom_x, w.bottom_y},
-                                 std::pair{w.right_x, w.right_y}}) {
-      double x, y;
-      image_to_mm(s.view, s.tracks.pixel_size_mm, px, py, x, y);
-      xs.push_back(x), ys.push_back(y);
-    }
+    if (!w.valid || w.stationary < 3 || !in_range(w.penetration_mm + s.view.start_penetration_mm, lo, hi)) continue;
+    double x, y;
+    image_to_mm(s.view, s.tracks.pixel_size_mm, w.apex_x, w.apex_y, x, y);
+    xs = {-D, x, D}, ys = {0.0, y, 0.0};
   }
 }
 
@@ -176,32 +192,16 @@ double offset_d(const VortexCentre& a, const VortexCentre& b, double d) {
 
 // ---- output helpers ----------------------------------------------------------------------------------------
 
-std::string json_num(double v) {
-  if (std::isnan(v) || std::isinf(v)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
+nlohmann::ordered_json json_vortex(const VortexCentre& c) {
+  if (!c.found) return nullptr;
+  return {{"x_mm", c.x_mm}, {"y_mm", c.y_mm}};
 }
-std::string json_str(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-template <class F>
-std::string json_array(std::size_t n, F value) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + json_num(value(i));
-  return s + "]";
-}
-std::string json_vortex(const VortexCentre& c) {
-  return c.found ? "{\"x_mm\": " + json_num(c.x_mm) + ", \"y_mm\": " + json_num(c.y_mm) + "}" : "null";
+
+nlohmann::ordered_json json_fields(const FieldMetrics& f) {
+  return {{"cells", f.cells},
+          {"rms_velocity_difference_over_vp", f.rms_velocity_difference},
+          {"vorticity_correlation", f.vorticity_correlation},
+          {"strain_rate_correlation", f.strain_rate_correlation}};
 }
 
 std::string base64(const std::string& bytes) {
@@ -237,60 +237,71 @@ std::string fmt(double v, int digits = 3) {
   return buf;
 }
 
-std::string metrics_json(const Metrics& m, const Side& e, const Side& s) {
-  std::ostringstream j;
-  j << "{\n";
-  j << "  \"experiment\": {\"label\": " << json_str(e.label) << ", \"source\": " << json_str(e.source.string())
-    << ", \"punch_speed_mm_s\": " << json_num(m.punch_speed_experiment_mm_s) << "},\n";
-  j << "  \"simulation\": {\"label\": " << json_str(s.label) << ", \"source\": " << json_str(s.source.string())
-    << ", \"punch_speed_mm_s\": " << json_num(m.punch_speed_simulation_mm_s) << "},\n";
-  j << "  \"friction\": " << json_num(m.friction > 0 ? m.friction : kNaN) << ",\n";
-  j << "  \"common_penetration_mm\": [" << json_num(m.common_penetration_from_mm) << ", "
-    << json_num(m.common_penetration_to_mm) << "],\n";
-  const auto& te = m.theta_experiment;
-  const auto& ts = m.theta_simulation;
-  j << "  \"theta\": {\n"
-    << "    \"experiment_Y_mm\": " << json_array(te.size(), [&](std::size_t i) { return te[i].penetration_mm; }) << ",\n"
-    << "    \"experiment_deg\": " << json_array(te.size(), [&](std::size_t i) { return te[i].theta_deg; }) << ",\n"
-    << "    \"simulation_Y_mm\": " << json_array(ts.size(), [&](std::size_t i) { return ts[i].penetration_mm; }) << ",\n"
-    << "    \"simulation_deg\": " << json_array(ts.size(), [&](std::size_t i) { return ts[i].theta_deg; }) << ",\n"
-    << "    \"difference_Y_mm\": "
-    << json_array(m.theta_difference_deg.size(), [&](std::size_t i) { return m.theta_difference_penetration_mm[i]; })
-    << ",\n"
-    << "    \"difference_deg\": "
-    << json_array(m.theta_difference_deg.size(), [&](std::size_t i) { return m.theta_difference_deg[i]; }) << ",\n"
-    << "    \"mean_difference_deg\": " << json_num(m.mean_theta_difference_deg) << "\n  },\n";
-  j << "  \"vortex_centres\": {\n"
-    << "    \"experiment\": {\"left\": " << json_vortex(m.vortex_experiment.left)
-    << ", \"right\": " << json_vortex(m.vortex_experiment.right) << "},\n"
-    << "    \"simulation\": {\"left\": " << json_vortex(m.vortex_simulation.left)
-    << ", \"right\": " << json_vortex(m.vortex_simulation.right) << "},\n"
-    << "    \"offset_left_d\": " << json_num(m.vortex_offset_left_d) << ",\n"
-    << "    \"offset_right_d\": " << json_num(m.vortex_offset_right_d) << "\n  },\n";
-  j << "  \"rms_velocity_difference_over_vp\": " << json_num(m.rms_velocity_difference) << ",\n";
-  j << "  \"vorticity_correlation\": " << json_num(m.vorticity_correlation) << ",\n";
-  j << "  \"strain_rate_correlation\": " << json_num(m.strain_rate_correlation) << ",\n";
-  j << "  \"common_cells\": " << m.common_cells << ",\n";
+// metrics.json, schema 2: every number of the report, the configuration that produced it, NaN as null.
+std::string metrics_json(const Metrics& m, const Side& e, const Side& s, const CompareParams& p) {
+  using json = nlohmann::ordered_json;
+  auto series = [](const std::vector<ThetaPoint>& t, auto member) {
+    json a = json::array();
+    for (const ThetaPoint& x : t) a.push_back(x.*member);
+    return a;
+  };
+  json j;
+  j["schema_version"] = 2;
+  j["grainflow"] = "compare";
+  j["experiment"] = {{"label", e.label}, {"source", e.source.string()}, {"punch_speed_mm_s", m.punch_speed_experiment_mm_s}};
+  j["simulation"] = {{"label", s.label}, {"source", s.source.string()}, {"punch_speed_mm_s", m.punch_speed_simulation_mm_s}};
+  j["friction"] = m.friction > 0 ? json(m.friction) : json(nullptr);
+  j["common_penetration_mm"] = {m.common_penetration_from_mm, m.common_penetration_to_mm};
+  j["stagnation"] = {{"method", kinematics::theta_method_name(p.stagnation.method)},
+                     {"window_mm", p.stagnation.window_mm},
+                     {"windows", p.stagnation.windows},
+                     {"stationary_fraction", p.stagnation.stationary_fraction},
+                     {"depth_D", p.stagnation.depth_D}};
+  j["theta"] = {{"experiment_Y_mm", series(m.theta_experiment, &ThetaPoint::penetration_mm)},
+                {"experiment_deg", series(m.theta_experiment, &ThetaPoint::theta_deg)},
+                {"experiment_sd_deg", series(m.theta_experiment, &ThetaPoint::theta_sd_deg)},
+                {"simulation_Y_mm", series(m.theta_simulation, &ThetaPoint::penetration_mm)},
+                {"simulation_deg", series(m.theta_simulation, &ThetaPoint::theta_deg)},
+                {"simulation_sd_deg", series(m.theta_simulation, &ThetaPoint::theta_sd_deg)},
+                {"difference_Y_mm", m.theta_difference_penetration_mm},
+                {"difference_deg", m.theta_difference_deg},
+                {"mean_difference_deg", m.mean_theta_difference_deg}};
+  j["vortex_centres"] = {
+      {"experiment", {{"left", json_vortex(m.vortex_experiment.left)}, {"right", json_vortex(m.vortex_experiment.right)}}},
+      {"simulation", {{"left", json_vortex(m.vortex_simulation.left)}, {"right", json_vortex(m.vortex_simulation.right)}}},
+      {"offset_left_d", m.vortex_offset_left_d},
+      {"offset_right_d", m.vortex_offset_right_d}};
+  j["rms_velocity_difference_over_vp"] = m.rms_velocity_difference;
+  j["vorticity_correlation"] = m.vorticity_correlation;
+  j["strain_rate_correlation"] = m.strain_rate_correlation;
+  j["common_cells"] = m.common_cells;
+  j["cells"] = {{"grid_mm", p.grid_mm},
+                {"min_particles_per_frame", p.min_particles_per_frame},
+                {"experiment", m.cells_experiment},
+                {"simulation", m.cells_simulation},
+                {"common", m.common_cells}};
+  j["self_consistency"] = {{"method", "each side's even frames against its odd frames, same grid and cells rule"},
+                           {"experiment", json_fields(m.self_experiment)},
+                           {"simulation", json_fields(m.self_simulation)}};
   const Simulation3d& d = m.simulation_3d;
   if (!d.present) {
-    j << "  \"simulation_3d\": null\n}\n";
+    j["simulation_3d"] = nullptr;
   } else {
-    j << "  \"simulation_3d\": {\n"
-      << "    \"sim_h5\": " << json_str(d.sim_h5) << ",\n"
-      << "    \"vz_z_mm\": " << json_array(d.vz_z_mm.size(), [&](std::size_t i) { return d.vz_z_mm[i]; }) << ",\n"
-      << "    \"vz_mean_abs_over_vp\": "
-      << json_array(d.vz_mean_abs_over_vp.size(), [&](std::size_t i) { return d.vz_mean_abs_over_vp[i]; }) << ",\n"
-      << "    \"surface_particles\": " << d.surface_particles << ",\n"
-      << "    \"surface_mean_dy_mm\": " << json_num(d.surface_mean_dy_mm) << ",\n"
-      << "    \"column_particles\": " << d.column_particles << ",\n"
-      << "    \"column_mean_dy_mm\": " << json_num(d.column_mean_dy_mm) << ",\n"
-      << "    \"plane_particles\": " << d.plane_particles << ",\n"
-      << "    \"plane_max_abs_v_parallel_over_vp\": " << json_num(d.plane_max_abs_v_parallel_over_vp) << ",\n"
-      << "    \"eta_particles\": " << d.eta_particles << ",\n"
-      << "    \"eta_mean\": " << json_num(d.eta_mean) << ",\n"
-      << "    \"eta_max\": " << json_num(d.eta_max) << "\n  }\n}\n";
+    j["simulation_3d"] = {{"sim_h5", d.sim_h5},
+                          {"vz_z_mm", d.vz_z_mm},
+                          {"vz_mean_abs_over_vp", d.vz_mean_abs_over_vp},
+                          {"surface_particles", d.surface_particles},
+                          {"surface_mean_dy_mm", d.surface_mean_dy_mm},
+                          {"column_particles", d.column_particles},
+                          {"column_mean_dy_mm", d.column_mean_dy_mm},
+                          {"plane_particles", d.plane_particles},
+                          {"plane_max_abs_v_parallel_over_vp", d.plane_max_abs_v_parallel_over_vp},
+                          {"eta_particles", d.eta_particles},
+                          {"eta_mean", d.eta_mean},
+                          {"eta_max", d.eta_max}};
   }
-  return j.str();
+  j["configuration"] = p.effective_yaml;
+  return j.dump(2) + "\n";
 }
 
 std::string vortex_text(const VortexCentre& c, double D) {
@@ -301,14 +312,15 @@ std::string html_page(const Metrics& m, const Side& e, const Side& s, const std:
                       const fs::path& dir, double D, const std::string& notes) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
-    << "<title>grainflow: " << e.label << " vs " << s.label << "</title>\n"
+    << "<title>grainflow: " << html_escape(e.label) << " vs " << html_escape(s.label) << "</title>\n"
     << "<style>body{font-family:'DejaVu Sans',sans-serif;max-width:1100px;margin:1em auto;padding:0 1em;color:#222}"
     << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 10px;text-align:right}"
     << "th{background:#eee}td:first-child,th:first-child{text-align:left}figure{margin:1.5em 0}"
     << "figure img{max-width:100%;border:1px solid #ccc}figcaption{font-size:90%;color:#444}</style>\n"
     << "</head><body>\n";
-  h << "<h1>Experiment vs simulation</h1>\n<p><b>Experiment:</b> " << e.label << " (" << e.source.string()
-    << ")<br><b>Simulation:</b> " << s.label << " (" << s.source.string() << ")<br>Common punch penetration range: "
+  h << "<h1>Experiment vs simulation</h1>\n<p><b>Experiment:</b> " << html_escape(e.label) << " ("
+    << html_escape(e.source.string()) << ")<br><b>Simulation:</b> " << html_escape(s.label) << " ("
+    << html_escape(s.source.string()) << ")<br>Common punch penetration range: "
     << fmt(m.common_penetration_from_mm, 2) << "–" << fmt(m.common_penetration_to_mm, 2)
     << " mm. Coordinates in units of D (punch half-width, " << fmt(D, 2) << " mm), rates in units of v_p/d.</p>\n";
   h << "<h2>Metrics</h2>\n<table id=\"metrics\">\n<tr><th>quantity</th><th>experiment</th><th>simulation</th>"
@@ -355,19 +367,69 @@ std::string html_page(const Metrics& m, const Side& e, const Side& s, const std:
   return h.str();
 }
 
+// One side's grid fields over the common range [lo, hi] of penetration (parity: −1 all frames, 0/1 even/odd).
+SideFields side_fields(const Side& side, const kinematics::Fields& k, const GridSpec& grid, double lo, double hi,
+                       const CompareParams& p, int parity) {
+  SideFields sf;
+  sf.label = plot_label(side.label);
+  sf.punch_speed_mm_s = std::abs(side.tracks.punch_speed_mm_s);
+  const long long f0 = (long long)std::ceil(frame_at(side, lo) - 1e-9);
+  const long long f1 = (long long)std::floor(frame_at(side, hi) + 1e-9);
+  sf.field = grid_fields(side.tracks, side.view, grid, f0, f1, p.min_particles_per_frame, parity);
+  kinematics_rates_on_grid(side, k, f0, f1, parity, sf.field);
+  zone_outline(side, k, lo, hi, sf.zone_x_mm, sf.zone_y_mm);
+  sf.vortices = vortex_centres_of(side, k, lo, hi);
+  return sf;
+}
+
+// η of one side's particles at its last frame inside the common range (kinematics' accumulated strain).
+detail::EtaSnapshot eta_snapshot(const Side& side, const kinematics::Fields& k, double hi) {
+  detail::EtaSnapshot out;
+  out.label = plot_label(side.label);
+  const long long f1 = (long long)std::floor(frame_at(side, hi) + 1e-9);
+  const kinematics::FieldsTable& t = k.particles;
+  long long frame = std::numeric_limits<long long>::min();
+  for (std::size_t r = 0; r < t.rows(); ++r)
+    if (t.frame[r] <= f1 && std::isfinite(t.eta[r])) frame = std::max(frame, t.frame[r]);
+  out.penetration_mm = penetration_mm(side, double(frame));
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    if (t.frame[r] != frame || !std::isfinite(t.eta[r])) continue;
+    double x, y;
+    image_to_mm(side.view, side.tracks.pixel_size_mm, t.x[r], t.y[r], x, y);
+    out.x_mm.push_back(x), out.y_mm.push_back(y), out.eta.push_back(t.eta[r]);
+  }
+  return out;
+}
+
+std::size_t material_cells(const SideFields& f) {
+  return std::size_t(std::count_if(f.field.u_mm_s.begin(), f.field.u_mm_s.end(), [](double u) { return !std::isnan(u); }));
+}
+
+// The field metrics of b against a on the cells where both have material; velocities in units of each side's v_p,
+// so that runs at different punch speeds compare.
+FieldMetrics field_metrics(const SideFields& a, const SideFields& b) {
+  FieldMetrics m;
+  double sq = 0;
+  std::vector<double> wa, wb, ea, eb;
+  for (std::size_t k = 0; k < a.field.u_mm_s.size(); ++k) {
+    if (std::isnan(a.field.u_mm_s[k]) || std::isnan(b.field.u_mm_s[k])) continue;
+    const double du = b.field.u_mm_s[k] / b.punch_speed_mm_s - a.field.u_mm_s[k] / a.punch_speed_mm_s;
+    const double dv = b.field.v_mm_s[k] / b.punch_speed_mm_s - a.field.v_mm_s[k] / a.punch_speed_mm_s;
+    sq += du * du + dv * dv;
+    ++m.cells;
+    wa.push_back(a.field.vorticity[k]), wb.push_back(b.field.vorticity[k]);
+    ea.push_back(a.field.strain_rate[k]), eb.push_back(b.field.strain_rate[k]);
+  }
+  m.rms_velocity_difference = m.cells ? std::sqrt(sq / double(m.cells)) : kNaN;
+  m.vorticity_correlation = correlation(wa, wb);
+  m.strain_rate_correlation = correlation(ea, eb);
+  return m;
+}
+
 }  // namespace
 
 kinematics::Fields side_kinematics(const Side& s, const CompareParams& p, double punch_width_mm,
                                    const RunOptions& options) {
-  std::error_code ec;
-  if (fs::is_directory(s.source, ec)) {
-    const fs::path fields_h5 = s.source / "fields.h5";
-    if (fs::is_regular_file(fields_h5, ec)) {
-      kinematics::Fields f = kinematics::read_fields_h5(fields_h5);
-      // Camera-view fields in px with a stagnation analysis: the stage's own output, used as it is.
-      if (!f.stagnation.empty() && f.meta.position_unit == "px" && f.meta.punch_width_mm > 0) return f;
-    }
-  }
   kinematics::KinematicsParams kp;
   kp.camera.pixel_size_mm = s.tracks.pixel_size_mm;
   kp.camera.fps = s.tracks.fps;
@@ -377,10 +439,7 @@ kinematics::Fields side_kinematics(const Side& s, const CompareParams& p, double
   kp.geometry.punch_bottom_px = {s.view.origin_x_px, s.view.origin_y_px};
   kp.geometry.frame = "punch";
   kp.geometry.start_frame = 0;
-  kp.stagnation.window_frames = int(std::max(1LL, (long long)std::llround(p.window_mm * s.tracks.fps /
-                                                                           std::abs(s.tracks.punch_speed_mm_s))));
-  kp.stagnation.windows = 1;
-  kp.stagnation.threshold_d = p.stationary_d;
+  kp.stagnation = p.stagnation;
   return kinematics::compute_fields(s.tracks, kp, RunOptions{true, options.threads});
 }
 
@@ -402,8 +461,6 @@ double correlation(const std::vector<double>& a, const std::vector<double>& b) {
 Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams& p, const fs::path& report_dir,
                      const RunOptions& options) {
   Side e = exp_in, s = sim_in;
-  e.label = sanitize_label(e.label);
-  s.label = sanitize_label(s.label);
   for (const Side* side : {&e, &s})
     if (side->tracks.rows() == 0) throw InputError("'" + side->source.string() + "' has no tracked particles");
   const double pe = e.tracks.pixel_size_mm, ps = s.tracks.pixel_size_mm;
@@ -475,47 +532,27 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   }
   m.mean_theta_difference_deg = n ? sum / double(n) : kNaN;
 
-  // Fields over the whole common range, one per side.
-  auto side_fields = [&](const Side& side, const kinematics::Fields& k) {
-    SideFields sf;
-    sf.label = side.label;
-    sf.punch_speed_mm_s = std::abs(side.tracks.punch_speed_mm_s);
-    const long long f0 = (long long)std::ceil(frame_at(side, lo) - 1e-9);
-    const long long f1 = (long long)std::floor(frame_at(side, hi) + 1e-9);
-    sf.field = grid_fields(side.tracks, side.view, grid, f0, f1, p.min_samples);
-    kinematics_rates_on_grid(side, k, f0, f1, sf.field);
-    zone_outline(side, k, lo, hi, sf.zone_x_mm, sf.zone_y_mm);
-    sf.vortices = vortex_centres_of(side, k, lo, hi);
-    return sf;
-  };
-  const SideFields fe = side_fields(e, ke), fs_ = side_fields(s, ks);
+  // Fields over the whole common range, one per side, and each side's split halves for the noise floor.
+  const SideFields fe = side_fields(e, ke, grid, lo, hi, p, -1), fs_ = side_fields(s, ks, grid, lo, hi, p, -1);
   bar.tick();
   m.vortex_experiment = fe.vortices;
   m.vortex_simulation = fs_.vortices;
   m.vortex_offset_left_d = offset_d(fe.vortices.left, fs_.vortices.left, p.ball_diameter_mm);
   m.vortex_offset_right_d = offset_d(fe.vortices.right, fs_.vortices.right, p.ball_diameter_mm);
-  double sq = 0;
-  std::size_t cells = 0;
-  std::vector<double> we, ws, ee, es;
-  for (std::size_t k = 0; k < fe.field.u_mm_s.size(); ++k) {
-    if (std::isnan(fe.field.u_mm_s[k]) || std::isnan(fs_.field.u_mm_s[k])) continue;
-    // Each side in units of its own v_p, so that runs at different punch speeds compare.
-    const double du = fs_.field.u_mm_s[k] / fs_.punch_speed_mm_s - fe.field.u_mm_s[k] / fe.punch_speed_mm_s;
-    const double dv = fs_.field.v_mm_s[k] / fs_.punch_speed_mm_s - fe.field.v_mm_s[k] / fe.punch_speed_mm_s;
-    sq += du * du + dv * dv;
-    ++cells;
-    we.push_back(fe.field.vorticity[k]);
-    ws.push_back(fs_.field.vorticity[k]);
-    ee.push_back(fe.field.strain_rate[k]);
-    es.push_back(fs_.field.strain_rate[k]);
-  }
-  if (cells == 0)
-    throw InputError("the experiment and the simulation have no grid cell with data in common over Y = " + fmt(lo, 2) +
-                     "–" + fmt(hi, 2) + " mm; lower compare.min_samples or raise compare.grid_mm");
-  m.common_cells = cells;
-  m.rms_velocity_difference = std::sqrt(sq / double(cells));
-  m.vorticity_correlation = correlation(we, ws);
-  m.strain_rate_correlation = correlation(ee, es);
+  const FieldMetrics common = field_metrics(fe, fs_);
+  if (common.cells == 0)
+    throw InputError("the experiment and the simulation have no grid cell with material in common over Y = " +
+                     fmt(lo, 2) + "–" + fmt(hi, 2) + " mm (" + std::to_string(material_cells(fe)) + " and " +
+                     std::to_string(material_cells(fs_)) + " cells with material); lower compare.min_particles_per_frame "
+                     "or raise compare.grid_mm, or check the view geometry in run.yaml");
+  m.common_cells = common.cells;
+  m.cells_experiment = material_cells(fe);
+  m.cells_simulation = material_cells(fs_);
+  m.rms_velocity_difference = common.rms_velocity_difference;
+  m.vorticity_correlation = common.vorticity_correlation;
+  m.strain_rate_correlation = common.strain_rate_correlation;
+  m.self_experiment = field_metrics(side_fields(e, ke, grid, lo, hi, p, 0), side_fields(e, ke, grid, lo, hi, p, 1));
+  m.self_simulation = field_metrics(side_fields(s, ks, grid, lo, hi, p, 0), side_fields(s, ks, grid, lo, hi, p, 1));
 
   // Figures and page, all in a temporary directory renamed into place at the end.
   AtomicOutput out(report_dir);
@@ -527,13 +564,15 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   if (detail::write_streak_figure(dir, "streaks", e, s, p.streak_frames, caption))
     figures.push_back({"streaks", "Streak composites (experiment above, simulation below)", caption, false});
   bar.tick();
-  detail::plot_theta(dir, "theta", m.theta_experiment, m.theta_simulation, e.label, s.label, m.friction);
+  detail::plot_theta(dir, "theta", m.theta_experiment, m.theta_simulation, plot_label(e.label), plot_label(s.label),
+                     m.friction);
   figures.push_back({"theta", "Stagnation-zone base angle θ against punch penetration Y",
-                     "θ by the kinematics stage: the base angle of the isosceles triangle on the punch face that has "
-                     "the area of the particles moving less than " + fmt(p.stationary_d, 2) +
-                         " d relative to the punch per window (stagnation.method: corners takes the extreme "
-                         "ones, as the paper), windows of " + fmt(p.window_mm, 2) +
-                         " mm of penetration; dashed: tan⁻¹ μ.",
+                     std::string("θ by the kinematics stage (stagnation.method: ") +
+                         kinematics::theta_method_name(p.stagnation.method) +
+                         "): the base angle of the stagnation zone, the particles that moved less than " +
+                         fmt(p.stagnation.stationary_fraction, 2) + " of the punch travel relative to the punch in "
+                         "windows of " + fmt(p.stagnation.window_mm, 2) +
+                         " mm of travel; error bars: 1 σ of each window; dashed: tan⁻¹ μ.",
                      true});
   bar.tick();
   detail::plot_field_pair(dir, "vorticity", "vorticity", fe, fs_, D);
@@ -545,6 +584,12 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   figures.push_back({"strain_rate", "Velocity over the strain-rate invariant ε̇S",
                      "ε̇S (paper Sec. 2.3) on the same grid and shared scale.", true});
   bar.tick();
+  detail::plot_eta_pair(dir, "eta", eta_snapshot(e, ke, hi), eta_snapshot(s, ks, hi), D);
+  figures.push_back({"eta", "Accumulated strain η of both sides",
+                     "η (kinematics, Falk–Langer F from each side's first tracked frame, docs/kinematics.md) of every "
+                     "tracked particle at the last frame of the common range; punch in grey. Shear bands from the "
+                     "punch edges accumulate η.",
+                     true});
   detail::plot_layers(dir, "layers", fe, fs_, D);
   figures.push_back({"layers", "ω and ε̇S against x/D in the three layers under the punch",
                      "Grid rows of " + fmt(c, 2) + " mm adjoining the punch bottom face (layer 1 on top).", true});
@@ -566,7 +611,7 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   }
   {
     std::ofstream json(dir / "metrics.json");
-    json << metrics_json(m, e, s);
+    json << metrics_json(m, e, s, p);
     std::ofstream html(dir / "index.html");
     html << html_page(m, e, s, figures, dir, D, notes);
     if (!json || !html) throw InputError("cannot write the report into '" + report_dir.string() + "'");

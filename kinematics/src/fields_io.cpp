@@ -96,7 +96,11 @@ const std::initializer_list<Member<SW>>& stagnation_members() {
       {"right_y", &SW::right_y}, {"bottom_x", &SW::bottom_x}, {"bottom_y", &SW::bottom_y},
       {"area_D2", &SW::area_D2}, {"theta_area_deg", &SW::theta_area_deg},
       {"theta_corners_deg", &SW::theta_corners_deg},
-      {"theta_deg", &SW::theta_deg}, {"valid", nullptr, nullptr, &SW::valid}};
+      {"theta_left_deg", &SW::theta_left_deg}, {"theta_right_deg", &SW::theta_right_deg},
+      {"theta_flank_deg", &SW::theta_flank_deg}, {"theta_deg", &SW::theta_deg},
+      {"theta_sd_deg", &SW::theta_sd_deg}, {"apex_x", &SW::apex_x}, {"apex_y", &SW::apex_y},
+      {"travel_mm", &SW::travel_mm}, {"threshold", &SW::threshold},
+      {"valid", nullptr, nullptr, &SW::valid}};
   return m;
 }
 using TA = ThetaAverage;

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdio>
 #include <map>
+#include <string>
 
 #include "grainflow/core/errors.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
@@ -44,66 +46,257 @@ double PunchFrame::penetration_mm(double frame) const {
   return punch_speed_mm_s * frame_interval_s * std::max(0.0, frame - static_cast<double>(start_frame));
 }
 
+long long PunchFrame::frames_per_travel(double window_mm) const {
+  const double per_frame_mm = std::abs(punch_speed_mm_s) * frame_interval_s;
+  if (!(per_frame_mm > 0))
+    throw InputError("stagnation windows are measured in punch travel (stagnation.window_mm), but the punch speed "
+                     "is 0: set punch.speed_mm_s (or the tracks' punch_speed_mm_s attribute) to the punch's speed");
+  return std::max(1LL, std::llround(window_mm / per_frame_mm));
+}
+
+const char* theta_method_name(ThetaMethod m) {
+  switch (m) {
+    case ThetaMethod::flank: return "flank";
+    case ThetaMethod::area: return "area";
+    case ThetaMethod::corners: return "corners";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+
+/// A candidate particle in the punch frame: X, depth below the face (both in D) and whether it stayed.
+struct Candidate {
+  double X, depth;
+  bool stationary;
+};
+
+/// One flank from the corner at |X| = 1: the slope t (depth per D of distance from the corner) that
+/// misclassifies the fewest of `side`'s candidates, predicted stationary iff depth < t·(1 − |X|). Returns the
+/// angle atan(t) and, in `half_width_deg`, half the width of the interval of equally good slopes. Each
+/// candidate changes class at its own t_i = depth / (1 − |X|), so a sweep over the sorted t_i finds the optimum.
+double fit_flank(const std::vector<Candidate>& side, double t_max, double& half_width_deg) {
+  half_width_deg = 0;
+  std::vector<std::pair<double, bool>> events;
+  std::size_t stationary = 0;
+  for (const Candidate& c : side) {
+    const double u = 1.0 - std::abs(c.X);
+    if (c.stationary) ++stationary;
+    if (u <= 1e-9) continue;  // on the corner's vertical: never inside a wedge of finite slope
+    events.emplace_back(std::min(c.depth / u, t_max), c.stationary);
+  }
+  if (stationary == 0) return 0.0;  // nothing sticks: no zone, θ = 0
+  std::sort(events.begin(), events.end());
+  // errors(t) for t just above 0: every stationary particle is (wrongly) predicted moving.
+  long errors = static_cast<long>(stationary), best = errors;
+  double lo = 0, hi = events.empty() ? t_max : events.front().first;
+  double best_lo = lo, best_hi = hi;
+  for (std::size_t k = 0; k < events.size();) {
+    const double t = events[k].first;
+    while (k < events.size() && events[k].first == t) errors += events[k].second ? -1 : +1, ++k;
+    lo = t;
+    hi = k < events.size() ? events[k].first : t_max;
+    if (errors < best) best = errors, best_lo = lo, best_hi = hi;
+    else if (errors == best) best_hi = hi;  // equally good: the interval of optima spans them
+  }
+  const double a = std::atan(best_lo) * kDeg, b = std::atan(best_hi) * kDeg;
+  half_width_deg = 0.5 * (b - a);
+  return 0.5 * (a + b);
+}
+
+/// Robust scale of the positions' frame-to-frame noise: the second difference x(f+1) − 2x(f) + x(f−1) of a
+/// smooth motion is ≈ 0, of noise σ·√6; its median absolute value is 0.6745 of its σ. NaN without data.
+double position_noise(const FieldsTable& t, const std::vector<FrameRows>& frames, std::size_t first,
+                      const PunchFrame& punch, double depth_D) {
+  if (first + 2 >= frames.size()) return NAN;
+  std::map<long long, std::size_t> r1, r2;
+  for (std::size_t r = frames[first + 1].begin; r < frames[first + 1].end; ++r)
+    if (t.particle[r] >= 0) r1.emplace(t.particle[r], r);
+  for (std::size_t r = frames[first + 2].begin; r < frames[first + 2].end; ++r)
+    if (t.particle[r] >= 0) r2.emplace(t.particle[r], r);
+  std::vector<double> dd;
+  for (std::size_t r = frames[first].begin; r < frames[first].end; ++r) {
+    if (t.particle[r] < 0) continue;
+    const double X = punch.X(t.x[r]), Y = punch.Y(t.y[r], frames[first].frame);
+    if (std::abs(X) > 1.5 || Y > 0.05 || Y < -depth_D) continue;
+    const auto a = r1.find(t.particle[r]), b = r2.find(t.particle[r]);
+    if (a == r1.end() || b == r2.end()) continue;
+    for (const std::vector<double>* c : {&t.x, &t.y}) {
+      const double v = (*c)[b->second] - 2 * (*c)[a->second] + (*c)[r];
+      if (std::isfinite(v)) dd.push_back(std::abs(v));
+    }
+  }
+  if (dd.size() < 10) return NAN;
+  std::nth_element(dd.begin(), dd.begin() + static_cast<std::ptrdiff_t>(dd.size() / 2), dd.end());
+  return dd[dd.size() / 2] / 0.6745 / std::sqrt(6.0);
+}
+
+std::string fixed(double v, int digits) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+/// θ of one window by the three methods, from its candidates (region |X| ≤ 1, −depth ≤ Y ≤ 0).
+void read_theta(StagnationWindow& w, const std::vector<Candidate>& cands, const StagnationParams& params,
+                const PunchFrame& punch, double diameter, double region_depth_D) {
+  const double s = 0.5 * diameter / punch.half_width;  // no centre is closer than d/2 to the face
+  std::size_t stationary = 0;
+  std::vector<Candidate> left, right;
+  for (const Candidate& c : cands) {
+    stationary += c.stationary;
+    if (c.X <= 0) left.push_back(c);
+    if (c.X >= 0) right.push_back(c);
+  }
+  const std::size_t n = cands.size();
+  // Area: centres fill the region below the strip of the face evenly, so the stationary ones cover their share
+  // of it; the strip itself belongs to the zone except the corner triangles the flanks cut off (s²/t in all),
+  // so t = p·R + 2s − s²/t, solved for t.
+  w.area_D2 = kNaN, w.theta_area_deg = kNaN;
+  double area_sd = kNaN;
+  if (n >= 3) {
+    const double region = 2.0 * std::max(region_depth_D - s, 1e-9);
+    const double p = static_cast<double>(stationary) / static_cast<double>(n);
+    const double b = p * region + 2 * s;
+    const double tan_theta = stationary == 0 ? 0.0 : 0.5 * (b + std::sqrt(std::max(0.0, b * b - 4 * s * s)));
+    w.area_D2 = tan_theta;  // the triangle of base 2D and height t·D has area t·D²
+    w.theta_area_deg = std::atan(tan_theta) * kDeg;
+    const double sd_t = region * std::sqrt(std::max(p * (1 - p), 1.0 / static_cast<double>(n)) / static_cast<double>(n));
+    area_sd = sd_t / (1 + tan_theta * tan_theta) * kDeg;
+  }
+  // Flanks.
+  w.theta_left_deg = w.theta_right_deg = w.theta_flank_deg = kNaN;
+  double flank_sd = kNaN;
+  if (n >= 3 && !left.empty() && !right.empty()) {
+    double hl, hr;
+    w.theta_left_deg = fit_flank(left, params.depth_D, hl);
+    w.theta_right_deg = fit_flank(right, params.depth_D, hr);
+    w.theta_flank_deg = 0.5 * (w.theta_left_deg + w.theta_right_deg);
+    flank_sd = std::hypot(0.5 * (w.theta_left_deg - w.theta_right_deg), 0.5 * std::hypot(hl, hr));
+  }
+  // Corners: the triangle of the lowest particle and the two upper corners; its base angle is the mean of the
+  // angles its flanks make with the base joining the corners (the punch face): the three angles sum to 180°,
+  // so it is (180° − apex)/2. Angles do not depend on the orientation of the y axis, so data coordinates serve.
+  w.theta_corners_deg = kNaN;
+  double corners_sd = kNaN;
+  if (w.stationary >= 3) {
+    const double lx = w.left_x - w.bottom_x, ly = w.left_y - w.bottom_y;
+    const double rx = w.right_x - w.bottom_x, ry = w.right_y - w.bottom_y;
+    const double cross = lx * ry - ly * rx, dot = lx * rx + ly * ry;
+    if (std::hypot(lx, ly) > 0 && std::hypot(rx, ry) > 0) {
+      w.theta_corners_deg = 0.5 * (180.0 - std::abs(std::atan2(cross, dot)) * kDeg);
+      corners_sd = std::atan(diameter / std::max(std::abs(w.right_x - w.left_x), diameter)) * kDeg;
+    }
+  }
+  // Apex of the outline: where the two flanks meet, in the punch frame, then back to data coordinates.
+  double tl = 0, tr = 0;
+  switch (params.method) {
+    case ThetaMethod::flank:
+      w.theta_deg = w.theta_flank_deg, w.theta_sd_deg = flank_sd;
+      tl = std::tan(w.theta_left_deg / kDeg), tr = std::tan(w.theta_right_deg / kDeg);
+      break;
+    case ThetaMethod::area:
+      w.theta_deg = w.theta_area_deg, w.theta_sd_deg = area_sd;
+      tl = tr = w.area_D2;
+      break;
+    case ThetaMethod::corners:
+      w.theta_deg = w.theta_corners_deg, w.theta_sd_deg = corners_sd;
+      break;
+  }
+  w.valid = std::isfinite(w.theta_deg);
+  if (params.method == ThetaMethod::corners) {
+    w.apex_x = w.bottom_x, w.apex_y = w.bottom_y;
+  } else if (w.valid) {
+    const double X = tl + tr > 0 ? (tr - tl) / (tl + tr) : 0.0, depth = (1 + X) * tl;
+    w.apex_x = punch.centre_x + X * punch.half_width;
+    const double yb = punch.bottom_y + punch.bottom_velocity_per_frame * static_cast<double>(w.start_frame - punch.start_frame);
+    w.apex_y = yb + (punch.y_down ? 1 : -1) * depth * punch.half_width;
+  }
+}
+
+}  // namespace
+
 std::vector<StagnationWindow> find_stagnation_zones(const FieldsTable& t, const StagnationParams& params,
-                                                    const PunchFrame& punch, double diameter) {
+                                                    const PunchFrame& punch, double diameter,
+                                                    std::vector<std::string>* warnings) {
   const auto frames = frame_rows(t);
+  const long long window_frames = punch.frames_per_travel(params.window_mm);
+  const double travel_per_frame_mm = std::abs(punch.punch_speed_mm_s) * punch.frame_interval_s;
+  auto warn = [&](const std::string& text) {
+    if (warnings) warnings->push_back(text);
+  };
+  const auto spans = windows_of(frames, static_cast<int>(std::min<long long>(window_frames, 1LL << 30)));
+  if (spans.empty())
+    throw InputError("no stagnation window can be formed: the data have " + std::to_string(frames.size()) +
+                     " frame(s) and a window of stagnation.window_mm = " + fixed(params.window_mm, 3) + " mm needs " +
+                     std::to_string(window_frames + 1) + "; lower stagnation.window_mm or give more frames");
+  if (window_frames < 2)
+    warn("stagnation.window_mm = " + fixed(params.window_mm, 3) + " mm is shorter than two frame intervals (" +
+         fixed(travel_per_frame_mm, 4) + " mm of punch travel each): windows span single frames; use window_mm >= " +
+         fixed(2 * travel_per_frame_mm, 4));
   std::vector<StagnationWindow> out;
-  const double threshold = params.threshold_d * diameter;
-  for (const auto& [a, b] : windows_of(frames, params.window_frames)) {
+  std::vector<Candidate> cands;
+  for (const auto& [a, b] : spans) {
     const FrameRows &fa = frames[a], &fb = frames[b];
     StagnationWindow w;
     w.start_frame = fa.frame, w.end_frame = fb.frame;
     w.penetration_mm = punch.penetration_mm(0.5 * static_cast<double>(fa.frame + fb.frame));
+    w.travel_mm = travel_per_frame_mm * static_cast<double>(fb.frame - fa.frame);
+    w.threshold = params.stationary_fraction * w.travel_mm * punch.data_per_mm;
     // Displacement relative to the punch: the punch's bottom face moves by this much in y between the frames.
     const double punch_dy = punch.bottom_velocity_per_frame * static_cast<double>(fb.frame - fa.frame);
     std::map<long long, std::size_t> end_row;
     for (std::size_t r = fb.begin; r < fb.end; ++r)
       if (t.particle[r] >= 0) end_row.emplace(t.particle[r], r);
     double best_left = INFINITY, best_right = -INFINITY, best_low = INFINITY;
-    std::size_t stationary_in_region = 0;
     double deepest = 0;  // of the candidates, in D: the region ends there when the data do (view, floor)
+    cands.clear();
     for (std::size_t r = fa.begin; r < fa.end; ++r) {
       if (t.particle[r] < 0 || !std::isfinite(t.x[r]) || !std::isfinite(t.y[r])) continue;
       const double X = punch.X(t.x[r]), Y = punch.Y(t.y[r], fa.frame);
       // The outline takes particles just past the corners and the face (a ball touching the face has Y ≈ −d/2D,
-      // one at the corner |X| ≈ 1 + d/2D); the area counts the region exactly, so that the share is unbiased.
+      // one at the corner |X| ≈ 1 + d/2D); the fits count the region exactly.
       if (std::abs(X) > 1.05 || Y > 0.05 || Y < -params.depth_D) continue;
       const bool in_region = std::abs(X) <= 1.0 && Y <= 0.0;
-      // A candidate gone by the window's end has moved out of view: it counts, as a moving one.
-      if (in_region) ++w.candidates, deepest = std::max(deepest, -Y);
       const auto it = end_row.find(t.particle[r]);
-      if (it == end_row.end()) continue;
-      const double dx = t.x[it->second] - t.x[r], dy = t.y[it->second] - t.y[r] - punch_dy;
-      if (!(std::hypot(dx, dy) < threshold)) continue;
+      // A candidate gone by the window's end has moved out of view: it counts, as a moving one.
+      bool still = false;
+      if (it != end_row.end()) {
+        const double dx = t.x[it->second] - t.x[r], dy = t.y[it->second] - t.y[r] - punch_dy;
+        still = std::hypot(dx, dy) < w.threshold;
+      }
+      if (in_region) cands.push_back({X, -Y, still}), deepest = std::max(deepest, -Y);
+      if (!still) continue;
       ++w.stationary;
-      if (in_region) ++stationary_in_region;
       if (X < best_left) best_left = X, w.left_x = t.x[r], w.left_y = t.y[r];
       if (X > best_right) best_right = X, w.right_x = t.x[r], w.right_y = t.y[r];
       if (Y < best_low) best_low = Y, w.bottom_x = t.x[r], w.bottom_y = t.y[r];
     }
-    // Area: the candidates fill the region (2 × its depth, in D²) evenly, so the stationary ones cover their
-    // share of it. The region is depth_D deep, or less where the data end (the view's edge, the floor). The
-    // isosceles triangle on the face (base 2D) with that area has height A / D, so tan θ = A / D².
-    const double region_D2 = 2.0 * std::min(params.depth_D, deepest + 0.5 * diameter / punch.half_width);
-    w.area_D2 = w.candidates > 0 ? region_D2 * static_cast<double>(stationary_in_region) /
-                                       static_cast<double>(w.candidates)
-                                 : kNaN;
-    w.theta_area_deg = w.candidates >= 3 ? std::atan(w.area_D2) * 180.0 / M_PI : kNaN;
-    // Corners: the triangle of the lowest particle and the two upper corners; its base angle is the mean of the
-    // angles its flanks make with the base joining the corners (the punch face): the three angles sum to 180°,
-    // so it is (180° − apex)/2. Angles do not depend on the orientation of the y axis, so data coordinates serve.
-    w.theta_corners_deg = kNaN;
-    if (w.stationary >= 3) {
-      const double lx = w.left_x - w.bottom_x, ly = w.left_y - w.bottom_y;
-      const double rx = w.right_x - w.bottom_x, ry = w.right_y - w.bottom_y;
-      const double cross = lx * ry - ly * rx, dot = lx * rx + ly * ry;
-      if (std::hypot(lx, ly) > 0 && std::hypot(rx, ry) > 0)
-        w.theta_corners_deg = 0.5 * (180.0 - std::abs(std::atan2(cross, dot)) * 180.0 / M_PI);
-    }
-    w.theta_deg = params.method == "corners" ? w.theta_corners_deg : w.theta_area_deg;
-    w.valid = !std::isnan(w.theta_deg);
+    w.candidates = cands.size();
+    const double region_depth = std::min(params.depth_D, deepest + 0.5 * diameter / punch.half_width);
+    read_theta(w, cands, params, punch, diameter, region_depth);
     out.push_back(w);
   }
+  // The threshold must stand clear of the positions' noise, or noise alone decides who is stationary.
+  const double noise = position_noise(t, frames, spans.front().first, punch, params.depth_D);
+  if (std::isfinite(noise) && !out.empty() && out.front().threshold < 5 * noise) {
+    const double need = params.window_mm * 5 * noise / std::max(out.front().threshold, 1e-300);
+    warn("stagnation: the stationarity threshold (" + fixed(params.stationary_fraction, 2) + " x " +
+         fixed(out.front().travel_mm, 3) + " mm of travel = " + fixed(out.front().threshold, 3) +
+         " data units) is below 5x the position noise (" + fixed(noise, 3) +
+         "): stationary particles are decided by noise; use stagnation.window_mm >= " + fixed(need, 2));
+  }
+  const bool any_zone = std::any_of(out.begin(), out.end(), [](const StagnationWindow& w) { return w.stationary > 0; });
+  const bool any_candidates = std::any_of(out.begin(), out.end(), [](const StagnationWindow& w) { return w.candidates > 0; });
+  if (!any_candidates)
+    warn("stagnation: no tracked particle under the punch face in any of the " + std::to_string(out.size()) +
+         " windows: check geometry.punch_bottom_px (the midpoint of the punch's bottom face, px) and punch.width_mm");
+  else if (!any_zone)
+    warn("stagnation: no particle stayed with the punch in any of the " + std::to_string(out.size()) +
+         " windows (stationary: moving less than stagnation.stationary_fraction = " +
+         fixed(params.stationary_fraction, 2) + " of the punch travel): θ is 0, there is no stagnation zone");
   return out;
 }
 
@@ -112,17 +305,18 @@ std::vector<ThetaAverage> average_theta(const std::vector<StagnationWindow>& win
   const auto k = static_cast<std::size_t>(params.windows);
   for (std::size_t g = 0; g < windows.size(); g += k) {
     ThetaAverage a;
-    double sum = 0, sum2 = 0, pen = 0;
+    double sum = 0, sum2 = 0, pen = 0, own_sd = 0;
     for (std::size_t i = g; i < std::min(windows.size(), g + k); ++i) {
       if (!windows[i].valid) continue;
       ++a.windows;
       sum += windows[i].theta_deg, sum2 += windows[i].theta_deg * windows[i].theta_deg;
       pen += windows[i].penetration_mm;
+      own_sd = windows[i].theta_sd_deg;
     }
     if (a.windows == 0) continue;
     const double n = static_cast<double>(a.windows);
     a.theta_deg = sum / n;
-    a.theta_std_deg = a.windows > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1))) : 0.0;
+    a.theta_std_deg = a.windows > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1))) : own_sd;
     a.penetration_mm = pen / n;
     out.push_back(a);
   }
@@ -145,7 +339,8 @@ std::vector<VortexWindow> find_vortex_centres(const FieldsTable& t, const Vortex
   filter.max_edge_d = max_edge_d, filter.max_circumradius_d = max_circumradius_d;
   std::vector<VortexWindow> out;
   std::vector<double> X, Y, w;
-  for (const auto& [a, b] : windows_of(frames, windows.window_frames)) {
+  const auto window_frames = static_cast<int>(std::min<long long>(punch.frames_per_travel(windows.window_mm), 1LL << 30));
+  for (const auto& [a, b] : windows_of(frames, window_frames)) {
     // Mean ω on the grid over (at most 20 evenly spread) frames of the window.
     std::vector<double> sum(grid.nx * grid.ny, 0.0);
     std::vector<int> count(sum.size(), 0);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <numeric>
 #include <mutex>
@@ -22,6 +23,12 @@
 
 namespace grainflow::kinematics {
 namespace {
+
+std::string shortest(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 // Run fn(k) for k in [0, count) on `threads` workers; the calling thread draws the progress bar and polls for
 // interrupts (an interrupt stops the workers and is rethrown here). Work items write disjoint outputs, so the
@@ -118,7 +125,7 @@ void fill_kinematics(FieldsTable& t, double diameter, double rate_scale, bool y_
 
 void add_features(Fields& out, const PunchFrame& punch, const KinematicsParams& params) {
   const double d = out.meta.diameter;
-  out.stagnation = find_stagnation_zones(out.particles, params.stagnation, punch, d);
+  out.stagnation = find_stagnation_zones(out.particles, params.stagnation, punch, d, &out.warnings);
   out.theta = average_theta(out.stagnation, params.stagnation);
   out.vortices = find_vortex_centres(out.particles, params.vortices, params.stagnation, punch, d,
                                      params.gradients.max_edge_d, params.gradients.max_circumradius_d);
@@ -128,14 +135,41 @@ void add_features(Fields& out, const PunchFrame& punch, const KinematicsParams& 
 Frame3d view(const nscd::SimFrame& f) { return {f.position_mm, f.velocity_mm_s}; }
 }  // namespace
 
+PunchFrame camera_punch_frame(const KinematicsParams& params, const TrackTable& tracks) {
+  if (params.geometry.punch_bottom_px.size() != 2)
+    throw InputError("geometry.punch_bottom_px is not set: give [x, y], the pixel of the midpoint of the punch's bottom face");
+  PunchFrame punch;
+  punch.centre_x = params.geometry.punch_bottom_px[0];
+  punch.bottom_y = params.geometry.punch_bottom_px[1];
+  punch.start_frame = params.geometry.start_frame;
+  punch.half_width = params.punch.width_mm / 2 / tracks.pixel_size_mm;
+  punch.y_down = true;
+  punch.frame_interval_s = 1.0 / tracks.fps;
+  punch.data_per_mm = 1.0 / tracks.pixel_size_mm;
+  punch.punch_speed_mm_s = tracks.punch_speed_mm_s > 0 ? tracks.punch_speed_mm_s : params.punch.speed_mm_s;
+  // In the lab frame the punch moves down the image (y grows) at its speed.
+  punch.bottom_velocity_per_frame =
+      params.geometry.frame == "lab" ? punch.punch_speed_mm_s / tracks.pixel_size_mm / tracks.fps : 0.0;
+  return punch;
+}
+
 Fields compute_fields(const TrackTable& tracks_in, const KinematicsParams& params, const RunOptions& run) {
   tracks_in.check_consistent();
   if (tracks_in.rows() == 0) throw InputError("the tracks contain no rows: nothing to analyse");
   if (!(tracks_in.pixel_size_mm > 0) || !(tracks_in.fps > 0))
     throw InputError("the tracks' pixel_size_mm and fps must be > 0 (set camera: {pixel_size_mm, fps})");
   TrackTable tracks = tracks_in;
-  if (std::none_of(tracks.u.begin(), tracks.u.end(), [](double u) { return std::isfinite(u); }))
+  std::vector<std::string> warnings;
+  auto finite_u = [&] { return std::any_of(tracks.u.begin(), tracks.u.end(), [](double u) { return std::isfinite(u); }); };
+  if (!finite_u()) {
     compute_track_velocities(tracks, params.velocity.frame_span);
+    // The stagnation zone needs positions only, so this is not fatal; the rates are.
+    if (!finite_u())
+      warnings.push_back("no track is long enough for a velocity over velocity.frame_span = " +
+                         std::to_string(params.velocity.frame_span) +
+                         " frames, so no gradient, vorticity or strain rate is computed (tracks must span 2x it); "
+                         "lower velocity.frame_span");
+  }
   tracks.sort();
 
   Fields out;
@@ -148,24 +182,19 @@ Fields compute_fields(const TrackTable& tracks_in, const KinematicsParams& param
   out.meta.punch_speed_mm_s = tracks.punch_speed_mm_s;
   out.meta.punch_width_mm = params.punch.width_mm;
   out.meta.config = params.effective_yaml;
+  out.warnings = std::move(warnings);
   FieldsTable& t = out.particles;
   for (std::size_t i = 0; i < tracks.rows(); ++i)
     t.push_back(tracks.frame[i], tracks.particle[i], tracks.x[i], tracks.y[i], tracks.u[i], tracks.v[i]);
   fill_kinematics(t, params.gradients.diameter_px, tracks.fps, true, params, run);
 
   if (params.geometry.punch_bottom_px.size() == 2) {
-    PunchFrame punch;
-    punch.centre_x = params.geometry.punch_bottom_px[0];
-    punch.bottom_y = params.geometry.punch_bottom_px[1];
-    punch.start_frame = params.geometry.start_frame;
-    punch.half_width = params.punch.width_mm / 2 / tracks.pixel_size_mm;
-    punch.y_down = true;
-    punch.frame_interval_s = 1.0 / tracks.fps;
-    punch.punch_speed_mm_s = tracks.punch_speed_mm_s > 0 ? tracks.punch_speed_mm_s : params.punch.speed_mm_s;
-    // In the lab frame the punch moves down the image (y grows) at its speed.
-    punch.bottom_velocity_per_frame =
-        params.geometry.frame == "lab" ? punch.punch_speed_mm_s / tracks.pixel_size_mm / tracks.fps : 0.0;
+    const PunchFrame punch = camera_punch_frame(params, tracks);
     add_features(out, punch, params);
+  } else {
+    out.warnings.push_back(
+        "geometry.punch_bottom_px is not set: the stagnation zone, θ, the vortex centres and the layer profiles "
+        "are not computed; set it to [x, y], the pixel of the midpoint of the punch's bottom face");
   }
   return out;
 }
@@ -245,6 +274,31 @@ Fields compute_fields_sim(const std::filesystem::path& sim_h5, const KinematicsP
   return out;
 }
 
+std::string summary_line(const Fields& f) {
+  const FieldsTable& t = f.particles;
+  std::size_t valid = 0;
+  for (const std::uint32_t flag : t.flags) valid += (flag & kGradientInvalidMask) == 0;
+  const std::size_t frames = frame_rows(t).size();
+  std::size_t zones = 0;
+  double lo = INFINITY, hi = -INFINITY;
+  for (const StagnationWindow& w : f.stagnation) {
+    if (!w.valid) continue;
+    zones += w.stationary > 0;
+    lo = std::min(lo, w.theta_deg), hi = std::max(hi, w.theta_deg);
+  }
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "%zu particle-frames in %zu frames, %zu with gradients; ", t.rows(), frames, valid);
+  std::string s = buf;
+  if (f.stagnation.empty()) return s + "no stagnation analysis";
+  std::snprintf(buf, sizeof buf, "stagnation zone in %zu of %zu windows", zones, f.stagnation.size());
+  s += buf;
+  if (lo <= hi) {
+    std::snprintf(buf, sizeof buf, ", θ %.1f–%.1f°", lo, hi);
+    s += buf;
+  }
+  return s;
+}
+
 bool is_sim_h5(const std::filesystem::path& path) {
   h5::silence_errors();
   try {
@@ -256,7 +310,8 @@ bool is_sim_h5(const std::filesystem::path& path) {
   }
 }
 
-TrackTable read_tracks_any(const std::filesystem::path& path, const KinematicsParams& params) {
+TrackTable read_tracks_any(const std::filesystem::path& path, const KinematicsParams& params,
+                           std::vector<std::string>* warnings) {
   if (!std::filesystem::exists(path)) throw InputError("tracks file '" + path.string() + "' does not exist");
   h5::silence_errors();
   bool hdf5 = false;
@@ -266,6 +321,10 @@ TrackTable read_tracks_any(const std::filesystem::path& path, const KinematicsPa
   }
   if (hdf5) return read_tracks_h5(path);
   TrackTable t = read_tracks_csv(path);
+  if (warnings && !params.camera_given)
+    warnings->push_back("'" + path.string() + "' is a CSV without a pixel size or frame rate: using camera.pixel_size_mm = " +
+                        shortest(params.camera.pixel_size_mm) + " and camera.fps = " + shortest(params.camera.fps) +
+                        " (the paper's); give a camera block in -c for your camera");
   t.pixel_size_mm = params.camera.pixel_size_mm;
   t.fps = params.camera.fps;
   t.punch_speed_mm_s = params.punch.speed_mm_s;

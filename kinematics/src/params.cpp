@@ -53,14 +53,21 @@ GeometryParams read_geometry_params(const ConfigDocument& doc) {
 StagnationParams read_stagnation_params(const ConfigDocument& doc) {
   StagnationParams p;
   auto b = doc.block("stagnation");
-  b.get("window_frames", p.window_frames).get("windows", p.windows).get("threshold_d", p.threshold_d).get("depth_D", p.depth_D);
-  if (p.window_frames < 2) b.fail("window_frames", "must be >= 2 (paper: 100)");
-  if (p.windows < 1) b.fail("windows", "must be >= 1 (paper: 10)");
-  if (!(p.threshold_d > 0)) b.fail("threshold_d", "must be > 0 (displacement threshold in d)");
-  if (!(p.depth_D > 0)) b.fail("depth_D", "must be > 0 (search depth under the punch in D)");
-  b.get("method", p.method);
-  if (p.method != "area" && p.method != "corners")
-    b.fail("method", "must be `area` (equal-area triangle, default) or `corners` (extreme stationary particles)");
+  std::string method = theta_method_name(p.method);
+  b.get("window_mm", p.window_mm)
+      .get("windows", p.windows)
+      .get("stationary_fraction", p.stationary_fraction)
+      .get("depth_D", p.depth_D)
+      .get_choice("method", method, {"flank", "area", "corners"});
+  if (!(p.window_mm > 0 && p.window_mm <= 1e3))
+    b.fail("window_mm", "must be in (0, 1000] mm of punch travel per window (paper: 0.4)");
+  if (p.windows < 1 || p.windows > 100000) b.fail("windows", "must be in 1..100000 (paper: 10)");
+  if (!(p.stationary_fraction > 0 && p.stationary_fraction <= 0.5))
+    b.fail("stationary_fraction",
+           "must be in (0, 0.5]: the far field moves by the whole punch travel relative to the punch, so a larger "
+           "fraction cannot tell the zone from it (default 0.05, docs/kinematics.md)");
+  if (!(p.depth_D > 0 && p.depth_D <= 100)) b.fail("depth_D", "must be in (0, 100] (search depth under the punch in D)");
+  p.method = method == "area" ? ThetaMethod::area : method == "corners" ? ThetaMethod::corners : ThetaMethod::flank;
   b.finish();
   return p;
 }
@@ -121,6 +128,7 @@ KinematicsParams read_kinematics_params(const ConfigDocument& doc) {
   doc.allow_blocks(pipeline_config_blocks());
   KinematicsParams p;
   p.camera = read_camera(doc);
+  p.camera_given = doc.has_block("camera");
   p.punch = read_punch(doc);
   {
     auto b = doc.block("velocity");

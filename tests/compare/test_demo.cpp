@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The demo, as CI runs it: `grainflow demo --short` through the real CLI, then the report and its numbers.
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -28,31 +29,16 @@ TEST_CASE("grainflow demo --short runs the whole chain and writes a sane report"
                         "report/sim_plane.svg", "report/sim_eta.svg"})
     REQUIRE(fs::exists(out / f));
   std::ifstream in(out / "report" / "metrics.json");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  ConfigDocument doc = ConfigDocument::from_string(ss.str(), "metrics.json");
-  double rms = -1, corr = -2, cells = 0, mean_theta = 1e9;
-  doc.block("theta").get("mean_difference_deg", mean_theta);
-  // Top-level scalars are not blocks: look them up in the text.
-  auto number_after = [&](const std::string& key) {
-    const std::string text = ss.str();
-    const std::size_t at = text.find("\"" + key + "\": ");
-    REQUIRE(at != std::string::npos);
-    return std::stod(text.substr(at + key.size() + 4));
-  };
-  rms = number_after("rms_velocity_difference_over_vp");
-  corr = number_after("vorticity_correlation");
-  cells = number_after("common_cells");
-  INFO("mean θ difference " << mean_theta << " deg, RMS " << rms << " v_p, ω correlation " << corr);
+  const auto m = nlohmann::json::parse(in);
+  const double rms = m["rms_velocity_difference_over_vp"], cells = m["common_cells"];
+  INFO("RMS " << rms << " v_p over " << cells << " cells; " << m["theta"].dump());
   REQUIRE(cells > 100);
-  REQUIRE(std::isfinite(mean_theta));
-  REQUIRE(std::abs(mean_theta) < 45.0);
+  // The experiment sample was built with a wedge of tan⁻¹ 0.4 = 21.8°: the demo must read it back in every window.
+  REQUIRE(m["theta"]["experiment_deg"].size() >= 4);
+  for (const auto& t : m["theta"]["experiment_deg"]) CHECK(double(t) == Approx(21.8).margin(1.5));
+  REQUIRE(m["stagnation"]["window_mm"] == 0.5);
   REQUIRE(rms >= 0.0);
   REQUIRE(rms < 3.0);
-  REQUIRE(corr >= -1.0);
-  REQUIRE(corr <= 1.0);
-  std::vector<double> vz;
-  doc.block("simulation_3d").get("vz_mean_abs_over_vp", vz);
-  REQUIRE_FALSE(vz.empty());
-  for (double v : vz) REQUIRE(v >= 0.0);
+  REQUIRE_FALSE(m["simulation_3d"]["vz_mean_abs_over_vp"].empty());
+  for (const auto& v : m["simulation_3d"]["vz_mean_abs_over_vp"]) REQUIRE(double(v) >= 0.0);
 }

@@ -2,6 +2,7 @@
 // The comparison report: zero differences for identical inputs, the θ difference's sign, bad inputs, the page in a
 // headless browser, and the CLI.
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -114,16 +115,26 @@ TEST_CASE("a report of one run against itself shows zero differences", "[compare
   REQUIRE(m.vortex_offset_right_d == 0.0);
   REQUIRE(m.friction == Approx(0.4).epsilon(1e-3));  // tan 21.8°
   for (const char* f : {"index.html", "metrics.json", "streaks.png", "theta.png", "theta.svg", "vorticity.png",
-                        "vorticity.svg", "strain_rate.png", "strain_rate.svg", "layers.png", "layers.svg"})
+                        "vorticity.svg", "strain_rate.png", "strain_rate.svg", "layers.png", "layers.svg", "eta.png",
+                        "eta.svg"})
     REQUIRE(fs::file_size(report / f) > 100);
-  const std::string json = slurp(report / "metrics.json");
-  REQUIRE(json.find("\"rms_velocity_difference_over_vp\": 0,") != std::string::npos);
-  REQUIRE(json.find("\"mean_difference_deg\": 0\n") != std::string::npos);
-  // metrics.json is valid JSON as far as the project's YAML reader (a JSON superset) goes.
-  ConfigDocument doc = ConfigDocument::from_string(json, "metrics.json");
-  std::vector<double> diff;
-  doc.block("theta").get("difference_deg", diff);
-  REQUIRE(diff.size() == m.theta_difference_deg.size());
+  const auto json = nlohmann::json::parse(slurp(report / "metrics.json"));
+  REQUIRE(json["schema_version"] == 2);
+  REQUIRE(json["rms_velocity_difference_over_vp"] == 0.0);
+  REQUIRE(json["theta"]["mean_difference_deg"] == 0.0);
+  REQUIRE(json["theta"]["difference_deg"].size() == m.theta_difference_deg.size());
+  REQUIRE(json["theta"]["experiment_sd_deg"].size() == m.theta_experiment.size());
+  // Cells with material on both sides, the rule that made them, and the configuration behind the numbers.
+  REQUIRE(json["cells"]["common"] == m.common_cells);
+  REQUIRE(json["cells"]["experiment"] == m.cells_experiment);
+  REQUIRE(json["cells"]["min_particles_per_frame"] == 0.5);
+  REQUIRE(json["stagnation"]["method"] == "flank");
+  REQUIRE(json["stagnation"]["stationary_fraction"] == 0.05);
+  // The noise floor: the split halves of one run agree closely but not exactly.
+  REQUIRE(m.self_experiment.cells > 500);
+  CHECK(m.self_experiment.rms_velocity_difference < 0.05);
+  CHECK(m.self_experiment.vorticity_correlation > 0.9);
+  REQUIRE(json["self_consistency"]["experiment"]["cells"] == m.self_experiment.cells);
   // The page is self-contained: every figure is a data URI, nothing points to the network.
   const std::string html = slurp(report / "index.html");
   REQUIRE(html.find("http://") == std::string::npos);
@@ -137,20 +148,38 @@ TEST_CASE("a report of one run against itself shows zero differences", "[compare
     REQUIRE(src < html.find(">", at));  // the src of this very <img>
     ++count;
   }
-  REQUIRE(count == 5);
+  REQUIRE(count == 6);
+}
+
+TEST_CASE("labels with quotes, tabs and markup give valid JSON, escaped HTML and a working plot", "[compare][report]") {
+  const fs::path run = analytic_run("labels", 21.8, false);
+  Side e = load_side(run, "experiment"), s = load_side(run, "simulation");
+  e.label = "O'Brien \"run\"\t<b>1</b> & co";
+  const fs::path report = scratch("labels_report");
+  compare_runs(e, s, CompareParams{}, report, RunOptions{true, 1});
+  const auto json = nlohmann::json::parse(slurp(report / "metrics.json"));
+  REQUIRE(json["experiment"]["label"] == e.label);
+  const std::string html = slurp(report / "index.html");
+  REQUIRE(html.find("O&#39;Brien &quot;run&quot;") != std::string::npos);
+  REQUIRE(html.find("&lt;b&gt;1&lt;/b&gt; &amp; co") != std::string::npos);
+  // An output folder whose name has a quote and a space: gnuplot runs from an argument vector.
+  const fs::path odd = scratch("o'brien report");
+  compare_runs(e, s, CompareParams{}, odd, RunOptions{true, 1});
+  REQUIRE(fs::file_size(odd / "theta.svg") > 100);
 }
 
 TEST_CASE("a steeper stagnation zone on the simulation side gives a larger base angle θ", "[compare][report]") {
-  // Stand-in for μ: the analytic flow's wedge (flanks at 18° and 26° to the punch face). kinematics' θ is the
-  // base angle of the equal-area triangle, ideally 18° and 26°: a difference of +8° (the flow slows over 8 mm
-  // towards the wedge, so the 0.5 d stationarity threshold takes in a band around it; measured 23.4° and
-  // 31.9°). Real simulations at two μ: tools/bench_friction_theta.sh.
+  // Stand-in for μ: the analytic flow's wedge (flanks at 18° and 26° to the punch face, ground-truth tracks).
+  // Each side's θ must be the built angle within 1.5° in every window, and so their difference +8°.
   const fs::path low = analytic_run("theta_low", 18.0, false), high = analytic_run("theta_high", 26.0, false);
   Metrics m = compare_runs(load_side(low, "exp"), load_side(high, "sim"), CompareParams{}, scratch("theta_report"),
                            RunOptions{true, 1});
   INFO("mean θ difference " << m.mean_theta_difference_deg);
+  REQUIRE(m.theta_experiment.size() >= 3);
+  for (const ThetaPoint& t : m.theta_experiment) CHECK(t.theta_deg == Approx(18.0).margin(1.5));
+  for (const ThetaPoint& t : m.theta_simulation) CHECK(t.theta_deg == Approx(26.0).margin(1.5));
   REQUIRE_FALSE(m.theta_difference_deg.empty());
-  REQUIRE(m.mean_theta_difference_deg == Approx(8.0).margin(3.5));
+  REQUIRE(m.mean_theta_difference_deg == Approx(8.0).margin(2.0));
   for (double d : m.theta_difference_deg) REQUIRE(d > 0.0);
   REQUIRE(m.rms_velocity_difference > 0.01);
   REQUIRE(m.vorticity_correlation < 1.0);
@@ -167,8 +196,7 @@ TEST_CASE("the report's θ(Y) and vortex centres are what kinematics computes on
   kp.punch.width_mm = side.punch_width_mm > 0 ? side.punch_width_mm : 35.0;
   kp.gradients.diameter_px = params.ball_diameter_mm / side.tracks.pixel_size_mm;
   kp.geometry.punch_bottom_px = {side.view.origin_x_px, side.view.origin_y_px};
-  kp.stagnation.window_frames = int(std::llround(params.window_mm * side.tracks.fps / kp.punch.speed_mm_s));
-  kp.stagnation.windows = 1;
+  kp.stagnation = params.stagnation;
   const kinematics::Fields k = kinematics::compute_fields(side.tracks, kp, RunOptions{true, 1});
   REQUIRE_FALSE(k.theta.empty());
   REQUIRE(m.theta_experiment.size() == k.theta.size());
@@ -195,7 +223,8 @@ TEST_CASE("the report's θ(Y) and vortex centres are what kinematics computes on
   // The analytic flow is mirror-symmetric: so are the centres.
   CHECK(m.vortex_experiment.left.x_mm == Approx(-m.vortex_experiment.right.x_mm).margin(1.0));
   CHECK(m.vortex_experiment.left.y_mm == Approx(m.vortex_experiment.right.y_mm).margin(1.0));
-  // A fields.h5 in the run directory is the stage's output and is used instead of recomputing.
+  // A fields.h5 in the run directory may have been made with other stagnation keys: it is not used, so that the
+  // comparison's one stagnation block decides.
   const fs::path with_fields = scratch("run_with_fields");
   fs::remove_all(with_fields);
   fs::copy(run, with_fields, fs::copy_options::recursive);
@@ -205,7 +234,7 @@ TEST_CASE("the report's θ(Y) and vortex centres are what kinematics computes on
   const kinematics::Fields read = side_kinematics(load_side(with_fields, "exp"), params, kp.punch.width_mm,
                                                   RunOptions{true, 1});
   REQUIRE(read.theta.size() == k.theta.size());
-  REQUIRE(read.theta.front().theta_deg == Approx(k.theta.front().theta_deg + 1.0));
+  REQUIRE(read.theta.front().theta_deg == k.theta.front().theta_deg);
 }
 
 TEST_CASE("with the simulation's sim.h5 the report shows kinematics' 3D analyses", "[compare][report]") {
@@ -235,10 +264,7 @@ TEST_CASE("with the simulation's sim.h5 the report shows kinematics' 3D analyses
                         "sim_eta.png"})
     REQUIRE(fs::file_size(report / f) > 100);
   const std::string json = slurp(report / "metrics.json");
-  ConfigDocument doc = ConfigDocument::from_string(json, "metrics.json");
-  std::vector<double> vz;
-  doc.block("simulation_3d").get("vz_mean_abs_over_vp", vz);
-  REQUIRE(vz.size() == 3);
+  REQUIRE(nlohmann::json::parse(json)["simulation_3d"]["vz_mean_abs_over_vp"].size() == 3);
   REQUIRE(slurp(report / "index.html").find("id=\"fig-sim_eta\"") != std::string::npos);
 }
 
@@ -306,7 +332,7 @@ TEST_CASE("every figure of the report loads in headless Chromium", "[compare][re
   std::smatch loaded, total;
   REQUIRE(std::regex_search(dom, loaded, std::regex("data-figures-loaded=\"([0-9]+)\"")));
   REQUIRE(std::regex_search(dom, total, std::regex("data-figures-total=\"([0-9]+)\"")));
-  REQUIRE(total[1] == "10");
+  REQUIRE(total[1] == "11");
   REQUIRE(loaded[1] == total[1]);
 }
 

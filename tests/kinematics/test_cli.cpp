@@ -240,3 +240,46 @@ TEST_CASE("an interrupt stops compute_fields with Interrupted", "[cli]") {
   set_interrupt_requested(false);
   CHECK(compute_fields(tracks, params, {true, 2}).particles.rows() == tracks.rows());
 }
+
+TEST_CASE("grainflow kinematics never returns an empty result silently: a warning names the key", "[cli]") {
+  const auto dir = temp_dir("warnings");
+  write_tracks_h5(sheared_tracks(true), dir / "tracks.h5");
+  SECTION("no geometry.punch_bottom_px: no stagnation, vortices or layers, and a warning saying so") {
+    const auto r = test::run_cli("kinematics --quiet " + (dir / "tracks.h5").string() + " -o " + (dir / "f.h5").string());
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.output, Contains("warning: geometry.punch_bottom_px is not set"));
+    // The one-line summary of a successful run.
+    CHECK_THAT(r.output, Contains("particle-frames in 3 frames") && Contains("no stagnation analysis") &&
+                             Contains(" -> " + (dir / "f.h5").string()));
+  }
+  SECTION("a frame_span longer than the run: no velocity, a warning naming velocity.frame_span") {
+    write_tracks_h5(sheared_tracks(false), dir / "novel.h5");
+    std::ofstream(dir / "k.yaml") << "velocity: { frame_span: 15 }\ngeometry: { punch_bottom_px: [300, 0] }\n";
+    const auto r = test::run_cli("kinematics --quiet " + (dir / "novel.h5").string() + " -c " +
+                                 (dir / "k.yaml").string() + " -o " + (dir / "f2.h5").string());
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.output, Contains("warning: no track is long enough for a velocity over velocity.frame_span = 15"));
+    CHECK_THAT(r.output, Contains("0 with gradients"));
+  }
+  SECTION("a trackpy CSV without a camera block: the assumed pixel size and frame rate are named") {
+    const TrackTable t = sheared_tracks(false);
+    std::ofstream csv(dir / "t.csv");
+    csv << "frame,particle,x,y\n";
+    for (std::size_t i = 0; i < t.rows(); ++i) csv << t.frame[i] << ',' << t.particle[i] << ',' << t.x[i] << ',' << t.y[i] << '\n';
+    csv.close();
+    std::ofstream(dir / "v.yaml") << "velocity: { frame_span: 1 }\n";
+    const auto r = test::run_cli("kinematics --quiet " + (dir / "t.csv").string() + " -c " + (dir / "v.yaml").string() +
+                                 " -o " + (dir / "f3.h5").string());
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.output, Contains("warning: '" + (dir / "t.csv").string() + "' is a CSV without a pixel size or frame rate") &&
+                             Contains("camera.pixel_size_mm = 0.06") && Contains("camera.fps = 50"));
+    std::ofstream(dir / "c.yaml") << "velocity: { frame_span: 1 }\ncamera: { pixel_size_mm: 0.08, fps: 25 }\n";
+    const auto quiet = test::run_cli("kinematics --quiet " + (dir / "t.csv").string() + " -c " +
+                                     (dir / "c.yaml").string() + " -o " + (dir / "f4.h5").string());
+    REQUIRE(quiet.exit_code == 0);
+    CHECK(quiet.output.find("is a CSV without") == std::string::npos);
+  }
+}

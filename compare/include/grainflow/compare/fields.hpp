@@ -50,10 +50,12 @@ inline void image_to_mm(const ViewGeometry& view, double pixel_size_mm, double x
 }
 
 /// Bin the velocities (columns u, v in px/frame) of the rows with frame in [first_frame, last_frame] onto
-/// `grid` and differentiate. A cell needs `min_samples` samples to carry a value. Rows with NaN velocity are
-/// skipped.
+/// `grid` and differentiate. A cell carries a value only where there is material: on average at least
+/// `min_particles_per_frame` particles per frame with a velocity (a 1 mm cell of touching 1 mm balls holds
+/// about one), so that sparse spurious features in empty regions never make a cell. Rows with NaN velocity
+/// are skipped. `parity` 0 or 1 keeps only the even or odd frames (a split-half of one run), −1 all.
 GridField grid_fields(const TrackTable& tracks, const ViewGeometry& view, const GridSpec& grid, long long first_frame,
-                      long long last_frame, int min_samples);
+                      long long last_frame, double min_particles_per_frame, int parity = -1);
 
 /// Fill dudx … strain_rate of `field` from its u, v by central differences (one-sided at data edges).
 void differentiate(GridField& field);

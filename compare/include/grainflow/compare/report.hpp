@@ -16,16 +16,20 @@ namespace grainflow::compare {
 /// YAML block `compare`.
 struct CompareParams {
   double grid_mm = 1.0;            ///< cell of the common grid the fields are compared on (mm; 1 = one d)
-  int min_samples = 3;             ///< particle-frame samples a grid cell needs to carry a value
-  double window_mm = 1.0;          ///< punch penetration per θ(Y) analysis window (kinematics stagnation window)
-  double stationary_d = 0.5;       ///< stationary: displacement relative to the punch per window < this × d
+  /// A grid cell is compared only where both sides have material: at least this many particles per frame on
+  /// average (a 1 mm cell of touching 1 mm balls holds about 1; sparse spurious features far fewer).
+  double min_particles_per_frame = 0.5;
   int streak_frames = 100;         ///< consecutive frames stacked in the streak composites (paper: 100)
   double ball_diameter_mm = 1.0;   ///< d, the unit of the vortex-centre offset
   double punch_width_mm = 0.0;     ///< 2D; 0 = from the runs' run.yaml, else 35
   double friction = 0.0;           ///< μ for the tan⁻¹ μ line; 0 = from the simulation's run.yaml
+  /// Block `stagnation`: the kinematics stage's own block and reader, so that compare and kinematics cannot
+  /// disagree on what is stationary (windows of punch travel, threshold a fraction of it).
+  kinematics::StagnationParams stagnation;
+  std::string effective_yaml;      ///< the configuration actually used (recorded in metrics.json)
 };
 
-/// Read block `compare`; validates ranges.
+/// Read blocks `compare` and `stagnation`; validates ranges.
 CompareParams read_compare_params(const ConfigDocument& doc);
 
 /// One side of the comparison, loaded from a run directory or a tracks.h5 file.
@@ -53,7 +57,15 @@ Side load_side(const std::filesystem::path& run, const std::string& default_labe
 /// θ at one punch penetration Y.
 struct ThetaPoint {
   double penetration_mm = 0.0;
-  double theta_deg = 0.0;  ///< NaN when the window had no stagnation zone data
+  double theta_deg = 0.0;     ///< NaN when the window had no stagnation zone data
+  double theta_sd_deg = 0.0;  ///< 1 σ (kinematics::ThetaAverage::theta_std_deg)
+};
+
+/// Field differences of two analyses on the common grid's cells where both have material.
+struct FieldMetrics {
+  std::size_t cells = 0;
+  double rms_velocity_difference = 0.0;  ///< RMS |v_a/v_p,a − v_b/v_p,b|
+  double vorticity_correlation = 0.0, strain_rate_correlation = 0.0;  ///< Pearson r
 };
 
 /// Numbers of the simulation-only 3D analyses (kinematics::compute_fields_sim on the simulation's sim.h5).
@@ -81,6 +93,9 @@ struct Metrics {
   double vorticity_correlation = 0.0;     ///< Pearson r over common cells
   double strain_rate_correlation = 0.0;   ///< Pearson r of ε̇S over common cells
   std::size_t common_cells = 0;
+  std::size_t cells_experiment = 0, cells_simulation = 0;  ///< grid cells with material on each side
+  /// The noise floor of the field metrics: each side's even frames against its odd frames (split halves).
+  FieldMetrics self_experiment, self_simulation;
   double common_penetration_from_mm = 0.0, common_penetration_to_mm = 0.0;
   double punch_speed_experiment_mm_s = 0.0, punch_speed_simulation_mm_s = 0.0;
   double friction = 0.0;
@@ -94,10 +109,10 @@ Metrics compare_runs(const Side& experiment, const Side& simulation, const Compa
                      const std::filesystem::path& report_dir, const RunOptions& options);
 
 /// The kinematics stage's fields of one side, from which the report takes θ(Y), the stagnation zone and the
-/// vortex centres: the run directory's fields.h5 when it has one with stagnation windows (design.md: tracks.h5 →
-/// kinematics → fields.h5 → compare), else kinematics::compute_fields on the side's tracks with block
-/// `geometry` from run.yaml (punch_bottom_px = origin, punch frame, start_frame 0), stagnation windows of
-/// window_mm of penetration (one window per θ point), d = ball_diameter_mm.
+/// vortex centres: kinematics::compute_fields on the side's tracks with block `geometry` from run.yaml
+/// (punch_bottom_px = origin, punch frame, start_frame 0), the `stagnation` block of `params`, d =
+/// ball_diameter_mm. Always recomputed, never taken from a fields.h5 in the run directory, whose stagnation
+/// keys could differ from the comparison's.
 kinematics::Fields side_kinematics(const Side& side, const CompareParams& params, double punch_width_mm,
                                    const RunOptions& options);
 

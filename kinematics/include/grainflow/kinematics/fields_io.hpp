@@ -59,6 +59,8 @@ struct Fields {
   FollowedParticles surface_layer, column;   ///< `/slab3d/surface_layer`, `/slab3d/column`
   TiltedPlane plane;                         ///< `/slab3d/tilted_plane` (last frame)
   Strain3dTable strain3d;                    ///< `/slab3d/strain3d`
+  /// What makes part of the result empty or doubtful, one line each, with the key to change (not stored).
+  std::vector<std::string> warnings;
 };
 
 /// Column names of `/fields` and of the CSV, in order (includes gradient_valid, strain_valid, flags).

@@ -34,6 +34,7 @@ struct KinematicsParams {
   LayerParams layers;
   GridParams grid;
   Slab3dParams slab3d;
+  bool camera_given = false;   ///< the config has a `camera` block (a CSV carries no pixel size or fps)
   std::string effective_yaml;  ///< the configuration actually used (stored in fields.h5)
 };
 /// Read all blocks of `doc` (and reject blocks the stage does not know).
@@ -47,13 +48,22 @@ KinematicsParams read_kinematics_params(const ConfigDocument& doc);
 /// Throws InputError for an empty table; degenerate frames are flagged, not fatal.
 Fields compute_fields(const TrackTable& tracks, const KinematicsParams& params, const RunOptions& run);
 
+/// The punch frame of camera data: block `geometry` and the punch width and speed (the tracks' speed when they
+/// have one) in the tracks' pixels and frames. InputError without geometry.punch_bottom_px.
+PunchFrame camera_punch_frame(const KinematicsParams& params, const TrackTable& tracks);
+
 /// The same for a simulation's sim.h5 (3D): the mid-plane slab is analysed like a camera view (positions mm,
 /// y up) and the 3D analyses are added. InputError naming the file on bad input.
 Fields compute_fields_sim(const std::filesystem::path& sim_h5, const KinematicsParams& params, const RunOptions& run);
 
 /// Read TRACKS as `grainflow kinematics` does: tracks.h5 (HDF5 signature) or a trackpy CSV, whose
 /// pixel_size_mm, fps and punch speed are taken from `params` (a CSV has no attributes).
-TrackTable read_tracks_any(const std::filesystem::path& path, const KinematicsParams& params);
+/// A CSV read with the default camera (no `camera` block) appends a warning to `warnings`.
+TrackTable read_tracks_any(const std::filesystem::path& path, const KinematicsParams& params,
+                           std::vector<std::string>* warnings = nullptr);
+/// One line for the terminal: rows, frames, rows with valid gradients, windows with a zone and θ's range.
+std::string summary_line(const Fields& fields);
+
 /// True if `path` is an HDF5 file with the H5MD particle group of a simulation (sim.h5).
 bool is_sim_h5(const std::filesystem::path& path);
 
