@@ -20,7 +20,7 @@ TEST_CASE("real foam frames: tracked, then kinematics; deterministic across thre
   const fs::path dir = fs::temp_directory_path() / ("grainflow_kin_real_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  std::ofstream(dir / "track.yaml") << "tracking: {diameter_px: 23, separation_px: 17}\ninput: {roi: [50, 0, 685, 430]}\n";
+  std::ofstream(dir / "track.yaml") << "tracking: {diameter_px: 23, separation_px: 17, max_rim_ratio: 0}\ninput: {roi: [50, 0, 685, 430]}\n";
   std::ofstream(dir / "kin.yaml") << "velocity: {frame_span: 2}\ngradients: {diameter_px: 23}\n";
   const std::string frames = std::string(GRAINFLOW_SOURCE_DIR) + "/data_samples/real/foam";
   auto r = test::run_cli("track --quiet " + frames + " -c " + (dir / "track.yaml").string() + " -o " +

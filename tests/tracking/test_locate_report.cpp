@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Not a test: `test_tracking "[.report]"` prints the accuracy table of docs/tracking.md (Detection).
+#include <cmath>
 #include <cstdio>
 
 #include <catch2/catch.hpp>
@@ -36,4 +37,32 @@ TEST_CASE("report: detection accuracy by refinement, noise and bit depth", "[.re
                       testing::chi2_uniform(s.frac_x, 20), testing::chi2_uniform(s.frac_y, 20), ep);
         }
     }
+}
+
+TEST_CASE("report: defaults with only diameter_px (empty regions, touching balls)", "[.report]") {
+  std::printf("\n| frame | ball (px) | diameter_px | balls expected | recall | precision | phantoms | RMS x, y (px) | "
+              "noise | mass threshold |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  for (double ball_d : {12.5, 16.7, 30.0}) {
+    const testing::Scene s = testing::empty_regions_scene(ball_d, 3);
+    const int d = int(std::ceil(ball_d)) | 1;
+    const auto f = locate(s.image, testing::only_diameter(d));
+    const auto sc = testing::score(f, s.balls, s.width, s.height, d);
+    std::printf("| empty regions 1200 x 700 | %.1f | %d | %zu | %.4f | %.4f | %zu | %.4f, %.4f | %.4f | %.2f |\n",
+                ball_d, d, sc.expected, sc.recall(), sc.precision(), testing::phantoms(f, s.balls), sc.rms_x,
+                sc.rms_y, f.noise_sigma, f.mass_threshold);
+  }
+  for (double ball_d : {10.0, 12.5, 16.7, 20.0, 25.0, 30.0}) {
+    Packing2DParams pp = testing::packing_params(900, 640, 7);
+    pp.diameter_px = ball_d;
+    const auto discs = dense_packing(pp);
+    const Image img = render_balls(discs, pp.width_px, pp.height_px, BallLook{}, SensorParams{}, 8);
+    for (int d = int(std::ceil(ball_d - 1.0)); d <= int(std::floor(ball_d + 1.0)); ++d) {
+      if (d % 2 == 0) continue;
+      const auto f = locate(img, testing::only_diameter(d));
+      const auto sc = testing::score(f, discs, pp.width_px, pp.height_px, d);
+      std::printf("| touching, φ = 0.8, 900 x 640 | %.1f | %d | %zu | %.4f | %.4f | %zu | %.4f, %.4f | %.4f | %.2f |\n",
+                  ball_d, d, sc.expected, sc.recall(), sc.precision(), testing::phantoms(f, discs), sc.rms_x,
+                  sc.rms_y, f.noise_sigma, f.mass_threshold);
+    }
+  }
 }

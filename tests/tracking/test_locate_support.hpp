@@ -3,6 +3,7 @@
 // Ground-truth scoring of detections on synthetic frames (shared by the detection tests).
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "grainflow/tracking/features.hpp"
@@ -105,6 +106,77 @@ inline double chi2_uniform(const std::vector<double>& v, int bins) {
   double chi2 = 0.0;
   for (double c : counts) chi2 += (c - expect) * (c - expect) / expect;
   return chi2;
+}
+
+// Detections farther than half a ball diameter from every true centre.
+inline std::size_t phantoms(const FeatureTable& f, const std::vector<Disc>& truth) {
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < f.size_rows(); ++k) {
+    bool near = false;
+    for (const Disc& d : truth)
+      if (std::hypot(d.x_px - f.x[k], d.y_px - f.y[k]) < d.radius_px) {
+        near = true;
+        break;
+      }
+    if (!near) ++n;
+  }
+  return n;
+}
+
+// Only the ball size: what a new user gives.
+inline LocateParams only_diameter(int diameter_px) {
+  LocateParams p;
+  p.diameter_px = diameter_px;
+  return p;
+}
+
+// A bed with every kind of empty region, noise-free, then the sensor (8 bit, 1.5 % noise):
+//  - below row bed_bottom a black area (gaps between the lowest balls black too, the balls resting on it);
+//  - a flat grey punch face (0.45, brighter than the gaps) where no ball is, surrounded by the bed;
+//  - an empty disc of gap grey (an obstacle's hole) inside the bed;
+//  - holes: 8 % of the remaining balls removed at random.
+struct Scene {
+  int width = 1200, height = 700;
+  std::vector<Disc> balls;
+  Image image;
+};
+
+inline Scene empty_regions_scene(double ball_d, std::uint64_t seed) {
+  Scene s;
+  Packing2DParams pp = testing::packing_params(s.width, s.height, seed);
+  pp.diameter_px = ball_d;
+  const double bed_bottom = 520;
+  const double fx0 = 150, fx1 = 450, fy0 = 60, fy1 = 260;  // punch face
+  const double ox = 850, oy = 260, orad = 90;              // empty disc
+  std::mt19937_64 rng(seed + 17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const Disc& d : dense_packing(pp)) {
+    const double r = d.radius_px;
+    if (d.y_px > bed_bottom) continue;
+    if (d.x_px + r > fx0 && d.x_px - r < fx1 && d.y_px + r > fy0 && d.y_px - r < fy1) continue;
+    if (std::hypot(d.x_px - ox, d.y_px - oy) < orad + r) continue;
+    if (u(rng) < 0.08) continue;
+    s.balls.push_back(d);
+  }
+  SensorParams clean;
+  clean.noise_sigma = 0;
+  clean.bit_depth = 0;
+  const BallLook look;
+  s.image = render_balls(s.balls, s.width, s.height, look, clean, seed);
+  BallLook cover;  // coverage of the balls: 1 inside, anti-aliased at the rims
+  cover.base_grey = 1.0;
+  cover.rim_darkening = 0.0;
+  cover.highlight_strength = 0.0;
+  cover.background_grey = 0.0;
+  const Image coverage = render_balls(s.balls, s.width, s.height, cover, clean, seed);
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      float& p = s.image.at(x, y);
+      if (y > bed_bottom) p = std::max(0.0f, p - (1.0f - coverage.at(x, y)) * float(look.background_grey));
+      if (x >= fx0 && x < fx1 && y >= fy0 && y < fy1) p = 0.45f;
+    }
+  apply_sensor(s.image, SensorParams{}, seed + 1);
+  return s;
 }
 
 }  // namespace grainflow::tracking::testing

@@ -70,7 +70,9 @@ TEST_CASE("real: foam (8-bit TIFF, bright bubbles bounded by dark films)", "[rea
   // Bubbles are about 25 px across; the ROI keeps the foam and drops the container walls and the empty bottom.
   auto doc = ConfigDocument::from_string(
       "punch: {speed_mm_s: 0}\n"
-      "tracking: {diameter_px: 23, separation_px: 17}\n"
+      // Bubbles are flat and about as large as the mask: their band-pass stays high on the mask's rim, as the
+      // edges of a bright punch face do, so the rim rule (made for balls) is off.
+      "tracking: {diameter_px: 23, separation_px: 17, max_rim_ratio: 0}\n"
       "linking: {search_range_px: 8, memory: 2}\n"
       "velocity: {frame_span: 4}\n"
       "input: {roi: [50, 0, 685, 430]}\n",

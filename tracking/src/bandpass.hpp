@@ -62,6 +62,7 @@ class BandPass {
   /// Noise residuals of all strips since the last clear.
   std::vector<float>& residuals() { return residuals_; }
   int gaussian_ksize() const { return int(gauss_.size()); }
+  const std::vector<float>& gaussian_taps() const { return gauss_; }
 
  private:
   void filter_row(int y);

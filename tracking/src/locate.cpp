@@ -34,11 +34,14 @@ struct CircularMask {
   };
   std::vector<Group> groups;
   double sum_x2 = 0.0;  // Σ_mask dx², for the static error
+  int pixels = 0;       // pixels in the mask
+  std::vector<std::pair<int, int>> rim;  // (dy + r, dx) of 16 pixels on the circle of radius r
 
   void build(int r, int image_width) {
     if (radius == r && width == image_width) return;
     groups.clear();
     sum_x2 = 0.0;
+    pixels = 0;
     for (int dy = -r; dy <= r; ++dy) {
       const int w = int(std::floor(std::sqrt(double(r * r - dy * dy))));
       for (int g0 = -w; g0 <= w; g0 += 8) {
@@ -53,9 +56,15 @@ struct CircularMask {
           g.cos2[l] = in && rr2 > 0 ? float((x * x - dy * dy) / rr2) : 0.0f;
           g.sin2[l] = in && rr2 > 0 ? float(2.0 * x * dy / rr2) : 0.0f;
           if (in) sum_x2 += double(x) * x;
+          if (in) ++pixels;
         }
         groups.push_back(g);
       }
+    }
+    rim.clear();
+    for (int k = 0; k < 16; ++k) {
+      const double a = 2.0 * 3.14159265358979323846 * k / 16.0;
+      rim.push_back({int(std::lround(r * std::sin(a))) + r, int(std::lround(r * std::cos(a)))});
     }
     radius = r;
     width = image_width;
@@ -68,6 +77,7 @@ struct Workspace {
   CircularMask mask;
   FeatureTable all;
   std::vector<double> xs, ys, score;
+  std::vector<double> rim;  // per feature of `all`: highest band-pass on the mask's rim / signal
   std::vector<std::size_t> cand, order, kept, cell_start, cell_fill, bucket;
   std::vector<int> cell_of;
   std::vector<const float*> rows;  // of the mask about the current feature
@@ -153,6 +163,14 @@ double noise_from_samples(std::vector<float>& buf, std::vector<float>& tmp, doub
   return 1.4826 * double(median) / std::sqrt(std::max(1e-6, 1.0 - 2.0 * g0 + sum_g2));
 }
 
+// ‖G − B‖₂ of the band-pass kernel (2D Gaussian of separable taps g minus the normalised d × d boxcar): the
+// band-passed image of white noise of σ has σ · this (before clipping). Σ G² = (Σ g²)², Σ G B = Σ B² = 1/d².
+double band_pass_noise_gain(const std::vector<float>& g, int d) {
+  double sg2 = 0.0;
+  for (float t : g) sg2 += double(t) * t;
+  return std::sqrt(std::max(0.0, sg2 * sg2 - 1.0 / (double(d) * d)));
+}
+
 // Keep, greedily by decreasing score, only points at least `sep` apart; ws.kept gets the kept indices in input
 // order. Points with no other within `sep` are kept whatever their score, so only the others (few: maxima of
 // touching balls are a diameter apart) are sorted and decided in score order. The points are bucketed in cells
@@ -227,13 +245,17 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
   const int width = image.width, height = image.height;
   if (width < 2 * r + 1 || height < 2 * r + 1) return out;
 
-  const double sep = params.separation_px > 0 ? params.separation_px : params.diameter_px + 1.0;
+  // Touching balls are one ball diameter apart, about diameter_px ± 1: the default must stay well below that
+  // (trackpy's diameter_px + 1 drops most of them). Maxima closer than this on one ball are rare, and the
+  // acceptance rules below, not the separation, reject the maxima in voids and empty regions.
+  const double sep = params.separation_px > 0 ? params.separation_px : default_separation_px(params.diameter_px);
   const double refine_radius = params.refine_radius_px > 0 ? params.refine_radius_px : 0.3 * params.diameter_px;
   const float raw_offset = params.invert ? 1.0f : 0.0f;
   ws.mask.build(r, width);
   FeatureTable& all = ws.all;
   for (std::vector<double>* col : {&all.x, &all.y, &all.mass, &all.size, &all.ecc, &all.signal, &all.raw_mass, &all.ep})
     col->clear();
+  ws.rim.clear();
 
   // The frame is processed in vertical strips (tile_width px plus a margin each side). Down each strip the
   // band-pass is streamed row by row (every pixel filtered once per strip, the filters reading the frame around
@@ -242,7 +264,7 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
   // `sep` of the core (for the suppression), the masks and the radial-symmetry windows of the core's features.
   const int tile_w = params.tile_width_px > 0 ? params.tile_width_px : 512;
   const int tile_h = params.tile_height_px > 0 ? params.tile_height_px : 64;
-  const int patch = int(std::ceil(refine_radius + 0.5 + 1.0)) + 2;
+  const int patch = int(std::ceil(refine_radius + 0.5 + detail::radial_symmetry_reach(refine_radius))) + 2;
   const int margin = std::max({int(std::ceil(sep)) + 2, r + 4, patch + 2});
   detail::BandPass& band = ws.band;
   band.residuals().clear();
@@ -334,7 +356,10 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
           set_rows();
           have_moments = false;
         }
-        if (!ok || m < params.minmass) continue;
+        if (!ok || m < params.minmass) {
+          if (ok && m > 0) out.rejected_mass.push_back(m);
+          continue;
+        }
         double x = cx + ox, y = cy + oy;
         // Size (radius of gyration about the centroid), eccentricity (trackpy's cos 2θ / sin 2θ moments), signal.
         if (!have_moments) {
@@ -362,6 +387,11 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
         all.ecc.push_back(ecc_den > 0 ? std::sqrt(double(mo.c2) * mo.c2 + double(mo.s2) * mo.s2) / ecc_den : 0.0);
         all.signal.push_back(mo.max_v);
         all.raw_mass.push_back(mo.raw);
+        // The band-pass on the mask's rim, relative to the peak: a particle's image falls off towards its rim in
+        // every direction, the band-passed edge of a bright flat region (a punch face) stays high along the edge.
+        float rim_max = 0.0f;
+        for (const auto& [row, dx] : ws.mask.rim) rim_max = std::max(rim_max, rows[row][dx]);
+        ws.rim.push_back(mo.max_v > 0 ? double(rim_max) / double(mo.max_v) : 1.0);
       }
     }
   }
@@ -369,6 +399,30 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
   const double noise = noise_from_samples(band.residuals(), ws.select_tmp, params.noise_size_px, band.gaussian_ksize());
   const double ep_numerator = noise * params.noise_size_px * std::sqrt(ws.mask.sum_x2);
   for (double m : all.mass) all.ep.push_back(ep_numerator / m);
+  // Acceptance (no feature without a particle). A maximum of pure noise has a band-passed mass of a fraction
+  // of A σ_bp (A = mask pixels, σ_bp = σ_noise · ‖G − B‖₂ the noise of the band-passed image: its clipped
+  // positive part averages 0.4 σ_bp); a particle's is several A σ_bp. Edges of bright flat regions (a punch
+  // face) pass any mass rule: their band-pass stays high along the edge, so the mask's rim sees the peak again.
+  const double sigma_bp = noise * band_pass_noise_gain(band.gaussian_taps(), params.diameter_px);
+  out.noise_sigma = noise;
+  out.mass_threshold = std::max(params.minmass, params.min_snr * double(ws.mask.pixels) * sigma_bp);
+  out.rejected = 0;
+  {
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < all.x.size(); ++k) {
+      if (all.mass[k] < out.mass_threshold || (params.max_rim_ratio > 0 && ws.rim[k] > params.max_rim_ratio)) {
+        out.rejected_mass.push_back(all.mass[k]);
+        continue;
+      }
+      for (std::vector<double>* col :
+           {&all.x, &all.y, &all.mass, &all.size, &all.ecc, &all.signal, &all.raw_mass, &all.ep})
+        (*col)[n] = (*col)[k];
+      ++n;
+    }
+    out.rejected = all.x.size() - n;
+    for (std::vector<double>* col : {&all.x, &all.y, &all.mass, &all.size, &all.ecc, &all.signal, &all.raw_mass, &all.ep})
+      col->resize(n);
+  }
   // Two maxima on one ball converge to one position: keep the heavier.
   suppress_close(ws, all.x, all.y, all.mass, sep, width, height);
   auto take = [&](std::vector<double>& dst, const std::vector<double>& src) {

@@ -12,7 +12,9 @@ LocateParams read_locate_params(const ConfigDocument& doc) {
   std::string refine = p.refine == Refinement::centroid ? "centroid" : "radial_symmetry";
   b.get_choice("refine", refine, {"radial_symmetry", "centroid"})
       .get("refine_radius_px", p.refine_radius_px)
-      .get("noise_size_px", p.noise_size_px);
+      .get("noise_size_px", p.noise_size_px)
+      .get("min_snr", p.min_snr)
+      .get("max_rim_ratio", p.max_rim_ratio);
   p.refine = refine == "centroid" ? Refinement::centroid : Refinement::radial_symmetry;
   if (p.refine_radius_px < 0) b.fail("refine_radius_px", "must be >= 0 (0 means 0.3 x diameter_px)");
   if (!(p.noise_size_px > 0)) b.fail("noise_size_px", "must be > 0 (about 1 px)");
@@ -23,7 +25,9 @@ LocateParams read_locate_params(const ConfigDocument& doc) {
     b.fail("diameter_px", std::to_string(p.diameter_px) + " is even; use an odd value such as " +
                               std::to_string(p.diameter_px + 1));
   if (p.minmass < 0) b.fail("minmass", "must be >= 0");
-  if (p.separation_px < 0) b.fail("separation_px", "must be >= 0 (0 means diameter_px + 1)");
+  if (!(p.min_snr >= 0)) b.fail("min_snr", "must be >= 0 (0 turns the noise-based acceptance off; default 3)");
+  if (!(p.max_rim_ratio >= 0)) b.fail("max_rim_ratio", "must be >= 0 (0 turns the rim test off; default 0.5)");
+  if (p.separation_px < 0) b.fail("separation_px", "must be >= 0 (0 means 0.7 x diameter_px)");
   b.finish();
   return p;
 }

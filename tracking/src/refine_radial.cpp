@@ -58,7 +58,7 @@ bool radial_symmetry_centre(const RowRing& img, int x_origin, const cv::Rect& al
                             double min_shift_px, double& x, double& y) {
   // Grid points (i + 0.5, j + 0.5) lie between pixels (i, j) … (i+1, j+1). The pixels used while the estimate
   // moves by up to `reach` from the start must lie in `allowed`.
-  const double reach = 1.0;
+  const double reach = radial_symmetry_reach(radius_px);
   const double r_w = radius_px + 0.5;  // window radius (weights fall to 0 there)
   const int half = int(std::ceil(r_w + reach));
   const int ci = int(std::floor(x)), cj = int(std::floor(y));

@@ -134,6 +134,26 @@ Image render_balls(const std::vector<Disc>& discs, int width_px, int height_px, 
   return out;
 }
 
+void apply_sensor(Image& image, const SensorParams& sensor, std::uint64_t seed) {
+  validate(BallLook{}, sensor, image.width, image.height);
+  if (image.pixels.size() != std::size_t(image.width) * std::size_t(image.height))
+    throw InputError("apply_sensor: the image's pixel count does not match width x height");
+  if (sensor.blur_sigma_px > 0) {
+    cv::Mat m(image.height, image.width, CV_32F, image.pixels.data());
+    cv::GaussianBlur(m, m, cv::Size(0, 0), sensor.blur_sigma_px, sensor.blur_sigma_px, cv::BORDER_REFLECT);
+  }
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const double levels = sensor.bit_depth == 0 ? 0.0 : std::pow(2.0, sensor.bit_depth) - 1.0;
+  for (float& p : image.pixels) {
+    double v = p;
+    if (sensor.noise_sigma > 0) v += sensor.noise_sigma * unit(rng);
+    v = std::clamp(v, 0.0, 1.0);
+    if (levels > 0) v = std::round(v * levels) / levels;
+    p = float(v);
+  }
+}
+
 void FlowField::velocity(double x, double y, double& u, double& v) const {
   u = u_px + shear_per_frame * (y - y0_px);
   v = v_px;

@@ -67,6 +67,11 @@ struct SensorParams {
 Image render_balls(const std::vector<Disc>& discs, int width_px, int height_px, const BallLook& look,
                    const SensorParams& sensor, std::uint64_t seed);
 
+/// The sensor of render_balls applied to a noise-free image (e.g. one rendered with noise_sigma 0 and
+/// bit_depth 0, then edited to add empty regions): optical blur, Gaussian noise, clamping to [0, 1],
+/// quantisation. `seed` drives the noise (std::mt19937_64).
+void apply_sensor(Image& image, const SensorParams& sensor, std::uint64_t seed);
+
 /// A smooth test flow (displacement per frame, px/frame) for synthetic sequences: uniform translation, plus a
 /// simple shear about row y0_px, plus a divergence-free cellular swirl with stream function
 /// ψ = A·λ/(2π) · sin(2πx/λ) · sin(2πy/λ) (u = ∂ψ/∂y, v = −∂ψ/∂x, so the peak swirl speed is A).
