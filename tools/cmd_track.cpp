@@ -61,6 +61,8 @@ void register_track(CLI::App& app) {
 
     tracking::TrackSummary summary;
     const TrackTable table = tracking::track_frames(track->frames, config, options->run_options(), &summary);
+    for (const std::string& n : summary.notes) std::fprintf(stderr, "note: %s\n", n.c_str());
+    for (const std::string& w : summary.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     write_tracks_h5(table, options->output_path);
     if (!track->csv.empty()) write_tracks_csv(table, track->csv);
     std::printf("%s -> %s\n", summary.line().c_str(), options->output_path.c_str());

@@ -29,7 +29,9 @@ TEST_CASE("frames: a folder is read in natural order, other files ignored", "[fr
   for (std::size_t i = 0; i < names.size(); ++i)
     write_image(test::pattern_image(40, 30, 0.05f * float(k[i])), dir / names[i], 16);
   test::write_text(dir / "notes.txt", "ignored");
-  FrameSource src(dir.path());
+  FrameSourceOptions o16;
+  o16.bit_depth = 16;  // these dim 16-bit frames would read as 14-bit under auto (tested in test_bitdepth.cpp)
+  FrameSource src(dir.path(), o16);
   CHECK(src.size() == 4);
   CHECK(src.width() == 40);
   CHECK(src.height() == 30);
@@ -81,6 +83,7 @@ TEST_CASE("frames: multi-page TIFF, read page by page", "[frames]") {
   REQUIRE(cv::imwritemulti((dir / "stack.tif").string(), pages));
   FrameSourceOptions o;
   o.step = 2;
+  o.bit_depth = 16;  // values 1000 … 5000: auto would read them as 12-bit
   FrameSource src(dir / "stack.tif", o);
   CHECK(src.size() == 3);
   const auto frames = read_all(src);

@@ -49,6 +49,10 @@ struct FrameSource::Impl {
   int raw_width = 0, raw_height = 0; // size of the first frame, before the ROI
   std::size_t held = 0;
   cv::Mat mat;                       // decode buffer, reused
+  int file_bits = 8, bits = 8;       // of the first frame; significant bits used to scale 16-bit values
+  std::vector<std::string> skipped;  // hidden files of a folder
+  std::size_t saturated = 0;         // frames with values above the significant bits
+  std::string first_saturated;
 
   std::string frame_name(long index) const {
     switch (kind) {
@@ -120,9 +124,16 @@ FrameSource::FrameSource(const fs::path& path, FrameSourceOptions options) : imp
     s.kind = Impl::Kind::folder;
     std::vector<std::string> names;
     for (const auto& entry : fs::directory_iterator(path)) {
-      if (entry.is_regular_file(ec) && is_image_extension(entry.path().extension().string()))
-        names.push_back(entry.path().filename().string());
+      if (!entry.is_regular_file(ec)) continue;
+      const std::string name = entry.path().filename().string();
+      // macOS resource forks (._frame.png), .DS_Store, Windows' Thumbs.db: never frames, often unreadable.
+      if (name.starts_with(".") || lower(name) == "thumbs.db" || lower(name) == "desktop.ini") {
+        s.skipped.push_back(name);
+        continue;
+      }
+      if (is_image_extension(entry.path().extension().string())) names.push_back(name);
     }
+    std::sort(s.skipped.begin(), s.skipped.end());
     if (names.empty())
       throw InputError(path.string() + ": folder contains no images (.png, .tif, .tiff, .bmp, .jpg, .jpeg)");
     std::sort(names.begin(), names.end(), natural_less);
@@ -168,6 +179,13 @@ FrameSource::FrameSource(const fs::path& path, FrameSourceOptions options) : imp
   s.decode(options.first);
   s.raw_width = s.mat.cols;
   s.raw_height = s.mat.rows;
+  s.file_bits = s.mat.depth() == CV_16U ? 16 : (s.mat.depth() == CV_8U ? 8 : 32);
+  if (options.bit_depth != 0 && options.bit_depth != 10 && options.bit_depth != 12 && options.bit_depth != 14 &&
+      options.bit_depth != 16)
+    throw InputError("input.bit_depth " + std::to_string(options.bit_depth) +
+                     " is not one of auto (0), 10, 12, 14, 16 (significant bits of 16-bit files)");
+  s.bits = s.file_bits == 16 ? (options.bit_depth ? options.bit_depth : detail::sixteen_bit_depth_of(s.mat))
+                             : s.file_bits;
   s.held = 1;
   const Roi& r = options.roi;
   if (!r.whole() && (r.x + r.width > s.raw_width || r.y + r.height > s.raw_height))
@@ -191,6 +209,11 @@ int FrameSource::height() const {
 }
 
 std::size_t FrameSource::frames_held() const { return impl_->held; }
+int FrameSource::file_bit_depth() const { return impl_->file_bits; }
+int FrameSource::bit_depth() const { return impl_->bits; }
+const std::vector<std::string>& FrameSource::skipped_files() const { return impl_->skipped; }
+std::size_t FrameSource::saturated_frames() const { return impl_->saturated; }
+const std::string& FrameSource::first_saturated_frame() const { return impl_->first_saturated; }
 
 bool FrameSource::next(Frame& frame) {
   Impl& s = *impl_;
@@ -213,7 +236,10 @@ bool FrameSource::next(Frame& frame) {
   frame.name = s.frame_name(index);
   const Roi& r = s.options.roi;
   const cv::Mat view = r.whole() ? s.mat : s.mat(cv::Rect(r.x, r.y, r.width, r.height));
-  detail::mat_to_image(view, frame.image, frame.name);
+  if (s.file_bits == 16 && s.bits < 16 && detail::sixteen_bit_depth_of(s.mat) > s.bits) {
+    if (s.saturated++ == 0) s.first_saturated = frame.name;
+  }
+  detail::mat_to_image(view, frame.image, frame.name, s.file_bits == 16 ? s.bits : 16);
   if (s.options.invert)
     for (float& p : frame.image.pixels) p = 1.0f - p;
   s.mat.release();  // only the caller's copy remains

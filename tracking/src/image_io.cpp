@@ -16,7 +16,16 @@
 namespace grainflow::tracking {
 namespace detail {
 
-void mat_to_image(const cv::Mat& mat, Image& out, const std::string& what) {
+int sixteen_bit_depth_of(const cv::Mat& mat) {
+  if (mat.depth() != CV_16U) return 16;
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(mat.reshape(1), &lo, &hi);
+  for (int bits : {12, 14})
+    if (hi <= double((1 << bits) - 1)) return bits;
+  return 16;
+}
+
+void mat_to_image(const cv::Mat& mat, Image& out, const std::string& what, int sixteen_bit_depth) {
   cv::Mat grey;
   switch (mat.channels()) {
     case 1: grey = mat; break;
@@ -29,7 +38,7 @@ void mat_to_image(const cv::Mat& mat, Image& out, const std::string& what) {
   double scale = 1.0;
   switch (grey.depth()) {
     case CV_8U: scale = 1.0 / 255.0; break;
-    case CV_16U: scale = 1.0 / 65535.0; break;
+    case CV_16U: scale = 1.0 / double((1 << sixteen_bit_depth) - 1); break;
     case CV_32F: scale = 1.0; break;
     default:
       throw InputError(what + ": unsupported pixel type (only 8-bit, 16-bit unsigned and 32-bit float images "
@@ -41,6 +50,7 @@ void mat_to_image(const cv::Mat& mat, Image& out, const std::string& what) {
   cv::Mat dst = as_mat(out);
   grey.convertTo(dst, CV_32F, scale);
   GF_ASSERT(dst.data == reinterpret_cast<uchar*>(out.pixels.data()));
+  if (grey.depth() == CV_16U && sixteen_bit_depth < 16) cv::min(dst, 1.0, dst);  // values past the depth saturate
 }
 
 }  // namespace detail

@@ -16,7 +16,11 @@ inline cv::Mat as_mat(const Image& image) {
 }
 
 /// Convert a decoded image of any channel count and depth to grey float in [0, 1] into `out` (buffer reused).
-/// `what` names the source in the InputError thrown for an unsupported pixel type.
-void mat_to_image(const cv::Mat& mat, Image& out, const std::string& what);
+/// `what` names the source in the InputError thrown for an unsupported pixel type. 16-bit values are divided by
+/// 2^sixteen_bit_depth − 1 (a 12-bit camera's frames in 16-bit files: 12) and clamped to 1.
+void mat_to_image(const cv::Mat& mat, Image& out, const std::string& what, int sixteen_bit_depth = 16);
+
+/// The significant bits of a 16-bit frame: the smallest of 12, 14, 16 that holds its largest value.
+int sixteen_bit_depth_of(const cv::Mat& mat);
 
 }  // namespace grainflow::tracking::detail

@@ -405,7 +405,8 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
   // face) pass any mass rule: their band-pass stays high along the edge, so the mask's rim sees the peak again.
   const double sigma_bp = noise * band_pass_noise_gain(band.gaussian_taps(), params.diameter_px);
   out.noise_sigma = noise;
-  out.mass_threshold = std::max(params.minmass, params.min_snr * double(ws.mask.pixels) * sigma_bp);
+  const double auto_threshold = params.min_snr * double(ws.mask.pixels) * sigma_bp;
+  out.mass_threshold = std::max(params.minmass, auto_threshold);
   out.rejected = 0;
   {
     std::size_t n = 0;
@@ -423,6 +424,10 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
     for (std::vector<double>* col : {&all.x, &all.y, &all.mass, &all.size, &all.ecc, &all.signal, &all.raw_mass, &all.ep})
       col->resize(n);
   }
+  // Maxima the noise rule would have kept and minmass dropped (a minmass too high for these frames).
+  out.dropped_by_minmass = std::size_t(std::count_if(out.rejected_mass.begin(), out.rejected_mass.end(), [&](double m) {
+    return m < params.minmass && m >= auto_threshold;
+  }));
   // Two maxima on one ball converge to one position: keep the heavier.
   suppress_close(ws, all.x, all.y, all.mass, sep, width, height);
   auto take = [&](std::vector<double>& dst, const std::vector<double>& src) {

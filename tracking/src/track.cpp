@@ -14,6 +14,12 @@ namespace grainflow::tracking {
 
 namespace {
 
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 // A [x, y, width, height] list from block `input` to a Roi.
 Roi read_roi(ConfigBlock& b, const char* key, const std::vector<double>& v) {
   if (v.empty()) return {};
@@ -39,7 +45,9 @@ TrackConfig read_track_config(const ConfigDocument& doc) {
     auto b = doc.block("input");
     long first = 0, last = -1, step = 1;
     std::vector<double> roi, template_roi;
-    std::string interpolation = "linear";
+    std::string interpolation = "linear", bit_depth = "auto";
+    b.get_choice("bit_depth", bit_depth, {"auto", "10", "12", "14", "16"});
+    c.input.bit_depth = bit_depth == "auto" ? 0 : std::stoi(bit_depth);
     b.get("first", first).get("last", last).get("step", step).get("roi", roi);
     b.get_choice("interpolation", interpolation, {"linear", "cubic"}).get("template_roi", template_roi);
     if (first < 0) b.fail("first", "must be >= 0 (0-based frame index)");
@@ -101,6 +109,7 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
   ProgressBar bar("track", n_frames, !run.quiet);
   std::vector<Frame> slots(batch);
   std::vector<FeatureTable> features(batch);
+  std::size_t frames_read = 0, frames_minmass_halved = 0;
   bool more = true;
   while (more) {
     // Read a batch serially (the source streams), align where it is stateful.
@@ -146,6 +155,8 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
     // Link serially, in frame order.
     for (std::size_t k = 0; k < got; ++k) {
       const FeatureTable& ft = features[k];
+      ++frames_read;
+      if (ft.dropped_by_minmass > ft.size_rows()) ++frames_minmass_halved;
       const std::vector<long long> ids = linker.link(slots[k].index, ft.x, ft.y);
       for (std::size_t i = 0; i < ft.size_rows(); ++i) {
         table.frame.push_back(slots[k].index);
@@ -163,11 +174,45 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
     }
   }
   bar.finish();
+  if (table.rows() == 0)
+    throw InputError(frames.string() + ": no feature found in any of the " + std::to_string(frames_read) +
+                     " frames; check tracking.diameter_px (" + std::to_string(config.locate.diameter_px) +
+                     ": the ball diameter in px, rounded up to odd), tracking.invert (" +
+                     (config.locate.invert ? "true" : "false") + "; true for dark particles on a bright background), "
+                     "tracking.minmass (" + format_number(config.locate.minmass) + ") and tracking.min_snr (" +
+                     format_number(config.locate.min_snr) + "), and input.roi");
+  std::vector<std::string> notes, warnings;
+  if (source.file_bit_depth() == 16)
+    notes.push_back("frames are 16-bit files read as " + std::to_string(source.bit_depth()) +
+                    "-bit values (intensity = value / " + std::to_string((1 << source.bit_depth()) - 1) +
+                    (config.input.bit_depth ? ", input.bit_depth" : "; input.bit_depth: auto, from the first frame's largest value") + ")");
+  if (source.saturated_frames() > 0)
+    warnings.push_back(std::to_string(source.saturated_frames()) + " frame(s), the first " +
+                       source.first_saturated_frame() + ", hold values above " +
+                       std::to_string((1 << source.bit_depth()) - 1) + " (the " + std::to_string(source.bit_depth()) +
+                       "-bit depth chosen from the first frame), which saturate; set input.bit_depth: 16");
+  if (!source.skipped_files().empty()) {
+    std::string names;
+    for (std::size_t k = 0; k < source.skipped_files().size() && k < 3; ++k)
+      names += (k ? ", " : "") + source.skipped_files()[k];
+    if (source.skipped_files().size() > 3) names += ", ...";
+    notes.push_back("skipped " + std::to_string(source.skipped_files().size()) + " hidden or system file(s) in " +
+                    frames.string() + " (" + names + ")");
+  }
+  if (frames_read > 0 && 2 * frames_minmass_halved > frames_read)
+    warnings.push_back("tracking.minmass = " + format_number(config.locate.minmass) + " dropped more than half the "
+                       "features in " + std::to_string(frames_minmass_halved) + " of " + std::to_string(frames_read) +
+                       " frames (features the noise-based threshold accepts); lower tracking.minmass, or leave it at "
+                       "0 and let tracking.min_snr decide");
   table.u.resize(table.rows());
   table.v.resize(table.rows());
   compute_velocities(table, config.velocity);
   table.sort();
-  if (summary) *summary = summarize(table);
+  if (summary) {
+    *summary = summarize(table);
+    summary->notes = std::move(notes);
+    summary->warnings = std::move(warnings);
+  }
   return table;
 }
 

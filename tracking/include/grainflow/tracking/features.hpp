@@ -52,6 +52,7 @@ struct FeatureTable {
   double mass_threshold = 0.0;      ///< the mass a feature needed: max(minmass, min_snr · A · σ_bp)
   std::size_t rejected = 0;         ///< maxima dropped by the acceptance rules after refinement
   std::vector<double> rejected_mass;///< masses of the maxima dropped by the mass or rim rule
+  std::size_t dropped_by_minmass = 0;///< maxima above the noise rule's threshold that minmass dropped
 };
 
 /// The separation used when separation_px is 0: 0.7 × diameter_px.

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "grainflow/tracking/image.hpp"
 
@@ -24,6 +25,12 @@ struct FrameSourceOptions {
   long step = 1;      ///< read every step-th frame (≥ 1)
   Roi roi;            ///< crop every frame to this rectangle (must lie inside the frame)
   bool invert = false;///< replace every intensity I by 1 − I (dark particles become bright)
+  /// Significant bits of 16-bit files (YAML input.bit_depth: auto | 10 | 12 | 14 | 16): intensities are
+  /// value / (2^bits − 1), so that a 12-bit camera's frames in 16-bit TIFFs give the same intensities, masses
+  /// and thresholds as 8-bit frames of the same scene. 0 = auto: the smallest of 12, 14, 16 that holds the
+  /// first frame's largest value (a 10-bit camera reads as 12-bit: set 10). Values above the depth saturate
+  /// at 1 (counted by saturated_frames()). 8-bit files are always value / 255.
+  int bit_depth = 0;
 };
 
 /// One frame as read: its index in the sequence (0-based, before `step`), a name for messages, the pixels.
@@ -59,6 +66,15 @@ class FrameSource {
   bool next(Frame& frame);
   /// Frames decoded and kept by the source at this moment (for tests of bounded memory): 0 or 1.
   std::size_t frames_held() const;
+  /// Bits per value of the files (8 or 16) and the significant bits used to scale them (8, 10, 12, 14, 16).
+  int file_bit_depth() const;
+  int bit_depth() const;
+  /// Files of a folder left out because they are hidden or system files (`._*`, `.DS_Store`, `Thumbs.db`,
+  /// any name starting with a dot), by name.
+  const std::vector<std::string>& skipped_files() const;
+  /// Frames delivered so far with 16-bit values above 2^bit_depth() − 1 (clamped to 1), and the first one's name.
+  std::size_t saturated_frames() const;
+  const std::string& first_saturated_frame() const;
 
  private:
   struct Impl;

@@ -20,7 +20,7 @@ namespace grainflow::tracking {
 /// Everything `track_frames` needs, read from the YAML blocks camera, punch, tracking, linking, velocity and
 /// input. Block `input` (all optional):
 ///   input: { first: 0, last: -1, step: 1, roi: [x, y, width, height], interpolation: linear,
-///            template_roi: [x, y, width, height] }
+///            template_roi: [x, y, width, height], bit_depth: auto }
 /// first/last/step select frames (0-based indices in file order, last inclusive, −1 = to the end); roi crops
 /// every frame (px, applied before alignment and detection; positions are then relative to the ROI's corner);
 /// interpolation (linear | cubic) is used by punch alignment; template_roi is the punch region that
@@ -46,6 +46,8 @@ struct TrackSummary {
   double features_per_frame = 0;
   std::size_t tracks = 0;
   double mean_track_length = 0;  ///< frames per track
+  std::vector<std::string> notes;     ///< for the user, one line each (bit depth read, files skipped)
+  std::vector<std::string> warnings;  ///< results the user should check (most features dropped by minmass)
   std::string line() const;      ///< "12 frames, 812.3 features/frame, 901 tracks, mean length 10.8 frames"
 };
 
@@ -53,7 +55,8 @@ struct TrackSummary {
 /// Frames are read one batch at a time (memory bounded by ~2 frames per thread), aligned, detected on
 /// `run.threads` threads (deterministic order: the result does not depend on the thread count), linked
 /// frame by frame, then velocities are computed. Drives a progress bar (unless run.quiet) and polls
-/// check_interrupted() per frame. Throws InputError for bad input (naming the file or frame).
+/// check_interrupted() per frame. Throws InputError for bad input (naming the file or frame), and when no
+/// frame has a feature (naming the keys to check). Notes and warnings go to summary->notes / ->warnings.
 TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& config, const RunOptions& run,
                         TrackSummary* summary = nullptr);
 
