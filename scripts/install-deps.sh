@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build ccache pkg-config
-  libopencv-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libopencv-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev libtiff-dev
   libhdf5-dev libyaml-cpp-dev catch2 libcli11-dev libbenchmark-dev
   gnuplot-nox chromium fonts-dejavu-core
   python3-mdanalysis python3-ase python3-h5py python3-meshio

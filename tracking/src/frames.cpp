@@ -12,6 +12,7 @@
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/text.hpp"
 #include "image_io_cv.hpp"
+#include "tiff_pages.hpp"
 
 namespace grainflow::tracking {
 namespace fs = std::filesystem;
@@ -45,6 +46,7 @@ struct FrameSource::Impl {
   long last = 0;                     // effective last index, inclusive
   long next_index = 0;               // next index to deliver
   cv::VideoCapture video;
+  std::unique_ptr<detail::TiffPages> tiff;  // multi-page TIFF, open for the whole sequence
   long video_position = 0;           // index of the next frame the capture will decode
   int raw_width = 0, raw_height = 0; // size of the first frame, before the ROI
   std::size_t held = 0;
@@ -76,6 +78,8 @@ struct FrameSource::Impl {
           break;
         }
         case Kind::multipage: {
+          if (tiff && tiff->read(std::size_t(index), mat)) break;
+          // Layouts the strip reader does not take (tiled, palette, …): OpenCV, which re-opens the file.
           std::vector<cv::Mat> pages;
           if (!cv::imreadmulti(path.string(), pages, int(index), 1, cv::IMREAD_UNCHANGED) || pages.empty())
             mat.release();
@@ -141,11 +145,8 @@ FrameSource::FrameSource(const fs::path& path, FrameSourceOptions options) : imp
     s.total = s.files.size();
   } else if (is_tiff(path)) {
     s.kind = Impl::Kind::multipage;
-    try {
-      s.total = cv::imcount(path.string(), cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception& e) {
-      throw InputError(path.string() + ": cannot read the TIFF (" + e.msg + ")");
-    }
+    s.tiff = std::make_unique<detail::TiffPages>(path.string());
+    s.total = s.tiff->pages();
     if (s.total == 0) throw InputError(path.string() + ": cannot read the TIFF (no readable page)");
   } else if (is_image_extension(path.extension().string())) {
     throw InputError(path.string() + ": a single image is not a sequence; pass the folder that holds the frames");
