@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // grainflow track FRAMES -c cfg.yaml -o tracks.h5 [--csv tracks.csv] [--first N] [--last N] [--step N]
-//                 [--roi X,Y,W,H]
+//                 [--roi X,Y,W,H] [--annotate DIR [--annotate-frames N]]
 #include <cstdio>
 
 #include "cli_common.hpp"
@@ -17,6 +17,8 @@ struct TrackCliOptions {
   std::string csv;
   long first = -1, last = -2, step = 0;
   std::vector<int> roi;
+  std::string annotate;
+  std::size_t annotate_frames = 20;
 };
 }  // namespace
 
@@ -37,6 +39,11 @@ void register_track(CLI::App& app) {
   cmd->add_option("--roi", track->roi, "region of interest X,Y,W,H in px (overrides input.roi)")
       ->delimiter(',')
       ->expected(4);
+  cmd->add_option("--annotate", track->annotate,
+                  "write overlays (a circle per feature in its track's colour) of the first frames and "
+                  "mass_histogram.png (threshold marked) into this folder");
+  cmd->add_option("--annotate-frames", track->annotate_frames, "how many frames --annotate draws (0 = all)")
+      ->capture_default_str();
   cmd->callback([options, track] {
     const ConfigDocument doc = options->load_config();
     tracking::TrackConfig config = tracking::read_track_config(doc);
@@ -60,7 +67,8 @@ void register_track(CLI::App& app) {
     if (!track->csv.empty()) { AtomicOutput probe(track->csv); }
 
     tracking::TrackSummary summary;
-    const TrackTable table = tracking::track_frames(track->frames, config, options->run_options(), &summary);
+    tracking::AnnotateOptions annotate{track->annotate, track->annotate_frames};
+    const TrackTable table = tracking::track_frames(track->frames, config, options->run_options(), &summary, &annotate);
     for (const std::string& n : summary.notes) std::fprintf(stderr, "note: %s\n", n.c_str());
     for (const std::string& w : summary.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     write_tracks_h5(table, options->output_path);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "grainflow/tracking/track.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -91,8 +92,17 @@ TrackSummary summarize(const TrackTable& table) {
 }
 
 TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& config, const RunOptions& run,
-                        TrackSummary* summary) {
+                        TrackSummary* summary, const AnnotateOptions* annotate) {
   FrameSource source(frames, config.input);
+  const bool annotating = annotate && !annotate->dir.empty();
+  if (annotating) {
+    std::error_code ec;
+    std::filesystem::create_directories(annotate->dir, ec);
+    if (ec || !std::filesystem::is_directory(annotate->dir))
+      throw InputError(annotate->dir.string() + ": cannot create the --annotate folder (" + ec.message() + ")");
+  }
+  std::size_t annotated = 0;
+  std::vector<double> annotated_mass, annotated_rejected, annotated_threshold;
   const std::size_t n_frames = source.size();
   const int threads = std::max(1, resolve_threads(run));
   const std::size_t batch = std::size_t(2 * threads);
@@ -158,6 +168,15 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
       ++frames_read;
       if (ft.dropped_by_minmass > ft.size_rows()) ++frames_minmass_halved;
       const std::vector<long long> ids = linker.link(slots[k].index, ft.x, ft.y);
+      if (annotating && (annotate->max_frames == 0 || annotated < annotate->max_frames)) {
+        char name[40];
+        std::snprintf(name, sizeof name, "frame_%06ld.png", slots[k].index);
+        write_overlay(slots[k].image, ft, ids, config.locate.diameter_px, annotate->dir / name);
+        annotated_mass.insert(annotated_mass.end(), ft.mass.begin(), ft.mass.end());
+        annotated_rejected.insert(annotated_rejected.end(), ft.rejected_mass.begin(), ft.rejected_mass.end());
+        annotated_threshold.push_back(ft.mass_threshold);
+        ++annotated;
+      }
       for (std::size_t i = 0; i < ft.size_rows(); ++i) {
         table.frame.push_back(slots[k].index);
         table.particle.push_back(ids[i]);
@@ -174,6 +193,11 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
     }
   }
   bar.finish();
+  if (annotating && !annotated_threshold.empty()) {
+    std::sort(annotated_threshold.begin(), annotated_threshold.end());
+    write_mass_histogram(annotated_mass, annotated_rejected, annotated_threshold[annotated_threshold.size() / 2],
+                         annotate->dir / "mass_histogram.png");
+  }
   if (table.rows() == 0)
     throw InputError(frames.string() + ": no feature found in any of the " + std::to_string(frames_read) +
                      " frames; check tracking.diameter_px (" + std::to_string(config.locate.diameter_px) +

@@ -10,6 +10,7 @@
 #include "grainflow/core/progress.hpp"
 #include "grainflow/core/tracks.hpp"
 #include "grainflow/tracking/align.hpp"
+#include "grainflow/tracking/annotate.hpp"
 #include "grainflow/tracking/features.hpp"
 #include "grainflow/tracking/frames.hpp"
 #include "grainflow/tracking/link.hpp"
@@ -57,8 +58,10 @@ struct TrackSummary {
 /// frame by frame, then velocities are computed. Drives a progress bar (unless run.quiet) and polls
 /// check_interrupted() per frame. Throws InputError for bad input (naming the file or frame), and when no
 /// frame has a feature (naming the keys to check). Notes and warnings go to summary->notes / ->warnings.
+/// With `annotate` (and a non-empty dir), also writes overlays frame_NNNNNN.png of the first max_frames frames
+/// and mass_histogram.png over those frames into annotate->dir (see annotate.hpp).
 TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& config, const RunOptions& run,
-                        TrackSummary* summary = nullptr);
+                        TrackSummary* summary = nullptr, const AnnotateOptions* annotate = nullptr);
 
 /// The summary of a finished table.
 TrackSummary summarize(const TrackTable& table);
