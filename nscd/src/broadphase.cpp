@@ -20,7 +20,7 @@ Candidate sphere_pair(std::int32_t a, std::int32_t b, const Vec3& d, double dist
 }  // namespace
 
 void CellGrid::find_pairs(const std::vector<Vec3>& position, const std::vector<double>& radius, double margin,
-                          int threads, std::vector<Candidate>& out) {
+                          int threads, std::vector<Candidate>& out, double period_z) {
   out.clear();
   const std::size_t n = position.size();
   if (n < 2) return;
@@ -31,6 +31,11 @@ void CellGrid::find_pairs(const std::vector<Vec3>& position, const std::vector<d
     const Vec3& p = position[i];
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
     hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  const bool periodic = period_z > 0;
+  if (periodic) {
+    lo.z = 0;
+    hi.z = period_z;
   }
   // A cell at least as wide as the largest interaction distance: neighbours lie in the 27 surrounding cells.
   double cell = 2 * r_max + std::max(margin, 0.0);
@@ -46,12 +51,15 @@ void CellGrid::find_pairs(const std::vector<Vec3>& position, const std::vector<d
     cell *= 1.25;
     dims = dims_for(cell);
   }
+  // Periodic z: a whole number of cells over the period, each at least one interaction distance wide.
+  if (periodic) dims[2] = std::max<std::size_t>(1, static_cast<std::size_t>(period_z / cell));
   const std::size_t nx = dims[0], ny = dims[1], nz = dims[2], cells = nx * ny * nz;
-  const double inv_cell = 1.0 / cell;
+  const double inv_cell = 1.0 / cell, inv_cell_z = periodic ? static_cast<double>(nz) / period_z : inv_cell;
   auto cell_coord = [&](const Vec3& p) {
+    const double fz = (p.z - lo.z) * inv_cell_z;
     return std::array<std::size_t, 3>{std::min(nx - 1, static_cast<std::size_t>((p.x - lo.x) * inv_cell)),
                                       std::min(ny - 1, static_cast<std::size_t>((p.y - lo.y) * inv_cell)),
-                                      std::min(nz - 1, static_cast<std::size_t>((p.z - lo.z) * inv_cell))};
+                                      std::min(nz - 1, static_cast<std::size_t>(fz > 0 ? fz : 0.0))};
   };
 
   // Counting sort of the spheres by cell (stable: ascending sphere index within a cell).
@@ -80,14 +88,23 @@ void CellGrid::find_pairs(const std::vector<Vec3>& position, const std::vector<d
       const double ri = radius[i];
       const auto c = cell_coord(p);
       mine.clear();
-      for (std::size_t z = c[2] > 0 ? c[2] - 1 : 0; z <= std::min(nz - 1, c[2] + 1); ++z)
+      // The z cells to scan: the neighbours, wrapped when periodic (each at most once).
+      std::size_t zs[3], nzs = 0;
+      if (periodic) {
+        for (const std::size_t z : {(c[2] + nz - 1) % nz, c[2], (c[2] + 1) % nz})
+          if (std::find(zs, zs + nzs, z) == zs + nzs) zs[nzs++] = z;
+      } else {
+        for (std::size_t z = c[2] > 0 ? c[2] - 1 : 0; z <= std::min(nz - 1, c[2] + 1); ++z) zs[nzs++] = z;
+      }
+      for (std::size_t iz = 0; iz < nzs; ++iz)
         for (std::size_t y = c[1] > 0 ? c[1] - 1 : 0; y <= std::min(ny - 1, c[1] + 1); ++y)
           for (std::size_t x = c[0] > 0 ? c[0] - 1 : 0; x <= std::min(nx - 1, c[0] + 1); ++x) {
-            const std::size_t id = (z * ny + y) * nx + x;
+            const std::size_t id = (zs[iz] * ny + y) * nx + x;
             for (std::uint32_t s = cell_start_[id]; s < cell_start_[id + 1]; ++s) {
               const std::uint32_t j = sorted_[s];
               if (j <= i) continue;
-              const Vec3 d = position[j] - p;
+              Vec3 d = position[j] - p;
+              if (periodic) d.z -= period_z * std::round(d.z / period_z);
               const double reach = ri + radius[j] + margin;
               const double d2 = norm2(d);
               if (d2 < reach * reach)

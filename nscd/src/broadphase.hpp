@@ -32,8 +32,10 @@ inline std::uint64_t contact_key(ContactKind kind, std::int32_t a, std::int32_t 
 class CellGrid {
  public:
   /// All sphere pairs with gap < margin, sorted by (a, b), a < b. Same output for any `threads`.
+  /// `period_z` > 0: periodic along z with that period (centres in [0, period_z)); pairs across the seam use
+  /// the nearest image. It must exceed twice the interaction distance.
   void find_pairs(const std::vector<Vec3>& position, const std::vector<double>& radius, double margin, int threads,
-                  std::vector<Candidate>& out);
+                  std::vector<Candidate>& out, double period_z = 0);
 
  private:
   std::vector<std::uint32_t> cell_of_;

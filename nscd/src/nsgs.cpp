@@ -160,6 +160,33 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
                    static_cast<std::uint8_t>(problem.kind[i] == ContactKind::sphere_punch)};
   }
 
+  // Rolling resistance, per packed contact (only when the problem has it): the rolling angular impulse M
+  // (global, ⊥ n), the cone's radius η R* and 1 / (1/I_a + 1/I_b).
+  struct Roll {
+    Vec3 m;
+    double radius, inv_wr;
+  };
+  const bool rolling = problem.rolling.size() == m && problem.rolling_impulse.size() == m && m > 0;
+  std::vector<Roll> rolls(rolling ? m : 0);
+  if (rolling)
+    for (std::size_t s = 0; s < m; ++s) {
+      const std::size_t i = order[s];
+      const Packed& c = contacts[s];
+      double w = bodies[static_cast<std::size_t>(c.b)].inv_inertia;
+      if (c.a >= 0) w += bodies[static_cast<std::size_t>(c.a)].inv_inertia;
+      rolls[s] = {problem.rolling_impulse[i], problem.rolling[i], w > 0 ? 1.0 / w : 0.0};
+    }
+  // The angular velocities that go with a rolling impulse dM (on b, −dM on a).
+  auto apply_rolling = [&](const Packed& c, const Vec3& dM) {
+    Body& B = bodies[static_cast<std::size_t>(c.b)];
+    B.w += B.inv_inertia * dM;
+    if (c.a >= 0) {
+      Body& A = bodies[static_cast<std::size_t>(c.a)];
+      A.w -= A.inv_inertia * dM;
+    }
+  };
+  for (std::size_t s = 0; s < rolls.size(); ++s) apply_rolling(contacts[s], rolls[s].m);
+
   // u = u_free + M⁻¹ Hᵀ ΔP, applied in place for one contact.
   auto apply = [&](const Packed& c, const Vec3& dP) {
     Body& B = bodies[static_cast<std::size_t>(c.b)];
@@ -178,6 +205,26 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
   // One contact: exact local solve given every other contact's current impulse, then over-relaxation of the
   // normal part, r_n ← max(0, r_n,old + ω (r_n,GS − r_n,old)), with the tangential part projected on the
   // resulting cone (ω = 1: plain Gauss–Seidel).
+  // Rolling part of one contact, after its normal and tangential parts (a block Gauss–Seidel split of the
+  // 5-D rolling-friction cone): the sticking M that stops the relative rolling Ω_t, projected onto the disc
+  // |M| ≤ η R* r_n of the current r_n. Its change enters the residual as an impulse, ΔM / r_b.
+  auto relax_rolling = [&](const Packed& c, Roll& roll, double& delta_sum, double& impulse_sum) {
+    if (roll.radius <= 0) return;
+    const Body& B = bodies[static_cast<std::size_t>(c.b)];
+    Vec3 omega = B.w;
+    if (c.a >= 0) omega -= bodies[static_cast<std::size_t>(c.a)].w;
+    const Vec3 omega_t = omega - dot(omega, c.n) * c.n;
+    Vec3 mr = roll.m - roll.inv_wr * omega_t;
+    mr -= dot(mr, c.n) * c.n;
+    const double lim = roll.radius * std::max(0.0, dot(c.impulse, c.n));
+    const double m2 = norm2(mr);
+    if (m2 > lim * lim) mr *= m2 > 0 ? lim / std::sqrt(m2) : 0.0;
+    const Vec3 dM = mr - roll.m;
+    roll.m = mr;
+    apply_rolling(c, dM);
+    delta_sum += norm(dM) / c.lever_b;
+    impulse_sum += norm(mr) / c.lever_b;
+  };
   auto relax = [&](Packed& c, double& delta_sum, double& impulse_sum, double& approach_max) {
     const Body& B = bodies[static_cast<std::size_t>(c.b)];
     Vec3 U = B.v - c.lever_b * cross(B.w, c.n);
@@ -261,9 +308,15 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
     double delta = 0, total = 0, approach = 0;
     const std::size_t begin = group_start[g], end = group_start[g + 1];
     if (backward)
-      for (std::size_t s = end; s-- > begin;) relax(contacts[s], delta, total, approach);
+      for (std::size_t s = end; s-- > begin;) {
+        relax(contacts[s], delta, total, approach);
+        if (rolling) relax_rolling(contacts[s], rolls[s], delta, total);
+      }
     else
-      for (std::size_t s = begin; s < end; ++s) relax(contacts[s], delta, total, approach);
+      for (std::size_t s = begin; s < end; ++s) {
+        relax(contacts[s], delta, total, approach);
+        if (rolling) relax_rolling(contacts[s], rolls[s], delta, total);
+      }
     group_delta[g] = delta;
     group_impulse[g] = total;
     group_approach[g] = approach;
@@ -302,6 +355,7 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
     const auto& f = problem.frame[c.index];
     problem.impulse[c.index] = {dot(c.impulse, f[0]), dot(c.impulse, f[1]), dot(c.impulse, f[2])};
   }
+  for (std::size_t s = 0; s < rolls.size(); ++s) problem.rolling_impulse[contacts[s].index] = rolls[s].m;
   for (std::size_t i = 0; i < nb; ++i) {
     problem.velocity[i] = bodies[i].v;
     problem.angular_velocity[i] = bodies[i].w;

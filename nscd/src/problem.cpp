@@ -18,6 +18,8 @@ void ContactProblem::resize_contacts(std::size_t n) {
   gap.resize(n);
   bias.resize(n);
   impulse.resize(n);
+  rolling.clear();  // optional: the assembler fills them when some contact resists rolling
+  rolling_impulse.clear();
   sweep_order.clear();
 }
 

@@ -34,6 +34,7 @@ Scenario read_scenario(const ConfigDocument& doc) {
   {
     auto b = doc.block("box");
     b.get("length_mm", s.box.length_mm).get("height_mm", s.box.height_mm).get("thickness_mm", s.box.thickness_mm);
+    b.get("periodic_z", s.box.periodic_z);
     positive(b, "length_mm", s.box.length_mm, "box length along x, mm");
     positive(b, "height_mm", s.box.height_mm, "box height along y, mm");
     positive(b, "thickness_mm", s.box.thickness_mm, "box thickness along z, mm");
@@ -80,6 +81,9 @@ Scenario read_scenario(const ConfigDocument& doc) {
     if (s.punch.width_mm >= s.box.length_mm)
       b.fail("width_mm", "the punch (" + std::to_string(s.punch.width_mm) + " mm) must be narrower than the box (" +
                              std::to_string(s.box.length_mm) + " mm)");
+    if (s.box.periodic_z && s.punch.thickness_mm != s.box.thickness_mm)
+      b.fail("thickness_mm", "with box.periodic_z the punch must span the whole period: set it to the box "
+                             "thickness (" + std::to_string(s.box.thickness_mm) + " mm)");
     if (s.punch.thickness_mm > s.box.thickness_mm)
       b.fail("thickness_mm", "the punch is thicker than the box (" + std::to_string(s.box.thickness_mm) +
                                  " mm); it must fit between the glass and the back wall");
@@ -91,6 +95,11 @@ Scenario read_scenario(const ConfigDocument& doc) {
     auto b = doc.block("materials");
     b.get("ball_ball", s.materials.ball_ball).get("ball_punch", s.materials.ball_punch).get("ball_wall",
                                                                                              s.materials.ball_wall);
+    b.get("ball_glass", s.materials.ball_glass).get("rolling", s.materials.rolling);
+    if (std::isnan(s.materials.ball_glass))
+      b.fail("ball_glass", "must be a number: >= 0 for the glass and back wall, or negative for ball_wall's");
+    if (!(s.materials.rolling >= 0) || !std::isfinite(s.materials.rolling))
+      b.fail("rolling", "rolling-resistance coefficient must be >= 0 (0 = free rolling; 0.01–0.1 is typical)");
     for (auto [key, v] : {std::pair{"ball_ball", s.materials.ball_ball}, std::pair{"ball_punch", s.materials.ball_punch},
                           std::pair{"ball_wall", s.materials.ball_wall}})
       if (!(v >= 0) || !std::isfinite(v)) b.fail(key, "friction coefficient μ must be >= 0 (paper: 0.4)");

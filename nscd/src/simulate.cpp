@@ -16,20 +16,24 @@ namespace grainflow::nscd {
 namespace {
 
 // Material ids of the World's friction table.
-constexpr int kBall = 0, kWall = 1, kPunch = 2;
+constexpr int kBall = 0, kWall = 1, kPunch = 2, kGlass = 3;
 
-/// Coulomb μ of the ball–ball, ball–wall and ball–punch pairs.
+/// Coulomb μ of the ball–ball, ball–wall, ball–glass (glass and back wall) and ball–punch pairs, and the
+/// rolling resistance of every pair.
 void set_materials(World& w, const MaterialParams& m) {
   w.set_friction(kBall, kBall, m.ball_ball);
   w.set_friction(kBall, kWall, m.ball_wall);
+  w.set_friction(kBall, kGlass, m.ball_glass < 0 ? m.ball_wall : m.ball_glass);
   w.set_friction(kBall, kPunch, m.ball_punch);
+  for (const int other : {kBall, kWall, kGlass, kPunch}) w.set_rolling(kBall, other, m.rolling);
 }
 
-/// The friction in force while the bed settles (packing.settle_friction, else the materials').
+/// The friction in force while the bed settles (packing.settle_friction, else the materials'); no rolling
+/// resistance while settling with its own friction.
 MaterialParams settling_materials(const Scenario& s) {
   if (s.packing.settle_friction < 0) return s.materials;
   const double mu = s.packing.settle_friction;
-  return MaterialParams{mu, mu, mu};
+  return MaterialParams{mu, mu, mu, mu, 0.0};
 }
 
 /// The box, gravity and friction of a scenario, in simulation units, without spheres. World frame: floor at
@@ -37,14 +41,18 @@ MaterialParams settling_materials(const Scenario& s) {
 World make_empty_world(const Scenario& s, const UnitSystem& u) {
   World w;
   w.gravity = {0, -u.gravity, 0};
-  w.set_material_count(3, s.materials.ball_ball);
+  w.set_material_count(4, s.materials.ball_ball);
   set_materials(w, settling_materials(s));
   const double half_l = 0.5 * u.length(s.box.length_mm), t = u.length(s.box.thickness_mm);
   w.add_plane({0, 0, 0}, {0, 1, 0}, kWall);        // floor
   w.add_plane({-half_l, 0, 0}, {1, 0, 0}, kWall);  // left wall
   w.add_plane({half_l, 0, 0}, {-1, 0, 0}, kWall);  // right wall
-  w.add_plane({0, 0, 0}, {0, 0, 1}, kWall);        // the glass
-  w.add_plane({0, 0, t}, {0, 0, -1}, kWall);       // back wall
+  if (s.box.periodic_z) {
+    w.period_z = t;  // no glass, no back wall
+  } else {
+    w.add_plane({0, 0, 0}, {0, 0, 1}, kGlass);     // the glass
+    w.add_plane({0, 0, t}, {0, 0, -1}, kGlass);    // back wall
+  }
   return w;
 }
 
@@ -143,7 +151,7 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
                         {st.punch_velocity.at(0), st.punch_velocity.at(1), st.punch_velocity.at(2)},
                         kPunch};
     set_materials(world, s.materials);  // frames, and so restarts, exist only from the indentation on
-    stepper.set_cache(ContactCache{st.cache_key, unflatten(st.cache_impulse)});
+    stepper.set_cache(ContactCache{st.cache_key, unflatten(st.cache_impulse), {}});
     std::istringstream in(st.rng_state);
     in >> rng;
     step = st.step;

@@ -123,6 +123,9 @@ void Stepper::set_cache(ContactCache cache) {
   if (cache.key.size() != cache.impulse.size())
     throw InputError("Stepper::set_cache: " + std::to_string(cache.key.size()) + " keys but " +
                      std::to_string(cache.impulse.size()) + " impulses");
+  if (!cache.rolling.empty() && cache.rolling.size() != cache.key.size())
+    throw InputError("Stepper::set_cache: " + std::to_string(cache.key.size()) + " keys but " +
+                     std::to_string(cache.rolling.size()) + " rolling impulses");
   if (!std::is_sorted(cache.key.begin(), cache.key.end()))
     throw InputError("Stepper::set_cache: contact keys must be sorted ascending");
   impl_->cache = std::move(cache);
@@ -146,6 +149,7 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
   }
   const int threads = resolve_threads(run);
   const double h = params.dt, half = 0.5 * params.dt;
+  const double period_z = world.period_z;
   const std::size_t n = world.size();
   StepStats stats;
 
@@ -159,6 +163,7 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
   detail::parallel_ranges(n, detail::parts_for(n, threads), [&](std::size_t begin, std::size_t end, int) {
     for (std::size_t i = begin; i < end; ++i) {
       world.position[i] += half * world.velocity[i];
+      if (period_z > 0) world.position[i].z -= period_z * std::floor(world.position[i].z / period_z);
       world.orientation[i] =
           normalized(quat_from_rotation_vector(half * world.angular_velocity[i]) * world.orientation[i]);
       // Free velocity: u(t) + h M⁻¹ f (gravity only; spheres feel no gyroscopic torque).
@@ -183,7 +188,7 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
 
   // Detection at the mid-point (sorted by key: sphere pairs, then planes, then the punch).
   auto t0 = Clock::now();
-  s.grid.find_pairs(world.position, world.radius, margin, threads, s.pairs);
+  s.grid.find_pairs(world.position, world.radius, margin, threads, s.pairs, period_z);
   detail::find_plane_contacts(world, margin, s.plane_contacts);
   detail::find_punch_contacts(world, margin, s.punch_contacts);
   s.all.clear();
@@ -212,6 +217,12 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
   P.resize_contacts(m);
   const Vec3 punch_velocity = world.punch ? world.punch->velocity : Vec3{};
   const ContactCache& cache = s.cache;
+  const bool rolling = world.has_rolling();
+  if (rolling) {
+    P.rolling.resize(m);
+    P.rolling_impulse.resize(m);
+  }
+  const bool rolling_cache = rolling && cache.rolling.size() == cache.key.size();
   detail::parallel_ranges(m, detail::parts_for(m, threads), [&](std::size_t begin, std::size_t end, int) {
     // Warm start: the cache is sorted by key like the contacts, so a moving cursor finds each match.
     std::size_t cursor = begin < m ? static_cast<std::size_t>(
@@ -251,12 +262,25 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
       P.delassus[i] = {wn, 0, 0, 0, wt, 0, 0, 0, wt};
       P.mu[i] = world.friction(mat_a, world.material[b]);
       P.impulse[i] = {};
+      if (rolling) {
+        // Reduced radius R*: r_a r_b / (r_a + r_b) for two spheres, the sphere's own radius on an obstacle.
+        const double r_star = c.kind == ContactKind::sphere_sphere
+                                  ? c.lever_a * c.lever_b / (c.lever_a + c.lever_b)
+                                  : c.lever_b;
+        P.rolling[i] = world.rolling(mat_a, world.material[b]) * r_star;
+        P.rolling_impulse[i] = {};
+      }
       if (params.warm_start) {
         while (cursor < cache.key.size() && cache.key[cursor] < c.key) ++cursor;
         if (cursor < cache.key.size() && cache.key[cursor] == c.key) {
           const Vec3& g = cache.impulse[cursor];
           const auto& f = P.frame[i];
           P.impulse[i] = {dot(g, f[0]), dot(g, f[1]), dot(g, f[2])};
+          if (rolling_cache) {
+            // The rolling impulse stays ⊥ the new normal.
+            const Vec3& mr = cache.rolling[cursor];
+            P.rolling_impulse[i] = mr - dot(mr, f[0]) * f[0];
+          }
         }
       }
     }
@@ -285,6 +309,7 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
     world.velocity[i] = P.velocity[i];
     world.angular_velocity[i] = P.angular_velocity[i];
     world.position[i] += half * world.velocity[i];
+    if (period_z > 0) world.position[i].z -= period_z * std::floor(world.position[i].z / period_z);
     world.orientation[i] =
         normalized(quat_from_rotation_vector(half * world.angular_velocity[i]) * world.orientation[i]);
   }
@@ -294,6 +319,8 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
   // Persist the impulses for the next step's warm start.
   s.cache.key.resize(m);
   s.cache.impulse.resize(m);
+  if (rolling) s.cache.rolling = P.rolling_impulse;
+  else s.cache.rolling.clear();
   for (std::size_t i = 0; i < m; ++i) {
     s.cache.key[i] = s.all[i].key;
     s.cache.impulse[i] = global_impulse(P, i);

@@ -49,6 +49,13 @@ void World::set_material_count(int count, double mu_default) {
     for (int b = 0; b < std::min(count, material_count_); ++b)
       table[static_cast<std::size_t>(a * count + b)] = friction(a, b);
   friction_ = std::move(table);
+  if (!rolling_.empty()) {
+    std::vector<double> roll(static_cast<std::size_t>(count * count), 0.0);
+    for (int a = 0; a < std::min(count, material_count_); ++a)
+      for (int b = 0; b < std::min(count, material_count_); ++b)
+        roll[static_cast<std::size_t>(a * count + b)] = rolling(a, b);
+    rolling_ = std::move(roll);
+  }
   material_count_ = count;
 }
 
@@ -58,6 +65,19 @@ void World::set_friction(int a, int b, double mu) {
   if (!(mu >= 0)) throw InputError("set_friction: friction coefficient mu must be >= 0, got " + std::to_string(mu));
   friction_[static_cast<std::size_t>(a * material_count_ + b)] = mu;
   friction_[static_cast<std::size_t>(b * material_count_ + a)] = mu;
+}
+
+void World::set_rolling(int a, int b, double eta) {
+  check_material(a, material_count_, "set_rolling");
+  check_material(b, material_count_, "set_rolling");
+  if (!(eta >= 0) || !std::isfinite(eta))
+    throw InputError("set_rolling: rolling-resistance coefficient must be >= 0, got " + std::to_string(eta));
+  if (rolling_.empty()) {
+    if (eta == 0) return;
+    rolling_.assign(static_cast<std::size_t>(material_count_ * material_count_), 0.0);
+  }
+  rolling_[static_cast<std::size_t>(a * material_count_ + b)] = eta;
+  rolling_[static_cast<std::size_t>(b * material_count_ + a)] = eta;
 }
 
 double World::kinetic_energy() const {

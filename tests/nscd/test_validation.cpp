@@ -24,6 +24,35 @@ World world_with_floor(double mu) {
   return w;
 }
 
+/// A sphere of density 7.8 released at rest on a plane inclined by `alpha` (rad) about z, with friction μ and
+/// rolling resistance η, after 500 steps of h = 1e-3: its mean acceleration down the slope and angular
+/// acceleration about n × downhill (rolling downhill turns the sphere about −z here).
+struct InclineRun {
+  World w;
+  Vec3 normal, downhill;
+  double a = 0, angular_acc = 0;
+};
+InclineRun run_incline(double alpha, double mu, double eta) {
+  InclineRun run;
+  World& w = run.w;
+  w.gravity = {0, -g, 0};
+  w.set_friction(0, 0, mu);
+  w.set_rolling(0, 0, eta);
+  run.normal = {std::sin(alpha), std::cos(alpha), 0};
+  run.downhill = {std::cos(alpha), -std::sin(alpha), 0};
+  w.add_plane({0, 0, 0}, run.normal);
+  w.add_sphere(r * run.normal, r, 7.8);
+  Stepper stepper;
+  StepParams params;
+  params.dt = 1e-3;
+  const int steps = 500;
+  for (int k = 0; k < steps; ++k) stepper.step(w, params, {true, 1});
+  const double t = steps * params.dt;
+  run.a = dot(w.velocity[0], run.downhill) / t;
+  run.angular_acc = dot(w.angular_velocity[0], cross(run.normal, run.downhill)) / t;
+  return run;
+}
+
 }  // namespace
 
 TEST_CASE("A sphere at rest on a plane stays and carries m g h", "[validation]") {
@@ -54,23 +83,10 @@ TEST_CASE("A sphere on an incline rolls or slides as Coulomb says", "[validation
   const auto c = GENERATE(Case{30, 0.4, true}, Case{50, 0.4, true}, Case{30, 0.1, false}, Case{60, 0.4, false});
   const double alpha = c.alpha_deg * std::numbers::pi / 180;
   REQUIRE((std::tan(alpha) <= 3.5 * c.mu) == c.rolls);
-  World w;
-  w.gravity = {0, -g, 0};
-  w.set_friction(0, 0, c.mu);
-  const Vec3 normal{std::sin(alpha), std::cos(alpha), 0};
-  const Vec3 downhill{std::cos(alpha), -std::sin(alpha), 0};
-  w.add_plane({0, 0, 0}, normal);
-  w.add_sphere(r * normal, r, 7.8);
-  Stepper stepper;
-  StepParams params;
-  params.dt = 1e-3;
-  const int steps = 500;
-  for (int k = 0; k < steps; ++k) stepper.step(w, params, {true, 1});
-  const double t = steps * params.dt;
-  const double a = dot(w.velocity[0], downhill) / t;
-  // Spin about the axis n × downhill (rolling downhill turns the sphere about −z here).
-  const Vec3 axis = cross(normal, downhill);
-  const double angular_acc = dot(w.angular_velocity[0], axis) / t;
+  const InclineRun run = run_incline(alpha, c.mu, 0.0);
+  const World& w = run.w;
+  const Vec3& normal = run.normal;
+  const double a = run.a, angular_acc = run.angular_acc;
   if (c.rolls) {
     CHECK(a == Approx(5.0 / 7.0 * g * std::sin(alpha)).epsilon(0.005));
     CHECK(angular_acc == Approx(a / r).epsilon(0.005));  // no slip: ω = v / R
@@ -136,4 +152,60 @@ TEST_CASE("A column of 10 spheres: the force under the j-th from the top is j m 
     ++checked;
   }
   CHECK(checked == count);
+}
+
+TEST_CASE("Rolling resistance: a sphere on an incline holds up to tan α = η, then rolls at 5/7 g (sin α − η cos α)",
+          "[validation]") {
+  // Torque balance about the contact point: the rolling torque |M| ≤ η r N holds the sphere while
+  // m g sin α · r ≤ η r m g cos α; beyond, rolling without slip (μ = 0.8 is ample) gives
+  // (m + I/r²) a = m g (sin α − η cos α).
+  struct Case {
+    double alpha_deg, eta;
+    bool holds;
+  };
+  const auto c = GENERATE(Case{5, 0.1, true}, Case{10, 0.1, false}, Case{2, 0.05, true}, Case{20, 0.05, false});
+  const double alpha = c.alpha_deg * std::numbers::pi / 180;
+  REQUIRE((std::tan(alpha) <= c.eta) == c.holds);
+  const InclineRun run = run_incline(alpha, 0.8, c.eta);
+  const World& w = run.w;
+  const Vec3& normal = run.normal;
+  const double a = run.a, angular_acc = run.angular_acc;
+  INFO("alpha " << c.alpha_deg << " eta " << c.eta << ": a = " << a);
+  if (c.holds) {
+    // At rest, absolutely: no creep down the slope (rolling on for the 0.5 time units would take it
+    // a t²/2 > 0.01 d; the first step's solve, converged to the relative tolerance, leaves ~2e-9 d).
+    CHECK(norm(w.velocity[0]) < 1e-9);
+    CHECK(norm(w.angular_velocity[0]) < 1e-9);
+    CHECK(norm(w.position[0] - r * normal) < 1e-6 * d);
+  } else {
+    const double expected = 5.0 / 7.0 * g * (std::sin(alpha) - c.eta * std::cos(alpha));
+    CHECK(std::abs(a - expected) < 2e-3 * g);
+    CHECK(std::abs(angular_acc * r - a) < 2e-3 * g);  // no slip
+  }
+  CHECK(std::abs(dot(w.velocity[0], normal)) < 1e-12);
+}
+
+TEST_CASE("Rolling resistance: a rolling sphere stops after v² / (2 · 5/7 η g)", "[validation]") {
+  const double eta = 0.05, v0 = 0.5;
+  World w = world_with_floor(0.8);
+  w.set_rolling(0, 0, eta);
+  w.add_sphere({0, r, 0}, r, 1.0);
+  w.velocity[0] = {v0, 0, 0};
+  w.angular_velocity[0] = {0, 0, -v0 / r};  // rolling without slip along +x
+  Stepper stepper;
+  StepParams params;
+  params.dt = 1e-3;
+  const double decel = 5.0 / 7.0 * eta * g, stop_time = v0 / decel;
+  for (int k = 0; k < static_cast<int>(1.5 * stop_time / params.dt); ++k) stepper.step(w, params, {true, 1});
+  CHECK(std::abs(w.position[0].x - v0 * v0 / (2 * decel)) < 2e-3 * d);
+  CHECK(norm(w.velocity[0]) < 1e-9);
+  CHECK(norm(w.angular_velocity[0]) < 1e-9);
+  // Without rolling resistance it would roll on for ever.
+  World free = world_with_floor(0.8);
+  free.add_sphere({0, r, 0}, r, 1.0);
+  free.velocity[0] = {v0, 0, 0};
+  free.angular_velocity[0] = {0, 0, -v0 / r};
+  Stepper s2;
+  for (int k = 0; k < 100; ++k) s2.step(free, params, {true, 1});
+  CHECK(free.velocity[0].x == Approx(v0).epsilon(1e-9));
 }

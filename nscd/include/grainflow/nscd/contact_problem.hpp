@@ -51,6 +51,12 @@ struct ContactProblem {
   std::vector<double> gap;            ///< signed gap at the mid-point (negative = overlap)
   std::vector<double> bias;           ///< velocity added to U_n, see above
   std::vector<Vec3> impulse;          ///< local (r_n, r_t1, r_t2); on entry the warm start, on exit the solution
+  /// Rolling resistance (optional; empty = none): per contact the radius of the rolling cone, η R* (length),
+  /// and the rolling angular impulse M (global frame, ⊥ n; acts on b, −M on a; on entry the warm start). With
+  /// Ω_t the part ⊥ n of ω_b − ω_a: |M| ≤ η R* r_n, |M| < η R* r_n ⇒ Ω_t = 0, else Ω_t = −λ M (as Siconos'
+  /// rolling friction cone; torsion about n stays free).
+  std::vector<double> rolling;
+  std::vector<Vec3> rolling_impulse;
 
   /// Order in which a sequential solver visits the contacts (a permutation of 0..n−1; empty: problem order).
   /// A partitioned solve keeps this order within each group.

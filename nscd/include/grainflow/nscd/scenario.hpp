@@ -16,6 +16,9 @@ struct BoxParams {
   double length_mm = 140.0;    ///< L, along x (paper: 140)
   double height_mm = 65.0;     ///< H, along y (paper: 65); the bed may fill less than H
   double thickness_mm = 25.0;  ///< T, along z, glass to back wall (paper: 25)
+  /// Periodic along z with period T instead of the glass and the back wall: a slab of an infinitely thick bed
+  /// (no wall friction, no layering against flat faces). The punch must then span T.
+  bool periodic_z = false;
 };
 
 /// Block `punch`: the flat punch, centred on x = 0, its bottom face starting at the free surface y = 0.
@@ -40,6 +43,11 @@ struct MaterialParams {
   double ball_ball = 0.4;
   double ball_punch = 0.4;
   double ball_wall = 0.4;  ///< floor, side walls, back wall and the glass
+  /// μ of the glass and the back wall only (the z faces); negative (the default) = `ball_wall`. 0 makes the
+  /// faces of a thin slice frictionless, so that it behaves like a slab cut out of a thicker bed.
+  double ball_glass = -1;
+  /// Rolling-resistance coefficient η of every pair (World::set_rolling: |M| ≤ η R* r_n); 0 = free rolling.
+  double rolling = 0;
 };
 
 /// Block `gravity`.

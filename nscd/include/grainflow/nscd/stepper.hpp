@@ -74,6 +74,7 @@ struct StepStats {
 struct ContactCache {
   std::vector<std::uint64_t> key;
   std::vector<Vec3> impulse;
+  std::vector<Vec3> rolling;  ///< rolling angular impulses (global), as `key`; empty when nothing resists rolling
 };
 
 /// Advances a World by Moreau–Jean mid-point steps (paper eqs. 2.1–2.3):

@@ -49,6 +49,10 @@ struct World {
   std::vector<Plane> planes;
   std::optional<Punch> punch;
 
+  /// > 0: the World is periodic along z with this period (sphere centres kept in [0, period_z); contacts across
+  /// the seam through the nearest image; no planes should bound z then). 0 = not periodic.
+  double period_z = 0;
+
   Vec3 gravity{0, -10, 0};  ///< acceleration of gravity
   double time = 0;          ///< current time (advanced by Stepper::step)
 
@@ -70,6 +74,16 @@ struct World {
   void set_friction(int a, int b, double mu);
   /// μ for the pair (a, b).
   double friction(int a, int b) const { return friction_[static_cast<std::size_t>(a * material_count_ + b)]; }
+  /// Set the rolling-resistance coefficient η (≥ 0, dimensionless) of the pair (a, b): the contact resists the
+  /// relative rolling of its bodies with a torque |M| ≤ η R* r_n (R* the contact's reduced radius, r_a r_b /
+  /// (r_a + r_b) for two spheres, r for a sphere on a wall or the punch). 0 (the default) = free rolling.
+  void set_rolling(int a, int b, double eta);
+  /// Whether any pair resists rolling.
+  bool has_rolling() const { return !rolling_.empty(); }
+  /// η for the pair (a, b).
+  double rolling(int a, int b) const {
+    return rolling_.empty() ? 0.0 : rolling_[static_cast<std::size_t>(a * material_count_ + b)];
+  }
 
   /// Total kinetic energy ½ Σ (m v² + I ω²).
   double kinetic_energy() const;
@@ -78,6 +92,7 @@ struct World {
 
  private:
   int material_count_ = 1;
+  std::vector<double> rolling_;  // empty: no rolling resistance anywhere
   std::vector<double> friction_{0.4};  ///< material_count_² entries, row-major, symmetric
 };
 
