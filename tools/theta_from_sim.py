@@ -50,7 +50,7 @@ def windows(yp, W):
     k0 = 0
     while True:
         target = travel[k0] + W
-        ks = np.nonzero(travel >= target - 1e-9)[0]
+        ks = np.nonzero(travel >= target - 0.05 * W)[0]  # the last frame may end a few µm short
         if len(ks) == 0:
             break
         k1 = int(ks[0])

@@ -96,6 +96,9 @@ Scenario read_scenario(const ConfigDocument& doc) {
     b.get("ball_ball", s.materials.ball_ball).get("ball_punch", s.materials.ball_punch).get("ball_wall",
                                                                                              s.materials.ball_wall);
     b.get("ball_glass", s.materials.ball_glass).get("rolling", s.materials.rolling);
+    b.get("punch_rolling", s.materials.punch_rolling);
+    if (std::isnan(s.materials.punch_rolling) || std::isinf(s.materials.punch_rolling))
+      b.fail("punch_rolling", "must be a number: >= 0 for the ball–punch pair, or negative for `rolling`'s");
     if (std::isnan(s.materials.ball_glass))
       b.fail("ball_glass", "must be a number: >= 0 for the glass and back wall, or negative for ball_wall's");
     if (!(s.materials.rolling >= 0) || !std::isfinite(s.materials.rolling))

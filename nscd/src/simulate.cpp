@@ -25,7 +25,8 @@ void set_materials(World& w, const MaterialParams& m) {
   w.set_friction(kBall, kWall, m.ball_wall);
   w.set_friction(kBall, kGlass, m.ball_glass < 0 ? m.ball_wall : m.ball_glass);
   w.set_friction(kBall, kPunch, m.ball_punch);
-  for (const int other : {kBall, kWall, kGlass, kPunch}) w.set_rolling(kBall, other, m.rolling);
+  for (const int other : {kBall, kWall, kGlass}) w.set_rolling(kBall, other, m.rolling);
+  w.set_rolling(kBall, kPunch, m.punch_rolling < 0 ? m.rolling : m.punch_rolling);
 }
 
 /// The friction in force while the bed settles (packing.settle_friction, else the materials'); no rolling
@@ -33,7 +34,7 @@ void set_materials(World& w, const MaterialParams& m) {
 MaterialParams settling_materials(const Scenario& s) {
   if (s.packing.settle_friction < 0) return s.materials;
   const double mu = s.packing.settle_friction;
-  return MaterialParams{mu, mu, mu, mu, 0.0};
+  return MaterialParams{mu, mu, mu, mu, 0.0, 0.0};
 }
 
 /// The box, gravity and friction of a scenario, in simulation units, without spheres. World frame: floor at

@@ -28,6 +28,10 @@ TEST_CASE("the bundled paper scenario reads the paper's numbers", "[scenario]") 
   CHECK(s.materials.ball_ball == 0.4);
   CHECK(s.materials.ball_punch == 0.4);
   CHECK(s.materials.ball_wall == 0.4);
+  CHECK(s.materials.ball_glass < 0);      // = ball_wall
+  CHECK(s.materials.rolling == 0);        // free rolling
+  CHECK(s.materials.punch_rolling < 0);   // = rolling
+  CHECK_FALSE(s.box.periodic_z);
   CHECK(s.camera.pixel_size_mm == 0.06);
   CHECK(s.camera.field_of_view_mm == std::vector<double>{120, 50});
   // The bed at 0.61 fits in the 65 mm box: 233069·π/6 / (0.61·140·25) = 57.2 mm.
@@ -91,6 +95,11 @@ TEST_CASE("bad scenario values are rejected with advice", "[scenario]") {
                       Contains("particles.diameter_mm: must be > 0"));
   REQUIRE_THROWS_WITH(scenario_from_string("materials: {ball_wall: -0.1}\n" + ok, "m.yaml"),
                       Contains("materials.ball_wall: friction coefficient μ must be >= 0"));
+  REQUIRE_THROWS_WITH(scenario_from_string("materials: {rolling: -0.1}\n" + ok, "m.yaml"),
+                      Contains("materials.rolling: rolling-resistance coefficient must be >= 0"));
+  REQUIRE_THROWS_WITH(scenario_from_string("box: {thickness_mm: 5, periodic_z: true}\npunch: {thickness_mm: 3}\n" + ok,
+                                           "p.yaml"),
+                      Contains("punch.thickness_mm: with box.periodic_z the punch must span the whole period"));
   REQUIRE_THROWS_WITH(scenario_from_string("box: {length_mm: 30}\npunch: {width_mm: 35}\n" + ok, "p.yaml"),
                       Contains("punch.width_mm: the punch (35"));
   REQUIRE_THROWS_WITH(scenario_from_string("box: {thickness_mm: 10}\npunch: {thickness_mm: 25}\n" + ok, "p.yaml"),

@@ -147,3 +147,35 @@ TEST_CASE("Overlaps are not pushed apart unless overlap_recovery asks for a frac
   params.overlap_recovery = 1.5;
   REQUIRE_THROWS_WITH(stepper.step(w, params), "NSCD step: overlap_recovery must be in [0, 1]");
 }
+
+TEST_CASE("Periodic z: spheres touch across the seam through the nearest image and wrap into the period",
+          "[stepper]") {
+  // Two spheres on a frictionless floor, touching across the seam of a period of 4 (centres at z = 0.5 and
+  // 3.5: 1 d apart through the seam, 3 d inside the period): only the nearest image is a contact.
+  World w;
+  w.gravity = {0, -10, 0};
+  w.set_friction(0, 0, 0.0);
+  w.period_z = 4.0;
+  w.add_plane({0, 0, 0}, {0, 1, 0});
+  w.add_sphere({0, 0.5, 0.5}, 0.5, 1.0);
+  w.add_sphere({0, 0.5, 3.5}, 0.5, 1.0);
+  w.velocity[0] = {0, 0, -0.5};  // sphere 0 moves towards the seam, onto its neighbour's image
+  Stepper stepper;
+  StepParams params;
+  params.dt = 1e-3;
+  const StepStats first = stepper.step(w, params, {true, 1});
+  CHECK(first.contacts == 3);  // two on the floor, one pair across the seam
+  // Equal masses, head-on, zero restitution: they share the momentum and move on together.
+  CHECK(w.velocity[0].z == Approx(-0.25).margin(1e-9));
+  CHECK(w.velocity[1].z == Approx(-0.25).margin(1e-9));
+  for (int k = 0; k < 4000; ++k) stepper.step(w, params, {true, 1});
+  // 4 time units at −0.25 along z: both crossed the seam (z < 0 wrapped to the top of the period).
+  for (std::size_t i = 0; i < 2; ++i) {
+    CHECK(w.position[i].z >= 0);
+    CHECK(w.position[i].z < 4.0);
+  }
+  CHECK(w.position[0].z == Approx(0.5 - 0.25 * 4.001 + 4.0).margin(2e-3));
+  double dz = w.position[1].z - w.position[0].z;
+  dz -= 4.0 * std::round(dz / 4.0);
+  CHECK(std::abs(std::abs(dz) - 1.0) < 1e-3);  // still touching (1 d apart) through the seam
+}

@@ -48,6 +48,10 @@ struct MaterialParams {
   double ball_glass = -1;
   /// Rolling-resistance coefficient η of every pair (World::set_rolling: |M| ≤ η R* r_n); 0 = free rolling.
   double rolling = 0;
+  /// Rolling resistance of the ball–punch pair only; negative (the default) = `rolling`. A large value (≥ 1)
+  /// with a large `ball_punch` makes a sphere pressed by the face neither slide nor roll on it: a face as
+  /// rough as a layer of glued spheres.
+  double punch_rolling = -1;
 };
 
 /// Block `gravity`.
