@@ -47,6 +47,15 @@ TEST_CASE("the small slice scenario is small", "[scenario]") {
   CHECK(s.box.thickness_mm <= 3);
 }
 
+TEST_CASE("the quick scenario holds the face: it neither slides nor rolls", "[scenario]") {
+  const Scenario s = load_scenario(kSamples + "quick.yaml");
+  CHECK(s.sphere_count() <= 4500);
+  CHECK(s.materials.ball_ball == 0.4);
+  CHECK(s.materials.ball_punch >= 2.0);
+  CHECK(s.materials.punch_rolling >= 1.0);
+  CHECK(s.materials.rolling == 0);
+}
+
 TEST_CASE("the paper's rescaling maps physical numbers to g = 10 units", "[scenario]") {
   Scenario s = scenario_from_string("units: {rescale: paper}\nparticles: {count: 100}\n", "s.yaml");
   const UnitSystem u = s.unit_system();
