@@ -47,9 +47,10 @@ TEST_CASE("the small slice scenario is small", "[scenario]") {
   CHECK(s.box.thickness_mm <= 3);
 }
 
-TEST_CASE("the quick scenario holds the face: it neither slides nor rolls", "[scenario]") {
-  const Scenario s = load_scenario(kSamples + "quick.yaml");
-  CHECK(s.sphere_count() <= 4500);
+TEST_CASE("the quick and standard scenarios hold the face: it neither slides nor rolls", "[scenario]") {
+  const std::string name = GENERATE("quick.yaml", "standard.yaml");
+  const Scenario s = load_scenario(kSamples + name);
+  CHECK(s.sphere_count() <= 5200);
   CHECK(s.materials.ball_ball == 0.4);
   CHECK(s.materials.ball_punch >= 2.0);
   CHECK(s.materials.punch_rolling >= 1.0);

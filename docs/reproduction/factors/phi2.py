@@ -18,4 +18,4 @@ def phi(p,x0,x1,y0,y1,z0,z1,n=60000):
 z0,z1=(0,T) if per else (0.5,T-0.5)
 for k in [0,len(yp)//2,len(yp)-1]:
     p=P[k]; y=yp[k]
-    print('travel %.2f: phi under face [0,-D] %.3f, [-D,-2D] %.3f, far field %.3f'%(yp[0]-y, phi(p,-D+1,D-1,y-D,y-0.5,z0,z1), phi(p,-D+1,D-1,y-2*D,y-D,z0,z1), phi(p,-2*D-10,-2*D,y-2*D,y-3,z0,z1)))
+    print('travel %.2f: phi under face [0,-D] %.3f, [-D,-2D] %.3f, far field %.3f'%(yp[0]-y, phi(p,-D+1,D-1,y-D,y-0.5,z0,z1), phi(p,-D+1,D-1,y-2*D,y-D,z0,z1), phi(p,-2*D-6,-2*D,y-2*D,y-3,z0,z1)))
