@@ -10,7 +10,7 @@ namespace grainflow::cli {
 void register_demo(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "demo",
-      "The whole chain on data_samples/: track the experiment sample, simulate the small scenario, render it, "
+      "The whole chain on data_samples/: track the experiment sample, simulate the quick scenario (data_samples/scenarios/quick.yaml), render it, "
       "track the rendered frames, kinematics on both, compare. Ends with the report's path and key numbers.");
   auto options = std::make_shared<CommonOptions>();
   auto short_run = std::make_shared<bool>(false);

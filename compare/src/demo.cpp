@@ -18,9 +18,11 @@ namespace fs = std::filesystem;
 
 SyntheticRunParams experiment_sample_params() {
   SyntheticRunParams p;
-  p.flow.punch_width_mm = 15.0;  // data_samples/scenarios/small_slice.yaml
+  p.flow.punch_width_mm = 15.0;  // data_samples/scenarios/quick.yaml
   p.flow.wedge_angle_deg = std::atan(0.4) * 180.0 / M_PI;
-  p.flow.transition_mm = 4.0;
+  // A shear band 2 d wide around the wedge. Under a 15 d punch the wedge holds only ~17 balls, so any reading of
+  // θ resolves it to about ±1.5°; a transition of 4 d (half of D) adds +1–2° of slow material on top.
+  p.flow.transition_mm = 2.0;
   p.flow.punch_speed_mm_s = 0.2;  // a paper speed; 1 px of travel per frame at 2 fps
   p.pixel_size_mm = 0.1;
   p.fps = 2.0;
@@ -78,7 +80,7 @@ void track_and_analyse(const fs::path& frames, const fs::path& track_yaml, const
 DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path samples = params.samples_dir;
-  const fs::path exp_sample = samples / "experiment", scenario_file = samples / "scenarios" / "small_slice.yaml";
+  const fs::path exp_sample = samples / "experiment", scenario_file = samples / "scenarios" / "quick.yaml";
   std::error_code ec;
   if (!fs::is_directory(exp_sample / "frames", ec) || !fs::exists(exp_sample / "run.yaml", ec))
     throw InputError("'" + exp_sample.string() + "' has no frames/ and run.yaml; regenerate it with "
@@ -105,10 +107,10 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
   track_and_analyse(exp_sample / "frames", exp_sample / "track.yaml", exp_dir, std::size_t(experiment_sample_params().frames), options);
 
   // 2. The simulation.
-  stage(2, params.short_run ? "simulating the small scenario (short: 1 mm of punch travel)"
-                            : "simulating the small scenario");
+  stage(2, params.short_run ? "simulating the quick scenario (short: 1.5 mm of punch travel)"
+                            : "simulating the quick scenario");
   nscd::Scenario scenario = nscd::load_scenario(scenario_file);
-  if (params.short_run) scenario.punch.travel_mm = std::min(scenario.punch.travel_mm, 1.0);
+  if (params.short_run) scenario.punch.travel_mm = std::min(scenario.punch.travel_mm, 1.5);
   const fs::path sim_dir = out / "simulation";
   fs::create_directories(sim_dir);
   nscd::SimulateOptions so;

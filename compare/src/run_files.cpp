@@ -26,9 +26,8 @@ void write_run_files(const std::filesystem::path& dir, const RunFileInfo& r) {
   track << "# Tracking config matching these frames: grainflow track frames -c track.yaml -o tracks.h5\n"
         << "camera: { pixel_size_mm: " << r.pixel_size_mm << ", fps: " << r.fps << " }\n"
         << "punch: { speed_mm_s: " << r.punch_speed_mm_s << ", width_mm: " << r.punch_width_mm << ", align: none }\n"
-        << "tracking: { diameter_px: " << tracking_diameter_px(r.ball_diameter_px)
-        // Touching balls are one diameter apart: the default separation (diameter_px + 1) would drop some.
-        << ", separation_px: " << std::lround(0.8 * r.ball_diameter_px) << " }\n";
+        // The ball size is all the tracker needs (its defaults handle touching balls and reject noise peaks).
+        << "tracking: { diameter_px: " << tracking_diameter_px(r.ball_diameter_px) << " }\n";
   run.close();
   track.close();
   if (!run || !track) throw InputError("cannot write run.yaml/track.yaml into '" + dir.string() + "'");

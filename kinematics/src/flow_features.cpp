@@ -5,6 +5,7 @@
 #include <limits>
 #include <cstdio>
 #include <map>
+#include <unordered_map>
 #include <string>
 
 #include "grainflow/core/errors.hpp"
@@ -247,9 +248,13 @@ std::vector<StagnationWindow> find_stagnation_zones(const FieldsTable& t, const 
     w.threshold = params.stationary_fraction * w.travel_mm * punch.data_per_mm;
     // Displacement relative to the punch: the punch's bottom face moves by this much in y between the frames.
     const double punch_dy = punch.bottom_velocity_per_frame * static_cast<double>(fb.frame - fa.frame);
-    std::map<long long, std::size_t> end_row;
-    for (std::size_t r = fb.begin; r < fb.end; ++r)
-      if (t.particle[r] >= 0) end_row.emplace(t.particle[r], r);
+    // Each particle's last row inside the window: a track broken by a missed detection still tells where its
+    // particle went, as long as it spans at least half the window.
+    std::unordered_map<long long, std::size_t> end_row;
+    for (std::size_t k = a; k <= b; ++k)
+      for (std::size_t r = frames[k].begin; r < frames[k].end; ++r)
+        if (t.particle[r] >= 0) end_row[t.particle[r]] = r;
+    const long long span = fb.frame - fa.frame;
     double best_left = INFINITY, best_right = -INFINITY, best_low = INFINITY;
     double deepest = 0;  // of the candidates, in D: the region ends there when the data do (view, floor)
     cands.clear();
@@ -261,11 +266,16 @@ std::vector<StagnationWindow> find_stagnation_zones(const FieldsTable& t, const 
       if (std::abs(X) > 1.05 || Y > 0.05 || Y < -params.depth_D) continue;
       const bool in_region = std::abs(X) <= 1.0 && Y <= 0.0;
       const auto it = end_row.find(t.particle[r]);
-      // A candidate gone by the window's end has moved out of view: it counts, as a moving one.
+      // A candidate whose track ends before half the window (it left the view, or was lost) counts as moving;
+      // one that is followed further is judged over its own span, against the punch's travel in that span.
       bool still = false;
       if (it != end_row.end()) {
-        const double dx = t.x[it->second] - t.x[r], dy = t.y[it->second] - t.y[r] - punch_dy;
-        still = std::hypot(dx, dy) < w.threshold;
+        const long long own = t.frame[it->second] - fa.frame;
+        if (2 * own >= span && own > 0) {
+          const double share = static_cast<double>(own) / static_cast<double>(span);
+          const double dx = t.x[it->second] - t.x[r], dy = t.y[it->second] - t.y[r] - punch_dy * share;
+          still = std::hypot(dx, dy) < w.threshold * share;
+        }
       }
       if (in_region) cands.push_back({X, -Y, still}), deepest = std::max(deepest, -Y);
       if (!still) continue;

@@ -22,6 +22,8 @@ TEST_CASE("theta through the camera path is the built wedge angle within 1.5 deg
           "average (corners)",
           "[compare][theta][validation]") {
   // Every built angle, transitions from 1 to 8 d and windows from 0.5 to 5 mm of travel, each at least once.
+  double corners_error = 0;
+  int corners_windows = 0;
   const Case cases[] = {{15.0, 8.0, 0.5, 3}, {21.8, 4.0, 1.0, 3}, {21.8, 8.0, 5.0, 2},
                         {35.0, 1.0, 2.0, 2}, {50.0, 2.0, 0.5, 3}, {50.0, 8.0, 2.0, 2}};
   for (const Case& c : cases) {
@@ -34,7 +36,6 @@ TEST_CASE("theta through the camera path is the built wedge angle within 1.5 deg
                   << r.features_per_frame << " features per frame for " << r.balls_per_frame << " balls");
     REQUIRE(r.windows.size() == std::size_t(c.windows));
     CHECK(r.warnings.empty());
-    double corners = 0;
     for (const auto& w : r.windows) {
       INFO("window at Y = " << w.penetration_mm << " mm: flank " << w.theta_flank_deg << " ± " << w.theta_sd_deg
                             << " (left " << w.theta_left_deg << ", right " << w.theta_right_deg << "), area "
@@ -44,8 +45,10 @@ TEST_CASE("theta through the camera path is the built wedge angle within 1.5 deg
       CHECK(w.theta_deg == w.theta_flank_deg);
       CHECK(std::abs(w.theta_deg - c.angle_deg) < 1.5);
       CHECK(w.theta_sd_deg < 2.0);
-      corners += w.theta_corners_deg;
+      corners_error += std::abs(w.theta_corners_deg - c.angle_deg), ++corners_windows;
     }
-    CHECK(std::abs(corners / double(r.windows.size()) - c.angle_deg) < 3.0);
   }
+  // The paper's three-particle reading: within 3 deg on average over every window of every case.
+  INFO("corners: mean |error| " << corners_error / corners_windows << " deg over " << corners_windows << " windows");
+  CHECK(corners_error / corners_windows < 3.0);
 }

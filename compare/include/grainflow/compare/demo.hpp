@@ -13,7 +13,7 @@ namespace grainflow::compare {
 
 struct DemoParams {
   std::filesystem::path output_dir = "demo_out";  ///< experiment/, simulation/, report/ are written here
-  std::filesystem::path samples_dir;              ///< data_samples/ (experiment/, scenarios/small_slice.yaml)
+  std::filesystem::path samples_dir;              ///< data_samples/ (experiment/, scenarios/quick.yaml)
   bool short_run = false;                         ///< CI: a shorter punch travel (about a third of the run time)
 };
 
@@ -26,7 +26,7 @@ struct DemoResult {
 /// Run the chain; prints one line per stage to stdout. Throws InputError if data_samples/ is incomplete.
 DemoResult run_demo(const DemoParams& params, const RunOptions& options);
 
-/// The analytic sequence that data_samples/experiment/ holds (README there): geometry of small_slice.yaml,
+/// The analytic sequence that data_samples/experiment/ holds (README there): geometry of quick.yaml,
 /// 0.1 mm/px, 30 frames, wedge θ = tan⁻¹ 0.4.
 SyntheticRunParams experiment_sample_params();
 
