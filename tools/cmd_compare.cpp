@@ -3,6 +3,7 @@
 
 #include "cli_common.hpp"
 #include "grainflow/compare/report.hpp"
+#include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 
 namespace grainflow::cli {
@@ -26,6 +27,7 @@ void register_compare(CLI::App& app) {
                   "written by grainflow render)");
   add_common_options(*cmd, *options, true, "report directory to write (replaced atomically)");
   cmd->callback([options, experiment, simulation, sim_h5] {
+    { AtomicOutput probe(options->output_path, "report"); }  // refused forms and unwritable places, first
     ConfigDocument doc = options->load_config();
     doc.allow_blocks({"compare"});
     const compare::CompareParams params = compare::read_compare_params(doc);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // grainflow kinematics TRACKS -o fields.h5 [--csv fields.csv] [-c cfg.yaml]
 #include "cli_common.hpp"
+#include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
 
@@ -18,6 +19,8 @@ void register_kinematics(CLI::App& app) {
   add_common_options(*cmd, *options, true, "fields.h5 to write");
   cmd->add_option("--csv", *csv, "also write the per-particle table as CSV");
   cmd->callback([options, input, csv] {
+    { AtomicOutput probe(options->output_path); }  // fail on an unwritable output before the work
+    if (!csv->empty()) { AtomicOutput probe(*csv); }
     const ConfigDocument doc = options->load_config();
     const kinematics::KinematicsParams params = kinematics::read_kinematics_params(doc);
     kinematics::Fields fields;

@@ -3,6 +3,7 @@
 
 #include "cli_common.hpp"
 #include "grainflow/compare/render.hpp"
+#include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 
 namespace grainflow::cli {
@@ -19,6 +20,7 @@ void register_render(CLI::App& app) {
   cmd->add_option("SIM", *sim, "sim.h5 written by `grainflow simulate`")->required();
   add_common_options(*cmd, *options, true, "run directory to write (replaced atomically)");
   cmd->callback([options, sim] {
+    { AtomicOutput probe(options->output_path, "render"); }  // refused forms and unwritable places, first
     ConfigDocument doc = options->load_config();
     doc.allow_blocks({"render"});
     const compare::RenderParams params = compare::read_render_params(doc);

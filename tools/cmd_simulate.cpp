@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "cli_common.hpp"
+#include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/nscd/export.hpp"
 #include "grainflow/nscd/sim_file.hpp"
@@ -15,6 +16,7 @@ namespace {
 struct SimulateArgs {
   std::string scenario;
   bool restart = false;
+  bool overwrite = false;
   std::string xyz;
   bool xdmf = false;
 };
@@ -30,6 +32,8 @@ void register_simulate(CLI::App& app) {
   add_common_options(*cmd, *options, true, "sim.h5 to write (frames are appended and flushed as the run goes)");
   cmd->add_flag("--restart", args->restart,
                 "continue the run recorded in the -o file from its last frame (same scenario)");
+  cmd->add_flag("--overwrite", args->overwrite,
+                "replace an existing -o file (without it, an existing sim.h5 is refused before any work)");
   cmd->add_option("--xyz", args->xyz, "also write an extended-XYZ trajectory for OVITO");
   cmd->add_flag("--xdmf", args->xdmf, "also write <output>.xdmf so that ParaView opens sim.h5");
   cmd->callback([options, args] {
@@ -41,14 +45,32 @@ void register_simulate(CLI::App& app) {
     nscd::SimulateOptions sim;
     sim.output = options->output_path;
     sim.restart = args->restart;
+    sim.overwrite = args->overwrite;
+    if (sim.restart && sim.overwrite) throw InputError("--restart and --overwrite exclude each other; give one");
+    // The probes of the outputs come before packing and settling, which can take minutes.
+    if (!args->xyz.empty()) { AtomicOutput probe(args->xyz); }
+    if (args->xdmf) {
+      std::filesystem::path x = sim.output;
+      x.replace_extension(".xdmf");
+      AtomicOutput probe(x);
+    }
+    long long frames_now = 0;
+    sim.on_frame = [&frames_now](long long frames) { frames_now = frames; };
     nscd::SimulateSummary summary;
     try {
       summary = nscd::simulate(scenario, sim, run);
     } catch (const Interrupted&) {
-      std::fprintf(stderr,
-                   "grainflow: interrupted; '%s' keeps every complete frame, continue with --restart\n",
-                   sim.output.c_str());
-      std::exit(130);
+      if (frames_now > 0)
+        std::fprintf(stderr, "grainflow: interrupted; '%s' keeps its %lld complete frames, continue with --restart\n",
+                     sim.output.c_str(), frames_now);
+      else if (sim.restart)
+        std::fprintf(stderr, "grainflow: interrupted before a new frame; '%s' is as it was, continue with --restart\n",
+                     sim.output.c_str());
+      else
+        std::fprintf(stderr, "grainflow: interrupted before the first frame (packing or settling); nothing was "
+                     "written to '%s'\n", sim.output.c_str());
+      std::fflush(stderr);
+      std::_Exit(130);
     }
     if (!args->xyz.empty()) nscd::write_extended_xyz(sim.output, args->xyz);
     if (args->xdmf) {

@@ -46,7 +46,8 @@ void register_track(CLI::App& app) {
     if (track->step > 0) config.input.step = track->step, overrides += " input.step=" + std::to_string(track->step);
     if (!track->roi.empty()) {
       for (int v : track->roi)
-        if (v < 0) throw InputError("--roi: X,Y,W,H must be >= 0 px");
+        if (v < 0 || v > 1000000) throw InputError("--roi: X,Y,W,H must be whole numbers in [0, 1000000] px");
+      if (track->roi[2] < 1 || track->roi[3] < 1) throw InputError("--roi: width and height must be >= 1 px");
       config.input.roi = {track->roi[0], track->roi[1], track->roi[2], track->roi[3]};
       overrides += " input.roi=" + std::to_string(track->roi[0]) + "," + std::to_string(track->roi[1]) + "," +
                    std::to_string(track->roi[2]) + "," + std::to_string(track->roi[3]);

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "grainflow/compare/render.hpp"
+#include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
 #include "grainflow/nscd/scenario.hpp"
@@ -81,8 +82,7 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
                      "`grainflow demo --write-sample " + exp_sample.string() + "`");
   if (!fs::exists(scenario_file, ec)) throw InputError("scenario '" + scenario_file.string() + "' is missing");
   const fs::path out = params.output_dir;
-  fs::create_directories(out, ec);
-  if (ec) throw InputError("cannot create '" + out.string() + "': " + ec.message());
+  claim_output_directory(out, "demo");  // never a directory the demo did not make: it replaces its parts
 
   // 1. The experiment: track the sample frames.
   stage(1, "tracking and kinematics of the experiment sample frames");
@@ -109,6 +109,7 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
   fs::create_directories(sim_dir);
   nscd::SimulateOptions so;
   so.output = sim_dir / "sim.h5";
+  so.overwrite = true;  // inside the demo's own directory
   const nscd::SimulateSummary ss = nscd::simulate(scenario, so, options);
   std::printf("      %zu spheres, %lld steps, %lld frames, %.1f solver sweeps per step, %.0f s\n", ss.particles,
               ss.steps, ss.frames, ss.mean_iterations, ss.wall_s);

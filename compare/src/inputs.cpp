@@ -11,14 +11,14 @@ namespace fs = std::filesystem;
 CompareParams read_compare_params(const ConfigDocument& doc) {
   CompareParams p;
   ConfigBlock b = doc.block("compare");
-  b.get("grid_mm", p.grid_mm)
-      .get("min_samples", p.min_samples)
-      .get("window_mm", p.window_mm)
-      .get("stationary_d", p.stationary_d)
-      .get("streak_frames", p.streak_frames)
-      .get("ball_diameter_mm", p.ball_diameter_mm)
-      .get("punch_width_mm", p.punch_width_mm)
-      .get("friction", p.friction);
+  b.get("grid_mm", p.grid_mm, 1e-3, 1000)
+      .get("min_samples", p.min_samples, 1, 1e6)
+      .get("window_mm", p.window_mm, 1e-3, 1e4)
+      .get("stationary_d", p.stationary_d, 1e-6, 1000)
+      .get("streak_frames", p.streak_frames, 1, 1e5)
+      .get("ball_diameter_mm", p.ball_diameter_mm, 1e-3, 1000)
+      .get("punch_width_mm", p.punch_width_mm, 0, 1e5)
+      .get("friction", p.friction, 0, 100);
   if (!(p.grid_mm > 0.0)) b.fail("grid_mm", "must be > 0 (1.0 = one ball diameter is a good start)");
   if (p.min_samples < 1) b.fail("min_samples", "must be ≥ 1");
   if (!(p.window_mm > 0.0)) b.fail("window_mm", "must be > 0");
@@ -78,14 +78,14 @@ Side load_side(const fs::path& run, const std::string& default_label) {
   double origin_x = std::nan(""), origin_y = std::nan("");
   std::string frames, sim_h5;
   b.get("label", side.label)
-      .get("origin_x_px", origin_x)
-      .get("origin_y_px", origin_y)
-      .get("start_penetration_mm", side.view.start_penetration_mm)
-      .get("punch_width_mm", side.punch_width_mm)
-      .get("friction", side.friction)
-      .get("pixel_size_mm", pixel_size_mm)
-      .get("fps", fps)
-      .get("punch_speed_mm_s", speed)
+      .get("origin_x_px", origin_x, -1e7, 1e7)
+      .get("origin_y_px", origin_y, -1e7, 1e7)
+      .get("start_penetration_mm", side.view.start_penetration_mm, -1e5, 1e5)
+      .get("punch_width_mm", side.punch_width_mm, 0, 1e5)
+      .get("friction", side.friction, 0, 100)
+      .get("pixel_size_mm", pixel_size_mm, 0, 1000)
+      .get("fps", fps, 0, 1e7)
+      .get("punch_speed_mm_s", speed, 0, 1e4)
       .get("frames", frames)
       .get("sim_h5", sim_h5);
   if (std::isnan(origin_x) || std::isnan(origin_y))

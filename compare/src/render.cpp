@@ -19,14 +19,14 @@ RenderParams read_render_params(const ConfigDocument& doc) {
   RenderParams p;
   ConfigBlock b = doc.block("render");
   b.get_choice("view", p.view, {"front", "midplane"})
-      .get("slab_thickness_mm", p.slab_thickness_mm)
-      .get("pixel_size_mm", p.pixel_size_mm)
-      .get("field_of_view_mm", p.field_of_view_mm)
-      .get("center_mm", p.center_mm)
-      .get("fps", p.fps)
+      .get("slab_thickness_mm", p.slab_thickness_mm, 1e-3, 1e5)
+      .get("pixel_size_mm", p.pixel_size_mm, 1e-4, 1000)
+      .get("field_of_view_mm", p.field_of_view_mm, 1e-3, 1e5)
+      .get("center_mm", p.center_mm, -1e5, 1e5)
+      .get("fps", p.fps, 0, 1e7)
       .get("punch_frame", p.punch_frame)
       .get_choice("format", p.format, {"png", "tiff"})
-      .get("seed", p.seed);
+      .get("seed", p.seed, -9e18, 9e18);
   if (!(p.pixel_size_mm > 0.0)) b.fail("pixel_size_mm", "must be > 0 (paper: 0.06)");
   if (p.field_of_view_mm.size() != 2 || !(p.field_of_view_mm[0] > 0.0) || !(p.field_of_view_mm[1] > 0.0))
     b.fail("field_of_view_mm", "must be [width, height] in mm, both > 0 (paper: [120, 50])");
@@ -36,16 +36,16 @@ RenderParams read_render_params(const ConfigDocument& doc) {
   {
     ConfigBlock l = b.sub("look");
     std::vector<double> light = {p.look.light_dir_x, p.look.light_dir_y};
-    l.get("light", light)
-        .get("highlight", p.look.highlight_strength)
-        .get("highlight_sigma", p.look.highlight_sigma)
-        .get("ball", p.look.base_grey)
-        .get("rim_darkening", p.look.rim_darkening)
-        .get("background", p.look.background_grey)
-        .get("vignetting", p.look.vignetting)
-        .get("noise", p.sensor.noise_sigma)
-        .get("bit_depth", p.sensor.bit_depth)
-        .get("blur_px", p.sensor.blur_sigma_px);
+    l.get("light", light, -100, 100)
+        .get("highlight", p.look.highlight_strength, 0, 10)
+        .get("highlight_sigma", p.look.highlight_sigma, 1e-3, 10)
+        .get("ball", p.look.base_grey, 0, 1)
+        .get("rim_darkening", p.look.rim_darkening, 0, 1)
+        .get("background", p.look.background_grey, 0, 1)
+        .get("vignetting", p.look.vignetting, 0, 1)
+        .get("noise", p.sensor.noise_sigma, 0, 1)
+        .get("bit_depth", p.sensor.bit_depth, 8, 16)
+        .get("blur_px", p.sensor.blur_sigma_px, 0, 100);
     if (light.size() != 2) l.fail("light", "must be [x, y], the light direction's image-plane part (0, 0 = on axis)");
     p.look.light_dir_x = light[0];
     p.look.light_dir_y = light[1];
@@ -138,7 +138,7 @@ RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const
   summary.origin_y_px = 0.5 * (cam.height_px - 1) - (face_y0 - cam.centre_y_mm) / cam.pixel_size_mm;
   summary.start_penetration_mm = 0.0 - punch_y[first] + 0.0;  // + 0.0: no "-0" in run.yaml
 
-  AtomicOutput out(out_dir);
+  AtomicOutput out(out_dir, "render");
   fs::create_directories(out.temp_path() / "frames");
   ProgressBar bar("render", out_times.size(), !options.quiet);
   std::size_t k = first;

@@ -518,7 +518,7 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   m.strain_rate_correlation = correlation(ee, es);
 
   // Figures and page, all in a temporary directory renamed into place at the end.
-  AtomicOutput out(report_dir);
+  AtomicOutput out(report_dir, "report");
   const fs::path dir = out.temp_path();
   fs::create_directories(dir);
   std::vector<detail::Figure> figures;

@@ -148,7 +148,7 @@ SyntheticRun synthesize_run(const SyntheticRunParams& p, bool with_frames, const
 
 void write_run_directory(const SyntheticRun& run, const SyntheticRunParams& p, const std::string& label,
                          const std::filesystem::path& dir) {
-  AtomicOutput out(dir);
+  AtomicOutput out(dir, "sample");
   std::filesystem::create_directories(out.temp_path() / "frames");
   for (std::size_t f = 0; f < run.frames.size(); ++f) {
     char name[32];

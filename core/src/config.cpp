@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <type_traits>
 #include <fstream>
 #include <set>
@@ -27,6 +28,14 @@ struct ConfigBlock::Impl {
   YAML::Node node;   // may be undefined/null: all defaults
   YAML::Node effective;
   std::set<std::string> asked;
+  // Ranges of the keys read with one, checked by finish(): after the readers' own checks, whose advice is more
+  // specific ("must be > 0 (paper: 0.06)"), so that the range catches what they let through (1e300).
+  struct Range {
+    std::string key;
+    std::vector<double> values;
+    double lo, hi;
+  };
+  std::vector<Range> ranges;
 };
 
 namespace {
@@ -49,6 +58,28 @@ std::string join(const std::vector<std::string>& items) {
   return out;
 }
 
+std::string range_text(double lo, double hi) { return "[" + shortest(lo) + ", " + shortest(hi) + "]"; }
+
+/// Every mapping key is a plain scalar and appears once (yaml-cpp keeps the first of duplicates silently).
+void check_keys(const YAML::Node& node, const std::string& source, int depth = 0) {
+  if (depth > 32) throw ConfigError(source + line_of(node) + ": nested more than 32 levels deep");
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      if (!kv.first.IsScalar())
+        throw ConfigError(source + line_of(kv.first) + ": a key must be a plain name, not a " +
+                          (kv.first.IsMap() ? "mapping" : kv.first.IsSequence() ? "list" : "null"));
+      const std::string key = kv.first.Scalar();
+      if (!seen.insert(key).second)
+        throw ConfigError(source + line_of(kv.first) + ": '" + key + "' is given twice; keep one (the values "
+                          "would not be merged)");
+      check_keys(kv.second, source, depth + 1);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) check_keys(item, source, depth + 1);
+  }
+}
+
 }  // namespace
 
 ConfigDocument::ConfigDocument(std::string source_name) : impl_(std::make_unique<Impl>()) {
@@ -61,11 +92,15 @@ ConfigDocument::~ConfigDocument() = default;
 
 ConfigDocument ConfigDocument::from_string(const std::string& text, const std::string& source_name) {
   ConfigDocument doc(source_name);
+  if (text.size() > kMaxBytes)
+    throw ConfigError(source_name + ": " + std::to_string(text.size()) + " bytes is larger than a config can be (" +
+                      std::to_string(kMaxBytes) + "); a config holds a few blocks of keys, check the file");
   try {
     YAML::Node root = YAML::Load(text);
     if (root.IsNull() || !root.IsDefined()) root = YAML::Node(YAML::NodeType::Map);
     if (!root.IsMap())
       throw ConfigError(source_name + line_of(root) + ": the top level must be a mapping of blocks (e.g. 'tracking:')");
+    check_keys(root, source_name);
     doc.impl_->root = root;
   } catch (const YAML::Exception& e) {
     throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
@@ -74,11 +109,19 @@ ConfigDocument ConfigDocument::from_string(const std::string& text, const std::s
 }
 
 ConfigDocument ConfigDocument::load_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ConfigError("config file '" + path.string() + "' is a directory; give a YAML file with -c/--config");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError("cannot read config file '" + path.string() + "'; check the path given with -c/--config");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return from_string(ss.str(), path.string());
+  // Read at most one byte past the cap, whatever the file's size (it may be a pipe).
+  std::string text(kMaxBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxBytes)
+    throw ConfigError("config file '" + path.string() + "' is larger than " + std::to_string(kMaxBytes) +
+                      " bytes; a config holds a few blocks of keys, check that this is the right file");
+  return from_string(text, path.string());
 }
 
 void ConfigDocument::allow_blocks(std::initializer_list<const char*> valid_blocks) const {
@@ -145,6 +188,8 @@ bool read_scalar(ConfigBlock::Impl& b, const char* key, T& value, const char* ty
     } catch (const YAML::Exception&) {
       self.fail(key, std::string("expected ") + type_name + ", got '" + n.Scalar() + "'");
     }
+    if constexpr (std::is_same_v<T, double>)
+      if (!std::isfinite(value)) self.fail(key, "must be a finite number, got '" + n.Scalar() + "'");
   }
   if constexpr (std::is_same_v<T, double>)
     b.effective[key] = shortest(value);
@@ -154,6 +199,26 @@ bool read_scalar(ConfigBlock::Impl& b, const char* key, T& value, const char* ty
 }
 }  // namespace
 
+ConfigBlock& ConfigBlock::get(const char* key, double& value, double lo, double hi) {
+  get(key, value);
+  impl_->ranges.push_back({key, {value}, lo, hi});
+  return *this;
+}
+ConfigBlock& ConfigBlock::get(const char* key, int& value, double lo, double hi) {
+  get(key, value);
+  impl_->ranges.push_back({key, {double(value)}, lo, hi});
+  return *this;
+}
+ConfigBlock& ConfigBlock::get(const char* key, long& value, double lo, double hi) {
+  get(key, value);
+  impl_->ranges.push_back({key, {double(value)}, lo, hi});
+  return *this;
+}
+ConfigBlock& ConfigBlock::get(const char* key, std::vector<double>& value, double lo, double hi) {
+  get(key, value);
+  impl_->ranges.push_back({key, value, lo, hi});
+  return *this;
+}
 ConfigBlock& ConfigBlock::get(const char* key, double& value) {
   read_scalar(*impl_, key, value, "a number", *this);
   return *this;
@@ -179,11 +244,14 @@ ConfigBlock& ConfigBlock::get(const char* key, std::vector<double>& value) {
   if (impl_->node && impl_->node.IsMap() && impl_->node[key]) {
     YAML::Node n = impl_->node[key];
     if (!n.IsSequence()) fail(key, "expected a list of numbers like [1, 2, 3]");
+    if (n.size() > 64) fail(key, "expected a short list of numbers like [1, 2, 3], got " + std::to_string(n.size()));
     try {
       value = n.as<std::vector<double>>();
     } catch (const YAML::Exception&) {
       fail(key, "expected a list of numbers like [1, 2, 3]");
     }
+    for (double v : value)
+      if (!std::isfinite(v)) fail(key, "must hold finite numbers");
   }
   YAML::Node list(YAML::NodeType::Sequence);
   for (double v : value) list.push_back(shortest(v));
@@ -214,6 +282,11 @@ ConfigBlock ConfigBlock::sub(const char* key) {
 }
 
 void ConfigBlock::finish() {
+  for (const auto& r : impl_->ranges)
+    for (double v : r.values)
+      if (!(v >= r.lo && v <= r.hi))
+        fail(r.key.c_str(), shortest(v) + " is outside its range " + range_text(r.lo, r.hi));
+  impl_->ranges.clear();
   if (!impl_->node || !impl_->node.IsMap()) return;
   std::vector<std::string> valid(impl_->asked.begin(), impl_->asked.end());
   for (const auto& kv : impl_->node) {
@@ -241,7 +314,7 @@ const std::vector<std::string>& pipeline_config_blocks() {
 CameraParams read_camera(const ConfigDocument& doc) {
   CameraParams p;
   auto b = doc.block("camera");
-  b.get("pixel_size_mm", p.pixel_size_mm).get("fps", p.fps);
+  b.get("pixel_size_mm", p.pixel_size_mm, 1e-6, 1e3).get("fps", p.fps, 1e-6, 1e7);
   if (!(p.pixel_size_mm > 0)) b.fail("pixel_size_mm", "must be > 0 (mm per pixel, paper: 0.06)");
   if (!(p.fps > 0)) b.fail("fps", "must be > 0 (frames per second)");
   b.finish();
@@ -251,7 +324,7 @@ CameraParams read_camera(const ConfigDocument& doc) {
 PunchParams read_punch(const ConfigDocument& doc) {
   PunchParams p;
   auto b = doc.block("punch");
-  b.get("speed_mm_s", p.speed_mm_s).get("width_mm", p.width_mm).get_choice("align", p.align, {"none", "shift", "template"});
+  b.get("speed_mm_s", p.speed_mm_s, 0, 1e4).get("width_mm", p.width_mm, 1e-3, 1e5).get_choice("align", p.align, {"none", "shift", "template"});
   if (!(p.speed_mm_s >= 0)) b.fail("speed_mm_s", "must be >= 0 (mm/s)");
   if (!(p.width_mm > 0)) b.fail("width_mm", "must be > 0 (mm)");
   b.finish();

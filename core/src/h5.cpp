@@ -1,15 +1,72 @@
 // SPDX-License-Identifier: MIT
 #include "grainflow/core/h5.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+#include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 
 namespace grainflow::h5 {
+
+namespace {
+
+constexpr std::size_t kMaxStringBytes = 64u << 20;
+constexpr std::size_t kMaxDirectBytes = 64u << 20;  // always allowed, whatever the file's size
+constexpr double kMaxExpansion = 1100.0;            // deflate cannot expand more than ~1032×
+
+/// A C-API identifier closed on scope exit.
+struct Id {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~Id() {
+    if (id >= 0) close(id);
+  }
+};
+
+std::string object_name(const H5::H5Object& o) {
+  try {
+    return o.getObjName();
+  } catch (const H5::Exception&) {
+    return "?";
+  }
+}
+
+std::string file_name(const H5::H5Location& o) {
+  try {
+    return o.getFileName();
+  } catch (const H5::Exception&) {
+    return "?";
+  }
+}
+
+std::string where_attr(const H5::H5Object& o, const std::string& name) {
+  return "attribute '" + name + "' on '" + object_name(o) + "' in '" + file_name(o) + "'";
+}
+
+/// One numeric value per attribute: the class is integer or float and the dataspace holds one element.
+void check_scalar_numeric(const H5::Attribute& attr, const std::string& what) {
+  Id type{H5Aget_type(attr.getId()), H5Tclose};
+  Id space{H5Aget_space(attr.getId()), H5Sclose};
+  if (type.id < 0 || space.id < 0) throw InputError(what + " cannot be read (corrupt file?)");
+  const H5T_class_t c = H5Tget_class(type.id);
+  if (c != H5T_INTEGER && c != H5T_FLOAT) throw InputError(what + " must be a number");
+  if (H5Sget_simple_extent_npoints(space.id) != 1) throw InputError(what + " must hold exactly one value");
+}
+
+}  // namespace
 
 void silence_errors() { H5::Exception::dontPrint(); }
 
 H5::H5File open_read(const std::filesystem::path& path) {
   silence_errors();
   if (!std::filesystem::exists(path)) throw InputError("file '" + path.string() + "' does not exist");
+  if (std::filesystem::is_directory(path))
+    throw InputError("'" + path.string() + "' is a directory; give an HDF5 file");
   try {
     if (!H5::H5File::isHdf5(path.string()))
       throw InputError("file '" + path.string() + "' is not an HDF5 file");
@@ -17,6 +74,61 @@ H5::H5File open_read(const std::filesystem::path& path) {
   } catch (const H5::Exception& e) {
     throw InputError("cannot open HDF5 file '" + path.string() + "': " + e.getDetailMsg());
   }
+}
+
+H5::FileAccPropList strict_access() {
+  H5::FileAccPropList fapl;
+  fapl.setFcloseDegree(H5F_CLOSE_SEMI);
+  return fapl;
+}
+
+std::size_t open_object_count(const H5::H5File& file) {
+  const ssize_t n = H5Fget_obj_count(
+      file.getId(), (H5F_OBJ_DATASET | H5F_OBJ_GROUP | H5F_OBJ_DATATYPE | H5F_OBJ_ATTR) | H5F_OBJ_LOCAL);
+  return n < 0 ? 0 : static_cast<std::size_t>(n);
+}
+
+MemoryFile::MemoryFile(const std::string& label) : label_(label) {
+  silence_errors();
+  H5::FileAccPropList fapl = strict_access();
+  fapl.setCore(1 << 20, false);
+  file_ = H5::H5File(label, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, fapl);
+  fapl.close();
+}
+
+MemoryFile::~MemoryFile() = default;
+
+void MemoryFile::save(const std::filesystem::path& path) {
+  file_.flush(H5F_SCOPE_GLOBAL);
+  if (const std::size_t open = open_object_count(file_))
+    throw std::logic_error("internal error: " + std::to_string(open) + " HDF5 objects of '" + label_ +
+                           "' are still open when it is saved");
+  const ssize_t size = H5Fget_file_image(file_.getId(), nullptr, 0);
+  if (size <= 0) throw InputError("cannot assemble '" + path.string() + "' in memory");
+  std::vector<char> image(static_cast<std::size_t>(size));
+  if (H5Fget_file_image(file_.getId(), image.data(), image.size()) != size)
+    throw InputError("cannot assemble '" + path.string() + "' in memory");
+  file_.close();
+
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError("cannot create '" + path.string() + "': " + std::strerror(errno));
+  std::size_t done = 0;
+  bool paused = false;
+  while (done < image.size()) {
+    const std::size_t chunk = paused ? image.size() - done : std::max<std::size_t>(1, image.size() / 2);
+    const ssize_t w = ::write(fd, image.data() + done, std::min(chunk, image.size() - done));
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      const int err = w < 0 ? errno : ENOSPC;
+      ::close(fd);
+      throw InputError("cannot write '" + path.string() + "': " + std::strerror(err) +
+                       " (is the disk full?); the previous file, if any, is untouched");
+    }
+    done += static_cast<std::size_t>(w);
+    if (!paused) test_flush_pause(), paused = true;
+  }
+  if (::close(fd) != 0)
+    throw InputError("cannot write '" + path.string() + "': " + std::strerror(errno) + " (is the disk full?)");
 }
 
 namespace {
@@ -32,16 +144,20 @@ void write_impl(H5::Group& group, const std::string& name, const std::vector<T>&
   }
   H5::DataSet ds = group.createDataSet(name, type, space, props);
   if (!data.empty()) ds.write(data.data(), type);
+  ds.close();
+  props.close();
+  space.close();
 }
 
 template <class T>
 std::vector<T> read_impl(const H5::Group& group, const std::string& name, const H5::PredType& type) {
-  if (!group.nameExists(name))
-    throw InputError("dataset '" + group.getObjName() + "/" + name + "' is missing in '" + group.getFileName() + "'");
+  const std::string what = "dataset '" + object_name(group) + "/" + name + "' in '" + file_name(group) + "'";
+  if (!group.nameExists(name)) throw InputError(what + " is missing");
+  if (group.childObjType(name) != H5O_TYPE_DATASET) throw InputError(what + " is not a dataset");
   H5::DataSet ds = group.openDataSet(name);
   H5::DataSpace space = ds.getSpace();
-  if (space.getSimpleExtentNdims() != 1)
-    throw InputError("dataset '" + group.getObjName() + "/" + name + "' in '" + group.getFileName() + "' must be 1-D");
+  if (space.getSimpleExtentNdims() != 1) throw InputError(what + " must be 1-D");
+  check_numeric_dataset(ds, what);
   hsize_t n = 0;
   space.getSimpleExtentDims(&n);
   std::vector<T> out(n);
@@ -49,6 +165,26 @@ std::vector<T> read_impl(const H5::Group& group, const std::string& name, const 
   return out;
 }
 }  // namespace
+
+void check_numeric_dataset(const H5::DataSet& ds, const std::string& what) {
+  Id type{H5Dget_type(ds.getId()), H5Tclose};
+  Id space{H5Dget_space(ds.getId()), H5Sclose};
+  if (type.id < 0 || space.id < 0) throw InputError(what + " cannot be read (corrupt file?)");
+  const H5T_class_t c = H5Tget_class(type.id);
+  if (c != H5T_INTEGER && c != H5T_FLOAT) throw InputError(what + " must hold numbers (integer or float)");
+  if (H5Sget_simple_extent_type(space.id) == H5S_NULL) throw InputError(what + " has no dataspace");
+  const hssize_t n = H5Sget_simple_extent_npoints(space.id);
+  if (n < 0) throw InputError(what + " has an unreadable shape (corrupt file?)");
+  hsize_t file_size = 0;
+  {
+    Id file{H5Iget_file_id(ds.getId()), H5Fclose};
+    if (file.id < 0 || H5Fget_filesize(file.id, &file_size) < 0) file_size = 0;
+  }
+  const double bytes = 8.0 * static_cast<double>(n);
+  if (bytes > kMaxDirectBytes && bytes > kMaxExpansion * static_cast<double>(file_size))
+    throw InputError(what + " claims " + std::to_string(n) + " values, more than a file of " +
+                     std::to_string(file_size) + " bytes can hold: the file is corrupt or truncated");
+}
 
 void write_vector(H5::Group& g, const std::string& n, const std::vector<double>& d) { write_impl(g, n, d, H5::PredType::NATIVE_DOUBLE); }
 void write_vector(H5::Group& g, const std::string& n, const std::vector<float>& d) { write_impl(g, n, d, H5::PredType::NATIVE_FLOAT); }
@@ -64,31 +200,71 @@ void write_string_attribute(H5::H5Object& object, const std::string& name, const
   H5::DataSpace scalar(H5S_SCALAR);
   H5::Attribute attr = object.createAttribute(name, type, scalar);
   attr.write(type, value);
+  attr.close();
+  scalar.close();
+  type.close();
 }
 
 void write_double_attribute(H5::H5Object& object, const std::string& name, double value) {
   H5::DataSpace scalar(H5S_SCALAR);
   H5::Attribute attr = object.createAttribute(name, H5::PredType::NATIVE_DOUBLE, scalar);
   attr.write(H5::PredType::NATIVE_DOUBLE, &value);
+  attr.close();
+  scalar.close();
 }
 
 bool has_attribute(const H5::H5Object& object, const std::string& name) { return object.attrExists(name); }
 
 std::string read_string_attribute(const H5::H5Object& object, const std::string& name) {
-  if (!object.attrExists(name))
-    throw InputError("attribute '" + name + "' is missing on '" + object.getObjName() + "' in '" + object.getFileName() + "'");
+  const std::string what = where_attr(object, name);
+  if (!object.attrExists(name)) throw InputError(what + " is missing");
   H5::Attribute attr = object.openAttribute(name);
-  std::string value;
-  attr.read(attr.getStrType(), value);
-  return value;
+  const hid_t aid = attr.getId();
+  Id type{H5Aget_type(aid), H5Tclose};
+  Id space{H5Aget_space(aid), H5Sclose};
+  if (type.id < 0 || space.id < 0) throw InputError(what + " cannot be read (corrupt file?)");
+  if (H5Tget_class(type.id) != H5T_STRING) throw InputError(what + " must be a string");
+  if (H5Sget_simple_extent_npoints(space.id) != 1) throw InputError(what + " must be a single string");
+  const htri_t variable = H5Tis_variable_str(type.id);
+  if (variable < 0) throw InputError(what + " has an unreadable string type (corrupt file?)");
+  if (variable) {
+    Id mem{H5Tcopy(H5T_C_S1), H5Tclose};
+    if (mem.id < 0 || H5Tset_size(mem.id, H5T_VARIABLE) < 0 || H5Tset_cset(mem.id, H5Tget_cset(type.id)) < 0)
+      throw InputError(what + " cannot be read");
+    char* ptr = nullptr;
+    if (H5Aread(aid, mem.id, &ptr) < 0) throw InputError(what + " cannot be read (corrupt file?)");
+    if (!ptr) throw InputError(what + " is a null string (corrupt file?)");
+    const std::size_t len = strnlen(ptr, kMaxStringBytes + 1);
+    std::string value(ptr, std::min(len, kMaxStringBytes));
+    H5Dvlen_reclaim(mem.id, space.id, H5P_DEFAULT, &ptr);
+    if (len > kMaxStringBytes) throw InputError(what + " is longer than 64 MiB");
+    return value;
+  }
+  const std::size_t size = H5Tget_size(type.id);
+  if (size == 0 || size > kMaxStringBytes) throw InputError(what + " has an implausible length");
+  Id mem{H5Tcopy(type.id), H5Tclose};
+  std::vector<char> buf(size + 1, '\0');
+  if (mem.id < 0 || H5Aread(aid, mem.id, buf.data()) < 0) throw InputError(what + " cannot be read (corrupt file?)");
+  return std::string(buf.data(), strnlen(buf.data(), size));
 }
 
 double read_double_attribute(const H5::H5Object& object, const std::string& name) {
-  if (!object.attrExists(name))
-    throw InputError("attribute '" + name + "' is missing on '" + object.getObjName() + "' in '" + object.getFileName() + "'");
+  const std::string what = where_attr(object, name);
+  if (!object.attrExists(name)) throw InputError(what + " is missing");
   H5::Attribute attr = object.openAttribute(name);
+  check_scalar_numeric(attr, what);
   double v = 0;
   attr.read(H5::PredType::NATIVE_DOUBLE, &v);
+  return v;
+}
+
+long long read_int64_attribute(const H5::H5Object& object, const std::string& name) {
+  const std::string what = where_attr(object, name);
+  if (!object.attrExists(name)) throw InputError(what + " is missing");
+  H5::Attribute attr = object.openAttribute(name);
+  check_scalar_numeric(attr, what);
+  long long v = 0;
+  attr.read(H5::PredType::NATIVE_LLONG, &v);
   return v;
 }
 

@@ -24,6 +24,51 @@ std::vector<std::pair<std::string, std::vector<double> TrackTable::*>> double_co
           {"raw_mass", &TrackTable::raw_mass}, {"ep", &TrackTable::ep},   {"u", &TrackTable::u},
           {"v", &TrackTable::v}};
 }
+// Sane bounds of what a tracks file may hold (a camera has < 1e7 px a side; frame indices fit a year at 30 fps).
+constexpr double kMaxFrame = 1e9, kMaxParticle = 1e12, kMaxPosition = 1e7, kMaxValue = 1e15;
+
+/// Bad values are InputErrors naming the file, the column and the row: frame and particle are whole numbers
+/// in range, x and y finite and bounded, other columns NaN (undefined) or finite and bounded.
+void validate(const TrackTable& t, const std::string& source) {
+  auto bad = [&](const std::string& col, std::size_t row, const std::string& why) {
+    throw InputError("'" + source + "': column '" + col + "', row " + std::to_string(row) + ": " + why +
+                     "; the file is corrupt or not a tracks file");
+  };
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    if (t.frame[i] < 0 || t.frame[i] > kMaxFrame) bad("frame", i, std::to_string(t.frame[i]) + " is outside [0, 1e9]");
+    if (t.particle[i] < -1 || t.particle[i] > kMaxParticle)
+      bad("particle", i, std::to_string(t.particle[i]) + " is outside [-1, 1e12]");
+    // isfinite first: an ordered comparison with NaN raises FE_INVALID (trapped in the tests).
+    if (!std::isfinite(t.x[i]) || std::abs(t.x[i]) > kMaxPosition) bad("x", i, "must be a finite position within ±1e7 px");
+    if (!std::isfinite(t.y[i]) || std::abs(t.y[i]) > kMaxPosition) bad("y", i, "must be a finite position within ±1e7 px");
+  }
+  for (const auto& [name, member] : double_columns()) {
+    const auto& col = t.*member;
+    for (std::size_t i = 0; i < col.size(); ++i)
+      if (!std::isnan(col[i]) && (std::isinf(col[i]) || std::abs(col[i]) > kMaxValue))
+        bad(name, i, "is not finite or beyond ±1e15");
+  }
+}
+
+void validate_attributes(const TrackTable& t, const std::string& source) {
+  auto bad = [&](const char* name, double v, const char* range) {
+    throw InputError("'" + source + "': attribute '" + name + "' = " + std::to_string(v) + " is outside " + range +
+                     "; the file is corrupt");
+  };
+  auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; };
+  if (!in(t.pixel_size_mm, 0, 1e3)) bad("pixel_size_mm", t.pixel_size_mm, "(0, 1000] mm");
+  if (!in(t.fps, 0, 1e7)) bad("fps", t.fps, "(0, 1e7]");
+  if (!in(t.punch_speed_mm_s, -1, 1e6) || t.punch_speed_mm_s < 0)
+    bad("punch_speed_mm_s", t.punch_speed_mm_s, "[0, 1e6] mm/s");
+}
+
+/// A whole number in [lo, hi] from a CSV field already parsed as `v`.
+long long whole_number(double v, double lo, double hi, const std::string& where) {
+  if (!std::isfinite(v) || v < lo || v > hi || v != std::floor(v))
+    throw InputError(where + ": must be a whole number in [" + std::to_string(static_cast<long long>(lo)) + ", " +
+                     std::to_string(static_cast<long long>(hi)) + "]");
+  return static_cast<long long>(v);
+}
 }  // namespace
 
 const std::vector<std::string>& track_columns() {
@@ -68,17 +113,19 @@ void write_tracks_h5(const TrackTable& table, const std::filesystem::path& path)
   AtomicOutput out(path);
   h5::silence_errors();
   try {
-    H5::H5File file(out.temp_path().string(), H5F_ACC_TRUNC);
+    h5::MemoryFile mem(path.string());
+    H5::H5File& file = mem.file();
     H5::Group g = file.createGroup("/tracks");
     h5::write_vector(g, "frame", table.frame);
     h5::write_vector(g, "particle", table.particle);
     for (const auto& [name, member] : double_columns()) h5::write_vector(g, name, table.*member);
+    g.close();
     h5::write_double_attribute(file, "pixel_size_mm", table.pixel_size_mm);
     h5::write_double_attribute(file, "fps", table.fps);
     h5::write_double_attribute(file, "punch_speed_mm_s", table.punch_speed_mm_s);
     h5::write_string_attribute(file, "grainflow_version", GRAINFLOW_VERSION);
     h5::write_string_attribute(file, "config", table.config);
-    file.close();
+    mem.save(out.temp_path());
   } catch (const H5::Exception& e) {
     throw InputError("cannot write '" + path.string() + "': " + e.getDetailMsg());
   }
@@ -107,6 +154,8 @@ TrackTable read_tracks_h5(const std::filesystem::path& path) {
   } catch (const std::logic_error&) {
     throw InputError("'" + path.string() + "': datasets under /tracks have different lengths");
   }
+  validate_attributes(t, path.string());
+  validate(t, path.string());
   return t;
 }
 
@@ -166,14 +215,15 @@ TrackTable read_tracks_csv(const std::filesystem::path& path) {
                          "': '" + fields[index[col]] + "' is not a number");
       return v;
     };
+    const std::string at = "CSV file '" + path.string() + "', line " + std::to_string(line_no);
     double fr = number("frame");
-    if (std::isnan(fr))
-      throw InputError("CSV file '" + path.string() + "', line " + std::to_string(line_no) + ": frame is empty");
+    if (std::isnan(fr)) throw InputError(at + ": frame is empty");
     double pid = index.count("particle") ? number("particle") : -1.0;
-    t.frame.push_back(static_cast<long long>(fr));
-    t.particle.push_back(std::isnan(pid) ? -1 : static_cast<long long>(pid));
+    t.frame.push_back(whole_number(fr, 0, kMaxFrame, at + ", column 'frame'"));
+    t.particle.push_back(std::isnan(pid) ? -1 : whole_number(pid, -1, kMaxParticle, at + ", column 'particle'"));
     for (const auto& [name, member] : cols) (t.*member).push_back(index.count(name) ? number(name) : kNaN);
   }
+  validate(t, path.string());
   t.sort();
   return t;
 }

@@ -60,6 +60,7 @@ void write_structs(H5::Group group, const std::vector<S>& rows, std::initializer
       h5::write_vector(group, m.name, col);
     }
   }
+  group.close();
 }
 
 template <class S>
@@ -123,6 +124,7 @@ void write_followed(H5::Group g, const FollowedParticles& f) {
   h5::write_vector(g, "particle", f.particle);
   h5::write_vector(g, "first_position_mm", f.first_position_mm);
   h5::write_vector(g, "last_position_mm", f.last_position_mm);
+  g.close();
 }
 FollowedParticles read_followed(const H5::Group& g) {
   return {h5::read_vector_int64(g, "particle"), h5::read_vector_double(g, "first_position_mm"),
@@ -166,7 +168,8 @@ void write_fields_h5(const Fields& fields, const std::filesystem::path& path) {
   AtomicOutput out(path);
   h5::silence_errors();
   try {
-    H5::H5File file(out.temp_path().string(), H5F_ACC_TRUNC);
+    h5::MemoryFile mem(path.string());
+    H5::H5File& file = mem.file();
     H5::Group g = file.createGroup("/fields");
     h5::write_vector(g, "frame", t.frame);
     h5::write_vector(g, "particle", t.particle);
@@ -180,6 +183,7 @@ void write_fields_h5(const Fields& fields, const std::filesystem::path& path) {
     h5::write_vector(g, "gradient_valid", gvalid);
     h5::write_vector(g, "strain_valid", svalid);
     h5::write_vector(g, "flags", flags);
+    g.close();
     const FieldsMeta& m = fields.meta;
     h5::write_string_attribute(file, "source", m.source);
     h5::write_string_attribute(file, "position_unit", m.position_unit);
@@ -197,6 +201,7 @@ void write_fields_h5(const Fields& fields, const std::filesystem::path& path) {
     H5::Group st = file.createGroup("/stagnation");
     write_structs(st.createGroup("windows"), fields.stagnation, stagnation_members());
     write_structs(st.createGroup("theta"), fields.theta, theta_members());
+    st.close();
     write_structs(file.createGroup("/vortices"), fields.vortices, vortex_members());
     H5::Group lg = file.createGroup("/layers");
     std::vector<long long> layer(fields.layers.layer.begin(), fields.layers.layer.end());
@@ -205,12 +210,14 @@ void write_fields_h5(const Fields& fields, const std::filesystem::path& path) {
     h5::write_vector(lg, "vorticity_mean", fields.layers.vorticity_mean);
     h5::write_vector(lg, "strain_rate_mean", fields.layers.strain_rate_mean);
     h5::write_vector(lg, "count", fields.layers.count);
+    lg.close();
     if (fields.has_3d) {
       H5::Group s3 = file.createGroup("/slab3d");
       H5::Group vz = s3.createGroup("vz_profile");
       h5::write_vector(vz, "z_mm", fields.vz.z_mm);
       h5::write_vector(vz, "mean_abs_vz_over_vp", fields.vz.mean_abs_vz_over_vp);
       h5::write_vector(vz, "count", fields.vz.count);
+      vz.close();
       write_followed(s3.createGroup("surface_layer"), fields.surface_layer);
       write_followed(s3.createGroup("column"), fields.column);
       H5::Group tp = s3.createGroup("tilted_plane");
@@ -218,13 +225,17 @@ void write_fields_h5(const Fields& fields, const std::filesystem::path& path) {
       h5::write_vector(tp, "s_mm", fields.plane.s_mm);
       h5::write_vector(tp, "z_mm", fields.plane.z_mm);
       h5::write_vector(tp, "v_parallel_mm_s", fields.plane.v_parallel_mm_s);
+      tp.close();
       H5::Group s3d = s3.createGroup("strain3d");
       h5::write_vector(s3d, "particle", fields.strain3d.particle);
       h5::write_vector(s3d, "eta", fields.strain3d.eta);
       h5::write_vector(s3d, "d2min", fields.strain3d.d2min);
       std::vector<int> fl(fields.strain3d.flags.begin(), fields.strain3d.flags.end());
       h5::write_vector(s3d, "flags", fl);
+      s3d.close();
+      s3.close();
     }
+    mem.save(out.temp_path());
   } catch (const H5::Exception& e) {
     throw InputError("cannot write '" + path.string() + "': " + e.getDetailMsg());
   }

@@ -11,9 +11,9 @@ GradientParams read_gradient_params(const ConfigDocument& doc) {
   GradientParams p;
   auto b = doc.block("gradients");
   b.get_choice("method", p.method, {"delaunay", "least_squares"})
-      .get("diameter_px", p.diameter_px)
-      .get("max_edge_d", p.max_edge_d)
-      .get("max_circumradius_d", p.max_circumradius_d);
+      .get("diameter_px", p.diameter_px, 1e-3, 1e4)
+      .get("max_edge_d", p.max_edge_d, 1, 1000)
+      .get("max_circumradius_d", p.max_circumradius_d, 0.6, 1000);
   if (!(p.diameter_px > 0)) b.fail("diameter_px", "must be > 0 (particle diameter in px, e.g. 15)");
   if (!(p.max_edge_d >= 1)) b.fail("max_edge_d", "must be >= 1 (longest material-triangle edge in d, e.g. 2)");
   if (!(p.max_circumradius_d >= 0.6))
@@ -25,10 +25,10 @@ GradientParams read_gradient_params(const ConfigDocument& doc) {
 StrainParams read_strain_params(const ConfigDocument& doc) {
   StrainParams p;
   auto b = doc.block("strain");
-  b.get("cutoff_d", p.cutoff_d)
+  b.get("cutoff_d", p.cutoff_d, 1, 100)
       .get_choice("reference", p.reference, {"first", "lag"})
-      .get("lag_frames", p.lag_frames)
-      .get("min_neighbours", p.min_neighbours);
+      .get("lag_frames", p.lag_frames, 1, 1e6)
+      .get("min_neighbours", p.min_neighbours, 2, 1000);
   if (!(p.cutoff_d > 1)) b.fail("cutoff_d", "must be > 1 (neighbour cutoff in d; Falk & Langer: 1.5)");
   if (p.lag_frames < 1) b.fail("lag_frames", "must be >= 1");
   if (p.min_neighbours < 2) b.fail("min_neighbours", "must be >= 2 (2D needs 2, 3D 3 independent neighbours)");
@@ -40,7 +40,7 @@ GeometryParams read_geometry_params(const ConfigDocument& doc) {
   GeometryParams p;
   auto b = doc.block("geometry");
   long start = static_cast<long>(p.start_frame);
-  b.get("punch_bottom_px", p.punch_bottom_px).get_choice("frame", p.frame, {"punch", "lab"}).get("start_frame", start);
+  b.get("punch_bottom_px", p.punch_bottom_px, -1e7, 1e7).get_choice("frame", p.frame, {"punch", "lab"}).get("start_frame", start, 0, 1e9);
   p.start_frame = start;
   if (!p.punch_bottom_px.empty() && p.punch_bottom_px.size() != 2)
     b.fail("punch_bottom_px", "must be [x, y]: the midpoint of the punch's bottom face in the image, px");
@@ -53,7 +53,7 @@ GeometryParams read_geometry_params(const ConfigDocument& doc) {
 StagnationParams read_stagnation_params(const ConfigDocument& doc) {
   StagnationParams p;
   auto b = doc.block("stagnation");
-  b.get("window_frames", p.window_frames).get("windows", p.windows).get("threshold_d", p.threshold_d).get("depth_D", p.depth_D);
+  b.get("window_frames", p.window_frames, 2, 1e6).get("windows", p.windows, 1, 10000).get("threshold_d", p.threshold_d, 1e-6, 1000).get("depth_D", p.depth_D, 1e-6, 100);
   if (p.window_frames < 2) b.fail("window_frames", "must be >= 2 (paper: 100)");
   if (p.windows < 1) b.fail("windows", "must be >= 1 (paper: 10)");
   if (!(p.threshold_d > 0)) b.fail("threshold_d", "must be > 0 (displacement threshold in d)");
@@ -68,7 +68,7 @@ StagnationParams read_stagnation_params(const ConfigDocument& doc) {
 VortexParams read_vortex_params(const ConfigDocument& doc) {
   VortexParams p;
   auto b = doc.block("vortices");
-  b.get("search_radius_D", p.search_radius_D).get("smoothing_d", p.smoothing_d).get("grid_spacing_d", p.grid_spacing_d);
+  b.get("search_radius_D", p.search_radius_D, 1e-6, 100).get("smoothing_d", p.smoothing_d, 0, 1000).get("grid_spacing_d", p.grid_spacing_d, 1e-3, 1000);
   if (!(p.search_radius_D > 0)) b.fail("search_radius_D", "must be > 0 (in D)");
   if (!(p.smoothing_d >= 0)) b.fail("smoothing_d", "must be >= 0 (in d)");
   if (!(p.grid_spacing_d > 0)) b.fail("grid_spacing_d", "must be > 0 (in d)");
@@ -79,7 +79,7 @@ VortexParams read_vortex_params(const ConfigDocument& doc) {
 LayerParams read_layer_params(const ConfigDocument& doc) {
   LayerParams p;
   auto b = doc.block("layers");
-  b.get("count", p.count).get("width_d", p.width_d).get("bin_D", p.bin_D).get("half_range_D", p.half_range_D);
+  b.get("count", p.count, 1, 100).get("width_d", p.width_d, 1e-3, 1000).get("bin_D", p.bin_D, 1e-4, 100).get("half_range_D", p.half_range_D, 1e-3, 1000);
   if (p.count < 1) b.fail("count", "must be >= 1 (paper: 3)");
   if (!(p.width_d > 0)) b.fail("width_d", "must be > 0 (layer thickness in d)");
   if (!(p.bin_D > 0)) b.fail("bin_D", "must be > 0 (bin width in x/D)");
@@ -91,7 +91,7 @@ LayerParams read_layer_params(const ConfigDocument& doc) {
 GridParams read_grid_params(const ConfigDocument& doc) {
   GridParams p;
   auto b = doc.block("grid");
-  b.get("spacing_d", p.spacing_d);
+  b.get("spacing_d", p.spacing_d, 1e-2, 1000);
   if (!(p.spacing_d > 0)) b.fail("spacing_d", "must be > 0 (node spacing in d)");
   b.finish();
   return p;
@@ -100,13 +100,13 @@ GridParams read_grid_params(const ConfigDocument& doc) {
 Slab3dParams read_slab3d_params(const ConfigDocument& doc) {
   Slab3dParams p;
   auto b = doc.block("slab3d");
-  b.get("slab_width_d", p.slab_width_d)
-      .get("z_bin_d", p.z_bin_d)
-      .get("surface_layer_d", p.surface_layer_d)
-      .get("column_half_width_d", p.column_half_width_d)
-      .get("plane_angle_deg", p.plane_angle_deg)
-      .get("plane_point_mm", p.plane_point_mm)
-      .get("plane_width_d", p.plane_width_d);
+  b.get("slab_width_d", p.slab_width_d, 1e-3, 1000)
+      .get("z_bin_d", p.z_bin_d, 1e-3, 1000)
+      .get("surface_layer_d", p.surface_layer_d, 1e-3, 1000)
+      .get("column_half_width_d", p.column_half_width_d, 1e-3, 1000)
+      .get("plane_angle_deg", p.plane_angle_deg, -360, 360)
+      .get("plane_point_mm", p.plane_point_mm, -1e6, 1e6)
+      .get("plane_width_d", p.plane_width_d, 1e-3, 1000);
   for (auto [key, val] : {std::pair{"slab_width_d", p.slab_width_d}, {"z_bin_d", p.z_bin_d},
                           {"surface_layer_d", p.surface_layer_d}, {"column_half_width_d", p.column_half_width_d},
                           {"plane_width_d", p.plane_width_d}})
@@ -124,7 +124,7 @@ KinematicsParams read_kinematics_params(const ConfigDocument& doc) {
   p.punch = read_punch(doc);
   {
     auto b = doc.block("velocity");
-    b.get("frame_span", p.velocity.frame_span);
+    b.get("frame_span", p.velocity.frame_span, 1, 1e6);
     if (p.velocity.frame_span < 1) b.fail("frame_span", "must be >= 1 (paper: 15)");
     b.finish();
   }

@@ -33,7 +33,7 @@ Scenario read_scenario(const ConfigDocument& doc) {
   s.source = doc.source_name();
   {
     auto b = doc.block("box");
-    b.get("length_mm", s.box.length_mm).get("height_mm", s.box.height_mm).get("thickness_mm", s.box.thickness_mm);
+    b.get("length_mm", s.box.length_mm, 1e-3, 1e5).get("height_mm", s.box.height_mm, 1e-3, 1e5).get("thickness_mm", s.box.thickness_mm, 1e-3, 1e5);
     positive(b, "length_mm", s.box.length_mm, "box length along x, mm");
     positive(b, "height_mm", s.box.height_mm, "box height along y, mm");
     positive(b, "thickness_mm", s.box.thickness_mm, "box thickness along z, mm");
@@ -41,10 +41,10 @@ Scenario read_scenario(const ConfigDocument& doc) {
   }
   {
     auto b = doc.block("particles");
-    b.get("diameter_mm", s.particles.diameter_mm)
-        .get("count", s.particles.count)
-        .get("packing_fraction", s.particles.packing_fraction)
-        .get("density_kg_m3", s.particles.density_kg_m3);
+    b.get("diameter_mm", s.particles.diameter_mm, 1e-3, 1000)
+        .get("count", s.particles.count, 0, 5e7)
+        .get("packing_fraction", s.particles.packing_fraction, 0, 0.64)
+        .get("density_kg_m3", s.particles.density_kg_m3, 1e-3, 1e5);
     positive(b, "diameter_mm", s.particles.diameter_mm, "sphere diameter, mm");
     positive(b, "density_kg_m3", s.particles.density_kg_m3, "kg/m³; steel is 7850");
     if (s.particles.count < 0) b.fail("count", "must be >= 0 (0 = derive it from packing_fraction)");
@@ -67,11 +67,11 @@ Scenario read_scenario(const ConfigDocument& doc) {
   }
   {
     auto b = doc.block("punch");
-    b.get("width_mm", s.punch.width_mm)
-        .get("height_mm", s.punch.height_mm)
-        .get("thickness_mm", s.punch.thickness_mm)
-        .get("speed_mm_s", s.punch.speed_mm_s)
-        .get("travel_mm", s.punch.travel_mm);
+    b.get("width_mm", s.punch.width_mm, 1e-3, 1e5)
+        .get("height_mm", s.punch.height_mm, 1e-3, 1e5)
+        .get("thickness_mm", s.punch.thickness_mm, 1e-3, 1e5)
+        .get("speed_mm_s", s.punch.speed_mm_s, 1e-6, 1e4)
+        .get("travel_mm", s.punch.travel_mm, 0, 1e5);
     positive(b, "width_mm", s.punch.width_mm, "punch width 2D along x, mm");
     positive(b, "height_mm", s.punch.height_mm, "punch height Lp along y, mm");
     positive(b, "thickness_mm", s.punch.thickness_mm, "punch thickness Tp along z, mm");
@@ -89,8 +89,8 @@ Scenario read_scenario(const ConfigDocument& doc) {
   }
   {
     auto b = doc.block("materials");
-    b.get("ball_ball", s.materials.ball_ball).get("ball_punch", s.materials.ball_punch).get("ball_wall",
-                                                                                             s.materials.ball_wall);
+    b.get("ball_ball", s.materials.ball_ball, 0, 100).get("ball_punch", s.materials.ball_punch, 0, 100).get("ball_wall",
+                                                                                             s.materials.ball_wall, 0, 100);
     for (auto [key, v] : {std::pair{"ball_ball", s.materials.ball_ball}, std::pair{"ball_punch", s.materials.ball_punch},
                           std::pair{"ball_wall", s.materials.ball_wall}})
       if (!(v >= 0) || !std::isfinite(v)) b.fail(key, "friction coefficient μ must be >= 0 (paper: 0.4)");
@@ -98,7 +98,7 @@ Scenario read_scenario(const ConfigDocument& doc) {
   }
   {
     auto b = doc.block("gravity");
-    b.get("g_m_s2", s.gravity.g_m_s2);
+    b.get("g_m_s2", s.gravity.g_m_s2, 0, 1e4);
     if (!(s.gravity.g_m_s2 >= 0) || !std::isfinite(s.gravity.g_m_s2)) b.fail("g_m_s2", "must be >= 0 (m/s²)");
     b.finish();
   }
@@ -109,19 +109,19 @@ Scenario read_scenario(const ConfigDocument& doc) {
   }
   {
     auto b = doc.block("time");
-    b.get("step", s.time.step).get("settle_time", s.time.settle_time);
+    b.get("step", s.time.step, 1e-9, 1e3).get("settle_time", s.time.settle_time, 0, 1e6);
     positive(b, "step", s.time.step, "time step in simulation units; paper: 1e-3");
     if (!(s.time.settle_time >= 0)) b.fail("settle_time", "must be >= 0 (simulation time units)");
     b.finish();
   }
   {
     auto b = doc.block("solver");
-    b.get("tolerance", s.solver.tolerance)
-        .get("max_iterations", s.solver.max_iterations)
-        .get("overlap_recovery", s.solver.overlap_recovery)
+    b.get("tolerance", s.solver.tolerance, 1e-15, 1)
+        .get("max_iterations", s.solver.max_iterations, 1, 1e6)
+        .get("overlap_recovery", s.solver.overlap_recovery, 0, 1)
         .get_choice("sweep_order", s.solver.sweep_order, {"key", "height"})
         .get("symmetric", s.solver.symmetric)
-        .get("relaxation", s.solver.relaxation);
+        .get("relaxation", s.solver.relaxation, 0, 2);
     if (!(s.solver.relaxation > 0 && s.solver.relaxation < 2))
       b.fail("relaxation", "must be in (0, 2): over-relaxation of the normal impulses (1 = plain Gauss–Seidel)");
     if (!(s.solver.overlap_recovery >= 0) || s.solver.overlap_recovery >= 1)
@@ -132,8 +132,8 @@ Scenario read_scenario(const ConfigDocument& doc) {
   }
   {
     auto b = doc.block("packing");
-    b.get("target_fraction", s.packing.target_fraction).get("max_sweeps", s.packing.max_sweeps);
-    b.get("settle_friction", s.packing.settle_friction);
+    b.get("target_fraction", s.packing.target_fraction, 0.3, 0.63).get("max_sweeps", s.packing.max_sweeps, 1, 1e7);
+    b.get("settle_friction", s.packing.settle_friction, -1, 100);
     if (std::isnan(s.packing.settle_friction))
       b.fail("settle_friction", "must be a number: >= 0 for the settling friction, or negative for the materials' own");
     if (!(s.packing.target_fraction > 0.3) || s.packing.target_fraction > 0.63)
@@ -143,20 +143,20 @@ Scenario read_scenario(const ConfigDocument& doc) {
   }
   {
     auto b = doc.block("output");
-    b.get("every_steps", s.output.every_steps);
+    b.get("every_steps", s.output.every_steps, 1, 1e9);
     if (s.output.every_steps < 1) b.fail("every_steps", "must be >= 1 (write a frame every k steps)");
     b.finish();
   }
   {
     auto b = doc.block("camera");
-    b.get("pixel_size_mm", s.camera.pixel_size_mm)
-        .get("fps", s.camera.fps)
-        .get("field_of_view_mm", s.camera.field_of_view_mm)
-        .get("center_mm", s.camera.center_mm)
+    b.get("pixel_size_mm", s.camera.pixel_size_mm, 1e-6, 1000)
+        .get("fps", s.camera.fps, 1e-6, 1e7)
+        .get("field_of_view_mm", s.camera.field_of_view_mm, 1e-3, 1e5)
+        .get("center_mm", s.camera.center_mm, -1e5, 1e5)
         .get_choice("frame", s.camera.frame, {"lab", "punch"})
         .get_choice("view", s.camera.view, {"glass", "slab"})
-        .get("slab_center_mm", s.camera.slab_center_mm)
-        .get("slab_thickness_mm", s.camera.slab_thickness_mm);
+        .get("slab_center_mm", s.camera.slab_center_mm, -1e5, 1e5)
+        .get("slab_thickness_mm", s.camera.slab_thickness_mm, 1e-3, 1e5);
     positive(b, "pixel_size_mm", s.camera.pixel_size_mm, "mm per pixel, paper: 0.06");
     positive(b, "fps", s.camera.fps, "frames per second");
     if (s.camera.field_of_view_mm.size() != 2 || !(s.camera.field_of_view_mm[0] > 0) ||
@@ -168,7 +168,7 @@ Scenario read_scenario(const ConfigDocument& doc) {
   }
   {
     auto b = doc.block("run");
-    b.get("seed", s.run.seed).get("threads", s.run.threads);
+    b.get("seed", s.run.seed, -9e18, 9e18).get("threads", s.run.threads, 0, 1024);
     if (s.run.threads < 0) b.fail("threads", "must be >= 0 (0 = all cores)");
     b.finish();
   }
@@ -177,6 +177,19 @@ Scenario read_scenario(const ConfigDocument& doc) {
                       " spheres packed at packing.target_fraction = " + std::to_string(s.packing.target_fraction) +
                       " need a bed of " + std::to_string(s.bed_height_mm(s.packing.target_fraction)) +
                       " mm, higher than box.height_mm; use fewer spheres or raise box.height_mm");
+  // Step counts in range before anyone converts them (a speed of 1e-6 mm/s over 1e5 mm is 1e11 s of travel).
+  {
+    const UnitSystem u = s.unit_system();
+    const double settle = s.time.settle_time / s.time.step;
+    const double indent = u.time(s.punch.travel_mm / s.punch.speed_mm_s) / s.time.step;
+    constexpr double kMaxSteps = 1e9;
+    if (!(settle <= kMaxSteps))
+      throw ConfigError(s.source + ": time.settle_time / time.step = " + std::to_string(settle) + " steps, more than " +
+                        "1e9; raise time.step or shorten time.settle_time");
+    if (!(indent <= kMaxSteps))
+      throw ConfigError(s.source + ": punch.travel_mm / punch.speed_mm_s is " + std::to_string(indent) +
+                        " time steps, more than 1e9; raise punch.speed_mm_s or time.step, or lower punch.travel_mm");
+  }
   s.yaml = doc.effective_yaml();
   return s;
 }

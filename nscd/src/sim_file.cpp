@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
+#include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/h5.hpp"
 
@@ -32,7 +34,10 @@ H5::DataSet create_extendable(H5::Group& group, const std::string& name, const H
   H5::DataSpace space(static_cast<int>(dims.size()), dims.data(), maxdims.data());
   H5::DSetCreatPropList props;
   props.setChunk(static_cast<int>(chunk.size()), chunk.data());
-  return group.createDataSet(name, type, space, props);
+  H5::DataSet ds = group.createDataSet(name, type, space, props);
+  props.close();
+  space.close();
+  return ds;
 }
 
 /// Append `rows` rows to an extendable dataset.
@@ -52,6 +57,9 @@ void append_rows(H5::DataSet& ds, const void* data, const H5::PredType& type, hs
   file_space.selectHyperslab(H5S_SELECT_SET, count.data(), start.data());
   H5::DataSpace mem_space(rank, count.data());
   ds.write(data, type, mem_space, file_space);
+  mem_space.close();
+  file_space.close();
+  space.close();
 }
 
 hsize_t rows_of(const H5::DataSet& ds) {
@@ -94,6 +102,8 @@ void write_int_array_attribute(H5::H5Object& obj, const std::string& name, const
   H5::DataSpace space(1, &n);
   H5::Attribute a = obj.createAttribute(name, H5::PredType::NATIVE_INT, space);
   a.write(H5::PredType::NATIVE_INT, v.data());
+  a.close();
+  space.close();
 }
 
 void write_string_array_attribute(H5::H5Object& obj, const std::string& name, const std::vector<std::string>& v) {
@@ -105,6 +115,9 @@ void write_string_array_attribute(H5::H5Object& obj, const std::string& name, co
   for (const auto& s : v) ptrs.push_back(s.c_str());
   H5::Attribute a = obj.createAttribute(name, type, space);
   a.write(type, ptrs.data());
+  a.close();
+  space.close();
+  type.close();
 }
 
 /// Scalar attribute that may already exist (rewritten in place, so the file does not grow per frame).
@@ -113,16 +126,24 @@ void set_scalar_attribute(H5::H5Object& obj, const std::string& name, const H5::
   H5::Attribute a = obj.attrExists(name) ? obj.openAttribute(name)
                                          : obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
   a.write(type, &value);
+  a.close();
 }
 
-template <class T>
-T get_scalar_attribute(const H5::H5Object& obj, const std::string& name, const H5::PredType& type) {
-  if (!obj.attrExists(name))
-    throw InputError("attribute '" + name + "' is missing on '" + obj.getObjName() + "' in '" + obj.getFileName() +
-                     "'");
-  T value{};
-  obj.openAttribute(name).read(type, &value);
-  return value;
+/// A finite number read from the scalar numeric attribute `name` (h5::read_double_attribute checks the shape).
+double finite_attribute(const H5::H5Object& obj, const std::string& name, const std::string& file) {
+  const double v = h5::read_double_attribute(obj, name);
+  if (!std::isfinite(v))
+    throw InputError("'" + file + "': attribute '" + obj.getObjName() + "/" + name + "' is " + std::to_string(v) +
+                     ", not a finite number; the file is corrupt");
+  return v;
+}
+
+/// All finite, else InputError naming the dataset.
+void require_finite(const std::vector<double>& v, const std::string& file, const std::string& dataset) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw InputError("'" + file + "': " + dataset + " holds a non-finite value at index " + std::to_string(i) +
+                       "; the file is corrupt");
 }
 
 /// A 1-D dataset that is overwritten in place every frame (resized to the data).
@@ -139,17 +160,23 @@ void write_resizable(H5::Group& g, const std::string& name, const std::vector<T>
     H5::DSetCreatPropList props;
     props.setChunk(1, &chunk);
     ds = g.createDataSet(name, type, space, props);
+    props.close();
+    space.close();
     ds.extend(&n);
   }
   if (n) ds.write(data.data(), type);
+  ds.close();
 }
 
 template <class T>
 std::vector<T> read_all(const H5::Group& g, const std::string& name, const H5::PredType& type) {
-  if (!g.nameExists(name))
-    throw InputError("dataset '" + g.getObjName() + "/" + name + "' is missing in '" + g.getFileName() + "'");
+  const std::string what = "dataset '" + g.getObjName() + "/" + name + "' in '" + g.getFileName() + "'";
+  if (!g.nameExists(name)) throw InputError(what + " is missing");
+  if (g.childObjType(name) != H5O_TYPE_DATASET) throw InputError(what + " is not a dataset");
   H5::DataSet ds = g.openDataSet(name);
+  h5::check_numeric_dataset(ds, what);
   H5::DataSpace space = ds.getSpace();
+  if (space.getSimpleExtentNdims() != 1) throw InputError(what + " must be 1-D");
   hsize_t n = static_cast<hsize_t>(space.getSimpleExtentNpoints());
   std::vector<T> out(n);
   if (n) ds.read(out.data(), type);
@@ -163,9 +190,17 @@ struct Element {
 
 Element create_element(H5::Group& parent, const std::string& name, const std::vector<hsize_t>& row) {
   H5::Group g = parent.createGroup(name);
-  return {create_extendable(g, "step", H5::PredType::NATIVE_LLONG, {}),
-          create_extendable(g, "time", H5::PredType::NATIVE_DOUBLE, {}),
-          create_extendable(g, "value", H5::PredType::NATIVE_DOUBLE, row)};
+  Element e{create_extendable(g, "step", H5::PredType::NATIVE_LLONG, {}),
+            create_extendable(g, "time", H5::PredType::NATIVE_DOUBLE, {}),
+            create_extendable(g, "value", H5::PredType::NATIVE_DOUBLE, row)};
+  g.close();
+  return e;
+}
+
+void close_element(Element& e) {
+  e.step.close();
+  e.time.close();
+  e.value.close();
 }
 
 Element open_element(const H5::Group& parent, const std::string& name) {
@@ -174,9 +209,29 @@ Element open_element(const H5::Group& parent, const std::string& name) {
                      "'; is this a grainflow sim.h5?");
   H5::Group g = parent.openGroup(name);
   for (const char* d : {"step", "time", "value"})
-    if (!g.nameExists(d))
+    if (!g.nameExists(d) || g.childObjType(d) != H5O_TYPE_DATASET)
       throw InputError("dataset '" + g.getObjName() + "/" + d + "' is missing in '" + g.getFileName() + "'");
-  return {g.openDataSet("step"), g.openDataSet("time"), g.openDataSet("value")};
+  Element e{g.openDataSet("step"), g.openDataSet("time"), g.openDataSet("value")};
+  const std::string base = "dataset '" + g.getObjName() + "/";
+  h5::check_numeric_dataset(e.step, base + "step'");
+  h5::check_numeric_dataset(e.time, base + "time'");
+  h5::check_numeric_dataset(e.value, base + "value'");
+  for (const H5::DataSet* ds : {&e.step, &e.time})
+    if (ds->getSpace().getSimpleExtentNdims() != 1)
+      throw InputError(base + (ds == &e.step ? "step" : "time") + "' in '" + g.getFileName() + "' must be 1-D");
+  g.close();
+  return e;
+}
+
+/// Dimensions of an element's value dataset; throws InputError unless it is (frames, row...).
+std::vector<hsize_t> value_dims(const Element& e, const std::string& what, std::size_t rank) {
+  H5::DataSpace vs = e.value.getSpace();
+  const int nd = vs.getSimpleExtentNdims();
+  if (nd != static_cast<int>(rank))
+    throw InputError(what + " must be " + std::to_string(rank) + "-D, it is " + std::to_string(nd) + "-D");
+  std::vector<hsize_t> dims(rank);
+  vs.getSimpleExtentDims(dims.data());
+  return dims;
 }
 
 const char* const kSolverColumns[] = {"step",     "time",          "iterations",         "residual", "converged",
@@ -221,24 +276,36 @@ SimReader::SimReader(const fs::path& sim_h5) : impl_(std::make_unique<Impl>()) {
                        "with 'grainflow simulate'");
     H5::Group params = impl_->file.openGroup("parameters");
     SimInfo& info = impl_->info;
-    for (const auto& a : kInfoAttrs) info.*(a.member) = h5::read_double_attribute(params, a.name);
+    const std::string file = sim_h5.string();
+    for (const auto& a : kInfoAttrs) info.*(a.member) = finite_attribute(params, a.name, file);
+    for (const auto& a : kInfoAttrs)
+      if (info.*(a.member) < 0 || info.*(a.member) > 1e9)
+        throw InputError(where + ": /parameters/" + a.name + " = " + std::to_string(info.*(a.member)) +
+                         " is outside [0, 1e9]; the file is corrupt");
     info.scenario_yaml = h5::read_string_attribute(params, "scenario");
     H5::Group grains = impl_->file.openGroup(kGrains);
     info.radius_mm = h5::read_vector_double(grains, "radius");
     info.particle_count = info.radius_mm.size();
+    for (std::size_t i = 0; i < info.radius_mm.size(); ++i)
+      if (!std::isfinite(info.radius_mm[i]) || info.radius_mm[i] <= 0 || info.radius_mm[i] >= 1e6)
+        throw InputError(where + ": /particles/grains/radius[" + std::to_string(i) + "] = " +
+                         std::to_string(info.radius_mm[i]) + " is not a radius in (0, 1e6) mm; the file is corrupt");
     impl_->position = open_element(grains, "position");
     impl_->velocity = open_element(grains, "velocity");
     impl_->punch_y = open_element(impl_->file.openGroup("observables"), "punch_bottom_y");
     // A run stopped between datasets leaves them one frame apart: count only the frames complete in all.
     impl_->frames = static_cast<std::size_t>(std::min({rows_of(impl_->position.value), rows_of(impl_->position.time),
                                                        rows_of(impl_->velocity.value), rows_of(impl_->punch_y.value)}));
-    H5::DataSpace vs = impl_->position.value.getSpace();
-    hsize_t dims[3] = {0, 0, 0};
-    if (vs.getSimpleExtentNdims() != 3) throw InputError(where + ": /particles/grains/position/value must be 3-D");
-    vs.getSimpleExtentDims(dims);
-    if (dims[1] != info.particle_count || dims[2] != 3)
-      throw InputError(where + ": position/value has " + std::to_string(dims[1]) + " particles × " +
-                       std::to_string(dims[2]) + " but radius lists " + std::to_string(info.particle_count));
+    for (const char* e : {"position", "velocity"}) {
+      const Element& el = std::string(e) == "position" ? impl_->position : impl_->velocity;
+      const std::string name = std::string("/particles/grains/") + e + "/value";
+      const auto dims = value_dims(el, where + ": " + name, 3);
+      if (dims[1] != info.particle_count || dims[2] != 3)
+        throw InputError(where + ": " + name + " has " + std::to_string(dims[1]) + " particles × " +
+                         std::to_string(dims[2]) + " columns but /particles/grains/radius lists " +
+                         std::to_string(info.particle_count) + " particles × 3; the file is inconsistent");
+    }
+    (void)value_dims(impl_->punch_y, where + ": /observables/punch_bottom_y/value", 1);
   } catch (const H5::Exception& e) {
     throw InputError("cannot read sim.h5 " + where + ": " + describe(e));
   }
@@ -267,6 +334,14 @@ SimFrame SimReader::frame(std::size_t index) const {
     f.punch_bottom_y_mm = y.at(0);
     read_row(impl_->position.value, index, H5::PredType::NATIVE_DOUBLE, f.position_mm);
     read_row(impl_->velocity.value, index, H5::PredType::NATIVE_DOUBLE, f.velocity_mm_s);
+    const std::string file = impl_->path.string(), at = " of frame " + std::to_string(index);
+    require_finite({f.time_s, f.punch_bottom_y_mm}, file, "time or punch_bottom_y" + at);
+    require_finite(f.position_mm, file, "/particles/grains/position/value" + at);
+    require_finite(f.velocity_mm_s, file, "/particles/grains/velocity/value" + at);
+    for (double p : f.position_mm)
+      if (std::abs(p) > 1e9)
+        throw InputError("'" + file + "': /particles/grains/position/value" + at + " holds " + std::to_string(p) +
+                         " mm, beyond any box; the file is corrupt");
   } catch (const H5::Exception& e) {
     throw InputError("cannot read frame " + std::to_string(index) + " of '" + impl_->path.string() + "': " +
                      describe(e));
@@ -287,17 +362,38 @@ struct SimWriter::Impl {
   long long frames = 0;
   long long solver_rows = 0;
 
+  bool closed = false;
+
   void open_datasets() {
     H5::Group grains = file.openGroup(kGrains);
     position = open_element(grains, "position");
     velocity = open_element(grains, "velocity");
+    grains.close();
     H5::Group obs = file.openGroup("observables");
     punch_y = open_element(obs, "punch_bottom_y");
     punch_force = open_element(obs, "punch_force");
+    obs.close();
     H5::Group s = file.openGroup("solver");
     solver.clear();
     for (const char* c : kSolverColumns) solver.push_back(s.openDataSet(c));
+    s.close();
     restart = file.openGroup("restart");
+  }
+
+  /// Close every object, then the file (the "semi" degree makes a forgotten object an error), then fsync.
+  void close_all() {
+    for (Element* e : {&position, &velocity, &punch_y, &punch_force}) close_element(*e);
+    for (auto& ds : solver) ds.close();
+    solver.clear();
+    restart.close();
+    file.flush(H5F_SCOPE_GLOBAL);
+    if (const std::size_t open = h5::open_object_count(file))
+      throw std::logic_error("internal error: " + std::to_string(open) + " HDF5 objects of '" + path.string() +
+                             "' are still open when it is closed");
+    file.close();
+    closed = true;
+    fsync_path(path);
+    fsync_path(path.parent_path().empty() ? fs::path(".") : path.parent_path());
   }
 
   void write_pending() {
@@ -332,12 +428,13 @@ struct SimWriter::Impl {
 
 SimWriter::SimWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 SimWriter::~SimWriter() {
-  if (!impl_) return;
+  if (!impl_ || impl_->closed) return;
   try {
     impl_->write_pending();
-    impl_->file.flush(H5F_SCOPE_GLOBAL);
+    impl_->close_all();
   } catch (...) {
-    // A destructor must not throw; the frames already flushed are complete.
+    // A destructor must not throw; the frames already flushed are complete (each frame's restart record is
+    // written after its data, so a frame that did not make it to disk is not counted).
   }
 }
 SimWriter::SimWriter(SimWriter&&) noexcept = default;
@@ -350,7 +447,7 @@ SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const Sim
   impl->particles = info.particle_count;
   GF_ASSERT(info.radius_mm.size() == info.particle_count);
   try {
-    impl->file = H5::H5File(path.string(), H5F_ACC_TRUNC);
+    impl->file = H5::H5File(path.string(), H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, h5::strict_access());
   } catch (const H5::Exception& e) {
     throw InputError("cannot create '" + path.string() + "': " + describe(e) + "; check the directory exists and is "
                      "writable");
@@ -364,26 +461,37 @@ SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const Sim
     H5::Group creator = h5md.createGroup("creator");
     h5::write_string_attribute(creator, "name", "grainflow simulate");
     h5::write_string_attribute(creator, "version", GRAINFLOW_VERSION);
+    creator.close();
+    author.close();
+    h5md.close();
 
-    f.createGroup("particles");
+    f.createGroup("particles").close();
     H5::Group grains = f.createGroup(kGrains);
     H5::Group box = grains.createGroup("box");
     write_int_array_attribute(box, "dimension", {3});
     write_string_array_attribute(box, "boundary", {"none", "none", "none"});
+    box.close();
     h5::write_vector(grains, "radius", info.radius_mm);
     const hsize_t n = info.particle_count;
-    create_element(grains, "position", {n, 3});
-    create_element(grains, "velocity", {n, 3});
+    for (const char* e : {"position", "velocity"}) {
+      Element el = create_element(grains, e, {n, 3});
+      close_element(el);
+    }
+    grains.close();
 
     // MDAnalysis's H5MD reader takes every child of /observables as a per-frame element (reads its
     // value[frame]): so the punch's elements sit directly in it, and the per-step solver rows outside it.
     H5::Group obs = f.createGroup("observables");
-    create_element(obs, "punch_bottom_y", {});
-    create_element(obs, "punch_force", {3});
+    for (auto [e, row] : {std::pair{"punch_bottom_y", std::vector<hsize_t>{}}, {"punch_force", {3}}}) {
+      Element el = create_element(obs, e, row);
+      close_element(el);
+    }
+    obs.close();
     H5::Group solver = f.createGroup("solver");
     for (const char* c : kSolverColumns)
       create_extendable(solver, c, is_integer_column(c) ? H5::PredType::NATIVE_LLONG : H5::PredType::NATIVE_DOUBLE,
-                        {});
+                        {}).close();
+    solver.close();
 
     H5::Group params = f.createGroup("parameters");
     for (const auto& a : kInfoAttrs) h5::write_double_attribute(params, a.name, info.*(a.member));
@@ -404,7 +512,8 @@ SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const Sim
     h5::write_double_attribute(params, "output_every_steps", static_cast<double>(p.output_every_steps));
     h5::write_double_attribute(params, "settle_steps", static_cast<double>(p.settle_steps));
     h5::write_double_attribute(params, "seed", static_cast<double>(p.seed));
-    f.createGroup("restart");
+    params.close();
+    f.createGroup("restart").close();
     impl->open_datasets();
     f.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception& e) {
@@ -421,11 +530,16 @@ RestartState read_restart_state(const fs::path& path) {
       throw InputError("'" + path.string() + "' has no restart state; it was not written by 'grainflow simulate' "
                        "or stopped before its first frame; run without --restart");
     H5::Group g = f.openGroup("restart");
-    s.step = get_scalar_attribute<long long>(g, "step", H5::PredType::NATIVE_LLONG);
-    s.time = get_scalar_attribute<double>(g, "time", H5::PredType::NATIVE_DOUBLE);
-    s.surface_y = get_scalar_attribute<double>(g, "surface_y", H5::PredType::NATIVE_DOUBLE);
-    s.frame_count = get_scalar_attribute<long long>(g, "frame_count", H5::PredType::NATIVE_LLONG);
-    s.solver_rows = get_scalar_attribute<long long>(g, "solver_rows", H5::PredType::NATIVE_LLONG);
+    const std::string file = path.string();
+    s.step = h5::read_int64_attribute(g, "step");
+    s.time = finite_attribute(g, "time", file);
+    s.surface_y = finite_attribute(g, "surface_y", file);
+    s.frame_count = h5::read_int64_attribute(g, "frame_count");
+    s.solver_rows = h5::read_int64_attribute(g, "solver_rows");
+    if (s.step < 0 || s.frame_count < 1 || s.solver_rows < 0 || s.frame_count > s.step + 1 || s.solver_rows > s.step)
+      throw InputError("'" + file + "': the counters of /restart (step " + std::to_string(s.step) + ", frame_count " +
+                       std::to_string(s.frame_count) + ", solver_rows " + std::to_string(s.solver_rows) +
+                       ") are inconsistent; the file is corrupt, run without --restart");
     s.rng_state = h5::read_string_attribute(g, "rng_state");
     const auto d = H5::PredType::NATIVE_DOUBLE;
     s.position = read_all<double>(g, "position", d);
@@ -436,6 +550,22 @@ RestartState read_restart_state(const fs::path& path) {
     s.punch_velocity = read_all<double>(g, "punch_velocity", d);
     s.cache_key = read_all<std::uint64_t>(g, "cache_key", H5::PredType::NATIVE_UINT64);
     s.cache_impulse = read_all<double>(g, "cache_impulse", d);
+    const std::size_t n3 = s.position.size();
+    auto require_size = [&](const std::vector<double>& v, const char* name, std::size_t expected) {
+      if (v.size() != expected)
+        throw InputError("'" + file + "': /restart/" + name + " has " + std::to_string(v.size()) + " values, " +
+                         std::to_string(expected) + " expected (from /restart/position's " + std::to_string(n3 / 3) +
+                         " spheres); the file is inconsistent, run without --restart");
+      require_finite(v, file, std::string("/restart/") + name);
+    };
+    if (n3 % 3 != 0) require_size(s.position, "position", n3 - n3 % 3);
+    require_size(s.position, "position", n3);
+    require_size(s.velocity, "velocity", n3);
+    require_size(s.angular_velocity, "angular_velocity", n3);
+    require_size(s.orientation, "orientation", n3 / 3 * 4);
+    require_size(s.punch_centre, "punch_centre", 3);
+    require_size(s.punch_velocity, "punch_velocity", 3);
+    require_size(s.cache_impulse, "cache_impulse", 3 * s.cache_key.size());
   } catch (const H5::Exception& e) {
     throw InputError("cannot read the restart state of '" + path.string() + "': " + describe(e));
   }
@@ -447,7 +577,7 @@ SimWriter SimWriter::open_for_restart(const fs::path& path, RestartState& state_
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   try {
-    impl->file = H5::H5File(path.string(), H5F_ACC_RDWR);
+    impl->file = H5::H5File(path.string(), H5F_ACC_RDWR, H5::FileCreatPropList::DEFAULT, h5::strict_access());
     impl->open_datasets();
     impl->particles = state_out.position.size() / 3;
     // Cut back anything written after the restart record (a stop between the two).
@@ -501,11 +631,21 @@ void SimWriter::write_frame(const SimFrame& frame, const double punch_force_N[3]
     if (g.attrExists("rng_state")) g.removeAttr("rng_state");
     h5::write_string_attribute(g, "rng_state", restart.rng_state);
     // Written last: its presence marks the restart record complete.
+    test_flush_pause();
     set_scalar_attribute(g, "step", i64, restart.step);
     w.file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception& e) {
     throw InputError("cannot append frame at step " + std::to_string(frame.step) + " to '" + w.path.string() +
                      "': " + describe(e) + " (is the disk full?)");
+  }
+}
+
+void SimWriter::close() {
+  try {
+    impl_->write_pending();
+    impl_->close_all();
+  } catch (const H5::Exception& e) {
+    throw InputError("cannot finish '" + impl_->path.string() + "': " + describe(e) + " (is the disk full?)");
   }
 }
 

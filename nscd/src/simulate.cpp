@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "grainflow/nscd/simulate.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -95,6 +97,33 @@ RestartState capture(const World& w, const Stepper& stepper, long long step, dou
   return r;
 }
 
+/// Refuse, before any work, an output that cannot be written or that would destroy a finished simulation.
+void check_output(const SimulateOptions& o) {
+  namespace fs = std::filesystem;
+  const fs::path& out = o.output;
+  if (out.empty()) throw InputError("simulate: no output path; pass one with -o/--output");
+  std::error_code ec;
+  if (fs::is_directory(out, ec))
+    throw InputError("simulate: output '" + out.string() + "' is a directory; give a file name such as " +
+                     (out / "sim.h5").string());
+  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  if (!fs::is_directory(parent, ec))
+    throw InputError("cannot write output '" + out.string() + "': directory '" + parent.string() +
+                     "' does not exist; create it or choose another -o/--output");
+  if (access(parent.c_str(), W_OK) != 0)
+    throw InputError("cannot write output '" + out.string() + "': directory '" + parent.string() +
+                     "' is not writable; choose another -o/--output");
+  if (o.restart) {
+    if (!fs::exists(out, ec))
+      throw InputError("cannot restart: '" + out.string() + "' does not exist; run without --restart to start one");
+    if (access(out.c_str(), W_OK) != 0)
+      throw InputError("cannot restart: '" + out.string() + "' is not writable");
+  } else if (fs::exists(out, ec) && !o.overwrite) {
+    throw InputError("simulate: '" + out.string() + "' already exists; a new run would replace it. Continue it "
+                     "with --restart, replace it with --overwrite, or choose another -o/--output");
+  }
+}
+
 }  // namespace
 
 SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, const RunOptions& run) {
@@ -119,18 +148,25 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   std::optional<SimWriter> writer;
 
   const auto n = static_cast<std::size_t>(s.sphere_count());
+  check_output(options);
   if (options.restart) {
     {
       const SimReader reader(options.output);
       if (reader.info().scenario_yaml != s.yaml)
         throw InputError("cannot restart '" + options.output.string() + "': it was written with a different "
                          "scenario; restart with the scenario stored in its /parameters/scenario attribute");
+      if (reader.info().particle_count != n)
+        throw InputError("cannot restart '" + options.output.string() + "': it holds " +
+                         std::to_string(reader.info().particle_count) + " spheres, the scenario " + std::to_string(n));
     }
+    // Validated (sizes, finiteness) before the file is opened for writing, which cuts it back.
+    const RestartState checked = read_restart_state(options.output);
+    if (checked.position.size() != 3 * n)
+      throw InputError("cannot restart '" + options.output.string() + "': its /restart state holds " +
+                       std::to_string(checked.position.size() / 3) + " spheres, the scenario " + std::to_string(n) +
+                       "; run without --restart");
     RestartState st;
     writer.emplace(SimWriter::open_for_restart(options.output, st));
-    if (st.position.size() != 3 * n)
-      throw InputError("cannot restart '" + options.output.string() + "': it holds " +
-                       std::to_string(st.position.size() / 3) + " spheres, the scenario " + std::to_string(n));
     for (const Vec3& p : unflatten(st.position)) world.add_sphere(p, r, 1.0, kBall);
     world.velocity = unflatten(st.velocity);
     world.angular_velocity = unflatten(st.angular_velocity);
@@ -282,7 +318,7 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
     for (const auto& rec : settle_records) writer->add_solver_record(rec);
     write_frame(step);
   }
-  writer->flush();
+  writer->close();
   bar.finish();
   summary.steps = steps_done;
   summary.frames = writer->frame_count();

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
 #include <vector>
 
 #include "grainflow/core/errors.hpp"
@@ -170,7 +171,8 @@ FrameSource::FrameSource(const fs::path& path, FrameSourceOptions options) : imp
   s.raw_height = s.mat.rows;
   s.held = 1;
   const Roi& r = options.roi;
-  if (!r.whole() && (r.x + r.width > s.raw_width || r.y + r.height > s.raw_height))
+  // In 64 bits: x + width of two ints can overflow.
+  if (!r.whole() && (std::int64_t{r.x} + r.width > s.raw_width || std::int64_t{r.y} + r.height > s.raw_height))
     throw InputError("roi [" + std::to_string(r.x) + ", " + std::to_string(r.y) + ", " + std::to_string(r.width) +
                      ", " + std::to_string(r.height) + "] does not fit in the " + std::to_string(s.raw_width) +
                      "x" + std::to_string(s.raw_height) + " px frames of " + path.string());

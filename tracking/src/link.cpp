@@ -14,12 +14,12 @@ namespace grainflow::tracking {
 LinkParams read_link_params(const ConfigDocument& doc) {
   LinkParams p;
   auto b = doc.block("linking");
-  b.get("search_range_px", p.search_range_px)
-      .get("memory", p.memory)
+  b.get("search_range_px", p.search_range_px, 1e-3, 1000)
+      .get("memory", p.memory, 0, 10000)
       .get_choice("predictor", p.predictor, {"none", "neighbours"})
-      .get("max_subnet_size", p.max_subnet_size)
-      .get("adaptive_stop_px", p.adaptive_stop_px)
-      .get("predictor_radius_px", p.predictor_radius_px);
+      .get("max_subnet_size", p.max_subnet_size, 1, 10000)
+      .get("adaptive_stop_px", p.adaptive_stop_px, 0, 1000)
+      .get("predictor_radius_px", p.predictor_radius_px, 0, 10000);
   if (!(p.search_range_px > 0))
     b.fail("search_range_px", "must be > 0 (px; about the largest displacement per frame, e.g. half a diameter)");
   if (p.memory < 0) b.fail("memory", "must be >= 0 (frames)");

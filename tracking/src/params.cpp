@@ -8,11 +8,11 @@ namespace grainflow::tracking {
 LocateParams read_locate_params(const ConfigDocument& doc) {
   LocateParams p;
   auto b = doc.block("tracking");
-  b.get("diameter_px", p.diameter_px).get("minmass", p.minmass).get("separation_px", p.separation_px).get("invert", p.invert);
+  b.get("diameter_px", p.diameter_px, 3, 1001).get("minmass", p.minmass, 0, 1e12).get("separation_px", p.separation_px, 0, 1000).get("invert", p.invert);
   std::string refine = p.refine == Refinement::centroid ? "centroid" : "radial_symmetry";
   b.get_choice("refine", refine, {"radial_symmetry", "centroid"})
-      .get("refine_radius_px", p.refine_radius_px)
-      .get("noise_size_px", p.noise_size_px);
+      .get("refine_radius_px", p.refine_radius_px, 0, 500)
+      .get("noise_size_px", p.noise_size_px, 1e-3, 100);
   p.refine = refine == "centroid" ? Refinement::centroid : Refinement::radial_symmetry;
   if (p.refine_radius_px < 0) b.fail("refine_radius_px", "must be >= 0 (0 means 0.3 x diameter_px)");
   if (!(p.noise_size_px > 0)) b.fail("noise_size_px", "must be > 0 (about 1 px)");

@@ -40,7 +40,7 @@ TrackConfig read_track_config(const ConfigDocument& doc) {
     long first = 0, last = -1, step = 1;
     std::vector<double> roi, template_roi;
     std::string interpolation = "linear";
-    b.get("first", first).get("last", last).get("step", step).get("roi", roi);
+    b.get("first", first, 0, 1e9).get("last", last, -1, 1e9).get("step", step, 1, 1e9).get("roi", roi);
     b.get_choice("interpolation", interpolation, {"linear", "cubic"}).get("template_roi", template_roi);
     if (first < 0) b.fail("first", "must be >= 0 (0-based frame index)");
     if (last < -1) b.fail("last", "must be >= first, or -1 for the end of the sequence");

@@ -9,7 +9,7 @@ namespace grainflow::tracking {
 VelocityParams read_velocity_params(const ConfigDocument& doc) {
   VelocityParams p;
   auto b = doc.block("velocity");
-  b.get("frame_span", p.frame_span);
+  b.get("frame_span", p.frame_span, 1, 1e6);
   if (p.frame_span < 1) b.fail("frame_span", "must be >= 1 (frames; the paper uses 15)");
   b.finish();
   return p;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <cstddef>
 #include <filesystem>
 #include <initializer_list>
 #include <memory>
@@ -20,7 +21,10 @@ class ConfigDocument {
  public:
   /// An empty document: every block takes its defaults. `source_name` is used in messages.
   explicit ConfigDocument(std::string source_name = "<defaults>");
-  /// Parse a YAML file; throws ConfigError (file missing, syntax error with its line).
+  /// Largest config or scenario file read (they are a few kB; a larger one is refused with a message).
+  static constexpr std::size_t kMaxBytes = 1u << 20;
+  /// Parse a YAML file; throws ConfigError (file missing, a directory, larger than kMaxBytes, syntax error with
+  /// its line, a key that is not a plain name, a key given twice).
   static ConfigDocument load_file(const std::filesystem::path& path);
   /// Parse YAML text; `source_name` stands for the file in messages.
   static ConfigDocument from_string(const std::string& text, const std::string& source_name);
@@ -53,6 +57,12 @@ class ConfigBlock {
   ConfigBlock(ConfigBlock&&) noexcept;
 
   /// If `key` is present, parse it into `value` (type-checked); otherwise keep `value` (the default).
+  /// Numbers must be finite (.inf, .nan are errors) and, for the overloads with `lo, hi`, in [lo, hi]
+  /// (checked by finish(), after the reader's own, more specific checks): the message names key and range.
+  ConfigBlock& get(const char* key, double& value, double lo, double hi);
+  ConfigBlock& get(const char* key, int& value, double lo, double hi);
+  ConfigBlock& get(const char* key, long& value, double lo, double hi);
+  ConfigBlock& get(const char* key, std::vector<double>& value, double lo, double hi);
   ConfigBlock& get(const char* key, double& value);
   ConfigBlock& get(const char* key, int& value);
   ConfigBlock& get(const char* key, long& value);

@@ -1,8 +1,16 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Small helpers over the HDF5 C++ API for the datasets and attributes of grainflow's files.
+//
+// Writers close every object they open (explicitly, so that a failed close is an exception, not a silent
+// destructor), and files are opened with the "semi" close degree: closing a file that still has an open
+// object is an error instead of a close deferred to process exit.
+//
+// Readers validate before they allocate: rank, type class, and an element count bounded by the file's own
+// size (a corrupt header cannot ask for 64 GB); every failure is an InputError naming file and dataset.
 #include <H5Cpp.h>
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -12,21 +20,56 @@ namespace grainflow::h5 {
 /// Open an HDF5 file for reading; throws InputError naming the file if it is missing or not HDF5.
 H5::H5File open_read(const std::filesystem::path& path);
 
-/// Write a 1-D dataset (chunked and deflate-compressed when large).
+/// File-access properties of every file grainflow writes: close degree "semi" (see above).
+H5::FileAccPropList strict_access();
+
+/// An HDF5 file assembled in memory (core driver, no backing store) and written to disk in one step by
+/// grainflow's own checked I/O, so that a full disk is an error of ours and never reaches libhdf5 half-way
+/// through its metadata. Costs the (compressed) file's size in memory.
+class MemoryFile {
+ public:
+  explicit MemoryFile(const std::string& label);
+  ~MemoryFile();
+  MemoryFile(const MemoryFile&) = delete;
+  MemoryFile& operator=(const MemoryFile&) = delete;
+
+  H5::H5File& file() { return file_; }
+  /// Check that every object is closed (a bug otherwise), take the file image, close the file and write the
+  /// image to `path` (created or truncated); throws InputError naming `path` on any I/O error.
+  void save(const std::filesystem::path& path);
+
+ private:
+  H5::H5File file_;
+  std::string label_;
+};
+
+/// Number of objects (groups, datasets, datatypes, attributes) still open in `file`.
+std::size_t open_object_count(const H5::H5File& file);
+
+/// Write a 1-D dataset (chunked and deflate-compressed when large); every object is closed before returning.
 void write_vector(H5::Group& group, const std::string& name, const std::vector<double>& data);
 void write_vector(H5::Group& group, const std::string& name, const std::vector<float>& data);
 void write_vector(H5::Group& group, const std::string& name, const std::vector<long long>& data);
 void write_vector(H5::Group& group, const std::string& name, const std::vector<int>& data);
 
-/// Read a 1-D dataset, converting to the requested type; throws InputError naming file and dataset.
+/// Read a 1-D numeric dataset, converting to the requested type; throws InputError naming file and dataset
+/// if it is missing, not 1-D, not numeric, or larger than the file could hold.
 std::vector<double> read_vector_double(const H5::Group& group, const std::string& name);
 std::vector<long long> read_vector_int64(const H5::Group& group, const std::string& name);
+
+/// Element count of a dataset whose rows will be read: throws InputError if it is not numeric or if
+/// `count × element_bytes` exceeds what the file's size can encode (about 1100× the file with deflate).
+void check_numeric_dataset(const H5::DataSet& ds, const std::string& what);
 
 /// Variable-length UTF-8 string attribute (the form MDAnalysis and h5py read).
 void write_string_attribute(H5::H5Object& object, const std::string& name, const std::string& value);
 void write_double_attribute(H5::H5Object& object, const std::string& name, double value);
+/// Reads a scalar string attribute, fixed- or variable-length, through the C API with every pointer and size
+/// checked (a corrupt variable-length string is an InputError, not a crash); at most 64 MiB.
 std::string read_string_attribute(const H5::H5Object& object, const std::string& name);
+/// Reads a scalar numeric attribute; throws InputError if it is missing, not numeric or not a single value.
 double read_double_attribute(const H5::H5Object& object, const std::string& name);
+long long read_int64_attribute(const H5::H5Object& object, const std::string& name);
 bool has_attribute(const H5::H5Object& object, const std::string& name);
 
 /// Turns HDF5's automatic error printing off (errors surface as exceptions with our messages).

@@ -131,8 +131,11 @@ class SimWriter {
   void add_solver_record(const SolverRecord& record);
   /// Append a frame (with `punch_force_N`), the buffered solver records and the restart state, then flush.
   void write_frame(const SimFrame& frame, const double punch_force_N[3], RestartState restart);
-  /// Flush buffered solver records (at the end of a run or before stopping).
+  /// Flush buffered solver records (before stopping).
   void flush();
+  /// End of the run: write buffered records, close every HDF5 object and the file, fsync it and its directory;
+  /// throws InputError (is the disk full?) if any of it fails. The destructor does the same, ignoring errors.
+  void close();
 
   const std::filesystem::path& path() const;
   long long frame_count() const;

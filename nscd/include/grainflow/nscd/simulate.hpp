@@ -15,6 +15,9 @@ struct SimulateOptions {
   /// Continue the run recorded in `output` from its last frame (same scenario required). The result equals
   /// that of an uninterrupted run bit for bit.
   bool restart = false;
+  /// Replace an existing `output`. Without it (and without `restart`) an existing file is refused before any
+  /// work, so that a new run never truncates a finished simulation.
+  bool overwrite = false;
   /// Called after each frame is on disk with the number of frames in the file (tests use it to stop a run).
   std::function<void(long long frames)> on_frame;
 };
