@@ -2,6 +2,8 @@
 // The grainflow CLI. Exit codes: 0 success, 2 bad usage or bad input, 1 internal failure, 130 interrupted.
 #include <cstdio>
 #include <iostream>
+#include <new>
+#include <stdexcept>
 
 #include "cli_common.hpp"
 #include "grainflow/core/errors.hpp"
@@ -37,6 +39,14 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const InputError& e) {
     std::fprintf(stderr, "grainflow: error: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    // Sizes come from the input (frames, particles, files): too large an input is the user's to fix.
+    std::fprintf(stderr, "grainflow: error: not enough memory for this input; use a smaller input (fewer frames "
+                 "with --first/--last, a --roi) or a machine with more memory\n");
+    return 2;
+  } catch (const std::length_error& e) {
+    std::fprintf(stderr, "grainflow: error: a size in the input is too large (%s); check the input files\n", e.what());
     return 2;
   } catch (const Interrupted&) {
     std::fprintf(stderr, "grainflow: interrupted; no partial output was left behind\n");

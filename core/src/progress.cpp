@@ -10,7 +10,8 @@
 namespace grainflow {
 
 int resolve_threads(const RunOptions& options) {
-  if (options.threads > 0) return options.threads;
+  // Bounded: a thread per requested worker, and 100,000 of them would exhaust the process (the CLI refuses > 1024).
+  if (options.threads > 0) return std::min(options.threads, 1024);
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
 #include <cstdint>
 #include <vector>
 
@@ -23,6 +24,50 @@ std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   return s;
 }
+
+namespace {
+/// Pages of a classic (not Big) TIFF whose directories lie inside the file, and whether the chain of
+/// directories ends properly (next offset 0). libtiff stops quietly at a directory beyond the end of a
+/// truncated file, so that OpenCV's page count alone would silently drop the rest of the stack.
+struct TiffChain {
+  std::size_t pages = 0;
+  bool complete = true;
+};
+
+TiffChain walk_tiff(const fs::path& path) {
+  TiffChain c;
+  std::ifstream f(path, std::ios::binary);
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  unsigned char h[8];
+  if (ec || !f.read(reinterpret_cast<char*>(h), 8)) return c;
+  const bool le = h[0] == 'I' && h[1] == 'I';
+  if (!le && !(h[0] == 'M' && h[1] == 'M')) return c;
+  auto u16 = [le](const unsigned char* p) { return le ? unsigned(p[0] | p[1] << 8) : unsigned(p[1] | p[0] << 8); };
+  auto u32 = [le](const unsigned char* p) {
+    return le ? std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 | std::uint32_t(p[3]) << 24
+              : std::uint32_t(p[3]) | std::uint32_t(p[2]) << 8 | std::uint32_t(p[1]) << 16 | std::uint32_t(p[0]) << 24;
+  };
+  if (u16(h + 2) != 42) return c;  // BigTIFF (43) or not a TIFF: not checked here
+  std::uint64_t offset = u32(h + 4);
+  while (offset != 0 && c.pages < 1000000) {
+    unsigned char n2[2];
+    if (offset + 2 > size || !f.seekg(std::streamoff(offset)) || !f.read(reinterpret_cast<char*>(n2), 2)) {
+      c.complete = false;
+      return c;
+    }
+    const std::uint64_t next_at = offset + 2 + 12ull * u16(n2);
+    unsigned char n4[4];
+    if (next_at + 4 > size || !f.seekg(std::streamoff(next_at)) || !f.read(reinterpret_cast<char*>(n4), 4)) {
+      c.complete = false;
+      return c;
+    }
+    ++c.pages;
+    offset = u32(n4);
+  }
+  return c;
+}
+}  // namespace
 
 bool is_image_extension(const std::string& ext) {
   const std::string e = lower(ext);
@@ -137,6 +182,13 @@ FrameSource::FrameSource(const fs::path& path, FrameSourceOptions options) : imp
       throw InputError(path.string() + ": cannot read the TIFF (" + e.msg + ")");
     }
     if (s.total == 0) throw InputError(path.string() + ": cannot read the TIFF (no readable page)");
+    const TiffChain chain = walk_tiff(path);
+    const bool wants_all = options.last < 0 || std::size_t(options.last) >= s.total;
+    if (!chain.complete && wants_all)
+      throw InputError(path.string() + ": the multi-page TIFF is truncated: only " + std::to_string(s.total) +
+                       " page(s) are complete, the directory of the next lies beyond the end of the file. Copy "
+                       "the file again, or pass --last " + std::to_string(long(s.total) - 1) +
+                       " to track the complete pages only");
   } else if (is_image_extension(path.extension().string())) {
     throw InputError(path.string() + ": a single image is not a sequence; pass the folder that holds the frames");
   } else {

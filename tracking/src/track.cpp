@@ -135,7 +135,8 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
     if (threads == 1 || got == 1) {
       work(0);
     } else {
-      std::vector<std::thread> pool;
+      // jthread: if starting a thread throws, the started ones are joined, not std::terminate'd.
+      std::vector<std::jthread> pool;
       for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
       work(0);
       for (auto& th : pool) th.join();
