@@ -148,6 +148,7 @@ TEST_CASE("the SIGINT message of simulate says what is on disk", "[simulate][saf
   // A signal before main() installed its handler kills the process outright: try again a little later then.
   for (int delay_ms : {700, 1500, 3000}) {
     fs::remove(out);
+    std::fflush(nullptr);  // or the child flushes the parent's buffered output again
     const pid_t pid = fork();
     REQUIRE(pid >= 0);
     if (pid == 0) {
