@@ -380,7 +380,7 @@ struct SimWriter::Impl {
     restart = file.openGroup("restart");
   }
 
-  /// Close every object, then the file (the "semi" degree makes a forgotten object an error), then fsync.
+  /// Close every object (a forgotten one is an error, counted before the file is closed), the file, then fsync.
   void close_all() {
     for (Element* e : {&position, &velocity, &punch_y, &punch_force}) close_element(*e);
     for (auto& ds : solver) ds.close();
@@ -447,7 +447,9 @@ SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const Sim
   impl->particles = info.particle_count;
   GF_ASSERT(info.radius_mm.size() == info.particle_count);
   try {
-    impl->file = H5::H5File(path.string(), H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, h5::strict_access());
+    // Default close degree (not h5::strict_access()): readers in this process may open the same file while it is
+    // written, and HDF5 requires one degree per file; close_all() counts the open objects itself instead.
+    impl->file = H5::H5File(path.string(), H5F_ACC_TRUNC);
   } catch (const H5::Exception& e) {
     throw InputError("cannot create '" + path.string() + "': " + describe(e) + "; check the directory exists and is "
                      "writable");
@@ -577,7 +579,7 @@ SimWriter SimWriter::open_for_restart(const fs::path& path, RestartState& state_
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   try {
-    impl->file = H5::H5File(path.string(), H5F_ACC_RDWR, H5::FileCreatPropList::DEFAULT, h5::strict_access());
+    impl->file = H5::H5File(path.string(), H5F_ACC_RDWR);
     impl->open_datasets();
     impl->particles = state_out.position.size() / 3;
     // Cut back anything written after the restart record (a stop between the two).

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "grainflow/tracking/image_io.hpp"
 
+#include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -41,6 +42,17 @@ void mat_to_image(const cv::Mat& mat, Image& out, const std::string& what) {
   cv::Mat dst = as_mat(out);
   grey.convertTo(dst, CV_32F, scale);
   GF_ASSERT(dst.data == reinterpret_cast<uchar*>(out.pixels.data()));
+  if (grey.depth() == CV_32F) {
+    // Float frames are taken as they are, so they must already be intensities in [0, 1]: a value of 6e37 would
+    // overflow the band-pass into NaN and undefined float-to-int conversions downstream.
+    for (std::size_t i = 0; i < out.pixels.size(); ++i) {
+      const float v = out.pixels[i];
+      if (!std::isfinite(v) || v < -1.0f || v > 2.0f)
+        throw InputError(what + ": a 32-bit float image must hold intensities in [0, 1], pixel (" +
+                         std::to_string(i % std::size_t(out.width)) + ", " + std::to_string(i / std::size_t(out.width)) +
+                         ") is " + std::to_string(v) + "; rescale the frames or convert them to 8- or 16-bit");
+    }
+  }
 }
 
 }  // namespace detail

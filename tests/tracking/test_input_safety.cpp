@@ -8,6 +8,7 @@
 
 #include "grainflow/core/errors.hpp"
 #include "grainflow/tracking/frames.hpp"
+#include "grainflow/tracking/image_io.hpp"
 #include "test_track_support.hpp"
 
 using namespace grainflow;
@@ -44,4 +45,13 @@ TEST_CASE("frames: a truncated multi-page TIFF fails naming the complete pages, 
   o.last = long(complete) - 1;
   FrameSource inside(stack, o);
   CHECK(inside.size() == complete);
+}
+
+TEST_CASE("frames: a float TIFF outside [0, 1] is refused before it reaches the band-pass", "[frames][safety]") {
+  test::ScratchDir dir("frames_float");
+  cv::Mat huge(40, 50, CV_32FC1, cv::Scalar(0.5));
+  huge.at<float>(7, 9) = 6e37f;
+  REQUIRE(cv::imwrite((dir / "f0.tif").string(), huge));
+  REQUIRE(cv::imwrite((dir / "f1.tif").string(), huge));
+  CHECK_THROWS_WITH(read_image(dir / "f0.tif"), Catch::Contains("pixel (9, 7)") && Catch::Contains("[0, 1]"));
 }
