@@ -9,6 +9,7 @@ packages=(
   libopencv-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libhdf5-dev libyaml-cpp-dev catch2 libcli11-dev libbenchmark-dev
   gnuplot-nox chromium fonts-dejavu-core
+  clang libclang-rt-14-dev
   python3-mdanalysis python3-ase python3-h5py python3-meshio
 )
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The grainflow CLI. Exit codes: 0 success, 2 bad usage or bad input, 1 internal failure, 130 interrupted.
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <new>
 #include <stdexcept>
@@ -10,7 +11,8 @@
 #include "grainflow/core/h5.hpp"
 #include "grainflow/core/memory.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   using namespace grainflow;
   CLI::App app{"grainflow: measure and simulate slow, dense granular flow (tracking, kinematics, NSCD, comparison)"};
   app.set_version_flag("--version", GRAINFLOW_VERSION);
@@ -54,6 +56,18 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "grainflow: internal error: %s\n", e.what());
     return 1;
+  }
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int code = run(argc, argv);
+  if (code != 0) {
+    // After a failed write (a full disk) libhdf5's exit handler may try again to flush a file it could not
+    // close, and crash. Every output of ours is closed, committed or removed by now: skip the exit handlers.
+    std::fflush(nullptr);
+    std::_Exit(code);
   }
   return 0;
 }

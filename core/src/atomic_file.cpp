@@ -122,8 +122,11 @@ AtomicOutput::AtomicOutput(fs::path final_path, std::string directory_kind)
     std::ofstream marker(temp_ / kMarker);
     marker << marker_text(kind_);
     marker.close();
-    if (!marker)
-      throw InputError("cannot write into " + quoted(temp_) + " (is the disk full?); choose another -o/--output");
+    if (!marker) {
+      fs::remove_all(temp_, ec);  // no destructor runs for an object whose constructor throws
+      throw InputError("cannot write into the directory of " + quoted(final_) +
+                       " (is the disk full?); free some space or choose another -o/--output");
+    }
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include <H5Cpp.h>
 #include <signal.h>
+#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -145,24 +146,31 @@ TEST_CASE("the SIGINT message of simulate says what is on disk", "[simulate][saf
   std::ofstream(dir / "slow.yaml") << yaml;
   const fs::path out = dir / "sim.h5";
   int status = 0;
-  // A signal before main() installed its handler kills the process outright: try again a little later then.
-  for (int delay_ms : {700, 1500, 3000}) {
-    fs::remove(out);
-    std::fflush(nullptr);  // or the child flushes the parent's buffered output again
-    const pid_t pid = fork();
-    REQUIRE(pid >= 0);
-    if (pid == 0) {
-      const std::string log = (dir / "log.txt").string();
-      if (!freopen(log.c_str(), "w", stderr)) _exit(126);
-      execl(GRAINFLOW_CLI, GRAINFLOW_CLI, "simulate", (dir / "slow.yaml").c_str(), "-o", out.c_str(), "--quiet",
-            "--threads", "1", static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-    kill(pid, SIGINT);
-    waitpid(pid, &status, 0);
-    if (WIFEXITED(status)) break;
+  fs::remove(out);
+  std::fflush(nullptr);  // or the child flushes the parent's buffered output again
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    const std::string log = (dir / "log.txt").string();
+    if (!freopen(log.c_str(), "w", stderr)) _exit(126);
+    execl(GRAINFLOW_CLI, GRAINFLOW_CLI, "simulate", (dir / "slow.yaml").c_str(), "-o", out.c_str(), "--quiet",
+          "--threads", "1", static_cast<char*>(nullptr));
+    _exit(127);
   }
+  // A signal before main() installed its handler would kill the process outright: wait until SIGINT is caught.
+  const std::string status_file = "/proc/" + std::to_string(pid) + "/status";
+  for (int i = 0; i < 1000; ++i) {
+    std::ifstream st(status_file);
+    std::string line;
+    bool caught = false;
+    while (std::getline(st, line))
+      if (line.rfind("SigCgt:", 0) == 0) caught = (std::stoull(line.substr(7), nullptr, 16) & 2ull) != 0;
+    if (caught) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  kill(pid, SIGINT);
+  waitpid(pid, &status, 0);
   REQUIRE(WIFEXITED(status));
   const std::string log = bytes_of(dir / "log.txt");
   INFO(log);
@@ -177,4 +185,29 @@ TEST_CASE("the SIGINT message of simulate says what is on disk", "[simulate][saf
   } else {
     CHECK_THAT(log, Contains("nothing was written"));
   }
+}
+
+TEST_CASE("simulate on a full disk exits 2 with the reason, without crashing at exit", "[simulate][safety][fullfs][cli]") {
+  const fs::path dir = temp_dir("fullfs");
+  const fs::path mnt = dir / "mnt";
+  fs::create_directories(mnt);
+  if (mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=100k") != 0) {
+    WARN("skipped: cannot mount a tmpfs here (needs root or CAP_SYS_ADMIN)");
+    return;
+  }
+  std::ofstream(dir / "micro.yaml") << test::micro_scenario_yaml(5);
+  const auto r = test::run_cli("simulate '" + (dir / "micro.yaml").string() + "' -o '" + (mnt / "sim.h5").string() +
+                               "' --quiet --threads 1");
+  const auto render = test::run_cli("render '" + (mnt / "sim.h5").string() + "' -o '" + (mnt / "r").string() +
+                                    "' --quiet");
+  std::size_t leftovers = 0;
+  for (const auto& e : fs::directory_iterator(mnt)) leftovers += e.path().filename().string().find(".tmp-") != std::string::npos;
+  umount2(mnt.c_str(), MNT_DETACH);
+  INFO(r.output);
+  CHECK(r.exit_code == 2);  // was a segfault in libhdf5's exit handler
+  CHECK_THAT(r.output, Contains("disk full"));
+  INFO(render.output);
+  CHECK(render.exit_code == 2);
+  CHECK_THAT(render.output, Contains("disk full"));
+  CHECK(leftovers == 0);
 }

@@ -15,7 +15,13 @@ Image texture(int w, int h, double ox, double oy) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> ux(0, w), uy(0, h);
   std::vector<std::pair<double, double>> c;
-  for (int i = 0; i < 60; ++i) c.emplace_back(ux(rng), uy(rng));
+  for (int i = 0; i < 60; ++i) {
+    // Two statements: the order of evaluation of function arguments differs between GCC and clang. y first,
+    // as GCC evaluated emplace_back(ux(rng), uy(rng)), so that the texture the tolerances were set on stays.
+    const double cy = uy(rng);
+    const double cx = ux(rng);
+    c.emplace_back(cx, cy);
+  }
   Image img(w, h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {

@@ -1,0 +1,2 @@
+tracking: {a: 1}
+tracking: [1, 2]
