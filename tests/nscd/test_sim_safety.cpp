@@ -157,9 +157,16 @@ TEST_CASE("the SIGINT message of simulate says what is on disk", "[simulate][saf
           "--threads", "1", static_cast<char*>(nullptr));
     _exit(127);
   }
-  // A signal before main() installed its handler would kill the process outright: wait until SIGINT is caught.
+  // A signal before main() installed its handler would kill the process outright: wait until grainflow (not the
+  // forked test process, which has Catch's handlers) catches SIGINT.
   const std::string status_file = "/proc/" + std::to_string(pid) + "/status";
+  const fs::path exe = "/proc/" + std::to_string(pid) + "/exe";
   for (int i = 0; i < 1000; ++i) {
+    std::error_code ec;
+    if (!fs::equivalent(fs::read_symlink(exe, ec), GRAINFLOW_CLI, ec)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      continue;
+    }
     std::ifstream st(status_file);
     std::string line;
     bool caught = false;
@@ -171,9 +178,10 @@ TEST_CASE("the SIGINT message of simulate says what is on disk", "[simulate][saf
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   kill(pid, SIGINT);
   waitpid(pid, &status, 0);
-  REQUIRE(WIFEXITED(status));
   const std::string log = bytes_of(dir / "log.txt");
   INFO(log);
+  INFO("signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0));
+  REQUIRE(WIFEXITED(status));
   if (WEXITSTATUS(status) == 0) {
     WARN("the run finished before SIGINT arrived");
     return;
