@@ -17,6 +17,7 @@
 
 #include "grainflow/compare/synthetic_flow.hpp"
 #include "grainflow/core/atomic_file.hpp"
+#include "grainflow/core/errors.hpp"
 #include "grainflow/core/tracks.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
 #include "grainflow/nscd/sim_file.hpp"
@@ -162,17 +163,26 @@ TEST_CASE("SIGKILL at random moments never leaves a corrupt output in place of a
   for (int k = 0; k < 3; ++k) {
     run_maybe_kill({"simulate", yaml.string(), "-o", sim.string(), "--overwrite", "--quiet", "--threads", "1"},
                    when(rng), killed);
-    if (!fs::exists(sim)) continue;  // killed before its first frame
-    {
-      INFO("simulate, kill " << k);
+    INFO("simulate, kill " << k << (killed ? " (killed)" : " (finished)"));
+    if (!fs::exists(sim)) continue;  // killed before its first frame: nothing written
+    try {
       const nscd::SimReader r(sim);
       for (std::size_t f = 0; f < r.frame_count(); ++f) REQUIRE(r.frame(f).position_mm.size() == 450);
+    } catch (const InputError& e) {
+      INFO(e.what());
+      CHECK(killed);  // only a run killed while it created the file leaves one that does not open
     }
-    if (killed && nscd::SimReader(sim).frame_count() > 0) {
-      run_maybe_kill({"simulate", yaml.string(), "-o", sim.string(), "--restart", "--quiet", "--threads", "1"}, 1e9,
-                     killed);
-      CHECK(nscd::SimReader(sim).frame_count() == all_frames);
+    // A restart record is written after its frame: a run killed before the first one is started anew.
+    bool restartable = false;
+    try {
+      (void)nscd::read_restart_state(sim);
+      restartable = true;
+    } catch (const InputError&) {
     }
+    run_maybe_kill({"simulate", yaml.string(), "-o", sim.string(), restartable ? "--restart" : "--overwrite",
+                    "--quiet", "--threads", "1"},
+                   1e9, killed);
+    CHECK(nscd::SimReader(sim).frame_count() == all_frames);
   }
 
   const fs::path rendered = dir / "rendered";
