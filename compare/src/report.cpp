@@ -555,7 +555,7 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   m.self_simulation = field_metrics(side_fields(s, ks, grid, lo, hi, p, 0), side_fields(s, ks, grid, lo, hi, p, 1));
 
   // Figures and page, all in a temporary directory renamed into place at the end.
-  AtomicOutput out(report_dir);
+  AtomicOutput out(report_dir, "report");
   const fs::path dir = out.temp_path();
   fs::create_directories(dir);
   std::vector<detail::Figure> figures;

@@ -49,7 +49,7 @@ TrackConfig read_track_config(const ConfigDocument& doc) {
     std::string interpolation = "linear", bit_depth = "auto";
     b.get_choice("bit_depth", bit_depth, {"auto", "10", "12", "14", "16"});
     c.input.bit_depth = bit_depth == "auto" ? 0 : std::stoi(bit_depth);
-    b.get("first", first).get("last", last).get("step", step).get("roi", roi);
+    b.get("first", first, 0, 1e9).get("last", last, -1, 1e9).get("step", step, 1, 1e9).get("roi", roi);
     b.get_choice("interpolation", interpolation, {"linear", "cubic"}).get("template_roi", template_roi);
     if (first < 0) b.fail("first", "must be >= 0 (0-based frame index)");
     if (last < -1) b.fail("last", "must be >= first, or -1 for the end of the sequence");
@@ -154,7 +154,8 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
     if (threads == 1 || got == 1) {
       work(0);
     } else {
-      std::vector<std::thread> pool;
+      // jthread: if starting a thread throws, the started ones are joined, not std::terminate'd.
+      std::vector<std::jthread> pool;
       for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
       work(0);
       for (auto& th : pool) th.join();
