@@ -37,6 +37,18 @@ TEST_CASE("grainflow demo --short runs the whole chain and writes a sane report"
   REQUIRE(m["theta"]["experiment_deg"].size() >= 4);
   for (const auto& t : m["theta"]["experiment_deg"]) CHECK(double(t) == Approx(21.8).margin(1.5));
   REQUIRE(m["stagnation"]["window_mm"] == 0.5);
+  // The simulation (data_samples/scenarios/quick.yaml, μ = 0.4) forms a stagnation zone: θ > 10° past the first
+  // millimetre of travel.
+  std::size_t past_first_mm = 0;
+  for (std::size_t i = 0; i < m["theta"]["simulation_deg"].size(); ++i) {
+    if (double(m["theta"]["simulation_Y_mm"][i]) <= 1.0) continue;
+    ++past_first_mm;
+    CHECK(double(m["theta"]["simulation_deg"][i]) > 10.0);
+  }
+  REQUIRE(past_first_mm >= 1);
+  // Material with material: the cells, their rule and each side's noise floor are reported.
+  REQUIRE(m["cells"]["common"] == cells);
+  REQUIRE(double(m["self_consistency"]["experiment"]["rms_velocity_difference_over_vp"]) < 0.05);
   REQUIRE(rms >= 0.0);
   REQUIRE(rms < 3.0);
   REQUIRE_FALSE(m["simulation_3d"]["vz_mean_abs_over_vp"].empty());
