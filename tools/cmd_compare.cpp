@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include <cstdio>
+#include <optional>
 
 #include "cli_common.hpp"
 #include "grainflow/compare/report.hpp"
@@ -19,14 +20,18 @@ void register_compare(CLI::App& app) {
   auto experiment = std::make_shared<std::string>();
   auto simulation = std::make_shared<std::string>();
   auto sim_h5 = std::make_shared<std::string>();
+  auto seed2 = std::make_shared<std::string>();
   cmd->add_option("--experiment", *experiment, "experiment run directory or tracks.h5")->required();
   cmd->add_option("--simulation", *simulation, "simulation run directory (rendered and tracked) or tracks.h5")
       ->required();
   cmd->add_option("--sim-h5", *sim_h5,
                   "the simulation's sim.h5 for the simulation-only 3D figures (default: run.yaml's sim_h5, "
                   "written by grainflow render)");
+  cmd->add_option("--simulation-seed2", *seed2,
+                  "the same simulation with another seed (run directory or tracks.h5): its differences from "
+                  "--simulation are the seed-to-seed noise floor of every metric");
   add_common_options(*cmd, *options, true, "report directory to write (replaced atomically)");
-  cmd->callback([options, experiment, simulation, sim_h5] {
+  cmd->callback([options, experiment, simulation, sim_h5, seed2] {
     { AtomicOutput probe(options->output_path, "report"); }  // refused forms and unwritable places, first
     ConfigDocument doc = options->load_config();
     doc.allow_blocks({"compare", "stagnation"});
@@ -38,7 +43,10 @@ void register_compare(CLI::App& app) {
         throw InputError("--sim-h5 '" + *sim_h5 + "' does not exist; give the simulation's sim.h5");
       s.sim_h5 = *sim_h5;
     }
-    const compare::Metrics m = compare::compare_runs(e, s, params, options->output_path, options->run_options());
+    std::optional<compare::Side> s2;
+    if (!seed2->empty()) s2 = compare::load_side(*seed2, "simulation, second seed");
+    const compare::Metrics m = compare::compare_runs(e, s, params, options->output_path, options->run_options(),
+                                                     s2 ? &*s2 : nullptr);
     std::printf("report: %s/index.html\nmean θ difference (sim − exp): %.2f deg; RMS velocity difference: %.4f v_p; "
                 "ω correlation: %.4f; ε̇S correlation: %.4f\n",
                 options->output_path.c_str(), m.mean_theta_difference_deg, m.rms_velocity_difference,

@@ -34,8 +34,20 @@ void register_demo(CLI::App& app) {
     const compare::DemoResult r = compare::run_demo(p, options->run_options());
     const compare::Metrics& m = r.metrics;
     std::printf("\nreport: %s/index.html  (%.0f s)\n", r.report_dir.c_str(), r.seconds);
+    // θ per window of both sides: the experiment sample was built with a 21.8° wedge (tan⁻¹ 0.4), the
+    // simulation (quick.yaml, μ = 0.4) should form a zone past the first millimetre.
+    for (const auto& [name, series] : {std::pair{"experiment (built 21.8°)", &m.theta_experiment},
+                                       std::pair{"simulation (μ = 0.4)", &m.theta_simulation}}) {
+      std::printf("  θ of the %s:", name);
+      for (const compare::ThetaPoint& t : *series)
+        std::printf(" %.1f±%.1f° at Y = %.2f mm;", t.theta_deg, t.theta_sd_deg, t.penetration_mm);
+      std::printf("\n");
+    }
     std::printf("  mean θ difference (simulation − experiment): %.2f deg\n", m.mean_theta_difference_deg);
-    std::printf("  RMS velocity difference: %.4f v_p over %zu cells\n", m.rms_velocity_difference, m.common_cells);
+    std::printf("  RMS velocity difference: %.4f v_p over %zu cells with material on both sides (noise floor: %.4f "
+                "experiment, %.4f simulation, even against odd frames)\n",
+                m.rms_velocity_difference, m.common_cells, m.self_experiment.rms_velocity_difference,
+                m.self_simulation.rms_velocity_difference);
     std::printf("  correlation of ω: %.3f, of ε̇S: %.3f\n", m.vorticity_correlation, m.strain_rate_correlation);
     std::printf("  vortex-centre offsets: left %.2f d, right %.2f d\n", m.vortex_offset_left_d, m.vortex_offset_right_d);
   });

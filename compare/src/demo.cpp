@@ -49,8 +49,9 @@ void write_experiment_sample(const fs::path& dir, const RunOptions& options) {
 namespace {
 
 // The demo's one stagnation definition, given to the kinematics stage of both sides and to the comparison:
-// windows of 0.5 mm of punch travel (5 frames of the experiment sample).
-constexpr const char* kDemoStagnation = "stagnation: { window_mm: 0.5 }\n";
+// windows of 0.5 mm of punch travel (5 frames of the experiment sample), θ points averaging two windows as the
+// paper averaged ten.
+constexpr const char* kDemoStagnation = "stagnation: { window_mm: 0.5, windows: 2 }\n";
 
 void stage(int k, const char* what) {
   std::printf("[%d/5] %s\n", k, what);

@@ -282,7 +282,10 @@ std::string metrics_json(const Metrics& m, const Side& e, const Side& s, const C
                 {"common", m.common_cells}};
   j["self_consistency"] = {{"method", "each side's even frames against its odd frames, same grid and cells rule"},
                            {"experiment", json_fields(m.self_experiment)},
-                           {"simulation", json_fields(m.self_simulation)}};
+                           {"simulation", json_fields(m.self_simulation)},
+                           {"simulation_seeds", m.seed_to_seed_present ? json_fields(m.seed_to_seed) : json(nullptr)}};
+  if (m.seed_to_seed_present)
+    j["self_consistency"]["simulation_seeds"]["mean_theta_difference_deg"] = m.seed_to_seed_theta_difference_deg;
   const Simulation3d& d = m.simulation_3d;
   if (!d.present) {
     j["simulation_3d"] = nullptr;
@@ -459,7 +462,7 @@ double correlation(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams& p, const fs::path& report_dir,
-                     const RunOptions& options) {
+                     const RunOptions& options, const Side* seed2) {
   Side e = exp_in, s = sim_in;
   for (const Side* side : {&e, &s})
     if (side->tracks.rows() == 0) throw InputError("'" + side->source.string() + "' has no tracked particles");
@@ -553,6 +556,23 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   m.strain_rate_correlation = common.strain_rate_correlation;
   m.self_experiment = field_metrics(side_fields(e, ke, grid, lo, hi, p, 0), side_fields(e, ke, grid, lo, hi, p, 1));
   m.self_simulation = field_metrics(side_fields(s, ks, grid, lo, hi, p, 0), side_fields(s, ks, grid, lo, hi, p, 1));
+  if (seed2) {
+    if (std::abs(seed2->tracks.pixel_size_mm - ps) > 1e-6 * ps)
+      throw InputError("the second seed '" + seed2->source.string() + "' has another pixel size than the simulation '" +
+                       s.source.string() + "'; render both seeds alike");
+    const kinematics::Fields k2 = side_kinematics(*seed2, p, width, options);
+    m.seed_to_seed_present = true;
+    m.seed_to_seed = field_metrics(fs_, side_fields(*seed2, k2, grid, lo, hi, p, -1));
+    const std::vector<ThetaPoint> t2 = theta_series(*seed2, k2);
+    double sum2 = 0;
+    std::size_t n2 = 0;
+    for (const ThetaPoint& t : m.theta_simulation) {
+      const double other = theta_at(t2, t.penetration_mm);
+      if (std::isnan(t.theta_deg) || std::isnan(other)) continue;
+      sum2 += other - t.theta_deg, ++n2;
+    }
+    m.seed_to_seed_theta_difference_deg = n2 ? sum2 / double(n2) : kNaN;
+  }
 
   // Figures and page, all in a temporary directory renamed into place at the end.
   AtomicOutput out(report_dir, "report");

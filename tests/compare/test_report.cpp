@@ -28,9 +28,10 @@ using test::scratch;
 
 // A run directory of the analytic punch flow (frames when `frames`), cached per parameter set.
 fs::path analytic_run(const std::string& name, double wedge_deg, bool frames, double pixel_size_mm = 0.1,
-                      double start_penetration_mm = 0.0) {
+                      double start_penetration_mm = 0.0, std::uint64_t seed = 1) {
   fs::path dir = scratch(name);
   SyntheticRunParams p;
+  p.seed = seed;
   p.flow.wedge_angle_deg = wedge_deg;
   p.frames = 20;
   p.pixel_size_mm = pixel_size_mm;
@@ -149,6 +150,23 @@ TEST_CASE("a report of one run against itself shows zero differences", "[compare
     ++count;
   }
   REQUIRE(count == 6);
+}
+
+TEST_CASE("a second seed of the simulation gives the seed-to-seed noise floor", "[compare][report]") {
+  const fs::path a = analytic_run("seed_a", 21.8, false), b = analytic_run("seed_b", 21.8, false, 0.1, 0.0, 2);
+  const Side e = load_side(a, "experiment"), s = load_side(a, "simulation"), s2 = load_side(b, "seed 2");
+  const Metrics m = compare_runs(e, s, CompareParams{}, scratch("seeds_report"), RunOptions{true, 1}, &s2);
+  REQUIRE(m.seed_to_seed_present);
+  INFO("seed to seed: RMS " << m.seed_to_seed.rms_velocity_difference << " v_p, ω r " << m.seed_to_seed.vorticity_correlation
+                            << ", θ " << m.seed_to_seed_theta_difference_deg << " deg over " << m.seed_to_seed.cells);
+  // Another packing of the same analytic flow: the fields agree closely but not exactly, θ within its resolution.
+  REQUIRE(m.seed_to_seed.cells > 500);
+  CHECK(m.seed_to_seed.rms_velocity_difference > 0.0);
+  CHECK(m.seed_to_seed.rms_velocity_difference < 0.1);
+  CHECK(m.seed_to_seed.vorticity_correlation > 0.8);
+  CHECK(std::abs(m.seed_to_seed_theta_difference_deg) < 1.5);
+  const auto json = nlohmann::json::parse(slurp(scratch("seeds_report") / "metrics.json"));
+  REQUIRE(json["self_consistency"]["simulation_seeds"]["cells"] == m.seed_to_seed.cells);
 }
 
 TEST_CASE("labels with quotes, tabs and markup give valid JSON, escaped HTML and a working plot", "[compare][report]") {

@@ -96,6 +96,11 @@ struct Metrics {
   std::size_t cells_experiment = 0, cells_simulation = 0;  ///< grid cells with material on each side
   /// The noise floor of the field metrics: each side's even frames against its odd frames (split halves).
   FieldMetrics self_experiment, self_simulation;
+  /// The simulation against a second seed of it (compare --simulation-seed2): fields and the mean θ difference
+  /// over the windows both have; `seed_to_seed_present` false without one.
+  bool seed_to_seed_present = false;
+  FieldMetrics seed_to_seed;
+  double seed_to_seed_theta_difference_deg = 0.0;
   double common_penetration_from_mm = 0.0, common_penetration_to_mm = 0.0;
   double punch_speed_experiment_mm_s = 0.0, punch_speed_simulation_mm_s = 0.0;
   double friction = 0.0;
@@ -105,8 +110,11 @@ struct Metrics {
 /// Compare `experiment` with `simulation` and write the report directory `report_dir` atomically (nothing is
 /// left there on error). Throws InputError for mismatched inputs: different pixel sizes, no overlapping
 /// penetration range, no common grid cells.
+/// `simulation_seed2`: the same simulation with another seed (optional): its differences from `simulation`
+/// are the seed-to-seed noise floor of every metric (Metrics::seed_to_seed).
 Metrics compare_runs(const Side& experiment, const Side& simulation, const CompareParams& params,
-                     const std::filesystem::path& report_dir, const RunOptions& options);
+                     const std::filesystem::path& report_dir, const RunOptions& options,
+                     const Side* simulation_seed2 = nullptr);
 
 /// The kinematics stage's fields of one side, from which the report takes θ(Y), the stagnation zone and the
 /// vortex centres: kinematics::compute_fields on the side's tracks with block `geometry` from run.yaml
