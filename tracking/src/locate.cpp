@@ -234,6 +234,7 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
   if (image.empty() || image.pixels.size() != std::size_t(image.width) * std::size_t(image.height))
     throw InputError("locate: the image is empty or its pixel count does not match width x height");
   if (!(params.noise_size_px > 0)) throw InputError("locate: noise_size_px must be > 0");
+  if (params.shape == Shape::disc) return locate_discs(image, params);
   // Threads are used across frames; OpenCV's own pool inside one frame (image decoding, alignment) would only
   // compete with them.
   static std::once_flag once;

@@ -10,6 +10,9 @@ LocateParams read_locate_params(const ConfigDocument& doc) {
   auto b = doc.block("tracking");
   b.get("diameter_px", p.diameter_px).get("minmass", p.minmass).get("separation_px", p.separation_px).get("invert", p.invert);
   std::string refine = p.refine == Refinement::centroid ? "centroid" : "radial_symmetry";
+  std::string shape = "peak";
+  b.get_choice("shape", shape, {"peak", "disc"});
+  p.shape = shape == "disc" ? Shape::disc : Shape::peak;
   b.get_choice("refine", refine, {"radial_symmetry", "centroid"})
       .get("refine_radius_px", p.refine_radius_px)
       .get("noise_size_px", p.noise_size_px)

@@ -134,6 +134,51 @@ Image render_balls(const std::vector<Disc>& discs, int width_px, int height_px, 
   return out;
 }
 
+Image render_flat_discs(const std::vector<Disc>& discs, const std::vector<double>& greys, int width_px, int height_px,
+                        const FlatDiscLook& look, const SensorParams& sensor, std::uint64_t seed) {
+  validate(BallLook{}, sensor, width_px, height_px);
+  if (!greys.empty() && greys.size() != discs.size())
+    throw InputError("render_flat_discs: greys must be empty or hold one value per disc (" +
+                     std::to_string(discs.size()) + "), not " + std::to_string(greys.size()));
+  Image out(width_px, height_px, float(look.background_grey));
+  const int ns = 8;
+  for (std::size_t k = 0; k < discs.size(); ++k) {
+    const Disc& d = discs[k];
+    const double r = d.radius_px, g = greys.empty() ? look.disc_grey : greys[k];
+    if (!(r > 0)) continue;
+    const int x0 = std::max(0, int(std::floor(d.x_px - r - 1))), x1 = std::min(width_px - 1, int(std::ceil(d.x_px + r + 1)));
+    const int y0 = std::max(0, int(std::floor(d.y_px - r - 1))), y1 = std::min(height_px - 1, int(std::ceil(d.y_px + r + 1)));
+    for (int py = y0; py <= y1; ++py)
+      for (int px = x0; px <= x1; ++px) {
+        const double dx = px - d.x_px, dy = py - d.y_px, dist = std::hypot(dx, dy);
+        double cover;
+        if (dist >= r + 0.7072) continue;
+        if (dist <= r - 0.7072) {
+          cover = 1.0;
+        } else {
+          int inside = 0;
+          for (int sy = 0; sy < ns; ++sy)
+            for (int sx = 0; sx < ns; ++sx) {
+              const double ox = dx + (sx + 0.5) / ns - 0.5, oy = dy + (sy + 0.5) / ns - 0.5;
+              inside += ox * ox + oy * oy <= r * r;
+            }
+          cover = double(inside) / (ns * ns);
+        }
+        float& v = out.at(px, py);
+        v = float((1.0 - cover) * v + cover * g);
+      }
+  }
+  for (int py = 0; py < height_px; ++py)
+    for (int px = 0; px < width_px; ++px) {
+      const double ill = 1.0 + look.background_variation *
+                                   std::sin(2.0 * std::numbers::pi * (1.3 * px / width_px) + 0.7) *
+                                   std::cos(2.0 * std::numbers::pi * (0.9 * py / height_px) + 0.3);
+      out.at(px, py) = float(out.at(px, py) * ill);
+    }
+  apply_sensor(out, sensor, seed);
+  return out;
+}
+
 void apply_sensor(Image& image, const SensorParams& sensor, std::uint64_t seed) {
   validate(BallLook{}, sensor, image.width, image.height);
   if (image.pixels.size() != std::size_t(image.width) * std::size_t(image.height))

@@ -14,6 +14,12 @@ enum class Refinement {
   radial_symmetry,  ///< radial-symmetry centre (Parthasarathy 2012) restricted to the particle's own disc
 };
 
+/// What a particle looks like (YAML `shape: peak | disc`).
+enum class Shape {
+  peak,  ///< a bright (or, with invert, dark) peak: balls with a highlight or shading; Crocker–Grier
+  disc,  ///< a flat uniform disc (dark with invert, else bright): threshold, distance transform, circle fit
+};
+
 /// YAML block `tracking`.
 struct LocateParams {
   int diameter_px = 15;       ///< feature diameter; odd, ≥ 3. When in doubt, round up.
@@ -31,6 +37,7 @@ struct LocateParams {
   double separation_px = 0.0; ///< minimum separation of maxima, px; 0 means default_separation_px(diameter_px)
                               ///< = 0.7 × diameter_px, below the spacing of touching balls (one diameter).
   bool invert = false;        ///< dark particles on a bright background
+  Shape shape = Shape::peak;  ///< YAML `shape: peak | disc` (see docs/tracking.md for which to use)
   /// YAML `refine: radial_symmetry | centroid`.
   Refinement refine = Refinement::radial_symmetry;
   double refine_radius_px = 0.0;  ///< radial-symmetry window radius; 0 = auto (0.3 × diameter_px)
@@ -63,5 +70,11 @@ LocateParams read_locate_params(const ConfigDocument& doc);
 
 /// Locate features in `image` (intensities in [0,1]).
 FeatureTable locate(const Image& image, const LocateParams& params);
+
+/// shape: disc (called by locate): flat discs of diameter ≈ diameter_px, darker than the local background with
+/// invert, brighter without. Columns: mass = Σ contrast over the disc, size = fitted radius, ecc = RMS residual
+/// of the circle fit (px), signal = mean contrast, raw_mass = Σ raw image over the disc, ep = the fit's
+/// standard error of the centre (px).
+FeatureTable locate_discs(const Image& image, const LocateParams& params);
 
 }  // namespace grainflow::tracking

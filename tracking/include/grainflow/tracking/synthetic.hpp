@@ -67,6 +67,22 @@ struct SensorParams {
 Image render_balls(const std::vector<Disc>& discs, int width_px, int height_px, const BallLook& look,
                    const SensorParams& sensor, std::uint64_t seed);
 
+/// How flat uniform discs look (beads imaged as discs without highlight or shading, e.g. black beads in a flume).
+/// The scene is illumination(x, y) · grey, with grey = a disc's grey inside it and background_grey outside, and
+/// illumination = 1 + background_variation · sin(2π(x/W · 1.3) + 0.7) · cos(2π(y/H · 0.9) + 0.3) (smooth, uneven).
+struct FlatDiscLook {
+  double background_grey = 0.75;      ///< mean background
+  double background_variation = 0.25; ///< relative amplitude of the uneven illumination
+  double disc_grey = 0.12;            ///< grey of a disc without its own value in `greys`
+};
+
+/// Render flat discs (anti-aliased: 8 × 8 samples in pixels crossed by a rim) at the discs' exact positions, disc k
+/// with grey greys[k] (all look.disc_grey if `greys` is empty; later discs paint over earlier ones where they
+/// overlap), then the sensor (apply_sensor: blur, noise, quantisation). Throws InputError if greys is neither
+/// empty nor one per disc.
+Image render_flat_discs(const std::vector<Disc>& discs, const std::vector<double>& greys, int width_px, int height_px,
+                        const FlatDiscLook& look, const SensorParams& sensor, std::uint64_t seed);
+
 /// The sensor of render_balls applied to a noise-free image (e.g. one rendered with noise_sigma 0 and
 /// bit_depth 0, then edited to add empty regions): optical blur, Gaussian noise, clamping to [0, 1],
 /// quantisation. `seed` drives the noise (std::mt19937_64).
