@@ -101,3 +101,12 @@ TEST_CASE("disc: YAML shape key", "[tracking][disc]") {
   CHECK_THROWS_WITH(read("tracking: {diameter_px: 29, shape: square}"), Catch::Matchers::Contains("shape"));
   CHECK(locate(Image(200, 150, 0.5f), disc_params(29, true)).size_rows() == 0);
 }
+
+TEST_CASE("disc: no disc in noise or uneven lighting alone", "[tracking][disc]") {
+  for (int d : {15, 29})
+    for (bool invert : {true, false}) {
+      const Image img = render_flat_discs({}, {}, 600, 400, FlatDiscLook{}, SensorParams{}, 21);
+      INFO("diameter_px " << d << ", invert " << invert);
+      CHECK(locate(img, disc_params(d, invert)).size_rows() == 0);
+    }
+}
