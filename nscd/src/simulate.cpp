@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "grainflow/nscd/simulate.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -16,20 +18,25 @@ namespace grainflow::nscd {
 namespace {
 
 // Material ids of the World's friction table.
-constexpr int kBall = 0, kWall = 1, kPunch = 2;
+constexpr int kBall = 0, kWall = 1, kPunch = 2, kGlass = 3;
 
-/// Coulomb μ of the ball–ball, ball–wall and ball–punch pairs.
+/// Coulomb μ of the ball–ball, ball–wall, ball–glass (glass and back wall) and ball–punch pairs, and the
+/// rolling resistance of every pair.
 void set_materials(World& w, const MaterialParams& m) {
   w.set_friction(kBall, kBall, m.ball_ball);
   w.set_friction(kBall, kWall, m.ball_wall);
+  w.set_friction(kBall, kGlass, m.ball_glass < 0 ? m.ball_wall : m.ball_glass);
   w.set_friction(kBall, kPunch, m.ball_punch);
+  for (const int other : {kBall, kWall, kGlass}) w.set_rolling(kBall, other, m.rolling);
+  w.set_rolling(kBall, kPunch, m.punch_rolling < 0 ? m.rolling : m.punch_rolling);
 }
 
-/// The friction in force while the bed settles (packing.settle_friction, else the materials').
+/// The friction in force while the bed settles (packing.settle_friction, else the materials'); no rolling
+/// resistance while settling with its own friction.
 MaterialParams settling_materials(const Scenario& s) {
   if (s.packing.settle_friction < 0) return s.materials;
   const double mu = s.packing.settle_friction;
-  return MaterialParams{mu, mu, mu};
+  return MaterialParams{mu, mu, mu, mu, 0.0, 0.0};
 }
 
 /// The box, gravity and friction of a scenario, in simulation units, without spheres. World frame: floor at
@@ -37,14 +44,18 @@ MaterialParams settling_materials(const Scenario& s) {
 World make_empty_world(const Scenario& s, const UnitSystem& u) {
   World w;
   w.gravity = {0, -u.gravity, 0};
-  w.set_material_count(3, s.materials.ball_ball);
+  w.set_material_count(4, s.materials.ball_ball);
   set_materials(w, settling_materials(s));
   const double half_l = 0.5 * u.length(s.box.length_mm), t = u.length(s.box.thickness_mm);
   w.add_plane({0, 0, 0}, {0, 1, 0}, kWall);        // floor
   w.add_plane({-half_l, 0, 0}, {1, 0, 0}, kWall);  // left wall
   w.add_plane({half_l, 0, 0}, {-1, 0, 0}, kWall);  // right wall
-  w.add_plane({0, 0, 0}, {0, 0, 1}, kWall);        // the glass
-  w.add_plane({0, 0, t}, {0, 0, -1}, kWall);       // back wall
+  if (s.box.periodic_z) {
+    w.period_z = t;  // no glass, no back wall
+  } else {
+    w.add_plane({0, 0, 0}, {0, 0, 1}, kGlass);     // the glass
+    w.add_plane({0, 0, t}, {0, 0, -1}, kGlass);    // back wall
+  }
   return w;
 }
 
@@ -95,6 +106,33 @@ RestartState capture(const World& w, const Stepper& stepper, long long step, dou
   return r;
 }
 
+/// Refuse, before any work, an output that cannot be written or that would destroy a finished simulation.
+void check_output(const SimulateOptions& o) {
+  namespace fs = std::filesystem;
+  const fs::path& out = o.output;
+  if (out.empty()) throw InputError("simulate: no output path; pass one with -o/--output");
+  std::error_code ec;
+  if (fs::is_directory(out, ec))
+    throw InputError("simulate: output '" + out.string() + "' is a directory; give a file name such as " +
+                     (out / "sim.h5").string());
+  const fs::path parent = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  if (!fs::is_directory(parent, ec))
+    throw InputError("cannot write output '" + out.string() + "': directory '" + parent.string() +
+                     "' does not exist; create it or choose another -o/--output");
+  if (access(parent.c_str(), W_OK) != 0)
+    throw InputError("cannot write output '" + out.string() + "': directory '" + parent.string() +
+                     "' is not writable; choose another -o/--output");
+  if (o.restart) {
+    if (!fs::exists(out, ec))
+      throw InputError("cannot restart: '" + out.string() + "' does not exist; run without --restart to start one");
+    if (access(out.c_str(), W_OK) != 0)
+      throw InputError("cannot restart: '" + out.string() + "' is not writable");
+  } else if (fs::exists(out, ec) && !o.overwrite) {
+    throw InputError("simulate: '" + out.string() + "' already exists; a new run would replace it. Continue it "
+                     "with --restart, replace it with --overwrite, or choose another -o/--output");
+  }
+}
+
 }  // namespace
 
 SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, const RunOptions& run) {
@@ -119,18 +157,25 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   std::optional<SimWriter> writer;
 
   const auto n = static_cast<std::size_t>(s.sphere_count());
+  check_output(options);
   if (options.restart) {
     {
       const SimReader reader(options.output);
       if (reader.info().scenario_yaml != s.yaml)
         throw InputError("cannot restart '" + options.output.string() + "': it was written with a different "
                          "scenario; restart with the scenario stored in its /parameters/scenario attribute");
+      if (reader.info().particle_count != n)
+        throw InputError("cannot restart '" + options.output.string() + "': it holds " +
+                         std::to_string(reader.info().particle_count) + " spheres, the scenario " + std::to_string(n));
     }
+    // Validated (sizes, finiteness) before the file is opened for writing, which cuts it back.
+    const RestartState checked = read_restart_state(options.output);
+    if (checked.position.size() != 3 * n)
+      throw InputError("cannot restart '" + options.output.string() + "': its /restart state holds " +
+                       std::to_string(checked.position.size() / 3) + " spheres, the scenario " + std::to_string(n) +
+                       "; run without --restart");
     RestartState st;
     writer.emplace(SimWriter::open_for_restart(options.output, st));
-    if (st.position.size() != 3 * n)
-      throw InputError("cannot restart '" + options.output.string() + "': it holds " +
-                       std::to_string(st.position.size() / 3) + " spheres, the scenario " + std::to_string(n));
     for (const Vec3& p : unflatten(st.position)) world.add_sphere(p, r, 1.0, kBall);
     world.velocity = unflatten(st.velocity);
     world.angular_velocity = unflatten(st.angular_velocity);
@@ -143,7 +188,7 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
                         {st.punch_velocity.at(0), st.punch_velocity.at(1), st.punch_velocity.at(2)},
                         kPunch};
     set_materials(world, s.materials);  // frames, and so restarts, exist only from the indentation on
-    stepper.set_cache(ContactCache{st.cache_key, unflatten(st.cache_impulse)});
+    stepper.set_cache(ContactCache{st.cache_key, unflatten(st.cache_impulse), {}});
     std::istringstream in(st.rng_state);
     in >> rng;
     step = st.step;
@@ -282,7 +327,7 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
     for (const auto& rec : settle_records) writer->add_solver_record(rec);
     write_frame(step);
   }
-  writer->flush();
+  writer->close();
   bar.finish();
   summary.steps = steps_done;
   summary.frames = writer->frame_count();
