@@ -251,7 +251,9 @@ bool write_streak_figure(const fs::path& dir, const std::string& id, const Side&
 void plot_theta(const fs::path& dir, const std::string& id, const std::vector<ThetaPoint>& experiment,
                 const std::vector<ThetaPoint>& simulation, const std::string& label_exp, const std::string& label_sim,
                 double friction) {
+  bool any = false;
   for (const auto& [name, pts] : {std::pair{"exp", &experiment}, std::pair{"sim", &simulation}}) {
+    for (const ThetaPoint& p : *pts) any = any || std::isfinite(p.theta_deg);
     std::ofstream out(dir / (id + "." + name + ".dat"));
     out << "# Y_mm theta_deg theta_sd_deg\n";
     for (const ThetaPoint& p : *pts)
@@ -260,7 +262,8 @@ void plot_theta(const fs::path& dir, const std::string& id, const std::vector<Th
   }
   std::ostringstream b;
   b << "set xlabel 'punch penetration Y (mm)'\nset ylabel 'stagnation-zone base angle θ (deg)'\n"
-    << "set key outside bottom center horizontal\nset grid\nset yrange [0:*]\nset offsets graph 0.02, graph 0.02, 0, 0\n";
+    << "set key outside bottom center horizontal\nset grid\n" << (any ? "set yrange [0:*]\n" : "set yrange [0:90]\nset xrange [0:1]\n")
+    << "set offsets graph 0.02, graph 0.02, 0, 0\n";
   b << "plot '" << id << ".exp.dat' using 1:2:3 with yerrorlines pt 7 lc rgb '#1f77b4' title '" << label_exp << "', \\\n"
     << "     '" << id << ".sim.dat' using 1:2:3 with yerrorlines pt 5 lc rgb '#d62728' title '" << label_sim << "'";
   if (friction > 0.0)
@@ -351,6 +354,7 @@ void plot_eta_pair(const fs::path& dir, const std::string& id, const EtaSnapshot
 void plot_layers(const fs::path& dir, const std::string& id, const SideFields& experiment, const SideFields& simulation,
                  double half_width_mm) {
   const double D = half_width_mm;
+  bool any[4][2] = {};  // a finite ω / ε̇S in the layer: gnuplot cannot autoscale an axis without one
   for (const auto& [tag, s] : {std::pair{"exp", &experiment}, std::pair{"sim", &simulation}}) {
     const GridField& f = s->field;
     const double k = rate_scale(*s);
@@ -365,6 +369,8 @@ void plot_layers(const fs::path& dir, const std::string& id, const SideFields& e
         if (std::abs(f.x_mm(i)) > 1.5 * D || std::isnan(f.vorticity[c])) continue;
         out << layer << ' ' << num(f.x_mm(i) / D) << ' ' << num(f.vorticity[c] * k) << ' '
             << num(f.strain_rate[c] * k) << '\n';
+        any[layer][0] = any[layer][0] || std::isfinite(f.vorticity[c]);
+        any[layer][1] = any[layer][1] || std::isfinite(f.strain_rate[c]);
       }
     }
     out << "0 NaN NaN NaN\n";
@@ -374,6 +380,7 @@ void plot_layers(const fs::path& dir, const std::string& id, const SideFields& e
   for (int layer = 1; layer <= 3; ++layer) {
     for (int col = 0; col < 2; ++col) {
       const int c = col == 0 ? 3 : 4;
+      b << (any[layer][col] ? "set autoscale y\n" : "set yrange [-1:1]\n");  // an empty panel, not a failed report
       b << "set title 'layer " << layer << " under the punch: " << (col == 0 ? "ω" : "ε̇_S") << "'\n"
         << "set xlabel 'x/D'\nset ylabel '" << (col == 0 ? "ω d/v_p" : "ε̇_S d/v_p") << "'\n"
         << "plot '" << id << ".exp.dat' using 2:($1==" << layer << " ? $" << c << " : NaN) with points pt 7 ps 0.6 "
