@@ -34,7 +34,7 @@ TEST_CASE("grainflow demo --short runs the whole chain and writes a sane report"
   INFO("RMS " << rms << " v_p over " << cells << " cells; " << m["theta"].dump());
   REQUIRE(cells > 100);
   // The experiment sample was built with a wedge of tan⁻¹ 0.4 = 21.8°: the demo must read it back in every window.
-  REQUIRE(m["theta"]["experiment_deg"].size() >= 4);
+  REQUIRE(m["theta"]["experiment_deg"].size() >= 3);  // 3 mm of travel, θ points of two 0.5 mm windows
   for (const auto& t : m["theta"]["experiment_deg"]) CHECK(double(t) == Approx(21.8).margin(1.5));
   REQUIRE(m["stagnation"]["window_mm"] == 0.5);
   // The simulation (data_samples/scenarios/quick.yaml, μ = 0.4) forms a stagnation zone: θ > 10° past the first

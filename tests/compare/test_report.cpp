@@ -155,7 +155,8 @@ TEST_CASE("a report of one run against itself shows zero differences", "[compare
 TEST_CASE("a second seed of the simulation gives the seed-to-seed noise floor", "[compare][report]") {
   const fs::path a = analytic_run("seed_a", 21.8, false), b = analytic_run("seed_b", 21.8, false, 0.1, 0.0, 2);
   const Side e = load_side(a, "experiment"), s = load_side(a, "simulation"), s2 = load_side(b, "seed 2");
-  const Metrics m = compare_runs(e, s, CompareParams{}, scratch("seeds_report"), RunOptions{true, 1}, &s2);
+  const fs::path report = scratch("seeds_report");
+  const Metrics m = compare_runs(e, s, CompareParams{}, report, RunOptions{true, 1}, &s2);
   REQUIRE(m.seed_to_seed_present);
   INFO("seed to seed: RMS " << m.seed_to_seed.rms_velocity_difference << " v_p, ω r " << m.seed_to_seed.vorticity_correlation
                             << ", θ " << m.seed_to_seed_theta_difference_deg << " deg over " << m.seed_to_seed.cells);
@@ -165,7 +166,7 @@ TEST_CASE("a second seed of the simulation gives the seed-to-seed noise floor", 
   CHECK(m.seed_to_seed.rms_velocity_difference < 0.1);
   CHECK(m.seed_to_seed.vorticity_correlation > 0.8);
   CHECK(std::abs(m.seed_to_seed_theta_difference_deg) < 1.5);
-  const auto json = nlohmann::json::parse(slurp(scratch("seeds_report") / "metrics.json"));
+  const auto json = nlohmann::json::parse(slurp(report / "metrics.json"));
   REQUIRE(json["self_consistency"]["simulation_seeds"]["cells"] == m.seed_to_seed.cells);
 }
 
