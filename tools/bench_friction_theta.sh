@@ -43,10 +43,10 @@ cat > "$out/render.yaml" <<'EOF'
 render: { view: front, pixel_size_mm: 0.06, field_of_view_mm: [56, 20], center_mm: [0, -8], punch_frame: true,
           look: { noise: 0.015, vignetting: 0.15 } }
 EOF
-# θ per 1 mm of penetration (34 frames), stationary = moving less than 0.5 d relative to the punch in it, i.e.
-# slower than half the punch speed relative to it.
+# θ per 1 mm of penetration (34 frames), stationary = moving less than the default fraction (0.05) of the punch's
+# travel relative to it (the kinematics stage's stagnation block, docs/kinematics.md).
 cat > "$out/compare.yaml" <<'EOF'
-compare: { window_mm: 1.0, stationary_d: 0.5 }
+stagnation: { window_mm: 1.0 }
 EOF
 
 chain() {  # mu seed → $out/mu<mu>_seed<seed>/{sim.h5, run/}
