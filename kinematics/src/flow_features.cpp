@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <cstdio>
-#include <map>
 #include <unordered_map>
 #include <string>
 
@@ -52,7 +51,8 @@ long long PunchFrame::frames_per_travel(double window_mm) const {
   if (!(per_frame_mm > 0))
     throw InputError("stagnation windows are measured in punch travel (stagnation.window_mm), but the punch speed "
                      "is 0: set punch.speed_mm_s (or the tracks' punch_speed_mm_s attribute) to the punch's speed");
-  return std::max(1LL, std::llround(window_mm / per_frame_mm));
+  // Bounded so that a window longer than any run still fits the int frame counts it is compared with.
+  return std::clamp(std::llround(window_mm / per_frame_mm), 1LL, 1LL << 30);
 }
 
 const char* theta_method_name(ThetaMethod m) {
@@ -112,7 +112,7 @@ double fit_flank(const std::vector<Candidate>& side, double t_max, double& half_
 double position_noise(const FieldsTable& t, const std::vector<FrameRows>& frames, std::size_t first,
                       const PunchFrame& punch, double depth_D) {
   if (first + 2 >= frames.size()) return NAN;
-  std::map<long long, std::size_t> r1, r2;
+  std::unordered_map<long long, std::size_t> r1, r2;
   for (std::size_t r = frames[first + 1].begin; r < frames[first + 1].end; ++r)
     if (t.particle[r] >= 0) r1.emplace(t.particle[r], r);
   for (std::size_t r = frames[first + 2].begin; r < frames[first + 2].end; ++r)
@@ -228,7 +228,7 @@ std::vector<StagnationWindow> find_stagnation_zones(const FieldsTable& t, const 
   auto warn = [&](const std::string& text) {
     if (warnings) warnings->push_back(text);
   };
-  const auto spans = windows_of(frames, static_cast<int>(std::min<long long>(window_frames, 1LL << 30)));
+  const auto spans = windows_of(frames, static_cast<int>(window_frames));
   if (spans.empty())
     throw InputError("no stagnation window can be formed: the data have " + std::to_string(frames.size()) +
                      " frame(s) and a window of stagnation.window_mm = " + fixed(params.window_mm, 3) + " mm needs " +
@@ -349,7 +349,7 @@ std::vector<VortexWindow> find_vortex_centres(const FieldsTable& t, const Vortex
   filter.max_edge_d = max_edge_d, filter.max_circumradius_d = max_circumradius_d;
   std::vector<VortexWindow> out;
   std::vector<double> X, Y, w;
-  const auto window_frames = static_cast<int>(std::min<long long>(punch.frames_per_travel(windows.window_mm), 1LL << 30));
+  const auto window_frames = static_cast<int>(punch.frames_per_travel(windows.window_mm));
   for (const auto& [a, b] : windows_of(frames, window_frames)) {
     // Mean ω on the grid over (at most 20 evenly spread) frames of the window.
     std::vector<double> sum(grid.nx * grid.ny, 0.0);

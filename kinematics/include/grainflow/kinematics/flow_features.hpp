@@ -42,7 +42,7 @@ struct PunchFrame {
   }
   /// Punch penetration Y in mm at `frame` (0 before start_frame).
   double penetration_mm(double frame) const;
-  /// Frames per analysis window of `window_mm` of punch travel (at least 1).
+  /// Frames per analysis window of `window_mm` of punch travel (at least 1, at most 2^30).
   long long frames_per_travel(double window_mm) const;
 };
 
