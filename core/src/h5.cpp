@@ -131,12 +131,24 @@ void MemoryFile::save(const std::filesystem::path& path) {
     throw InputError("cannot write '" + path.string() + "': " + std::strerror(errno) + " (is the disk full?)");
 }
 
+H5::Group create_group(H5::H5File& file, const std::string& name) {
+  const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_obj_track_times(gcpl, false);
+  const hid_t id = H5Gcreate2(file.getId(), name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
+  if (id < 0) throw InputError("cannot create group '" + name + "' in '" + file.getFileName() + "'");
+  H5::Group group(id);
+  H5Gclose(id);  // the Group holds its own reference
+  return group;
+}
+
 namespace {
 template <class T>
 void write_impl(H5::Group& group, const std::string& name, const std::vector<T>& data, const H5::PredType& type) {
   hsize_t dims[1] = {data.size()};
   H5::DataSpace space(1, dims);
   H5::DSetCreatPropList props;
+  H5Pset_obj_track_times(props.getId(), false);
   if (data.size() > 4096) {
     hsize_t chunk[1] = {std::min<hsize_t>(data.size(), 65536)};
     props.setChunk(1, chunk);

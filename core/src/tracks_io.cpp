@@ -115,7 +115,7 @@ void write_tracks_h5(const TrackTable& table, const std::filesystem::path& path)
   try {
     h5::MemoryFile mem(path.string());
     H5::H5File& file = mem.file();
-    H5::Group g = file.createGroup("/tracks");
+    H5::Group g = h5::create_group(file, "/tracks");
     h5::write_vector(g, "frame", table.frame);
     h5::write_vector(g, "particle", table.particle);
     for (const auto& [name, member] : double_columns()) h5::write_vector(g, name, table.*member);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <mutex>
 #include <cstdint>
 #include <vector>
 
@@ -95,12 +96,14 @@ struct FrameSource::Impl {
   std::unique_ptr<detail::TiffPages> tiff;  // multi-page TIFF, open for the whole sequence
   long video_position = 0;           // index of the next frame the capture will decode
   int raw_width = 0, raw_height = 0; // size of the first frame, before the ROI
+  std::mutex mutex;                  // guards what follows, and the multi-page and video decoders
   std::size_t held = 0;
-  cv::Mat mat;                       // decode buffer, reused
+  cv::Mat mat;                       // the first frame, decoded by the constructor until next() takes it
+  std::vector<unsigned char> bytes;  // the first frame's file
   int file_bits = 8, bits = 8;       // of the first frame; significant bits used to scale 16-bit values
   std::vector<std::string> skipped;  // hidden files of a folder
   std::size_t saturated = 0;         // frames with values above the significant bits
-  std::string first_saturated;
+  long first_saturated_index = -1;   // the lowest such index: the same whichever thread read it first
 
   std::string frame_name(long index) const {
     switch (kind) {
@@ -111,8 +114,10 @@ struct FrameSource::Impl {
     return path.string();
   }
 
-  // Decode frame `index` into `mat`; throws InputError naming the frame if it cannot.
-  void decode(long index) {
+  // Decode frame `index` into `mat` (`bytes`: the file's, reused); throws InputError naming the frame if it
+  // cannot. Folder frames may be decoded on several threads at once; the multi-page and video decoders are
+  // sequential (the caller holds `mutex`).
+  void decode(long index, cv::Mat& mat, std::vector<unsigned char>& bytes) {
     const std::string name = frame_name(index);
     try {
       switch (kind) {
@@ -120,7 +125,7 @@ struct FrameSource::Impl {
           std::error_code ec;
           if (!fs::is_regular_file(files[std::size_t(index)], ec))
             throw InputError(name + ": the image disappeared while reading the sequence");
-          mat = cv::imread(files[std::size_t(index)].string(), cv::IMREAD_UNCHANGED);
+          detail::decode_file(files[std::size_t(index)].string(), mat, bytes);
           break;
         }
         case Kind::multipage: {
@@ -150,7 +155,7 @@ struct FrameSource::Impl {
     if (mat.empty()) throw InputError(name + ": cannot read the frame (truncated, corrupt or not an image)");
   }
 
-  void check_size(long index) const {
+  void check_size(long index, const cv::Mat& mat) const {
     if (mat.cols != raw_width || mat.rows != raw_height)
       throw InputError(frame_name(index) + ": frame is " + std::to_string(mat.cols) + "x" +
                        std::to_string(mat.rows) + " px but the first frame (" + frame_name(options.first) +
@@ -230,7 +235,7 @@ FrameSource::FrameSource(const fs::path& path, FrameSourceOptions options) : imp
   s.next_index = options.first;
 
   // Read the first frame now: it fixes the size every other frame must have, and reports a bad first file early.
-  s.decode(options.first);
+  s.decode(options.first, s.mat, s.bytes);
   s.raw_width = s.mat.cols;
   s.raw_height = s.mat.rows;
   s.file_bits = s.mat.depth() == CV_16U ? 16 : (s.mat.depth() == CV_8U ? 8 : 32);
@@ -263,43 +268,66 @@ int FrameSource::height() const {
   return impl_->options.roi.whole() ? impl_->raw_height : impl_->options.roi.height;
 }
 
-std::size_t FrameSource::frames_held() const { return impl_->held; }
+std::size_t FrameSource::frames_held() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->held;
+}
 int FrameSource::file_bit_depth() const { return impl_->file_bits; }
 int FrameSource::bit_depth() const { return impl_->bits; }
 const std::vector<std::string>& FrameSource::skipped_files() const { return impl_->skipped; }
-std::size_t FrameSource::saturated_frames() const { return impl_->saturated; }
-const std::string& FrameSource::first_saturated_frame() const { return impl_->first_saturated; }
+std::size_t FrameSource::saturated_frames() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->saturated;
+}
+std::string FrameSource::first_saturated_frame() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->first_saturated_index < 0 ? std::string() : impl_->frame_name(impl_->first_saturated_index);
+}
 
 bool FrameSource::next(Frame& frame) {
   Impl& s = *impl_;
-  if (s.next_index > s.last) return false;
-  const long index = s.next_index;
-  if (s.held == 0) {
-    try {
-      s.decode(index);
-    } catch (const InputError&) {
-      // A video whose container overstated its frame count simply ends here.
-      if (s.kind == Impl::Kind::video && index > s.options.first) {
-        s.last = index - 1;
-        return false;
+  long index = 0;
+  cv::Mat mat;
+  std::vector<unsigned char> bytes;
+  {
+    // Claim the next index (and decode it here if the decoder is sequential); a folder's file is decoded
+    // below, outside the lock, so that threads decode frames side by side.
+    std::lock_guard lock(s.mutex);
+    if (s.next_index > s.last) return false;
+    index = s.next_index;
+    s.next_index += s.options.step;
+    if (s.held) {
+      mat = std::move(s.mat);
+      s.mat.release();
+      s.held = 0;
+    } else if (s.kind != Impl::Kind::folder) {
+      try {
+        s.decode(index, mat, bytes);
+      } catch (const InputError&) {
+        // A video whose container overstated its frame count simply ends here.
+        if (s.kind == Impl::Kind::video && index > s.options.first) {
+          s.last = index - 1;
+          return false;
+        }
+        throw;
       }
-      throw;
     }
   }
-  s.check_size(index);
+  if (mat.empty()) s.decode(index, mat, bytes);
+  s.check_size(index, mat);
   frame.index = index;
+  frame.position = std::size_t((index - s.options.first) / s.options.step);
   frame.name = s.frame_name(index);
   const Roi& r = s.options.roi;
-  const cv::Mat view = r.whole() ? s.mat : s.mat(cv::Rect(r.x, r.y, r.width, r.height));
-  if (s.file_bits == 16 && s.bits < 16 && detail::sixteen_bit_depth_of(s.mat) > s.bits) {
-    if (s.saturated++ == 0) s.first_saturated = frame.name;
+  const cv::Mat view = r.whole() ? mat : mat(cv::Rect(r.x, r.y, r.width, r.height));
+  if (s.file_bits == 16 && s.bits < 16 && detail::sixteen_bit_depth_of(mat) > s.bits) {
+    std::lock_guard lock(s.mutex);
+    ++s.saturated;
+    if (s.first_saturated_index < 0 || index < s.first_saturated_index) s.first_saturated_index = index;
   }
   detail::mat_to_image(view, frame.image, frame.name, s.file_bits == 16 ? s.bits : 16);
   if (s.options.invert)
     for (float& p : frame.image.pixels) p = 1.0f - p;
-  s.mat.release();  // only the caller's copy remains
-  s.held = 0;
-  s.next_index += s.options.step;
   return true;
 }
 

@@ -13,6 +13,8 @@
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "image_io_cv.hpp"
+#include "png_reader.hpp"
+#include "tiff_pages.hpp"
 
 namespace grainflow::tracking {
 namespace detail {
@@ -65,6 +67,40 @@ void mat_to_image(const cv::Mat& mat, Image& out, const std::string& what, int s
   }
 }
 
+namespace {
+// The first 8 bytes, or the whole file once it is known not to be a TIFF.
+bool read_bytes(const std::string& path, std::vector<unsigned char>& buffer, bool whole) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return false;
+  std::size_t size = 8;
+  if (whole) {
+    file.seekg(0, std::ios::end);
+    size = std::size_t(file.tellg());
+    file.seekg(0);
+  }
+  buffer.resize(size);
+  file.read(reinterpret_cast<char*>(buffer.data()), std::streamsize(size));
+  buffer.resize(std::size_t(file.gcount()));
+  return true;
+}
+
+bool is_tiff_signature(const std::vector<unsigned char>& b) {
+  return b.size() >= 4 && ((b[0] == 'I' && b[1] == 'I' && b[2] == 42 && b[3] == 0) ||
+                           (b[0] == 'M' && b[1] == 'M' && b[2] == 0 && b[3] == 42));
+}
+}  // namespace
+
+void decode_file(const std::string& path, cv::Mat& out, std::vector<unsigned char>& buffer) {
+  // By content, not extension, as OpenCV does: a JPEG named .png still reads.
+  if (read_bytes(path, buffer, false) && is_tiff_signature(buffer)) {
+    TiffPages tiff(path);
+    if (tiff.read(0, out)) return;
+  } else if (read_bytes(path, buffer, true) && is_png(buffer)) {
+    if (decode_grey_png(buffer, path, out)) return;
+  }
+  out = cv::imread(path, cv::IMREAD_UNCHANGED);
+}
+
 }  // namespace detail
 
 namespace {
@@ -80,8 +116,9 @@ Image read_image(const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError(path.string() + ": no such image file");
   cv::Mat mat;
+  std::vector<unsigned char> buffer;
   try {
-    mat = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+    detail::decode_file(path.string(), mat, buffer);
   } catch (const cv::Exception& e) {
     throw InputError(path.string() + ": cannot decode the image (" + e.msg + ")");
   }

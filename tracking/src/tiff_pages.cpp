@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <mutex>
+
 #include "grainflow/core/errors.hpp"
 
 namespace grainflow::tracking::detail {
@@ -18,9 +20,13 @@ struct TiffPages::Handle {
 };
 
 TiffPages::TiffPages(const std::string& path) : h_(std::make_unique<Handle>()), path_(path) {
-  // libtiff reports unknown tags and the like on stderr; what matters comes back as an InputError.
-  TIFFSetWarningHandler(nullptr);
-  TIFFSetErrorHandler(nullptr);
+  // libtiff reports unknown tags and the like on stderr; what matters comes back as an InputError. The handlers
+  // are process-wide: set once, not raced by frames decoded on several threads.
+  static std::once_flag quiet;
+  std::call_once(quiet, [] {
+    TIFFSetWarningHandler(nullptr);
+    TIFFSetErrorHandler(nullptr);
+  });
   h_->tif = TIFFOpen(path.c_str(), "r");
   if (!h_->tif) throw InputError(path + ": cannot read the TIFF (not a TIFF, or truncated)");
   pages_ = TIFFNumberOfDirectories(h_->tif);

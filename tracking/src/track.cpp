@@ -4,12 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <map>
-#include <thread>
 #include <unordered_map>
 
 #include "grainflow/core/errors.hpp"
+#include "frame_pipeline.hpp"
 
 namespace grainflow::tracking {
 
@@ -30,6 +29,21 @@ Roi read_roi(ConfigBlock& b, const char* key, const std::vector<double>& v) {
   Roi r{int(v[0]), int(v[1]), int(v[2]), int(v[3])};
   if (r.width < 1 || r.height < 1) b.fail(key, "width and height must be >= 1 px");
   return r;
+}
+
+void append_rows(TrackTable& table, long frame, const FeatureTable& ft, const std::vector<long long>& ids) {
+  for (std::size_t i = 0; i < ft.size_rows(); ++i) {
+    table.frame.push_back(frame);
+    table.particle.push_back(ids[i]);
+    table.x.push_back(ft.x[i]);
+    table.y.push_back(ft.y[i]);
+    table.mass.push_back(ft.mass[i]);
+    table.size.push_back(ft.size[i]);
+    table.ecc.push_back(ft.ecc[i]);
+    table.signal.push_back(ft.signal[i]);
+    table.raw_mass.push_back(ft.raw_mass[i]);
+    table.ep.push_back(ft.ep[i]);
+  }
 }
 
 }  // namespace
@@ -105,7 +119,6 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
   std::vector<double> annotated_mass, annotated_rejected, annotated_threshold;
   const std::size_t n_frames = source.size();
   const int threads = std::max(1, resolve_threads(run));
-  const std::size_t batch = std::size_t(2 * threads);
   PunchAligner aligner(config.punch, config.camera, config.template_roi, config.interpolation);
   const bool serial_align = config.punch.align == "template";
   Linker linker(config.link);
@@ -117,82 +130,35 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
   table.config = config.yaml;
 
   ProgressBar bar("track", n_frames, !run.quiet);
-  std::vector<Frame> slots(batch);
-  std::vector<FeatureTable> features(batch);
   std::size_t frames_read = 0, frames_minmass_halved = 0;
-  bool more = true;
-  while (more) {
-    // Read a batch serially (the source streams), align where it is stateful.
-    std::size_t got = 0;
-    while (got < batch) {
-      check_interrupted();
-      if (!source.next(slots[got])) {
-        more = false;
-        break;
-      }
-      if (serial_align) aligner.align(slots[got].image, double(slots[got].index - config.input.first));
-      ++got;
+  detail::PipelineHooks hooks;
+  if (serial_align)
+    hooks.in_order = [&](Frame& f) { aligner.align(f.image, double(f.index - config.input.first)); };
+  hooks.locate = [&](Frame& f) {
+    if (!serial_align && config.punch.align == "shift") {
+      const double s = punch_shift_px(double(f.index - config.input.first), config.punch, config.camera);
+      f.image = shift_image(f.image, 0.0, -s, config.interpolation);
     }
-    if (got == 0) break;
-    // Align (shift) and locate in parallel; slot k is handled by thread k % threads, so results land in order.
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-    auto work = [&](int t) {
-      try {
-        for (std::size_t k = std::size_t(t); k < got; k += std::size_t(threads)) {
-          if (interrupt_requested()) return;
-          Frame& f = slots[k];
-          if (!serial_align && config.punch.align == "shift") {
-            const double s = punch_shift_px(double(f.index - config.input.first), config.punch, config.camera);
-            f.image = shift_image(f.image, 0.0, -s, config.interpolation);
-          }
-          features[k] = locate(f.image, config.locate);
-        }
-      } catch (...) {
-        errors[std::size_t(t)] = std::current_exception();
-      }
-    };
-    if (threads == 1 || got == 1) {
-      work(0);
-    } else {
-      // jthread: if starting a thread throws, the started ones are joined, not std::terminate'd.
-      std::vector<std::jthread> pool;
-      for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
-      work(0);
-      for (auto& th : pool) th.join();
+    return locate(f.image, config.locate);
+  };
+  // Linked serially, in frame order.
+  hooks.consume = [&](Frame& frame, const FeatureTable& ft) {
+    ++frames_read;
+    if (ft.dropped_by_minmass > ft.size_rows()) ++frames_minmass_halved;
+    const std::vector<long long> ids = linker.link(frame.index, ft.x, ft.y);
+    if (annotating && (annotate->max_frames == 0 || annotated < annotate->max_frames)) {
+      char name[40];
+      std::snprintf(name, sizeof name, "frame_%06ld.png", frame.index);
+      write_overlay(frame.image, ft, ids, config.locate.diameter_px, annotate->dir / name);
+      annotated_mass.insert(annotated_mass.end(), ft.mass.begin(), ft.mass.end());
+      annotated_rejected.insert(annotated_rejected.end(), ft.rejected_mass.begin(), ft.rejected_mass.end());
+      annotated_threshold.push_back(ft.mass_threshold);
+      ++annotated;
     }
-    for (auto& e : errors)
-      if (e) std::rethrow_exception(e);
-    check_interrupted();
-    // Link serially, in frame order.
-    for (std::size_t k = 0; k < got; ++k) {
-      const FeatureTable& ft = features[k];
-      ++frames_read;
-      if (ft.dropped_by_minmass > ft.size_rows()) ++frames_minmass_halved;
-      const std::vector<long long> ids = linker.link(slots[k].index, ft.x, ft.y);
-      if (annotating && (annotate->max_frames == 0 || annotated < annotate->max_frames)) {
-        char name[40];
-        std::snprintf(name, sizeof name, "frame_%06ld.png", slots[k].index);
-        write_overlay(slots[k].image, ft, ids, config.locate.diameter_px, annotate->dir / name);
-        annotated_mass.insert(annotated_mass.end(), ft.mass.begin(), ft.mass.end());
-        annotated_rejected.insert(annotated_rejected.end(), ft.rejected_mass.begin(), ft.rejected_mass.end());
-        annotated_threshold.push_back(ft.mass_threshold);
-        ++annotated;
-      }
-      for (std::size_t i = 0; i < ft.size_rows(); ++i) {
-        table.frame.push_back(slots[k].index);
-        table.particle.push_back(ids[i]);
-        table.x.push_back(ft.x[i]);
-        table.y.push_back(ft.y[i]);
-        table.mass.push_back(ft.mass[i]);
-        table.size.push_back(ft.size[i]);
-        table.ecc.push_back(ft.ecc[i]);
-        table.signal.push_back(ft.signal[i]);
-        table.raw_mass.push_back(ft.raw_mass[i]);
-        table.ep.push_back(ft.ep[i]);
-      }
-      bar.tick();
-    }
-  }
+    append_rows(table, frame.index, ft, ids);
+    bar.tick();
+  };
+  const std::size_t most_ahead = detail::run_frame_pipeline(source, threads, hooks);
   bar.finish();
   if (annotating && !annotated_threshold.empty()) {
     std::sort(annotated_threshold.begin(), annotated_threshold.end());
@@ -235,6 +201,7 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
   table.sort();
   if (summary) {
     *summary = summarize(table);
+    summary->most_frames_ahead = most_ahead;
     summary->notes = std::move(notes);
     summary->warnings = std::move(warnings);
   }

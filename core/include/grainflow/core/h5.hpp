@@ -46,7 +46,12 @@ class MemoryFile {
 /// Number of objects (groups, datasets, datatypes, attributes) still open in `file`.
 std::size_t open_object_count(const H5::H5File& file);
 
-/// Write a 1-D dataset (chunked and deflate-compressed when large); every object is closed before returning.
+/// A new group `name` in `file` without creation and modification times, so that the same data make the same
+/// file bit for bit (libhdf5 stamps objects with the clock by default).
+H5::Group create_group(H5::H5File& file, const std::string& name);
+
+/// Write a 1-D dataset (chunked and deflate-compressed when large, no timestamps); every object is closed
+/// before returning.
 void write_vector(H5::Group& group, const std::string& name, const std::vector<double>& data);
 void write_vector(H5::Group& group, const std::string& name, const std::vector<float>& data);
 void write_vector(H5::Group& group, const std::string& name, const std::vector<long long>& data);

@@ -33,9 +33,11 @@ struct FrameSourceOptions {
   int bit_depth = 0;
 };
 
-/// One frame as read: its index in the sequence (0-based, before `step`), a name for messages, the pixels.
+/// One frame as read: its index in the sequence (0-based, before `step`), its position among the frames
+/// delivered, a name for messages, the pixels.
 struct Frame {
   long index = 0;
+  std::size_t position = 0;  ///< place among the frames delivered: 0, 1, 2, … (after range and step)
   std::string name;  ///< the file name, or "file.tif page 3", or "video.avi frame 12"
   Image image;
 };
@@ -62,9 +64,12 @@ class FrameSource {
   /// Frame size after the ROI (px).
   int width() const;
   int height() const;
-  /// Read the next frame into `frame`; false at the end. `frame`'s buffers are reused.
+  /// Read the next frame into `frame`; false at the end. `frame`'s buffers are reused. Thread-safe: threads
+  /// calling next() at once get successive frames (each its own), and the files of a folder are decoded side by
+  /// side; a multi-page TIFF's pages and a video's frames are decoded one at a time, in order.
   bool next(Frame& frame);
-  /// Frames decoded and kept by the source at this moment (for tests of bounded memory): 0 or 1.
+  /// Frames decoded and kept by the source at this moment (for tests of bounded memory): 0 or 1 (the first,
+  /// decoded by the constructor to fix the size, until next() delivers it).
   std::size_t frames_held() const;
   /// Bits per value of the files (8 or 16) and the significant bits used to scale them (8, 10, 12, 14, 16).
   int file_bit_depth() const;
@@ -72,9 +77,10 @@ class FrameSource {
   /// Files of a folder left out because they are hidden or system files (`._*`, `.DS_Store`, `Thumbs.db`,
   /// any name starting with a dot), by name.
   const std::vector<std::string>& skipped_files() const;
-  /// Frames delivered so far with 16-bit values above 2^bit_depth() − 1 (clamped to 1), and the first one's name.
+  /// Frames delivered so far with 16-bit values above 2^bit_depth() − 1 (clamped to 1), and the name of the one
+  /// with the lowest index ("" if none).
   std::size_t saturated_frames() const;
-  const std::string& first_saturated_frame() const;
+  std::string first_saturated_frame() const;
 
  private:
   struct Impl;

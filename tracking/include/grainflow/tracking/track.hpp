@@ -47,15 +47,19 @@ struct TrackSummary {
   double features_per_frame = 0;
   std::size_t tracks = 0;
   double mean_track_length = 0;  ///< frames per track
+  /// The most frames read but not yet linked at one time (≤ 2 × threads): decoding and detection run ahead of
+  /// linking by this much, and so does the memory of frames.
+  std::size_t most_frames_ahead = 0;
   std::vector<std::string> notes;     ///< for the user, one line each (bit depth read, files skipped)
   std::vector<std::string> warnings;  ///< results the user should check (most features dropped by minmass)
   std::string line() const;      ///< "12 frames, 812.3 features/frame, 901 tracks, mean length 10.8 frames"
 };
 
 /// Run the tracking stage on `frames` (a folder of images, a multi-page TIFF or a video; see FrameSource).
-/// Frames are read one batch at a time (memory bounded by ~2 frames per thread), aligned, detected on
-/// `run.threads` threads (deterministic order: the result does not depend on the thread count), linked
-/// frame by frame, then velocities are computed. Drives a progress bar (unless run.quiet) and polls
+/// Frames are decoded, aligned and detected on `run.threads` threads (the caller's one of them), while the caller
+/// links them frame by frame in order; at most 2 frames per thread are decoded ahead of linking (memory bounded
+/// by ~3 frames per thread, with each thread's spare buffer). The result does not depend on the thread count.
+/// Then velocities are computed. Drives a progress bar (unless run.quiet) and polls
 /// check_interrupted() per frame. Throws InputError for bad input (naming the file or frame), and when no
 /// frame has a feature (naming the keys to check). Notes and warnings go to summary->notes / ->warnings.
 /// With `annotate` (and a non-empty dir), also writes overlays frame_NNNNNN.png of the first max_frames frames
