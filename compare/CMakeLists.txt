@@ -4,5 +4,5 @@ add_library(grainflow_compare ${GRAINFLOW_COMPARE_SOURCES})
 add_library(grainflow::compare ALIAS grainflow_compare)
 target_include_directories(grainflow_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)
 target_link_libraries(grainflow_compare PUBLIC grainflow::core grainflow::tracking grainflow::kinematics grainflow::nscd
-                      PRIVATE ${OpenCV_LIBS} Eigen3::Eigen)
+                      PRIVATE opencv_core opencv_imgproc grainflow_opencv_io_loader Eigen3::Eigen)
 grainflow_warnings(grainflow_compare)

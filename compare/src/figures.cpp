@@ -2,7 +2,6 @@
 #include "figures.hpp"
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>  // imwrite of the composed figure
 #include <opencv2/imgproc.hpp>
 
 #include <fcntl.h>
@@ -19,6 +18,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "opencv_io.hpp"  // imwrite of the composed figure
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/text.hpp"
 #include "grainflow/tracking/image_io.hpp"
@@ -241,7 +241,7 @@ bool write_streak_figure(const fs::path& dir, const std::string& id, const Side&
     if (p.cols < w) cv::copyMakeBorder(p, p, 0, 0, 0, w - p.cols, cv::BORDER_CONSTANT, cv::Scalar(255, 255, 255));
   cv::Mat all;
   cv::vconcat(panels, all);
-  if (!cv::imwrite((dir / (id + ".png")).string(), all))
+  if (!opencv_io::table().imwrite((dir / (id + ".png")).string(), all))
     throw std::runtime_error("cannot write " + (dir / (id + ".png")).string());
   caption = "Per-pixel maximum of consecutive punch-frame frames (bright balls trace their pathlines; the "
             "stagnation zone under the punch stays sharp). Punch outlined in red; scale bar lower left. " + cap.str();

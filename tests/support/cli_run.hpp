@@ -13,10 +13,11 @@ struct CliResult {
   std::string output;  ///< stdout and stderr together
 };
 
-/// Run `grainflow <args>` through the shell (args are passed verbatim: quote paths yourself).
-inline CliResult run_cli(const std::string& args) {
+/// Run `grainflow <args>` through the shell (args are passed verbatim: quote paths yourself), with the
+/// environment assignments `env` ("NAME=value ...") before it.
+inline CliResult run_cli(const std::string& args, const std::string& env = "") {
   CliResult r;
-  std::string cmd = std::string(GRAINFLOW_CLI) + " " + args + " 2>&1";
+  std::string cmd = env + " " + std::string(GRAINFLOW_CLI) + " " + args + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buf{};

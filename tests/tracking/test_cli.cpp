@@ -3,8 +3,11 @@
 // and leaves no output file.
 #include <catch2/catch.hpp>
 
+#include <opencv2/videoio.hpp>
+
 #include "grainflow/core/h5.hpp"
 #include "grainflow/core/tracks.hpp"
+#include "grainflow/tracking/frames.hpp"
 #include "../support/cli_run.hpp"
 #include "test_track_support.hpp"
 
@@ -100,4 +103,36 @@ TEST_CASE("cli track: bad input exits 2 with a clear message and no output", "[c
   }
   SECTION("missing frames path") { expect_bad(frames / "nothing_here", kGoodConfig, {"nothing_here"}); }
   SECTION("bad --roi") { expect_bad(good_frames(), kGoodConfig, {"roi"}, "--roi 100,100,200,200"); }
+}
+
+TEST_CASE("cli track: OpenCV's codecs and video back-ends are loaded for video input only", "[cli][decode]") {
+  // LD_DEBUG=files makes the dynamic loader list every library it loads, at start-up and by dlopen.
+  auto loaded = [](const std::string& args) { return test::run_cli(args, "LD_DEBUG=files"); };
+  test::ScratchDir out("cli-out");
+  test::write_text(out / "cfg.yaml", kGoodConfig);
+  const auto png = loaded("track " + q(good_frames()) + " -c " + q(out / "cfg.yaml") + " -o " + q(out / "a.h5") +
+                          " --quiet");
+  REQUIRE(png.exit_code == 0);
+  CHECK(png.output.find("libspng") != std::string::npos);  // the listing works
+  CHECK(png.output.find("libopencv_imgcodecs") == std::string::npos);
+  CHECK(png.output.find("libopencv_videoio") == std::string::npos);
+  {
+    cv::VideoWriter video((out / "clip.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0,
+                          cv::Size(160, 120), false);
+    REQUIRE(video.isOpened());
+    tracking::FrameSource src(good_frames());
+    tracking::Frame f;
+    while (src.next(f)) {
+      cv::Mat m8;
+      cv::Mat(f.image.height, f.image.width, CV_32F, f.image.pixels.data()).convertTo(m8, CV_8U, 255.0);
+      video.write(m8);
+    }
+  }
+  const auto avi = loaded("track " + q(out / "clip.avi") + " -c " + q(out / "cfg.yaml") + " -o " +
+                          q(out / "b.h5") + " --quiet");
+  INFO(avi.output.substr(avi.output.size() > 2000 ? avi.output.size() - 2000 : 0));
+  CHECK(avi.exit_code == 0);
+  CHECK(avi.output.find("libgrainflow_opencv_io.so") != std::string::npos);
+  CHECK(avi.output.find("libopencv_videoio") != std::string::npos);
+  CHECK(read_tracks_h5(out / "b.h5").rows() > 100);
 }

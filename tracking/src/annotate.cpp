@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "grainflow/core/errors.hpp"
+#include "opencv_io.hpp"
 #include "image_io_cv.hpp"
 
 namespace grainflow::tracking {
@@ -27,7 +27,7 @@ cv::Scalar track_colour(long long id) {
 void write_png(const cv::Mat& m, const std::filesystem::path& path) {
   bool ok = false;
   try {
-    ok = cv::imwrite(path.string(), m);
+    ok = opencv_io::table().imwrite(path.string(), m);
   } catch (const cv::Exception&) {
   }
   if (!ok) throw InputError(path.string() + ": cannot write the annotation (folder not writable?)");

@@ -2,8 +2,6 @@
 #include "grainflow/tracking/frames.hpp"
 
 #include <opencv2/core/utils/logger.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -15,6 +13,7 @@
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/text.hpp"
 #include "image_io_cv.hpp"
+#include "opencv_io.hpp"
 #include "tiff_pages.hpp"
 
 namespace grainflow::tracking {
@@ -92,7 +91,7 @@ struct FrameSource::Impl {
   std::size_t total = 0;             // frames in the whole sequence (before range and step)
   long last = 0;                     // effective last index, inclusive
   long next_index = 0;               // next index to deliver
-  cv::VideoCapture video;
+  opencv_io::Video video;
   std::unique_ptr<detail::TiffPages> tiff;  // multi-page TIFF, open for the whole sequence
   long video_position = 0;           // index of the next frame the capture will decode
   int raw_width = 0, raw_height = 0; // size of the first frame, before the ROI
@@ -132,7 +131,8 @@ struct FrameSource::Impl {
           if (tiff && tiff->read(std::size_t(index), mat)) break;
           // Layouts the strip reader does not take (tiled, palette, …): OpenCV, which re-opens the file.
           std::vector<cv::Mat> pages;
-          if (!cv::imreadmulti(path.string(), pages, int(index), 1, cv::IMREAD_UNCHANGED) || pages.empty())
+          if (!opencv_io::table().imreadmulti(path.string(), pages, int(index), 1) ||
+              pages.empty())
             mat.release();
           else
             mat = pages.front();
@@ -213,14 +213,14 @@ FrameSource::FrameSource(const fs::path& path, FrameSourceOptions options) : imp
     // OpenCV's backends log their failed attempts loudly; the InputError below says what matters.
     const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
     try {
-      s.video.open(path.string());
+      s.video = opencv_io::Video(path.string());  // loads the video back-ends: only video input pays for them
     } catch (const cv::Exception&) {
     }
     cv::utils::logging::setLogLevel(level);
-    if (!s.video.isOpened())
+    if (!s.video.opened())
       throw InputError(path.string() + ": unsupported file: not a folder of images, a multi-page TIFF or a video "
                                        "OpenCV can open");
-    const double n = s.video.get(cv::CAP_PROP_FRAME_COUNT);
+    const double n = s.video.frame_count();
     s.total = n > 0 ? std::size_t(n) : 0;
     if (s.total == 0) throw InputError(path.string() + ": the video has no frames");
   }

@@ -2,7 +2,6 @@
 #include "grainflow/tracking/image_io.hpp"
 
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -13,6 +12,7 @@
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "image_io_cv.hpp"
+#include "opencv_io.hpp"
 #include "png_reader.hpp"
 #include "tiff_pages.hpp"
 
@@ -98,7 +98,7 @@ void decode_file(const std::string& path, cv::Mat& out, std::vector<unsigned cha
   } else if (read_bytes(path, buffer, true) && is_png(buffer)) {
     if (decode_grey_png(buffer, path, out)) return;
   }
-  out = cv::imread(path, cv::IMREAD_UNCHANGED);
+  out = opencv_io::table().imread(path);
 }
 
 }  // namespace detail
@@ -147,7 +147,7 @@ void write_image(const Image& image, const std::filesystem::path& path, int bits
   clean.convertTo(out, bits == 16 ? CV_16U : CV_8U, full);
   std::vector<uchar> bytes;
   try {
-    if (!cv::imencode(ext, out, bytes)) throw InputError(path.string() + ": cannot encode the image");
+    if (!opencv_io::table().imencode(ext, out, bytes)) throw InputError(path.string() + ": cannot encode the image");
   } catch (const cv::Exception& e) {
     throw InputError(path.string() + ": cannot encode the image (" + e.msg + ")");
   }
