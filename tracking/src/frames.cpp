@@ -287,8 +287,11 @@ std::string FrameSource::first_saturated_frame() const {
 bool FrameSource::next(Frame& frame) {
   Impl& s = *impl_;
   long index = 0;
-  cv::Mat mat;
-  std::vector<unsigned char> bytes;
+  // Per thread and reused: a fresh 2000 × 830 frame's buffers cost page faults and zero-filling worth a
+  // tenth of its decoding.
+  thread_local cv::Mat mat;
+  thread_local std::vector<unsigned char> bytes;
+  bool decoded = false;
   {
     // Claim the next index (and decode it here if the decoder is sequential); a folder's file is decoded
     // below, outside the lock, so that threads decode frames side by side.
@@ -300,9 +303,11 @@ bool FrameSource::next(Frame& frame) {
       mat = std::move(s.mat);
       s.mat.release();
       s.held = 0;
+      decoded = true;
     } else if (s.kind != Impl::Kind::folder) {
       try {
         s.decode(index, mat, bytes);
+        decoded = true;
       } catch (const InputError&) {
         // A video whose container overstated its frame count simply ends here.
         if (s.kind == Impl::Kind::video && index > s.options.first) {
@@ -313,7 +318,7 @@ bool FrameSource::next(Frame& frame) {
       }
     }
   }
-  if (mat.empty()) s.decode(index, mat, bytes);
+  if (!decoded) s.decode(index, mat, bytes);
   s.check_size(index, mat);
   frame.index = index;
   frame.position = std::size_t((index - s.options.first) / s.options.step);
