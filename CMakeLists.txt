@@ -51,9 +51,29 @@ function(grainflow_arch target)
   endif()
 endfunction()
 
+# No floating-point contraction (a*b+c fused into an FMA): GCC contracts by default in C++ and clang only
+# within an expression, so with -march=x86-64-v3 the same source gave different bits per compiler, and the
+# pinned results (the determinism hash, the goldens) would follow the compiler. Cost measured in
+# docs/BENCHMARKS.md ("-ffp-contract=off").
+add_compile_options(-ffp-contract=off)
+
 function(grainflow_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endfunction()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+# A module's library and public headers go into the install tree and the `grainflow::` export set that
+# grainflowConfig.cmake gives to find_package(grainflow) (tests/consumer builds against it in CI).
+function(grainflow_install_module target name)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(${target} INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  install(TARGETS ${target} EXPORT grainflowTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+set_target_properties(grainflow_hdf5 PROPERTIES EXPORT_NAME hdf5)
+install(TARGETS grainflow_hdf5 EXPORT grainflowTargets)
 
 add_subdirectory(core)
 add_subdirectory(tracking)
@@ -61,6 +81,16 @@ add_subdirectory(kinematics)
 add_subdirectory(nscd)
 add_subdirectory(compare)
 add_subdirectory(tools)
+
+set(_grainflow_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/grainflow)
+install(EXPORT grainflowTargets NAMESPACE grainflow:: DESTINATION ${_grainflow_cmake_dir})
+configure_package_config_file(cmake/grainflowConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/grainflowConfig.cmake
+                              INSTALL_DESTINATION ${_grainflow_cmake_dir})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/grainflowConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/grainflowConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/grainflowConfigVersion.cmake
+        DESTINATION ${_grainflow_cmake_dir})
+install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 if(GRAINFLOW_BUILD_TESTS)
   enable_testing()

@@ -2,7 +2,8 @@
 file(GLOB GRAINFLOW_COMPARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(grainflow_compare ${GRAINFLOW_COMPARE_SOURCES})
 add_library(grainflow::compare ALIAS grainflow_compare)
-target_include_directories(grainflow_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)
+target_include_directories(grainflow_compare PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> PRIVATE src)
 target_link_libraries(grainflow_compare PUBLIC grainflow::core grainflow::tracking grainflow::kinematics grainflow::nscd
                       PRIVATE ${OpenCV_LIBS} Eigen3::Eigen)
 grainflow_warnings(grainflow_compare)
+grainflow_install_module(grainflow_compare compare)

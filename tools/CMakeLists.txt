@@ -7,6 +7,7 @@ target_link_libraries(grainflow PRIVATE grainflow::core grainflow::tracking grai
                       grainflow::compare)
 target_compile_definitions(grainflow PRIVATE GRAINFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 grainflow_warnings(grainflow)
+install(TARGETS grainflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The closed-loop θ study (docs/BENCHMARKS.md).
 add_executable(study_theta study_theta.cpp)

@@ -5,17 +5,19 @@
 #include <iostream>
 #include <new>
 #include <stdexcept>
+#include <string>
 
 #include "cli_common.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/h5.hpp"
 #include "grainflow/core/memory.hpp"
+#include "grainflow/core/version.hpp"
 
 namespace {
 int run(int argc, char** argv) {
   using namespace grainflow;
   CLI::App app{"grainflow: measure and simulate slow, dense granular flow (tracking, kinematics, NSCD, comparison)"};
-  app.set_version_flag("--version", GRAINFLOW_VERSION);
+  app.set_version_flag("--version", std::string("grainflow ") + kVersion + " (git " + source_revision() + ")");
   app.require_subcommand(1);
   cli::register_track(app);
   cli::register_kinematics(app);

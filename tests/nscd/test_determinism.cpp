@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Same input → same state, bit for bit, whatever the thread count (box2d's determinism test, for NSCD).
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 
 #include <catch2/catch.hpp>
@@ -72,4 +73,11 @@ TEST_CASE("The state after N steps is identical for 1 and 2 threads", "[determin
   REQUIRE(one.iterations > 40);
   CHECK(one.hash == two.hash);
   CHECK(one.iterations == two.iterations);
+  // Pinned over time, like box2d's determinism test: the state hash of this exact run, built with
+  // -ffp-contract=off (CMakeLists.txt). A change of it is a change of results: explain it in the commit and
+  // update the value.
+  const std::uint64_t expected[] = {0x37570f8bc64ca143ull, 0xafae8ce7e24b57b6ull, 0x248de8615d93a8a5ull};
+  std::printf("determinism variant %d: hash 0x%016llx, %lld iterations\n", variant,
+              static_cast<unsigned long long>(one.hash), one.iterations);
+  CHECK(one.hash == expected[variant]);
 }
