@@ -81,6 +81,8 @@ add_subdirectory(kinematics)
 add_subdirectory(nscd)
 add_subdirectory(compare)
 add_subdirectory(tools)
+include(cmake/module_graph.cmake)
+grainflow_check_module_graph()
 
 set(_grainflow_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/grainflow)
 install(EXPORT grainflowTargets NAMESPACE grainflow:: DESTINATION ${_grainflow_cmake_dir})

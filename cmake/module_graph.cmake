@@ -1,0 +1,43 @@
+# SPDX-License-Identifier: MIT
+# The modules' dependency graph (docs/ARCHITECTURE.md), checked at configure time: a module that links a
+# grainflow module its row does not allow stops the configure with the edge to remove. Dependencies follow the
+# data flow one way, like OpenCV's modules.
+set(GRAINFLOW_ALLOWED_core "")
+set(GRAINFLOW_ALLOWED_tracking "core")
+set(GRAINFLOW_ALLOWED_nscd "core")
+set(GRAINFLOW_ALLOWED_kinematics "core")
+set(GRAINFLOW_ALLOWED_compare "core;kinematics")
+set(GRAINFLOW_ALLOWED_pipeline "core;tracking;kinematics;nscd;compare")
+# Edges that exist today against the graph, each with the move that removes it (issue 13). The list may only
+# shrink: an edge not listed here fails the configure.
+set(GRAINFLOW_PENDING_kinematics "nscd")          # the sim.h5 reader moves to core
+set(GRAINFLOW_PENDING_compare "tracking;nscd")    # rendering and the demo move to render/ and pipeline/
+
+function(grainflow_check_module_graph)
+  foreach(module core tracking nscd kinematics compare pipeline)
+    if(NOT TARGET grainflow_${module})
+      continue()
+    endif()
+    get_target_property(links grainflow_${module} LINK_LIBRARIES)
+    if(NOT links)
+      set(links "")
+    endif()
+    foreach(lib ${links})
+      string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" lib "${lib}")
+      if(NOT lib MATCHES "^grainflow(::|_)(core|tracking|nscd|kinematics|compare|pipeline|render)$")
+        continue()
+      endif()
+      string(REGEX REPLACE "^grainflow(::|_)" "" dep "${lib}")
+      if(dep IN_LIST GRAINFLOW_ALLOWED_${module})
+        continue()
+      endif()
+      if(dep IN_LIST GRAINFLOW_PENDING_${module})
+        message(STATUS "module graph: ${module} -> ${dep} is against the graph (pending move, docs/ARCHITECTURE.md)")
+        continue()
+      endif()
+      message(FATAL_ERROR "module graph: ${module} links ${dep}, which docs/ARCHITECTURE.md does not allow "
+                          "(allowed: ${GRAINFLOW_ALLOWED_${module}}). Move the shared code down to a module both "
+                          "may use, or change the graph there and in cmake/module_graph.cmake.")
+    endforeach()
+  endforeach()
+endfunction()
