@@ -2,7 +2,7 @@
 file(GLOB GRAINFLOW_TRACKING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(grainflow_tracking ${GRAINFLOW_TRACKING_SOURCES})
 add_library(grainflow::tracking ALIAS grainflow_tracking)
-target_include_directories(grainflow_tracking PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)
+target_include_directories(grainflow_tracking PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> PRIVATE src)
 # OpenCV's image codecs and video back-ends: a module loaded on first use, not linked (opencv_io/opencv_io.hpp).
 add_library(grainflow_opencv_io MODULE opencv_io/module.cpp)
 target_link_libraries(grainflow_opencv_io PRIVATE opencv_core opencv_imgcodecs opencv_videoio)
@@ -10,12 +10,16 @@ set_target_properties(grainflow_opencv_io PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${
                       CXX_VISIBILITY_PRESET hidden)
 grainflow_warnings(grainflow_opencv_io)
 add_library(grainflow_opencv_io_loader STATIC opencv_io/loader.cpp)
-target_include_directories(grainflow_opencv_io_loader PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/opencv_io)
+target_include_directories(grainflow_opencv_io_loader PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/opencv_io>)
 target_link_libraries(grainflow_opencv_io_loader PUBLIC opencv_core PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(grainflow_opencv_io_loader
                            PRIVATE GRAINFLOW_OPENCV_IO_BUILT="$<TARGET_FILE:grainflow_opencv_io>")
 add_dependencies(grainflow_opencv_io_loader grainflow_opencv_io)
 grainflow_warnings(grainflow_opencv_io_loader)
+# Installed beside the program (the loader looks there first); the static loader goes with the static tracking
+# library that needs it.
+install(TARGETS grainflow_opencv_io LIBRARY DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS grainflow_opencv_io_loader EXPORT grainflowTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 # libtiff directly for multi-page TIFFs: OpenCV 4.6 re-opens the file for every page (quadratic in pages).
 find_package(TIFF REQUIRED)
@@ -27,3 +31,4 @@ target_link_libraries(grainflow_tracking PUBLIC grainflow::core PRIVATE opencv_c
                       grainflow_opencv_io_loader Eigen3::Eigen TIFF::TIFF PkgConfig::SPNG)
 grainflow_warnings(grainflow_tracking)
 grainflow_arch(grainflow_tracking)
+grainflow_install_module(grainflow_tracking tracking)
