@@ -60,6 +60,7 @@ add_subdirectory(tracking)
 add_subdirectory(kinematics)
 add_subdirectory(nscd)
 add_subdirectory(compare)
+add_subdirectory(pipeline)
 add_subdirectory(tools)
 
 if(GRAINFLOW_BUILD_TESTS)

@@ -5,14 +5,15 @@ add_library(grainflow_test_main OBJECT test_main.cpp)
 target_link_libraries(grainflow_test_main PUBLIC Catch2::Catch2 grainflow_hdf5)
 
 # One test binary per module: tests/<module>/*.cpp. Tagged [validation] cases are the physics checks.
-foreach(module core tracking kinematics nscd compare)
+foreach(module core tracking kinematics nscd compare pipeline)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(NOT sources)
     continue()
   endif()
   add_executable(test_${module} ${sources})
   target_link_libraries(test_${module} PRIVATE grainflow_test_main Catch2::Catch2 grainflow::core
-                        grainflow::tracking grainflow::kinematics grainflow::nscd grainflow::compare Eigen3::Eigen)
+                        grainflow::tracking grainflow::kinematics grainflow::nscd grainflow::compare grainflow::pipeline
+                        Eigen3::Eigen)
   if(module STREQUAL "core")
     target_link_libraries(test_${module} PRIVATE util)  # openpty, for the progress-bar test
   endif()

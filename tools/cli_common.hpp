@@ -32,5 +32,6 @@ void register_simulate(CLI::App& app);
 void register_render(CLI::App& app);
 void register_compare(CLI::App& app);
 void register_demo(CLI::App& app);
+void register_reproduce(CLI::App& app);
 
 }  // namespace grainflow::cli

@@ -23,6 +23,7 @@ int run(int argc, char** argv) {
   cli::register_render(app);
   cli::register_compare(app);
   cli::register_demo(app);
+  cli::register_reproduce(app);
 
   install_interrupt_handlers();
   // Per-frame work (triangulations, frame buffers) would otherwise re-fault its freed pages every frame.

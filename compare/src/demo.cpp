@@ -61,14 +61,11 @@ void stage(int k, const char* what) {
 // Track `frames` with `track_yaml` into run_dir/tracks.h5, then kinematics into run_dir/fields.h5.
 void track_and_analyse(const fs::path& frames, const fs::path& track_yaml, const fs::path& run_dir,
                        std::size_t frame_count, const RunOptions& options) {
-  const ConfigDocument doc = ConfigDocument::load_file(track_yaml);
-  tracking::TrackConfig tc = tracking::read_track_config(doc);
-  // The paper's 15-frame span needs twice as many frames to leave velocities in the middle of a short run.
-  tc.velocity.frame_span = int(std::clamp<std::size_t>(frame_count / 3, 1, std::size_t(tc.velocity.frame_span)));
-  tracking::TrackSummary summary;
-  TrackTable tracks = tracking::track_frames(frames, tc, options, &summary);
-  write_tracks_h5(tracks, run_dir / "tracks.h5");
+  const tracking::TrackSummary summary = track_frames_into(frames, track_yaml, run_dir / "tracks.h5", frame_count,
+                                                           options);
   std::printf("      tracked: %s\n", summary.line().c_str());
+  const TrackTable tracks = read_tracks_h5(run_dir / "tracks.h5");
+  const tracking::TrackConfig tc = tracking::read_track_config(ConfigDocument::load_file(track_yaml));
   ConfigDocument kdoc = ConfigDocument::from_string(
       "punch: { speed_mm_s: " + std::to_string(tc.punch.speed_mm_s) + ", width_mm: " +
           std::to_string(tc.punch.width_mm) + " }\n" + kDemoStagnation,

@@ -25,6 +25,7 @@
 
 namespace grainflow::compare::detail {
 namespace fs = std::filesystem;
+using compare::plot_png_svg;
 
 namespace {
 
@@ -40,18 +41,6 @@ std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
-}
-
-// The same plot body once for pngcairo and once for svg, so that both files show the same figure.
-void plot_png_svg(const fs::path& dir, const std::string& id, int width, int height, const std::string& body) {
-  std::ostringstream s;
-  s << "# Written by grainflow compare; run `gnuplot " << id << ".gp` in this directory to redraw.\n";
-  s << "set encoding utf8\n";
-  s << "set terminal pngcairo size " << width << "," << height << " font 'DejaVu Sans,11'\n";
-  s << "set output '" << id << ".png'\n" << body << "\nunset output\n";
-  s << "set terminal svg size " << width << "," << height << " dynamic font 'DejaVu Sans,11'\n";
-  s << "set output '" << id << ".svg'\n" << body << "\nunset output\n";
-  run_gnuplot(dir, id, s.str());
 }
 
 // OpenCV's Hershey fonts are ASCII only.
@@ -125,39 +114,6 @@ void write_field_data(const fs::path& dir, const std::string& stem, const SideFi
 }
 
 }  // namespace
-
-void run_gnuplot(const fs::path& dir, const std::string& name, const std::string& script) {
-  {
-    std::ofstream out(dir / (name + ".gp"));
-    out << script;
-    if (!out) throw std::runtime_error("cannot write gnuplot script " + (dir / (name + ".gp")).string());
-  }
-  const fs::path log = dir / ("." + name + ".gnuplot.log");
-  // An argument vector, not a shell line: any folder name (quotes, spaces) is passed through as it is.
-  const std::string script_name = name + ".gp";
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("cannot start gnuplot: fork failed: ") + std::strerror(errno));
-  if (pid == 0) {
-    if (chdir(dir.c_str()) != 0) _exit(126);
-    const int fd = open(log.filename().c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd < 0) _exit(126);
-    dup2(fd, STDOUT_FILENO), dup2(fd, STDERR_FILENO), close(fd);
-    execlp("gnuplot", "gnuplot", script_name.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  std::string messages = read_text(log);
-  std::error_code ec;
-  fs::remove(log, ec);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("gnuplot failed on " + name + ".gp" +
-                             (WIFEXITED(status) && WEXITSTATUS(status) == 127
-                                  ? std::string(" (gnuplot is not installed: scripts/install-deps.sh)")
-                                  : std::string()) +
-                             ": " + messages);
-}
 
 std::vector<unsigned char> streak_composite(const fs::path& frames_dir, int count, int& width, int& height, int& used) {
   width = height = used = 0;
@@ -512,3 +468,54 @@ void plot_simulation_3d(const fs::path& dir, const kinematics::Fields& k, std::v
 }
 
 }  // namespace grainflow::compare::detail
+
+namespace grainflow::compare {
+namespace fs = std::filesystem;
+
+void run_gnuplot(const fs::path& dir, const std::string& name, const std::string& script) {
+  {
+    std::ofstream out(dir / (name + ".gp"));
+    out << script;
+    if (!out) throw std::runtime_error("cannot write gnuplot script " + (dir / (name + ".gp")).string());
+  }
+  const fs::path log = dir / ("." + name + ".gnuplot.log");
+  // An argument vector, not a shell line: any folder name (quotes, spaces) is passed through as it is.
+  const std::string script_name = name + ".gp";
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("cannot start gnuplot: fork failed: ") + std::strerror(errno));
+  if (pid == 0) {
+    if (chdir(dir.c_str()) != 0) _exit(126);
+    const int fd = open(log.filename().c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0) _exit(126);
+    dup2(fd, STDOUT_FILENO), dup2(fd, STDERR_FILENO), close(fd);
+    execlp("gnuplot", "gnuplot", script_name.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  std::string messages = detail::read_text(log);
+  std::error_code ec;
+  fs::remove(log, ec);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("gnuplot failed on " + name + ".gp" +
+                             (WIFEXITED(status) && WEXITSTATUS(status) == 127
+                                  ? std::string(" (gnuplot is not installed: scripts/install-deps.sh)")
+                                  : std::string()) +
+                             ": " + messages);
+}
+
+
+// The same plot body once for pngcairo and once for svg, so that both files show the same figure.
+void plot_png_svg(const fs::path& dir, const std::string& id, int width, int height, const std::string& body) {
+  std::ostringstream s;
+  s << "# Written by grainflow; run `gnuplot " << id << ".gp` in this directory to redraw.\n";
+  s << "set encoding utf8\n";
+  s << "set terminal pngcairo size " << width << "," << height << " font 'DejaVu Sans,11'\n";
+  s << "set output '" << id << ".png'\n" << body << "\nunset output\n";
+  s << "set terminal svg size " << width << "," << height << " dynamic font 'DejaVu Sans,11'\n";
+  s << "set output '" << id << ".svg'\n" << body << "\nunset output\n";
+  run_gnuplot(dir, id, s.str());
+}
+
+}  // namespace grainflow::compare

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "grainflow/compare/fields.hpp"
+#include "grainflow/compare/gnuplot.hpp"
 #include "grainflow/compare/report.hpp"
 
 namespace grainflow::compare::detail {
@@ -18,9 +19,7 @@ struct Figure {
   bool has_svg = false;  ///< plots: <id>.svg beside <id>.png
 };
 
-/// Run gnuplot on `script` (saved as dir/<name>.gp for the reader); throws std::runtime_error with gnuplot's
-/// messages if it fails.
-void run_gnuplot(const std::filesystem::path& dir, const std::string& name, const std::string& script);
+using compare::run_gnuplot;  // grainflow/compare/gnuplot.hpp
 
 /// Per-pixel maximum of the first `count` frames of `frames_dir` (natural order), as 8-bit grey. Empty when the
 /// directory has no readable images.

@@ -7,6 +7,7 @@
 
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/tracks.hpp"
 #include "grainflow/nscd/camera.hpp"
 #include "grainflow/nscd/sim_file.hpp"
 #include "grainflow/tracking/image_io.hpp"
@@ -186,6 +187,17 @@ RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const
   files.sim_h5 = fs::absolute(sim_h5).lexically_normal().string();  // compare's simulation-only 3D figures
   detail::write_run_files(out.temp_path(), files);
   out.commit();
+  return summary;
+}
+
+tracking::TrackSummary track_frames_into(const fs::path& frames, const fs::path& track_yaml, const fs::path& tracks_h5,
+                                         std::size_t frame_count, const RunOptions& options) {
+  tracking::TrackConfig tc = tracking::read_track_config(ConfigDocument::load_file(track_yaml));
+  // The paper's 15-frame span needs twice as many frames to leave velocities in the middle of a short run.
+  tc.velocity.frame_span = int(std::clamp<std::size_t>(frame_count / 3, 1, std::size_t(tc.velocity.frame_span)));
+  tracking::TrackSummary summary;
+  const TrackTable tracks = tracking::track_frames(frames, tc, options, &summary);
+  write_tracks_h5(tracks, tracks_h5);
   return summary;
 }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // compare_runs: analysis of both sides on one grid, the figures, metrics.json and the self-contained index.html.
 #include "grainflow/compare/report.hpp"
+#include "grainflow/compare/html.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -62,20 +63,6 @@ std::string plot_label(std::string s) {
   return s;
 }
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 // θ(Y) of one side from kinematics' averaged windows (average_theta), Y shifted by run.yaml's
 // start_penetration_mm; NaN where no window of the group had a zone.
@@ -204,24 +191,6 @@ nlohmann::ordered_json json_fields(const FieldMetrics& f) {
           {"strain_rate_correlation", f.strain_rate_correlation}};
 }
 
-std::string base64(const std::string& bytes) {
-  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  std::size_t i = 0;
-  for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = (unsigned char)bytes[i] << 16 | (unsigned char)bytes[i + 1] << 8 | (unsigned char)bytes[i + 2];
-    out += table[v >> 18 & 63], out += table[v >> 12 & 63], out += table[v >> 6 & 63], out += table[v & 63];
-  }
-  if (i + 1 == bytes.size()) {
-    const unsigned v = (unsigned char)bytes[i] << 16;
-    out += table[v >> 18 & 63], out += table[v >> 12 & 63], out += "==";
-  } else if (i + 2 == bytes.size()) {
-    const unsigned v = (unsigned char)bytes[i] << 16 | (unsigned char)bytes[i + 1] << 8;
-    out += table[v >> 18 & 63], out += table[v >> 12 & 63], out += table[v >> 6 & 63], out += '=';
-  }
-  return out;
-}
 
 std::string read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -7,10 +7,11 @@
 # docs/BENCHMARKS.md, "Stagnation zone: factor studies"). 15 mm/s keeps the inertial number at 1–2e-2.
 # Measured (2026-12-17, one thread, loaded machine): 281 s CPU for 2 mm of travel (indentation about 110 s per mm);
 # over the last third, 154 of ~1,280 spheres under the face stationary (f = 0.2), θ (area) 26° (14° / 32° at
-# f = 0.1 / 0.3); seed 2: 129 stationary, 22°. For θ(Y) towards its limit raise travel_mm (≈ 16 min CPU
-# for 8 mm).
+# f = 0.1 / 0.3); seed 2: 129 stationary, 22°. `grainflow reproduce --scale standard` runs it over 6 mm of
+# travel (θ(Y) towards its limit; about 11 min CPU of indentation per case), the study's case scenarios derived
+# from this file (docs/reproduce.md).
 box:       { length_mm: 45, height_mm: 30, thickness_mm: 5, periodic_z: true }
-punch:     { width_mm: 15, height_mm: 20, thickness_mm: 5, speed_mm_s: 15, travel_mm: 2.0 }
+punch:     { width_mm: 15, height_mm: 20, thickness_mm: 5, speed_mm_s: 15, travel_mm: 6.0 }
 particles: { diameter_mm: 1, count: 5200 }
 time:      { step: 1.25e-3, settle_time: 1.5 }
 solver:    { tolerance: 1.0e-3, max_iterations: 400, overlap_recovery: 0.1 }

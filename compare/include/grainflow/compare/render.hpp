@@ -11,6 +11,7 @@
 #include "grainflow/core/config.hpp"
 #include "grainflow/core/progress.hpp"
 #include "grainflow/tracking/synthetic.hpp"
+#include "grainflow/tracking/track.hpp"
 
 namespace grainflow::compare {
 
@@ -49,6 +50,13 @@ struct RenderSummary {
 /// when `fps` asks for other times than the file's frames. Throws InputError on bad input.
 RenderSummary render_frames(const std::filesystem::path& sim_h5, const RenderParams& params,
                             const std::filesystem::path& out_dir, const RunOptions& options);
+
+/// Track `frames` with the tracking config `track_yaml` (e.g. a run directory's frames/ and track.yaml, as
+/// `render_frames` writes them) into `tracks_h5`, atomically. The velocity span is the config's (paper: 15
+/// frames) but at most a third of `frame_count`, so that a short run keeps velocities in its middle.
+tracking::TrackSummary track_frames_into(const std::filesystem::path& frames, const std::filesystem::path& track_yaml,
+                                         const std::filesystem::path& tracks_h5, std::size_t frame_count,
+                                         const RunOptions& options);
 
 /// Feature diameter (odd px) the tracker should use for balls of `ball_diameter_px`.
 int tracking_diameter_px(double ball_diameter_px);

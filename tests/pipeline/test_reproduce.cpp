@@ -1,0 +1,243 @@
+// SPDX-License-Identifier: MIT
+// `grainflow reproduce`: the study's plan and case folders, resume, refusals, and the quick scale end to end
+// through the real CLI (the zone forms through the camera path, metrics.json follows the schema).
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "../support/cli_run.hpp"
+#include "grainflow/core/errors.hpp"
+#include "grainflow/nscd/scenario.hpp"
+#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/nscd/simulate.hpp"
+#include "grainflow/pipeline/reproduce.hpp"
+#include "synthetic_sim.hpp"
+
+using namespace grainflow;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path kSamples = fs::path(GRAINFLOW_SOURCE_DIR) / "data_samples";
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// standard.yaml as the lead wrote the running study's case files: comment lines removed, values edited in place.
+std::string hand_written_case(const std::string& mu, const std::string& seed, const std::string& speed,
+                              const std::string& every) {
+  std::istringstream in(read_file(kSamples / "scenarios" / "standard.yaml"));
+  std::string text, line;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') text += line + "\n";
+  text = std::regex_replace(text, std::regex("ball_ball: 0.4"), "ball_ball: " + mu);
+  text = std::regex_replace(text, std::regex("ball_wall: 0.4"), "ball_wall: " + mu);
+  text = std::regex_replace(text, std::regex("seed: 1"), "seed: " + seed);
+  text = std::regex_replace(text, std::regex("speed_mm_s: 15"), "speed_mm_s: " + speed);
+  text = std::regex_replace(text, std::regex("every_steps: 50"), "every_steps: " + every);
+  return text;
+}
+
+/// A samples directory whose quick.yaml is tiny (600 spheres, 0.8 mm of travel): for resume and refusals.
+fs::path tiny_samples() {
+  const fs::path dir = test::pipeline_scratch("tiny_samples");
+  fs::create_directories(dir / "scenarios");
+  std::ofstream(dir / "scenarios" / "quick.yaml")
+      << "box:       { length_mm: 30, height_mm: 15, thickness_mm: 3 }\n"
+         "punch:     { width_mm: 10, height_mm: 10, thickness_mm: 3, speed_mm_s: 15, travel_mm: 0.8 }\n"
+         "particles: { diameter_mm: 1, count: 600 }\n"
+         "time:      { step: 1.25e-3, settle_time: 0.5 }\n"
+         "solver:    { tolerance: 1.0e-3, max_iterations: 200, overlap_recovery: 0.1 }\n"
+         "packing:   { target_fraction: 0.5, settle_friction: 0 }\n"
+         "materials: { ball_ball: 0.4, ball_punch: 2.0, ball_wall: 0.2, rolling: 0, punch_rolling: 1.0 }\n"
+         "output:    { every_steps: 50 }\n"
+         "run:       { seed: 1, threads: 1 }\n";
+  return dir;
+}
+}  // namespace
+
+TEST_CASE("the standard study's cases and names are the running study's", "[pipeline][plan]") {
+  pipeline::StudyOptions o;
+  o.scale = pipeline::Scale::standard;
+  std::vector<std::string> names;
+  for (const auto& c : pipeline::study_cases(o, 15, 50)) names.push_back(c.name());
+  CHECK(names == std::vector<std::string>{"mu0.4_seed1_v15", "mu0.4_seed2_v15", "mu0.4_seed3_v15", "mu0.2_seed1_v15",
+                                          "mu0.8_seed1_v15", "mu0.4_seed1_v60"});
+  const auto cases = pipeline::study_cases(o, 15, 50);
+  CHECK(cases.back().every_steps == 12);  // the same punch travel per frame at 4× the speed
+  CHECK(cases.back().speed_check);
+  o.scale = pipeline::Scale::quick;
+  REQUIRE(pipeline::study_cases(o, 15, 50).size() == 1);
+  o.speed_check = 1;
+  REQUIRE(pipeline::study_cases(o, 15, 50).size() == 2);
+  o.seeds = 0, o.mu = {0.4, -1};
+  REQUIRE_THROWS_WITH(pipeline::study_cases(o, 15, 50), Contains("--mu -1"));
+  o.mu = {0.4, 0.4};
+  REQUIRE_THROWS_WITH(pipeline::study_cases(o, 15, 50), Contains("twice"));
+}
+
+TEST_CASE("a case folder is adopted when its scenario is the study's, whatever its layout, and refused otherwise",
+          "[pipeline][plan]") {
+  const fs::path base = kSamples / "scenarios" / "standard.yaml";
+  const pipeline::ScaleSpec spec = pipeline::scale_spec(pipeline::Scale::standard);
+  pipeline::StudyOptions o;
+  o.scale = pipeline::Scale::standard;
+  const auto cases = pipeline::study_cases(o, 15, 50);
+  const fs::path root = test::pipeline_scratch("adopt");
+  for (const auto& c : cases) {
+    const std::string mu = c.mu == 0.4 ? "0.4" : c.mu == 0.2 ? "0.2" : "0.8";
+    const fs::path dir = root / c.name();
+    fs::create_directories(dir);
+    std::ofstream(dir / "scenario.yaml") << hand_written_case(mu, std::to_string(c.seed), c.speed_check ? "60" : "15",
+                                                              c.speed_check ? "12" : "50");
+    INFO(c.name());
+    REQUIRE_NOTHROW(pipeline::adopt_case_scenario(dir, pipeline::case_scenario_yaml(base, spec, c)));
+  }
+  // The same folder with another μ: refused, naming the folder and the differing key.
+  const fs::path dir = root / cases[0].name();
+  std::ofstream(dir / "scenario.yaml") << hand_written_case("0.3", "1", "15", "50");
+  REQUIRE_THROWS_WITH(pipeline::adopt_case_scenario(dir, pipeline::case_scenario_yaml(base, spec, cases[0])),
+                      Contains(dir.string()) && Contains("ball_ball: 0.3") && Contains("another -o"));
+  // A missing folder gets the study's scenario, which then reads back as the same scenario.
+  const fs::path fresh = root / "fresh";
+  pipeline::adopt_case_scenario(fresh, pipeline::case_scenario_yaml(base, spec, cases[3]));
+  const nscd::Scenario s = nscd::load_scenario(fresh / "scenario.yaml");
+  CHECK(s.materials.ball_ball == 0.2);
+  CHECK(s.materials.ball_wall == 0.2);
+  CHECK(s.materials.ball_punch == 2.0);
+  CHECK(s.materials.punch_rolling == 1.0);
+  CHECK(s.punch.travel_mm == 6.0);
+}
+
+TEST_CASE("reproduce refuses bad options with exit 2 and a message naming the option", "[pipeline][cli]") {
+  const fs::path out = test::pipeline_scratch("bad_options");
+  const std::pair<const char*, const char*> cases[] = {
+      {"--scale huge", "--scale"}, {"--scale quick --mu 0.4,abc", "--mu"}, {"--scale quick --mu 0,0.4", "--mu"},
+      {"--scale quick --seeds 0", "--seeds"}, {"--scale quick --speed-check --no-speed-check", "--speed-check"}};
+  for (const auto& [args, option] : cases) {
+    const auto r = test::run_cli("reproduce " + std::string(args) + " -o '" + out.string() + "'");
+    INFO(args << ": " << r.output);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Contains(option));
+    CHECK_FALSE(fs::exists(out / "cases"));  // refused before any work
+  }
+  const auto r = test::run_cli("reproduce --scale quick");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Contains("--output"));
+}
+
+TEST_CASE("reproduce refuses a case folder holding another scenario before any work", "[pipeline][cli]") {
+  const fs::path samples = tiny_samples(), out = test::pipeline_scratch("mismatch");
+  fs::create_directories(out / "cases" / "mu0.4_seed1_v15");
+  std::string yaml = read_file(samples / "scenarios" / "quick.yaml");
+  yaml.replace(yaml.find("count: 600"), 10, "count: 601");
+  std::ofstream(out / "cases" / "mu0.4_seed1_v15" / "scenario.yaml") << yaml;
+  const auto r = test::run_cli("reproduce --scale quick --samples '" + samples.string() + "' -o '" + out.string() + "'");
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Contains("mu0.4_seed1_v15") && Contains("count: 601") && Contains("another scenario"));
+  CHECK_FALSE(fs::exists(out / "cases" / "mu0.4_seed1_v15" / "sim.h5"));
+}
+
+TEST_CASE("reproduce continues an incomplete sim.h5 with the library's restart and skips complete stages",
+          "[pipeline][resume]") {
+  const fs::path samples = tiny_samples(), out = test::pipeline_scratch("resume");
+  // The case's scenario, as reproduce writes it, and its simulation stopped after 3 frames (as SIGINT would).
+  pipeline::StudyOptions o;
+  const auto c = pipeline::study_cases(o, 15, 50).at(0);
+  const fs::path dir = out / "cases" / c.name();
+  pipeline::adopt_case_scenario(
+      dir, pipeline::case_scenario_yaml(samples / "scenarios" / "quick.yaml", pipeline::scale_spec(o.scale), c));
+  const nscd::Scenario s = nscd::load_scenario(dir / "scenario.yaml");
+  nscd::SimulateOptions part;
+  part.output = dir / "sim.h5";
+  part.on_frame = [](long long written) {
+    if (written == 3) set_interrupt_requested(true);
+  };
+  REQUIRE_THROWS_AS(nscd::simulate(s, part, RunOptions{true, 1}), Interrupted);
+  set_interrupt_requested(false);
+  REQUIRE(nscd::SimReader(dir / "sim.h5").frame_count() == 3);
+
+  pipeline::ReproduceParams p;
+  p.output_dir = out;
+  p.samples_dir = samples;
+  p.command_line = "test";
+  const auto first = pipeline::run_reproduce(p, RunOptions{true, 1});
+  CHECK(first.simulations_run == 1);
+  {
+    const nscd::SimReader reader(dir / "sim.h5");
+    CHECK(reader.frame_count() > 3);
+    CHECK(-reader.frame(reader.frame_count() - 1).punch_bottom_y_mm >= s.punch.travel_mm - 1e-6);
+  }
+  const std::string metrics = read_file(out / "metrics.json");
+  const auto second = pipeline::run_reproduce(p, RunOptions{true, 1});
+  CHECK(second.simulations_run == 0);
+  CHECK(second.stages_skipped == 5);  // simulate, render, track, kinematics, 3D analyses
+  CHECK(read_file(out / "metrics.json") == metrics);
+}
+
+TEST_CASE("reproduce --scale quick forms the stagnation zone through the camera path; resume redoes nothing",
+          "[pipeline][quick][validation]") {
+  const fs::path out = test::pipeline_scratch("quick");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = test::run_cli("reproduce --scale quick --quiet -o '" + out.string() + "'");
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  INFO(r.output);
+  WARN("reproduce --scale quick: " << wall_s << " s wall");
+  REQUIRE(r.exit_code == 0);
+  for (const char* stage : {"] simulate", "] render", "] track", "] kinematics", "] 3D analyses", "[report]"})
+    CHECK_THAT(r.output, Contains(stage));
+  for (const char* f : {"index.html", "metrics.json", "figures/theta.png", "figures/layers.png", "figures/vperp.png",
+                        "figures/eta.png", "figures/surface.png", "figures/column.png",
+                        "cases/mu0.4_seed1_v15/sim.h5", "cases/mu0.4_seed1_v15/rendered/tracks.h5",
+                        "cases/mu0.4_seed1_v15/rendered/fields.h5", "cases/mu0.4_seed1_v15/sim_analyses.json"})
+    CHECK(fs::exists(out / f));
+
+  const std::string metrics_text = read_file(out / "metrics.json");
+  const auto m = nlohmann::json::parse(metrics_text);
+  REQUIRE(m.at("scale") == "quick");
+  REQUIRE(m.at("cases").size() == 1);
+  const auto& c = m["cases"][0];
+  for (const char* key : {"name", "mu", "seed", "speed_mm_s", "travel_mm", "theta_initial_deg", "theta_steady_deg",
+                          "stationary_steady", "vortex_abs_x_over_D", "vortex_y_over_D", "v_perp_peak_over_vp",
+                          "floor_speed_over_vp", "theta_windows"})
+    CHECK(c.contains(key));
+  CHECK(c["name"] == "mu0.4_seed1_v15");
+  CHECK(c["mu"] == 0.4);
+  CHECK(c["seed"] == 1);
+  const auto& s = m.at("summary").at("0.4");
+  for (const char* key : {"theta_initial_deg", "theta_steady_deg", "vortex_abs_x_over_D", "vortex_y_over_D",
+                          "v_perp_peak_over_vp"}) {
+    INFO(key);
+    REQUIRE(s.at(key).at("mean").is_number());
+    REQUIRE(s.at(key).contains("sd"));  // null with one seed
+  }
+  REQUIRE(m.contains("speed_check"));
+  CHECK(m["speed_check"].is_null());
+  CHECK(m.at("speed_check_reason").is_string());
+  REQUIRE(m.at("results").size() == 9);
+
+  // The zone forms. The flat face that forms none gives θ 0–5° and 0–5 stationary spheres (docs/BENCHMARKS.md,
+  // "Stagnation zone: factor studies"); this face gave 19° (f = 0.2) straight from sim.h5. Through the camera
+  // path (f = 0.05, flank) θ steady must stand clear of the no-zone range: > 10°, with stationary spheres.
+  const double theta_steady = s["theta_steady_deg"]["mean"];
+  CHECK(theta_steady > 10.0);
+  CHECK(double(c["stationary_steady"]) >= 10.0);
+
+  // Resume: nothing is simulated again and metrics.json is the same file.
+  const auto again = test::run_cli("reproduce --scale quick --quiet -o '" + out.string() + "'");
+  INFO(again.output);
+  REQUIRE(again.exit_code == 0);
+  CHECK_THAT(again.output, Contains("simulate: sim.h5 complete") && Contains("0 simulations run"));
+  CHECK_THAT(again.output, !Contains("simulate ..."));
+  CHECK(read_file(out / "metrics.json") == metrics_text);
+}
