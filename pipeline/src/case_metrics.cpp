@@ -145,8 +145,9 @@ const MuSummary* at_mu(const std::vector<MuSummary>& s, double mu) {
     if (std::abs(m.mu - mu) < 1e-12) return &m;
   return nullptr;
 }
-ResultRow verdict(ResultRow r, bool ok, const std::string& why_not) {
+ResultRow verdict(ResultRow r, bool ok, std::string why_not) {
   r.pass = ok;
+  while (why_not.size() >= 2 && why_not.compare(why_not.size() - 2, 2, "; ") == 0) why_not.resize(why_not.size() - 2);
   if (!ok) r.reason = why_not;
   return r;
 }

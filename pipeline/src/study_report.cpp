@@ -79,6 +79,13 @@ void write_dat(const fs::path& file, const std::string& header, const std::vecto
   if (!out) throw InputError("cannot write '" + file.string() + "'");
 }
 
+/// A case name as a gnuplot title: '_' would start a subscript in enhanced text.
+std::string plain_label(std::string s) {
+  for (char& ch : s)
+    if (ch == '_') ch = ' ';
+  return s;
+}
+
 const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
 
 /// θ(Y) per μ: mean ± sd over the seeds at the base speed, window by window (the seeds share the windows).
@@ -137,7 +144,7 @@ void plot_vperp(const fs::path& dir, const StudyReport& r, double mu) {
     if (c.spec.mu != mu) continue;
     write_dat(dir / ("vperp_" + c.name + ".dat"), "z_mm v_perp_over_vp", {c.sim.v_perp.z_mm, c.sim.v_perp.mean_abs_vz_over_vp});
     b << (k ? ", " : "") << "'vperp_" << c.name << ".dat' using 1:2 with linespoints pt 7 lc rgb '" << kColours[k % 6]
-      << "' title '" << c.name << "'";
+      << "' title '" << plain_label(c.name) << "'";
     ++k;
   }
   compare::plot_png_svg(dir, "vperp", 800, 480, b.str() + "\n");
