@@ -256,10 +256,12 @@ std::vector<ResultRow> judge_flow(const CaseMetrics& ref, const std::vector<MuSu
   rows.push_back(verdict(r8, std::isgreater(a.surface.pileup_mm, 0.5 * a.diameter_mm) &&
                                  std::isgreater(a.column.max_lateral_mm, 0.5 * a.diameter_mm),
                          "no pile-up above ½ d or no column sphere moved sideways by ½ d"));
-  ResultRow r9{"R9", "no flow along the container floor", "Sec. 3.2 (here: mean |v| within 2 d of the floor < 5 % of v_p)",
-               "", std::nullopt, ""};
-  r9.ours = "floor |v| " + fmt("%.2f %%", 100 * a.floor.mean_speed_over_vp) + " of v_p";
-  rows.push_back(verdict(r9, std::isless(a.floor.mean_speed_over_vp, 0.05), "the spheres along the floor move"));
+  ResultRow r9{"R9", "no flow along the container floor",
+               "Sec. 3.2 (here: net flow of the spheres within 2 d of the floor, steady part, < 5 % of v_p)", "",
+               std::nullopt, ""};
+  r9.ours = "floor net flow " + fmt("%.2f %%", 100 * a.floor.net_speed_over_vp) + " of v_p (instantaneous |v| " +
+            fmt("%.2f %%", 100 * a.floor.mean_speed_over_vp) + ")";
+  rows.push_back(verdict(r9, std::isless(a.floor.net_speed_over_vp, 0.05), "the spheres along the floor flow"));
   return rows;
 }
 }  // namespace

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
+#include <optional>
 
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
@@ -117,6 +118,23 @@ SurfaceProfile surface_profile(const nscd::SimFrame& first, const nscd::SimFrame
   if (!std::isfinite(s.pileup_mm)) s.pileup_mm = kNaN;  // no bin beside the punch holds spheres at both frames
   return s;
 }
+/// Mean |r(last) − r(first)| / (t_last − t_first) of the spheres in the floor band at `first`: the net flow,
+/// which the rattling of a static bed does not give. NaN when the steady part is a single frame.
+double net_floor_speed(const nscd::SimFrame& first, const nscd::SimFrame& last, const SimAnalyses& a,
+                       const SimAnalysisParams& p) {
+  const double dt = last.time_s - first.time_s;
+  if (!(dt > 0)) return kNaN;
+  double sum = 0;
+  long long n = 0;
+  for (std::size_t i = 0; 3 * i + 2 < first.position_mm.size(); ++i) {
+    if (first.position_mm[3 * i + 1] - a.floor.floor_y_mm >= p.floor_band_d * a.diameter_mm) continue;
+    sum += std::hypot(last.position_mm[3 * i] - first.position_mm[3 * i],
+                      last.position_mm[3 * i + 1] - first.position_mm[3 * i + 1],
+                      last.position_mm[3 * i + 2] - first.position_mm[3 * i + 2]);
+    ++n;
+  }
+  return n ? sum / double(n) / dt : kNaN;
+}
 }  // namespace
 
 SimAnalyses analyse_sim(const fs::path& sim_h5, const SimAnalysisParams& p) {
@@ -142,10 +160,12 @@ SimAnalyses analyse_sim(const fs::path& sim_h5, const SimAnalysisParams& p) {
   vp.sum.assign(zbins, 0.0), vp.n.assign(zbins, 0);
   a.floor.floor_y_mm = read_floor_y_mm(sim_h5);
   double floor_sum = 0;
+  std::optional<nscd::SimFrame> steady_first;
   for (std::size_t k = 0; k < nf; ++k) {
     check_interrupted();
     const nscd::SimFrame f = k + 1 == nf ? last : reader.frame(k);
     if (-f.punch_bottom_y_mm < from_mm) continue;
+    if (!steady_first) steady_first = f;
     ++a.v_perp.frames;
     vp.add(f, a.thickness_mm / double(zbins), p.region_half_width_D * D, p.region_depth_D * D);
     for (std::size_t i = 0; i < info.particle_count; ++i) {
@@ -160,6 +180,7 @@ SimAnalyses analyse_sim(const fs::path& sim_h5, const SimAnalysisParams& p) {
     throw InputError("'" + sim_h5.string() + "': no sphere within " + std::to_string(p.floor_band_d) +
                      " d of the floor at y = " + std::to_string(a.floor.floor_y_mm) + " mm");
   a.floor.mean_speed_over_vp = floor_sum / double(a.floor.samples) / a.punch_speed_mm_s;
+  a.floor.net_speed_over_vp = net_floor_speed(*steady_first, last, a, p) / a.punch_speed_mm_s;
 
   a.v_perp.peak_over_vp = -1;
   for (std::size_t k = 0; k < zbins; ++k) {
@@ -191,7 +212,7 @@ void write_sim_analyses(const SimAnalyses& a, const fs::path& json_path) {
                  {"start_tilt_deg", a.column.start_tilt_deg}, {"end_tilt_deg", a.column.end_tilt_deg},
                  {"max_lateral_mm", a.column.max_lateral_mm}, {"max_lateral_y_mm", a.column.max_lateral_y_mm}};
   j["floor"] = {{"floor_y_mm", a.floor.floor_y_mm}, {"mean_speed_over_vp", a.floor.mean_speed_over_vp},
-                {"samples", a.floor.samples}};
+                {"net_speed_over_vp", a.floor.net_speed_over_vp}, {"samples", a.floor.samples}};
   AtomicOutput out(json_path);
   {
     std::ofstream f(out.temp_path());
@@ -236,6 +257,7 @@ SimAnalyses read_sim_analyses(const fs::path& json_path) {
     a.column.max_lateral_mm = num(c.at("max_lateral_mm")), a.column.max_lateral_y_mm = num(c.at("max_lateral_y_mm"));
     const auto& fl = j.at("floor");
     a.floor.floor_y_mm = num(fl.at("floor_y_mm")), a.floor.mean_speed_over_vp = num(fl.at("mean_speed_over_vp"));
+    a.floor.net_speed_over_vp = num(fl.at("net_speed_over_vp"));
     a.floor.samples = fl.at("samples").get<long long>();
     return a;
   } catch (const nlohmann::json::exception& e) {

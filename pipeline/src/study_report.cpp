@@ -45,6 +45,7 @@ json case_json(const CaseMetrics& c) {
           {"v_perp_peak_over_vp", a.v_perp.peak_over_vp},
           {"v_perp_peak_z_mm", a.v_perp.peak_z_mm},
           {"floor_speed_over_vp", a.floor.mean_speed_over_vp},
+          {"floor_net_speed_over_vp", a.floor.net_speed_over_vp},
           {"surface_pileup_mm", a.surface.pileup_mm},
           {"column_end_tilt_deg", a.column.end_tilt_deg},
           {"column_max_lateral_mm", a.column.max_lateral_mm},
@@ -213,14 +214,14 @@ void write_results_table(std::ostringstream& h, const StudyReport& r) {
 
 void write_cases_table(std::ostringstream& h, const StudyReport& r) {
   h << "<h2>Cases</h2>\n<table>\n<tr><th>case</th><th>θ initial (°)</th><th>θ steady (°)</th><th>stationary "
-       "(steady)</th><th>vortex |x|/D, y/D</th><th>v⊥ peak / v_p</th><th>floor |v| / v_p</th><th>notes</th></tr>\n";
+       "(steady)</th><th>vortex |x|/D, y/D</th><th>v⊥ peak / v_p</th><th>floor net flow / v_p</th><th>notes</th></tr>\n";
   for (const CaseMetrics& c : r.cases) {
     std::string notes;
     for (const std::string& w : c.warnings) notes += (notes.empty() ? "" : "; ") + w;
     h << "<tr><td>" << c.name << "</td><td>" << num(c.theta_initial_deg) << "</td><td>" << num(c.theta_steady_deg)
       << "</td><td>" << num(c.stationary_steady) << "</td><td>" << num(c.vortex_abs_x_over_D) << ", "
       << num(c.vortex_y_over_D) << "</td><td>" << num(c.sim.v_perp.peak_over_vp) << "</td><td>"
-      << num(c.sim.floor.mean_speed_over_vp) << "</td><td>" << compare::html_escape(notes) << "</td></tr>\n";
+      << num(c.sim.floor.net_speed_over_vp) << "</td><td>" << compare::html_escape(notes) << "</td></tr>\n";
   }
   h << "</table>\n";
 }

@@ -74,19 +74,33 @@ TEST_CASE("v_perp: a prescribed |v_z| per plane is returned exactly, steady fram
   CHECK(a.final_penetration_mm == Approx(3.0).margin(1e-12));
 }
 
-TEST_CASE("floor flow: a static bed gives 0, a sliding bottom band gives its speed", "[pipeline][analyses]") {
+TEST_CASE("floor flow: a static bed gives 0, a sliding bottom band gives its speed, rattling no net flow",
+          "[pipeline][analyses]") {
   const auto path = test::pipeline_scratch("floor.h5");
   // Floor at y = −10: the centres at −9.5 and −8.5 lie within 2 d of it. Everything above moves at 2 v_p.
   for (const double floor_speed : {0.0, 0.3}) {
     auto run = lattice_run([&](int, double, double y, double, std::size_t) {
       return std::vector<double>{y < -8.0 ? floor_speed * 10.0 : 20.0, 0.0, 0.0};
     });
+    // The band's positions follow its velocity: x += v t (t = 0.1 s per frame).
+    for (std::size_t k = 0; k < run.position.size(); ++k)
+      for (std::size_t i = 0; i < run.count(); ++i)
+        if (run.position[k][3 * i + 1] < -8.0) run.position[k][3 * i] += floor_speed * 10.0 * 0.1 * double(k);
     test::write_synthetic_sim(run, path);
     const pipeline::SimAnalyses a = pipeline::analyse_sim(path);
     CHECK(a.floor.floor_y_mm == -10.0);
     CHECK(a.floor.samples == 2 * 30 * 2 * 6);  // 2 frames × 30 columns × 2 rows × 6 planes
     CHECK(a.floor.mean_speed_over_vp == Approx(floor_speed).margin(1e-12));
+    CHECK(a.floor.net_speed_over_vp == Approx(floor_speed).margin(1e-9));
   }
+  // Spheres that rattle in place (velocity ±v_p, positions fixed): instantaneous speed v_p, net flow 0.
+  auto run = lattice_run([](int k, double, double, double, std::size_t i) {
+    return std::vector<double>{(k + i) % 2 ? 10.0 : -10.0, 0.0, 0.0};
+  });
+  test::write_synthetic_sim(run, path);
+  const pipeline::SimAnalyses a = pipeline::analyse_sim(path);
+  CHECK(a.floor.mean_speed_over_vp == Approx(1.0).margin(1e-12));
+  CHECK(a.floor.net_speed_over_vp == Approx(0.0).margin(1e-12));
 }
 
 TEST_CASE("column: a column tilted by a known angle returns it; the surface pile-up returns its height",
@@ -141,5 +155,6 @@ TEST_CASE("sim_analyses.json round trip keeps every number", "[pipeline][analyse
   CHECK(same(b.surface.start_y_mm, a.surface.start_y_mm));
   CHECK(b.column.end_x_mm == a.column.end_x_mm);
   CHECK(b.floor.mean_speed_over_vp == a.floor.mean_speed_over_vp);
+  CHECK(b.floor.net_speed_over_vp == a.floor.net_speed_over_vp);
   CHECK(b.final_penetration_mm == a.final_penetration_mm);
 }

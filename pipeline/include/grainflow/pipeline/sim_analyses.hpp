@@ -61,6 +61,9 @@ struct ColumnTrace {
 struct FloorFlow {
   double floor_y_mm = 0;            ///< /parameters floor_y_mm
   double mean_speed_over_vp = 0;    ///< mean |v| of the spheres within floor_band_d·d of the floor, steady frames
+  /// Net flow: mean |r(last) − r(first steady frame)| / Δt of the spheres in the band at the first steady frame
+  /// (the instantaneous |v| above includes the rattling of spheres that go nowhere). NaN for one steady frame.
+  double net_speed_over_vp = 0;
   long long samples = 0;            ///< sphere-frames averaged
 };
 
