@@ -174,10 +174,10 @@ void plot_surface_and_column(const fs::path& dir, const CaseMetrics& c) {
   write_dat(dir / "column.dat", "start_x_mm start_y_mm end_x_mm end_y_mm",
             {a.column.start_x_mm, a.column.start_y_mm, a.column.end_x_mm, a.column.end_y_mm});
   std::ostringstream k;
-  k << "set xlabel 'x (mm)'\nset ylabel 'y (mm)'\nset size ratio -1\nset grid\nset key outside bottom center horizontal\n"
+  k << "set xlabel 'x (mm)'\nset ylabel 'y (mm)'\nset grid\nset key outside bottom center vertical\n"
     << "plot 'column.dat' using 1:2 with linespoints pt 6 lc rgb '#1f77b4' title 'marked at the start', "
     << "'column.dat' using 3:4 with linespoints pt 7 lc rgb '#d62728' title 'the same spheres at the end'\n";
-  compare::plot_png_svg(dir, "column", 600, 800, k.str());
+  compare::plot_png_svg(dir, "column", 700, 800, k.str());
 }
 
 std::string read_bytes(const fs::path& p) {
@@ -197,7 +197,7 @@ const FigureText kFigures[] = {
     {"vperp", "R7: out-of-plane velocity", "⟨|v_z|⟩ / v_p per 1 d plane in z, steady part (last third), from sim.h5, the reference μ's cases."},
     {"eta", "R6: accumulated strain η", "η at the last frame through the camera path, punch frame (punch face grey), the reference case."},
     {"surface", "R8: the free surface", "Highest sphere top per 1 d bin of x, first and last frame (punch edges dotted), from sim.h5."},
-    {"column", "R8: a vertical column", "Spheres of the mid-plane under the punch's centre line marked at the start (open) and the same spheres at the end."},
+    {"column", "R8: a vertical column", "Spheres of the mid-plane under the punch's centre line marked at the start (open) and the same spheres at the end (x drawn larger than y, to show the buckling)."},
 };
 
 void write_results_table(std::ostringstream& h, const StudyReport& r) {
