@@ -3,7 +3,8 @@
 file(GLOB GRAINFLOW_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(grainflow_pipeline ${GRAINFLOW_PIPELINE_SOURCES})
 add_library(grainflow::pipeline ALIAS grainflow_pipeline)
-target_include_directories(grainflow_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE src)
+target_include_directories(grainflow_pipeline PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> PRIVATE src)
 target_link_libraries(grainflow_pipeline PUBLIC grainflow::core grainflow::tracking grainflow::kinematics grainflow::nscd
                       grainflow::compare PRIVATE yaml-cpp grainflow_hdf5)
 grainflow_warnings(grainflow_pipeline)
+grainflow_install_module(grainflow_pipeline pipeline)
