@@ -1,27 +1,67 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# Builds the libFuzzer targets of fuzz/ with clang under AddressSanitizer + UndefinedBehaviorSanitizer into
-# build-fuzz/, then runs each on a copy of its seed corpus (fuzz/corpus/<target>).
-#   bash scripts/fuzz.sh          # CI: 20 s per target
-#   bash scripts/fuzz.sh 1800     # a long run: 1800 s per target (docs/BENCHMARKS.md has the figures)
-# A crash leaves crash-* in the working directory: add it as a regression test (tests/core/test_safety.cpp).
+# Runs the libFuzzer targets of fuzz/ (built by scripts/sanitize-build.sh into build-asan/, clang with
+# AddressSanitizer + UndefinedBehaviorSanitizer), each on a copy of its seeds: fuzz/corpus/<target>/ and the
+# regression inputs of tests/data/fuzz/<target>/ (every finding, once fixed, stays there).
+#   bash scripts/fuzz.sh                          # CI: 20 s per target, every target
+#   bash scripts/fuzz.sh 1800 sim_h5 locate       # 1800 s per target, these targets
+#   FUZZ_RUNS=1000000 nice -n 10 bash scripts/fuzz.sh 0 tracks_h5   # 10^6 executions, however long
+#   (the long runs of docs/BENCHMARKS.md; SECONDS and FUZZ_RUNS together: whichever comes first)
+# Prints libFuzzer's final statistics per target. Exits 1 at the first target that leaves a crash-, leak-,
+# timeout- or oom- file, and says where it is: docs/sanitizers.md tells how to turn it into a regression test.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-20}"
-san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-CC=clang CXX=clang++ cmake -S "$here" -B "$here/build-fuzz" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DGRAINFLOW_FUZZ=ON -DGRAINFLOW_BUILD_TESTS=OFF -DGRAINFLOW_BUILD_BENCHMARKS=OFF -DGRAINFLOW_ARCH= \
-  -DCMAKE_C_FLAGS="$san" -DCMAKE_CXX_FLAGS="$san" > /dev/null
-targets=(config tracks_csv tracks_h5)
-cmake --build "$here/build-fuzz" -j "${GRAINFLOW_JOBS:-2}" --target "${targets[@]/#/fuzz_}"
+shift || true
+all=(config tracks_csv tracks_h5 fields_h5 sim_h5 locate)
+targets=("$@")
+[ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
+# GRAINFLOW_FUZZ_BUILD=0: use build-asan/ as it is (a long run beside a build of the same tree).
+if [ "${GRAINFLOW_FUZZ_BUILD:-1}" != 0 ]; then
+  bash "$here/scripts/sanitize-build.sh" --target "${targets[@]/#/fuzz_}" >/dev/null
+fi
+
+# Largest input libFuzzer makes per target: a little above the largest seed (HDF5 seeds are 30–60 kB).
+max_len() {
+  case "$1" in
+    config | tracks_csv) echo 4096 ;;
+    locate) echo 8192 ;;
+    *) echo 65536 ;;
+  esac
+}
+
 for t in "${targets[@]}"; do
+  bin="$here/build-asan/bin/fuzz_$t"
+  [ -x "$bin" ] || { echo "fuzz.sh: no target '$t' (known: ${all[*]})" >&2; exit 2; }
   work="$(mktemp -d)"
-  cp "$here/fuzz/corpus/$t/"* "$work/"
-  echo "fuzz_$t: $seconds s" >&2
-  (cd "$work" && ASAN_OPTIONS=detect_leaks=0 "$here/build-fuzz/bin/fuzz_$t" -max_total_time="$seconds" \
-     -max_len=65536 -print_final_stats=1 -timeout=10 "$work" 2>&1 | grep -E "stat::number_of_executed_units|Done|ERROR|SUMMARY" || true)
-  if ls "$work"/crash-* "$work"/leak-* "$work"/timeout-* > /dev/null 2>&1; then
-    echo "fuzz_$t found a failing input: $(ls "$work"/crash-* "$work"/timeout-* 2>/dev/null | head -1)" >&2
+  mkdir "$work/corpus"
+  cp "$here/fuzz/corpus/$t/"* "$work/corpus/"
+  if [ -d "$here/tests/data/fuzz/$t" ]; then cp "$here/tests/data/fuzz/$t/"* "$work/corpus/"; fi
+  limit=()  # whichever comes first: SECONDS (0 = no bound) or FUZZ_RUNS executions
+  [ "$seconds" != 0 ] && limit+=(-max_total_time="$seconds")
+  [ -n "${FUZZ_RUNS:-}" ] && limit+=(-runs="$FUZZ_RUNS")
+  echo "fuzz_$t: $seconds s${FUZZ_RUNS:+ or $FUZZ_RUNS runs}, $(ls "$work/corpus" | wc -l) seeds, -max_len=$(max_len "$t")" >&2
+  start=$(date +%s)
+  # -timeout=15: above the 5 s bound of the guarded libhdf5 reads (core/src/child_call.cpp), so that an input
+  # that reaches that bound is a handled error and a real hang still stops the run.
+  (cd "$work" && ASAN_OPTIONS=detect_leaks=0 "$bin" "${limit[@]}" -max_len="$(max_len "$t")" -timeout=15 \
+     -rss_limit_mb=2048 -print_final_stats=1 -print_pcs=0 "$work/corpus" > "$work/log" 2>&1) || true
+  grep -E " cov: " "$work/log" | tail -n 1 >&2 || true  # coverage (cov: edges, ft: features) at the end
+  grep -E "^Done|stat::|ERROR|SUMMARY|Test unit written" "$work/log" >&2 || true
+  echo "fuzz_$t: $(( $(date +%s) - start )) s wall, corpus $(ls "$work/corpus" | wc -l) files, $(du -sk "$work/corpus" | cut -f1) kB" >&2
+  for kind in crash leak timeout oom; do  # one glob per kind: a single `ls` of all fails unless all exist
+    if compgen -G "$work/$kind-*" > /dev/null; then
+      kept="$here/fuzz/findings/$t"
+      mkdir -p "$kept"
+      cp "$work/$kind-"* "$kept/"
+      tail -n 60 "$work/log" >&2
+      echo "fuzz_$t found a failing input ($kind): copied to $kept/; see docs/sanitizers.md" >&2
+      exit 1
+    fi
+  done
+  if ! grep -qE "^Done [0-9]+ runs" "$work/log"; then
+    tail -n 40 "$work/log" >&2
+    echo "fuzz_$t did not finish its run (see the log above)" >&2
     exit 1
   fi
   rm -rf "$work"

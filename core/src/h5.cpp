@@ -5,11 +5,13 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <stdexcept>
 
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
+#include "child_call.hpp"
 
 namespace grainflow::h5 {
 
@@ -17,7 +19,10 @@ namespace {
 
 constexpr std::size_t kMaxStringBytes = 64u << 20;
 constexpr std::size_t kMaxDirectBytes = 64u << 20;  // always allowed, whatever the file's size
+constexpr double kAlwaysReadBytes = 64 << 10;        // read whatever the dataset's own storage claims
 constexpr double kMaxExpansion = 1100.0;            // deflate cannot expand more than ~1032×
+// A sane 64 MiB string reads in well under a second even under ASan on a loaded machine.
+constexpr std::chrono::milliseconds kVariableStringLimit{5000};
 
 /// A C-API identifier closed on scope exit.
 struct Id {
@@ -56,6 +61,21 @@ void check_scalar_numeric(const H5::Attribute& attr, const std::string& what) {
   const H5T_class_t c = H5Tget_class(type.id);
   if (c != H5T_INTEGER && c != H5T_FLOAT) throw InputError(what + " must be a number");
   if (H5Sget_simple_extent_npoints(space.id) != 1) throw InputError(what + " must hold exactly one value");
+}
+
+/// The variable-length read itself; run only through detail::call_in_child.
+std::string read_variable_string(hid_t aid, hid_t file_type, hid_t space, const std::string& what) {
+  Id mem{H5Tcopy(H5T_C_S1), H5Tclose};
+  if (mem.id < 0 || H5Tset_size(mem.id, H5T_VARIABLE) < 0 || H5Tset_cset(mem.id, H5Tget_cset(file_type)) < 0)
+    throw InputError(what + " cannot be read");
+  char* ptr = nullptr;
+  if (H5Aread(aid, mem.id, &ptr) < 0) throw InputError(what + " cannot be read (corrupt file?)");
+  if (!ptr) throw InputError(what + " is a null string (corrupt file?)");
+  const std::size_t len = strnlen(ptr, kMaxStringBytes + 1);
+  std::string value(ptr, std::min(len, kMaxStringBytes));
+  H5Dvlen_reclaim(mem.id, space, H5P_DEFAULT, &ptr);
+  if (len > kMaxStringBytes) throw InputError(what + " is longer than 64 MiB");
+  return value;
 }
 
 }  // namespace
@@ -172,6 +192,12 @@ void check_numeric_dataset(const H5::DataSet& ds, const std::string& what) {
   if (type.id < 0 || space.id < 0) throw InputError(what + " cannot be read (corrupt file?)");
   const H5T_class_t c = H5Tget_class(type.id);
   if (c != H5T_INTEGER && c != H5T_FLOAT) throw InputError(what + " must hold numbers (integer or float)");
+  // libhdf5 sizes its conversion buffers by the file's element size: a corrupt type of 4 GB per element
+  // makes one read allocate terabytes.
+  const std::size_t element = H5Tget_size(type.id);
+  if (c == H5T_INTEGER ? (element == 0 || element > 8) : (element != 4 && element != 8))
+    throw InputError(what + " has elements of " + std::to_string(element) + " bytes; expected " +
+                     (c == H5T_INTEGER ? "integers of 1 to 8 bytes" : "32- or 64-bit floats") + " (corrupt file?)");
   if (H5Sget_simple_extent_type(space.id) == H5S_NULL) throw InputError(what + " has no dataspace");
   const hssize_t n = H5Sget_simple_extent_npoints(space.id);
   if (n < 0) throw InputError(what + " has an unreadable shape (corrupt file?)");
@@ -184,6 +210,12 @@ void check_numeric_dataset(const H5::DataSet& ds, const std::string& what) {
   if (bytes > kMaxDirectBytes && bytes > kMaxExpansion * static_cast<double>(file_size))
     throw InputError(what + " claims " + std::to_string(n) + " values, more than a file of " +
                      std::to_string(file_size) + " bytes can hold: the file is corrupt or truncated");
+  // What the dataset itself stores (its chunks or its contiguous block): values beyond it would be fill
+  // values, which no writer of grainflow leaves, read at the cost of the claimed size.
+  const double stored = static_cast<double>(H5Dget_storage_size(ds.getId()));
+  if (bytes > kAlwaysReadBytes && bytes > kMaxExpansion * stored)
+    throw InputError(what + " claims " + std::to_string(n) + " values but stores only " +
+                     std::to_string(static_cast<long long>(stored)) + " bytes: the file is corrupt or truncated");
 }
 
 void write_vector(H5::Group& g, const std::string& n, const std::vector<double>& d) { write_impl(g, n, d, H5::PredType::NATIVE_DOUBLE); }
@@ -228,17 +260,10 @@ std::string read_string_attribute(const H5::H5Object& object, const std::string&
   const htri_t variable = H5Tis_variable_str(type.id);
   if (variable < 0) throw InputError(what + " has an unreadable string type (corrupt file?)");
   if (variable) {
-    Id mem{H5Tcopy(H5T_C_S1), H5Tclose};
-    if (mem.id < 0 || H5Tset_size(mem.id, H5T_VARIABLE) < 0 || H5Tset_cset(mem.id, H5Tget_cset(type.id)) < 0)
-      throw InputError(what + " cannot be read");
-    char* ptr = nullptr;
-    if (H5Aread(aid, mem.id, &ptr) < 0) throw InputError(what + " cannot be read (corrupt file?)");
-    if (!ptr) throw InputError(what + " is a null string (corrupt file?)");
-    const std::size_t len = strnlen(ptr, kMaxStringBytes + 1);
-    std::string value(ptr, std::min(len, kMaxStringBytes));
-    H5Dvlen_reclaim(mem.id, space.id, H5P_DEFAULT, &ptr);
-    if (len > kMaxStringBytes) throw InputError(what + " is longer than 64 MiB");
-    return value;
+    // libhdf5 loops for ever (H5HG_read) or crashes on some corrupt global heaps, and the heap reference
+    // cannot be checked through its API before H5Aread follows it: read in a child with a time limit.
+    return detail::call_in_child([&] { return read_variable_string(aid, type.id, space.id, what); },
+                                 kVariableStringLimit, what);
   }
   const std::size_t size = H5Tget_size(type.id);
   if (size == 0 || size > kMaxStringBytes) throw InputError(what + " has an implausible length");

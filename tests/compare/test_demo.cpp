@@ -14,7 +14,7 @@
 using namespace grainflow;
 namespace fs = std::filesystem;
 
-TEST_CASE("grainflow demo --short runs the whole chain and writes a sane report", "[compare][demo]") {
+TEST_CASE("grainflow demo --short runs the whole chain and writes a sane report", "[compare][demo][slow_under_asan]") {
   const fs::path out = test::scratch("demo");
   auto r = test::run_cli("demo --short --quiet -o '" + out.string() + "'");
   INFO(r.output);

@@ -102,7 +102,7 @@ void kill_test(const char* what, const std::vector<std::string>& args, const fs:
 
 }  // namespace
 
-TEST_CASE("SIGKILL at random moments never leaves a corrupt output in place of a good one", "[kill][safety][cli]") {
+TEST_CASE("SIGKILL at random moments never leaves a corrupt output in place of a good one", "[kill][safety][cli][slow_under_asan]") {
   const fs::path dir = test::scratch("kill");
   fs::create_directories(dir);
   // An experiment-like run directory (frames, run.yaml, track.yaml) from the analytic flow.

@@ -93,7 +93,7 @@ fs::path analytic_sim(const PunchFlowParams& flow) {
 
 }  // namespace
 
-TEST_CASE("render → track gives back the projected positions and velocities", "[compare][render][validation]") {
+TEST_CASE("render → track gives back the projected positions and velocities", "[compare][render][validation][slow_under_asan]") {
   PunchFlowParams flow;
   flow.punch_width_mm = 15.0;
   flow.transition_mm = 5.0;

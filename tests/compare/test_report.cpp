@@ -152,7 +152,7 @@ TEST_CASE("a report of one run against itself shows zero differences", "[compare
   REQUIRE(count == 6);
 }
 
-TEST_CASE("a second seed of the simulation gives the seed-to-seed noise floor", "[compare][report]") {
+TEST_CASE("a second seed of the simulation gives the seed-to-seed noise floor", "[compare][report][slow_under_asan]") {
   const fs::path a = analytic_run("seed_a", 21.8, false), b = analytic_run("seed_b", 21.8, false, 0.1, 0.0, 2);
   const Side e = load_side(a, "experiment"), s = load_side(a, "simulation"), s2 = load_side(b, "seed 2");
   const fs::path report = scratch("seeds_report");
@@ -187,7 +187,7 @@ TEST_CASE("labels with quotes, tabs and markup give valid JSON, escaped HTML and
   REQUIRE(fs::file_size(odd / "theta.svg") > 100);
 }
 
-TEST_CASE("a steeper stagnation zone on the simulation side gives a larger base angle θ", "[compare][report]") {
+TEST_CASE("a steeper stagnation zone on the simulation side gives a larger base angle θ", "[compare][report][slow_under_asan]") {
   // Stand-in for μ: the analytic flow's wedge (flanks at 18° and 26° to the punch face, ground-truth tracks).
   // Each side's θ must be the built angle within 1.5° in every window, and so their difference +8°.
   const fs::path low = analytic_run("theta_low", 18.0, false), high = analytic_run("theta_high", 26.0, false);
@@ -204,7 +204,7 @@ TEST_CASE("a steeper stagnation zone on the simulation side gives a larger base 
   REQUIRE(m.vorticity_correlation < 1.0);
 }
 
-TEST_CASE("the report's θ(Y) and vortex centres are what kinematics computes on the same tracks", "[compare][report]") {
+TEST_CASE("the report's θ(Y) and vortex centres are what kinematics computes on the same tracks", "[compare][report][slow_under_asan]") {
   const fs::path run = analytic_run("theta_low", 18.0, false);
   const Side side = load_side(run, "exp");
   CompareParams params;
@@ -256,7 +256,7 @@ TEST_CASE("the report's θ(Y) and vortex centres are what kinematics computes on
   REQUIRE(read.theta.front().theta_deg == k.theta.front().theta_deg);
 }
 
-TEST_CASE("with the simulation's sim.h5 the report shows kinematics' 3D analyses", "[compare][report]") {
+TEST_CASE("with the simulation's sim.h5 the report shows kinematics' 3D analyses", "[compare][report][slow_under_asan]") {
   const fs::path run = analytic_run("good", 21.8, false);
   Side sim = load_side(run, "simulation");
   sim.sim_h5 = small_sim();
@@ -330,7 +330,7 @@ TEST_CASE("bad inputs give a clear InputError and no report", "[compare][report]
   }
 }
 
-TEST_CASE("every figure of the report loads in headless Chromium", "[compare][report][chromium]") {
+TEST_CASE("every figure of the report loads in headless Chromium", "[compare][report][chromium][slow_under_asan]") {
   const fs::path run = analytic_run("browser", 21.8, true);
   const fs::path report = scratch("browser_report");
   Side sim = load_side(run, "simulation");

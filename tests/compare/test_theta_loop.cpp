@@ -20,7 +20,7 @@ struct Case {
 
 TEST_CASE("theta through the camera path is the built wedge angle within 1.5 deg in every window (flank), 3 deg on "
           "average (corners)",
-          "[compare][theta][validation]") {
+          "[compare][theta][validation][slow_under_asan]") {
   // Every built angle, transitions from 1 to 8 d and windows from 0.5 to 5 mm of travel, each at least once.
   double corners_error = 0;
   int corners_windows = 0;

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/h5.hpp"
 #include "grainflow/core/tracks.hpp"
+#include "grainflow/kinematics/fields_io.hpp"
 #include "../support/cli_run.hpp"
 
 using namespace grainflow;
@@ -316,4 +318,85 @@ TEST_CASE("a trackpy CSV with absurd frame numbers or positions is exit-2 input,
   CHECK_THROWS_WITH(read_tracks_csv(csv("h.csv", "1,2.5,1,2")), Contains("whole number"));
   CHECK_THROWS_WITH(read_tracks_csv(csv("x.csv", "1,1,1e300,2")), Contains("column 'x'"));
   CHECK_THROWS_WITH(read_tracks_csv(csv("n.csv", "-3,1,1,2")), Contains("column 'frame'"));
+}
+
+// Inputs found by the fuzzers (fuzz/, scripts/fuzz.sh): each stays here, and in the fuzz corpus through
+// tests/data/fuzz/<target>/, once its cause is fixed.
+TEST_CASE("fuzz finding: a corrupt global heap behind a variable-length string attribute fails within a time bound",
+          "[safety][crafted][fuzz]") {
+  // Found by fuzz_tracks_h5: the collection of tracks.h5's `config` attribute zeroed; libhdf5's H5HG_read then
+  // loops for ever inside H5Aread. The reader must give up on its own, with the attribute named, and exit 2.
+  const fs::path input = fs::path(GRAINFLOW_SOURCE_DIR) / "tests/data/fuzz/tracks_h5/vlstring_hhg_read_hang.h5";
+  const fs::path dir = fresh_dir("fuzz_hhg");
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = test::run_cli("kinematics '" + input.string() + "' -o '" + (dir / "f.h5").string() + "' --quiet",
+                               60);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  INFO(r.output);
+  CHECK(r.exit_code == 2);  // 137: killed by the test's bound, the reader hung
+  CHECK_THAT(r.output, Contains("attribute 'config'") && Contains("could not be read within"));
+  CHECK(seconds < 30);
+  CHECK_FALSE(fs::exists(dir / "f.h5"));
+}
+
+TEST_CASE("fuzz finding: a dataset whose element type claims 4 GB per value is refused before libhdf5 reads it",
+          "[safety][crafted][fuzz]") {
+  // Found by fuzz_tracks_h5: /tracks/particle's datatype became a 34,359,738,360-bit integer over 189 rows
+  // stored in 1,512 bytes; H5Dread then sized its conversion buffer at 811 GB (out of memory, or a timeout
+  // while it zeroed the first gigabytes).
+  const fs::path input = fs::path(GRAINFLOW_SOURCE_DIR) / "tests/data/fuzz/tracks_h5/element_size_4gb_oom.h5";
+  CHECK_THROWS_WITH(read_tracks_h5(input), Contains("/tracks/particle") && Contains("4294967295 bytes") &&
+                                               Contains("integers of 1 to 8 bytes"));
+  const fs::path dir = fresh_dir("fuzz_oom");
+  const auto r = test::run_cli("kinematics '" + input.string() + "' -o '" + (dir / "f.h5").string() + "' --quiet",
+                               60);
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Contains("/tracks/particle"));
+}
+
+TEST_CASE("a dataset that claims more values than it stores is refused before it is read", "[safety][crafted]") {
+  // Contiguous, never written: libhdf5 would return 2^20 fill values from a dataset that stores nothing.
+  const fs::path dir = fresh_dir("crafted_unwritten");
+  const fs::path p = crafted_tracks(dir, "unwritten.h5", "u", [&](H5::H5File&, H5::Group& g) {
+    hsize_t dims[1] = {hsize_t(1) << 20};
+    g.createDataSet("u", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, dims));
+  });
+  CHECK_THROWS_WITH(read_tracks_h5(p), Contains("/tracks/u") && Contains("stores only 0 bytes"));
+}
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define GRAINFLOW_TEST_ASAN 1
+#endif
+#endif
+
+TEST_CASE("fuzz finding: a heap overflow inside libhdf5's variable-length read stays in the reading child",
+          "[safety][crafted][fuzz]") {
+  // Found by fuzz_fields_h5: a crossed-over global heap makes H5Aread (H5T__conv_vlen) memcpy 1 MiB between
+  // two 4 kB blocks while it reads the `source` attribute. The read runs in a forked child
+  // (core/src/child_call.cpp), so the overflow corrupts only the child's copy of the heap. Under ASan the child
+  // stops at the overflow and the reader reports an InputError naming the file; a release child may survive
+  // it and return whatever it read. Either way this process is untouched (ASan would stop it otherwise).
+  const fs::path input = fs::path(GRAINFLOW_SOURCE_DIR) / "tests/data/fuzz/fields_h5/vlen_attribute_heap_overflow.h5";
+  bool input_error = false;
+  try {
+    (void)kinematics::read_fields_h5(input);
+  } catch (const InputError& e) {
+    input_error = true;
+    CHECK_THAT(e.what(), Contains(input.filename().string()));
+  }
+#ifdef GRAINFLOW_TEST_ASAN
+  CHECK(input_error);
+#else
+  (void)input_error;
+#endif
+}
+
+TEST_CASE("variable-length string attributes of earlier files still read, through the guarded path",
+          "[safety][fuzz]") {
+  // Every writer of grainflow ≤ 0.1 wrote variable-length strings; the fuzz seed is such a file.
+  const TrackTable t = read_tracks_h5(fs::path(GRAINFLOW_SOURCE_DIR) / "fuzz/corpus/tracks_h5/small.h5");
+  CHECK_THAT(t.config, Contains("pixel_size_mm"));
+  CHECK(t.rows() > 0);
 }

@@ -62,7 +62,7 @@ RunResult run_bed(int threads, int variant, int steps) {
 
 }  // namespace
 
-TEST_CASE("The state after N steps is identical for 1 and 2 threads", "[determinism]") {
+TEST_CASE("The state after N steps is identical for 1 and 2 threads", "[determinism][slow_under_asan]") {
   // 0: plain; 1: partitioned solver; 2: partitioned with height order, symmetric sweeps and ω = 1.2.
   const int variant = GENERATE(0, 1, 2);
   INFO("variant: " << variant);

@@ -50,7 +50,7 @@ TEST_CASE("packing measures against analytic cases", "[packing]") {
   CHECK(bond_order_q6(lattice, 1.0, 1.2) == Approx(0.5745).epsilon(0.005));
 }
 
-TEST_CASE("a random packing reaches 0.60 without crystallising", "[packing][validation]") {
+TEST_CASE("a random packing reaches 0.60 without crystallising", "[packing][validation][slow_under_asan]") {
   // Hard walls keep the first layer loose, so the whole box is filled to 0.56 for a bulk above 0.60.
   const PackingParams p = cube(12.0, 0.56, 7);
   const Packing pk = make_packing(p, RunOptions{true, 0});

@@ -30,7 +30,7 @@ output:    { every_steps: 100 }
 )";
 }  // namespace
 
-TEST_CASE("the punch makes a stagnation zone and lifts the material beside it", "[punch][validation]") {
+TEST_CASE("the punch makes a stagnation zone and lifts the material beside it", "[punch][validation][slow_under_asan]") {
   const fs::path dir = fs::temp_directory_path() / ("grainflow_punch_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const Scenario s = scenario_from_string(kTinySlice, "tiny_slice.yaml");

@@ -47,7 +47,7 @@ void require_same_frames(const fs::path& a, const fs::path& b, std::size_t frame
 }
 }  // namespace
 
-TEST_CASE("a stopped run keeps its complete frames and a restart equals the uninterrupted run", "[simulate]") {
+TEST_CASE("a stopped run keeps its complete frames and a restart equals the uninterrupted run", "[simulate][slow_under_asan]") {
   const fs::path dir = temp_dir();
   const Scenario s = scenario_from_string(kMicro, "micro.yaml");
   SimulateOptions full;
@@ -179,7 +179,7 @@ TEST_CASE("grainflow simulate reports bad input with exit code 2", "[simulate][c
 }
 
 TEST_CASE("SIGINT stops grainflow simulate with its complete frames on disk; --restart finishes the run",
-          "[simulate][cli]") {
+          "[simulate][cli][slow_under_asan]") {
   const fs::path dir = temp_dir();
   std::string slow = kMicro;
   // ~1,100 steps at a tight tolerance, so that the run is still going when the signal comes.
@@ -225,7 +225,7 @@ TEST_CASE("SIGINT stops grainflow simulate with its complete frames on disk; --r
 }
 
 TEST_CASE("packing.settle_friction settles the bed with its own friction; the materials' apply from indentation on",
-          "[simulate]") {
+          "[simulate][slow_under_asan]") {
   const fs::path dir = temp_dir();
   // The micro scenario with longer settling (frictionless spheres need time to compact) and a chosen friction.
   auto run = [&](const std::string& name, const std::string& materials, const std::string& packing) {

@@ -22,7 +22,7 @@ double plane_load_y(const ContactProblem& p) {
 }  // namespace
 
 TEST_CASE("A settling bed: walls and floor carry its weight, no overlap, no escape, no energy gain",
-          "[validation]") {
+          "[validation][slow_under_asan]") {
   testing::BedSpec spec;
   spec.count = 150;
   spec.box_x = spec.box_z = 5;

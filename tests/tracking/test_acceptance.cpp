@@ -26,7 +26,7 @@ int odd_above(double d) { return int(std::ceil(d)) | 1; }
 }  // namespace
 
 TEST_CASE("acceptance: no feature in empty regions, every ball found, with only diameter_px",
-          "[tracking][locate][acceptance][validation]") {
+          "[tracking][locate][acceptance][validation][slow_under_asan]") {
   for (double ball_d : {12.5, 16.7, 30.0}) {
     const Scene s = empty_regions_scene(ball_d, 3);
     const LocateParams lp = only_diameter(odd_above(ball_d));
@@ -82,7 +82,7 @@ TEST_CASE("acceptance: frames of pure noise give no feature", "[tracking][locate
   CHECK(locate(ramp, only_diameter(17)).size_rows() == 0);
 }
 
-TEST_CASE("acceptance: minmass still adds to the automatic threshold", "[tracking][locate][acceptance]") {
+TEST_CASE("acceptance: minmass still adds to the automatic threshold", "[tracking][locate][acceptance][slow_under_asan]") {
   const Scene s = empty_regions_scene(16.7, 4);
   LocateParams lp = only_diameter(17);
   const FeatureTable f = locate(s.image, lp);
