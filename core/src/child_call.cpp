@@ -38,6 +38,9 @@ void write_all(int fd, const char* p, std::size_t n) {
 /// parent's atexit handlers (libhdf5's H5close, a fuzzer's) must not run twice.
 [[noreturn]] void child_main(int fd, const std::function<std::string()>& work) {
   if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(nullptr);
+  // A fault in the child ends it by its signal, which the parent reports; no inherited handler (a
+  // sanitizer's, a fuzzer's) turns it into a report of the parent's.
+  for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(sig, SIG_DFL);
   char status = kOk;
   std::string out;
   try {
