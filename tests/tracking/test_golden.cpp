@@ -25,7 +25,9 @@ TEST_CASE("tracking the experiment sample reproduces data_samples/golden/tracks.
   run.quiet = true;
   const TrackTable t = tracking::track_frames(samples / "experiment" / "frames", config, run, nullptr);
   REQUIRE(t.rows() == golden.rows());
-  // The CSV keeps 10 significant digits: positions of < 1000 px are exact to 1e-6 px there.
+  // 1e-5 px: the CSV keeps 10 significant digits (1e-7 px here), and GCC 12 against clang 14 (the sanitizer
+  // build) differ by up to 1.3e-6 px (velocities) even with -ffp-contract=off; real changes of the tracker move
+  // positions by far more (its accuracy is 0.02 px).
   std::size_t identity_mismatches = 0, position_mismatches = 0;
   double worst = 0.0;
   for (std::size_t i = 0; i < t.rows(); ++i) {
@@ -35,7 +37,7 @@ TEST_CASE("tracking the experiment sample reproduces data_samples/golden/tracks.
     for (const auto& [a, b] : {std::pair{t.u[i], golden.u[i]}, std::pair{t.v[i], golden.v[i]}})
       d = std::max(d, std::isnan(a) && std::isnan(b) ? 0.0 : std::abs(a - b));
     worst = std::max(worst, d);
-    if (!(d <= 1e-6)) ++position_mismatches;
+    if (!(d <= 1e-5)) ++position_mismatches;
   }
   INFO("worst position difference " << worst << " px");
   CHECK(identity_mismatches == 0);
