@@ -186,7 +186,7 @@ TEST_CASE("reproduce continues an incomplete sim.h5 with the library's restart a
 }
 
 TEST_CASE("reproduce --scale quick forms the stagnation zone through the camera path; resume redoes nothing",
-          "[pipeline][quick][validation]") {
+          "[pipeline][quick][validation][slow_under_asan]") {
   const fs::path out = test::pipeline_scratch("quick");
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = test::run_cli("reproduce --scale quick --quiet -o '" + out.string() + "'");
