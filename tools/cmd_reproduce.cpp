@@ -20,6 +20,7 @@ void register_reproduce(CLI::App& app) {
   auto seeds = std::make_shared<int>(0);
   auto speed_check = std::make_shared<bool>(false);
   auto no_speed_check = std::make_shared<bool>(false);
+  auto travel = std::make_shared<double>(0);
   auto samples = std::make_shared<std::string>(std::string(GRAINFLOW_SOURCE_DIR) + "/data_samples");
   add_common_options(*cmd, *options, true, "study directory DIR (cases/<case>/, metrics.json, index.html)");
   cmd->add_option("--scale", *scale, "quick (3 mm walled slice, 2 mm travel, μ 0.4, one seed) | standard (periodic "
@@ -29,6 +30,9 @@ void register_reproduce(CLI::App& app) {
   cmd->add_option("--seeds", *seeds, "seeds 1..N at μ = 0.4, seed 1 at the other μ (default: the scale's)");
   auto* on = cmd->add_flag("--speed-check", *speed_check, "add μ 0.4, seed 1 at 4× the punch speed (standard: on)");
   cmd->add_flag("--no-speed-check", *no_speed_check, "no speed-check case")->excludes(on);
+  cmd->add_option("--travel-mm", *travel,
+                  "punch travel of every case in mm (default: the scale's); with --scale paper it measures the cost "
+                  "per step, which metrics.json projects to the full travel");
   cmd->add_option("--samples", *samples, "the data_samples directory (scenarios/)")->capture_default_str();
   cmd->callback([=] {
     pipeline::ReproduceParams p;
@@ -38,6 +42,9 @@ void register_reproduce(CLI::App& app) {
       throw InputError("--seeds " + std::to_string(*seeds) + ": give at least 1 seed");
     p.study.seeds = *seeds;
     p.study.speed_check = *speed_check ? 1 : *no_speed_check ? 0 : -1;
+    if (cmd->count("--travel-mm") && !(*travel > 0))
+      throw InputError("--travel-mm " + CLI::detail::to_string(*travel) + ": give a travel > 0 mm, e.g. --travel-mm 1");
+    p.study.travel_mm = *travel;
     p.output_dir = options->output_path;
     p.samples_dir = *samples;
     p.command_line = "grainflow reproduce --scale " + *scale + " -o " + options->output_path;
@@ -48,6 +55,7 @@ void register_reproduce(CLI::App& app) {
     if (cmd->count("--seeds")) p.command_line += " --seeds " + std::to_string(*seeds);
     if (*speed_check) p.command_line += " --speed-check";
     if (*no_speed_check) p.command_line += " --no-speed-check";
+    if (cmd->count("--travel-mm")) p.command_line += " --travel-mm " + CLI::detail::to_string(*travel);
     const pipeline::ReproduceResult r = pipeline::run_reproduce(p, options->run_options());
     std::printf("\nreport: %s  metrics: %s\n%d cases (%d simulations run or continued, %d stages reused); "
                 "%d of %d judged results pass (%.0f s)\n",

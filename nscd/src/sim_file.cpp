@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
@@ -236,10 +237,26 @@ std::vector<hsize_t> value_dims(const Element& e, const std::string& what, std::
 
 const char* const kSolverColumns[] = {"step",     "time",          "iterations",         "residual", "converged",
                                       "contacts", "active_contacts", "max_overlap_mm", "normal_impulse_sum",
-                                      "wall_s"};
+                                      "wall_s",   "cpu_s"};
 
 bool is_integer_column(const std::string& c) {
   return c == "step" || c == "iterations" || c == "converged" || c == "contacts" || c == "active_contacts";
+}
+
+/// A solver column of a file being continued. A file from before the `cpu_s` column gets it, NaN for the rows
+/// already there (their CPU time was not recorded), so that the columns stay row for row.
+H5::DataSet open_solver_column(H5::Group& solver, const char* name) {
+  if (solver.nameExists(name)) return solver.openDataSet(name);
+  const bool integer = is_integer_column(name);
+  H5::DataSet ds = create_extendable(solver, name, integer ? H5::PredType::NATIVE_LLONG : H5::PredType::NATIVE_DOUBLE, {});
+  H5::DataSet step = solver.openDataSet("step");
+  const hsize_t rows = rows_of(step);
+  step.close();
+  const std::vector<double> nan(rows, std::numeric_limits<double>::quiet_NaN());
+  const std::vector<long long> zero(rows, 0);
+  append_rows(ds, integer ? static_cast<const void*>(zero.data()) : nan.data(),
+              integer ? H5::PredType::NATIVE_LLONG : H5::PredType::NATIVE_DOUBLE, rows);
+  return ds;
 }
 
 struct InfoAttr {
@@ -375,7 +392,7 @@ struct SimWriter::Impl {
     obs.close();
     H5::Group s = file.openGroup("solver");
     solver.clear();
-    for (const char* c : kSolverColumns) solver.push_back(s.openDataSet(c));
+    for (const char* c : kSolverColumns) solver.push_back(open_solver_column(s, c));
     s.close();
     restart = file.openGroup("restart");
   }
@@ -414,7 +431,8 @@ struct SimWriter::Impl {
         else if (col == "residual") reals[i] = r.residual;
         else if (col == "max_overlap_mm") reals[i] = r.max_overlap_mm;
         else if (col == "normal_impulse_sum") reals[i] = r.normal_impulse_sum;
-        else reals[i] = r.wall_s;
+        else if (col == "wall_s") reals[i] = r.wall_s;
+        else reals[i] = r.cpu_s;
       }
       if (is_integer_column(col))
         append_rows(solver[c], ints.data(), H5::PredType::NATIVE_LLONG, n);
@@ -682,12 +700,15 @@ std::vector<SolverRecord> read_solver_records(const fs::path& path) {
     auto ov = read_all<double>(g, "max_overlap_mm", f64);
     auto rn = read_all<double>(g, "normal_impulse_sum", f64);
     auto wall = read_all<double>(g, "wall_s", f64);
+    // Files written before the CPU column existed have wall times only.
+    auto cpu = g.nameExists("cpu_s") ? read_all<double>(g, "cpu_s", f64)
+                                     : std::vector<double>(step.size(), std::numeric_limits<double>::quiet_NaN());
     const std::size_t n = std::min({step.size(), iters.size(), conv.size(), contacts.size(), active.size(),
-                                    time.size(), res.size(), ov.size(), rn.size(), wall.size()});
+                                    time.size(), res.size(), ov.size(), rn.size(), wall.size(), cpu.size()});
     out.resize(n);
     for (std::size_t i = 0; i < n; ++i)
       out[i] = {step[i], time[i], static_cast<int>(iters[i]), res[i], conv[i] != 0, contacts[i], active[i], ov[i],
-                rn[i], wall[i]};
+                rn[i], wall[i], cpu[i]};
   } catch (const H5::Exception& e) {
     throw InputError("cannot read solver statistics of '" + path.string() + "': " + describe(e));
   }

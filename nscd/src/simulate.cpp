@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <random>
 #include <sstream>
 
@@ -297,15 +298,17 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
     // The punch is kinematic: its velocity is the prescribed one at every step, whatever happened before.
     if (world.punch) world.punch->velocity = {0, -v_punch, 0};
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();  // process CPU time: every thread of the step
     const StepStats st = stepper.step(world, sp, run);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     iterations += st.iterations;
     ++steps_done;
     max_overlap = std::max(max_overlap, st.max_overlap);
     last_punch_impulse = world.punch ? obstacle_impulse(stepper.problem(), ContactKind::sphere_punch, 0) : Vec3{};
     const SolverRecord rec{step + 1, u.time_s(world.time), st.iterations, st.residual, st.converged,
                            static_cast<long long>(st.contacts), static_cast<long long>(st.active_contacts),
-                           u.length_mm(st.max_overlap), st.normal_impulse_sum, wall};
+                           u.length_mm(st.max_overlap), st.normal_impulse_sum, wall, cpu};
     if (writer) writer->add_solver_record(rec);
     else settle_records.push_back(rec);
     if (step + 1 == settle && n > 0)

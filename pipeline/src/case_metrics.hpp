@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "case_cost.hpp"
 #include "case_stages.hpp"
 #include "grainflow/kinematics/flow_features.hpp"
 #include "grainflow/pipeline/sim_analyses.hpp"
@@ -33,6 +34,7 @@ struct CaseMetrics {
   kinematics::LayerProfiles layers;
   std::vector<double> eta_X, eta_Y, eta;  ///< accumulated strain at the last frame, punch-frame X/D, Y/D
   SimAnalyses sim;
+  CaseCost cost;                          ///< of the simulation, from sim.h5's solver records
   std::vector<std::string> warnings;      ///< empty or missing results, said once each
 };
 

@@ -2,6 +2,7 @@
 #include "grainflow/pipeline/reproduce.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "case_metrics.hpp"
@@ -19,6 +20,7 @@ struct PlannedCase {
   CaseSpec spec;
   detail::CasePaths paths;
   nscd::Scenario scenario;
+  double full_travel_mm = 0;  ///< the scale's scenario's travel (the cost projection's target)
 };
 
 /// Every case's scenario, adopted (written or checked) before any stage runs, so that a mismatching folder
@@ -37,6 +39,7 @@ std::vector<PlannedCase> plan(const ReproduceParams& p, const ScaleSpec& spec) {
     pc.paths.dir = p.output_dir / "cases" / c.name();
     adopt_case_scenario(pc.paths.dir, case_scenario_yaml(base, spec, c));
     pc.scenario = nscd::load_scenario(pc.paths.scenario());
+    pc.full_travel_mm = base_scenario.punch.travel_mm;
     out.push_back(std::move(pc));
   }
   return out;
@@ -74,8 +77,13 @@ ReproduceResult run_reproduce(const ReproduceParams& p, const RunOptions& option
   detail::StudyReport report;
   report.scale = scale_name(spec.scale);
   report.command_line = p.command_line;
-  for (const PlannedCase& c : cases)
+  for (const PlannedCase& c : cases) {
     report.cases.push_back(detail::case_metrics(c.paths, c.spec, c.scenario.punch.travel_mm));
+    report.cases.back().cost = detail::case_cost(c.paths.sim_h5(), c.scenario, c.full_travel_mm);
+    if (!std::isfinite(report.cases.back().cost.first_mm.cpu_s_per_step))
+      report.cases.back().warnings.push_back("sim.h5 records no CPU time per step (written by an earlier version, "
+                                             "or no indentation step): the cost is projected from nothing");
+  }
   report.summary = detail::summarise(report.cases);
   report.speed_difference = detail::speed_check_difference(report.cases);
   if (!report.speed_difference) report.speed_check_reason = speed_check_reason(p.study, spec);

@@ -59,7 +59,7 @@ ScaleSpec scale_spec(Scale scale) {
       s.speed_check = true;
       break;
     case Scale::paper:
-      s.base_scenario = "paper_full.yaml";
+      s.base_scenario = "paper.yaml";
       break;
   }
   return s;
@@ -82,6 +82,9 @@ std::vector<CaseSpec> study_cases(const StudyOptions& o, double base_speed_mm_s,
       if (same_mu(mus[i], mus[j])) throw InputError("--mu lists " + shortest(mus[i]) + " twice");
   }
   if (mus.empty()) throw InputError("--mu is empty; give at least one μ, e.g. --mu 0.4");
+  if (o.travel_mm != 0 && !(o.travel_mm > 0 && o.travel_mm <= 1000))
+    throw InputError("--travel-mm " + shortest(o.travel_mm) + ": the punch travel must be in (0, 1000] mm, e.g. "
+                     "--travel-mm 1");
   // The seed study is at the paper's μ = 0.4 when it is asked for, else at the first μ given.
   double seed_mu = mus.front();
   for (double m : mus)
@@ -89,7 +92,7 @@ std::vector<CaseSpec> study_cases(const StudyOptions& o, double base_speed_mm_s,
   std::vector<CaseSpec> cases;
   auto add = [&](double mu, long seed, bool fast) {
     CaseSpec c;
-    c.mu = mu, c.seed = seed, c.speed_check = fast;
+    c.mu = mu, c.seed = seed, c.speed_check = fast, c.travel_mm = o.travel_mm;
     c.speed_mm_s = fast ? base_speed_mm_s * kSpeedFactor : base_speed_mm_s;
     // Integer division keeps the punch travel per frame (at most) the base's: 50 → 12 at 4×.
     c.every_steps = fast ? std::max(1, base_every_steps / kSpeedFactor) : base_every_steps;
@@ -115,6 +118,7 @@ std::string case_scenario_yaml(const fs::path& base_scenario, const ScaleSpec& s
   root["run"]["seed"] = std::to_string(c.seed);
   root["punch"]["speed_mm_s"] = shortest(c.speed_mm_s);
   root["output"]["every_steps"] = std::to_string(c.every_steps);
+  if (c.travel_mm > 0) root["punch"]["travel_mm"] = shortest(c.travel_mm);
   YAML::Emitter out;
   out << root;
   std::string text = std::string(out.c_str()) + "\n";

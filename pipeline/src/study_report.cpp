@@ -22,6 +22,31 @@ namespace {
 
 json mean_sd_json(const MeanSd& m) { return {{"mean", m.mean}, {"sd", m.sd}, {"n", m.n}}; }
 
+json step_cost_json(const StepCost& c) {
+  return {{"steps", c.steps},
+          {"cpu_s", c.cpu_s},
+          {"wall_s", c.wall_s},
+          {"cpu_s_per_step", c.cpu_s_per_step},
+          {"wall_s_per_step", c.wall_s_per_step},
+          {"sweeps_per_step", c.sweeps_per_step},
+          {"capped_fraction", c.capped_fraction},
+          {"contacts_per_step", c.contacts_per_step},
+          {"active_contacts_per_step", c.active_contacts_per_step}};
+}
+
+json cost_json(const CaseCost& c) {
+  return {{"spheres", c.spheres},
+          {"settle", step_cost_json(c.settle)},
+          {"indentation", step_cost_json(c.indentation)},
+          {"first_mm", step_cost_json(c.first_mm)},
+          {"first_mm_travel_mm", c.first_mm_travel_mm},
+          {"travel_done_mm", c.travel_done_mm},
+          {"full_travel_mm", c.full_travel_mm},
+          {"full_indentation_steps", c.full_indentation_steps},
+          {"projected_cpu_s", c.projected_cpu_s},
+          {"projected_wall_s", c.projected_wall_s}};
+}
+
 json case_json(const CaseMetrics& c) {
   json theta = {{"Y_mm", json::array()}, {"deg", json::array()}, {"sd_deg", json::array()}, {"stationary", json::array()},
                 {"candidates", json::array()}};
@@ -50,6 +75,7 @@ json case_json(const CaseMetrics& c) {
           {"column_end_tilt_deg", a.column.end_tilt_deg},
           {"column_max_lateral_mm", a.column.max_lateral_mm},
           {"theta_windows", theta},
+          {"cost", cost_json(c.cost)},
           {"warnings", c.warnings}};
 }
 
@@ -226,6 +252,23 @@ void write_cases_table(std::ostringstream& h, const StudyReport& r) {
   h << "</table>\n";
 }
 
+void write_cost_table(std::ostringstream& h, const StudyReport& r) {
+  h << "<h2>Cost of the simulations</h2>\n<p>CPU of every thread, from sim.h5's per-step solver records; the cost "
+       "per step is that of the first mm of travel (or of the travel done when shorter), and the projection is the "
+       "settling as measured plus the scale's full travel at that cost per step.</p>\n<table>\n<tr><th>case</th>"
+       "<th>spheres</th><th>settle: steps, CPU s</th><th>travel done (mm)</th><th>first mm: steps, CPU s/step, "
+       "sweeps/step, capped</th><th>full travel (mm), steps</th><th>projected CPU (h)</th></tr>\n";
+  for (const CaseMetrics& c : r.cases) {
+    const CaseCost& k = c.cost;
+    h << "<tr><td>" << c.name << "</td><td>" << k.spheres << "</td><td>" << k.settle.steps << ", "
+      << num(k.settle.cpu_s) << "</td><td>" << num(k.travel_done_mm) << "</td><td>" << k.first_mm.steps << ", "
+      << num(k.first_mm.cpu_s_per_step) << ", " << num(k.first_mm.sweeps_per_step) << ", "
+      << num(100 * k.first_mm.capped_fraction) << " %</td><td>" << num(k.full_travel_mm) << ", "
+      << k.full_indentation_steps << "</td><td>" << num(k.projected_cpu_s / 3600) << "</td></tr>\n";
+  }
+  h << "</table>\n";
+}
+
 }  // namespace
 
 void write_metrics_json(const StudyReport& r, const fs::path& dir) {
@@ -279,6 +322,7 @@ void write_study_html(const StudyReport& r, const fs::path& dir) {
   h << "<h2>The paper's results</h2>\n";
   write_results_table(h, r);
   write_cases_table(h, r);
+  write_cost_table(h, r);
   h << "<h2>Figures</h2>\n";
   for (const FigureText& fig : kFigures)
     h << "<figure><h3>" << fig.title << "</h3><img alt=\"" << fig.title << "\" src=\"data:image/png;base64,"

@@ -3,6 +3,7 @@
 
 #include <H5Cpp.h>
 
+#include <cmath>
 #include <filesystem>
 #include <unistd.h>
 
@@ -80,7 +81,7 @@ void write_run(const fs::path& path, std::size_t n, int frames) {
   const double force[3] = {0, 1.5, 0};
   for (int k = 0; k < frames; ++k) {
     for (int s = 0; s < 10; ++s) w.add_solver_record({k * 10LL + s, 0.001 * (k * 10 + s), 5 + s, 1e-5, true, 40, 30,
-                                                       1e-4, 2.5, 0.01});
+                                                       1e-4, 2.5, 0.01, 0.02 + 0.001 * s});
     w.write_frame(make_frame(n, 10LL * (k + 1)), force, make_restart(n, 10LL * (k + 1)));
   }
 }
@@ -199,6 +200,34 @@ TEST_CASE("a run stopped after k frames leaves k complete frames; restart contin
   CHECK(reader.frame(3).position_mm == make_frame(n, 40).position_mm);
   CHECK(reader.frame(2).position_mm == make_frame(n, 30).position_mm);
   CHECK(read_restart_state(path).step == 40);
+}
+
+TEST_CASE("per-step CPU times round trip; a file from before the CPU column reads as NaN and gets it on restart",
+          "[sim_file]") {
+  const fs::path path = temp_file("cpu.h5");
+  write_run(path, 3, 2);
+  auto rows = read_solver_records(path);
+  REQUIRE(rows.size() == 20);
+  for (int i = 0; i < 20; ++i) CHECK(rows[i].cpu_s == 0.02 + 0.001 * (i % 10));
+  {  // the file as an earlier version wrote it: no /solver/cpu_s
+    H5::H5File f(path.string(), H5F_ACC_RDWR);
+    f.unlink("solver/cpu_s");
+  }
+  rows = read_solver_records(path);
+  REQUIRE(rows.size() == 20);
+  CHECK(std::isnan(rows[5].cpu_s));
+  CHECK(rows[5].wall_s == 0.01);
+  RestartState state;
+  auto w = SimWriter::open_for_restart(path, state);
+  w.add_solver_record({21, 0.021, 7, 1e-5, true, 40, 30, 1e-4, 2.5, 0.01, 0.5});
+  const double force[3] = {0, 0, 0};
+  w.write_frame(make_frame(3, 30), force, make_restart(3, 30));
+  w.close();
+  rows = read_solver_records(path);
+  REQUIRE(rows.size() == 21);
+  CHECK(std::isnan(rows[19].cpu_s));  // not recorded then
+  CHECK(rows[20].cpu_s == 0.5);
+  CHECK(rows[20].step == 21);
 }
 
 TEST_CASE("bad sim.h5 input is reported naming the file", "[sim_file]") {

@@ -122,7 +122,9 @@ TEST_CASE("reproduce refuses bad options with exit 2 and a message naming the op
   const fs::path out = test::pipeline_scratch("bad_options");
   const std::pair<const char*, const char*> cases[] = {
       {"--scale huge", "--scale"}, {"--scale quick --mu 0.4,abc", "--mu"}, {"--scale quick --mu 0,0.4", "--mu"},
-      {"--scale quick --seeds 0", "--seeds"}, {"--scale quick --speed-check --no-speed-check", "--speed-check"}};
+      {"--scale quick --seeds 0", "--seeds"}, {"--scale quick --speed-check --no-speed-check", "--speed-check"},
+      {"--scale quick --travel-mm 0", "--travel-mm"}, {"--scale quick --travel-mm -1", "--travel-mm"},
+      {"--scale quick --travel-mm 1e9", "--travel-mm"}};
   for (const auto& [args, option] : cases) {
     const auto r = test::run_cli("reproduce " + std::string(args) + " -o '" + out.string() + "'");
     INFO(args << ": " << r.output);
@@ -241,4 +243,49 @@ TEST_CASE("reproduce --scale quick forms the stagnation zone through the camera 
   CHECK_THAT(again.output, Contains("simulate: sim.h5 complete") && Contains("0 simulations run"));
   CHECK_THAT(again.output, !Contains("simulate ..."));
   CHECK(read_file(out / "metrics.json") == metrics_text);
+}
+
+TEST_CASE("--travel-mm runs a shorter travel; metrics.json has the cost per step over it and its projection to the "
+          "scale's travel, summed from sim.h5's own solver records",
+          "[pipeline][cost]") {
+  // tiny quick.yaml, in the paper's rescaled time (31.645 units per second): settle 0.5 / 1.25e-3 = 400 steps;
+  // a step moves the punch 15 mm/s × 1.25e-3 / 31.645 s = 5.925e-4 mm, so --travel-mm 0.4 is ceil(675.1) = 676
+  // steps and the scale's 0.8 mm ceil(1350.2) = 1351.
+  const double mm_per_step = 15 * 1.25e-3 / nscd::kPaperTimePerSecond;
+  const fs::path samples = tiny_samples(), out = test::pipeline_scratch("cost");
+  pipeline::ReproduceParams p;
+  p.output_dir = out;
+  p.samples_dir = samples;
+  p.command_line = "test";
+  p.study.travel_mm = 0.4;
+  pipeline::run_reproduce(p, RunOptions{true, 1});
+  const auto m = nlohmann::json::parse(read_file(out / "metrics.json"));
+  const auto& c = m.at("cases").at(0);
+  CHECK(c.at("travel_mm").get<double>() == Approx(0.4));
+  const auto& cost = c.at("cost");
+  CHECK(cost.at("spheres") == 600);
+  CHECK(cost.at("settle").at("steps") == 400);
+  CHECK(cost.at("indentation").at("steps") == 676);
+  CHECK(cost.at("first_mm").at("steps") == 676);  // the travel done is shorter than a mm: all of it
+  CHECK(cost.at("first_mm_travel_mm").get<double>() == Approx(676 * mm_per_step));
+  CHECK(cost.at("full_travel_mm").get<double>() == Approx(0.8));
+  CHECK(cost.at("full_indentation_steps") == 1351);
+
+  // The same sums, straight from the file.
+  const auto rows = nscd::read_solver_records(out / "cases" / "mu0.4_seed1_v15" / "sim.h5");
+  REQUIRE(rows.size() == 1076);
+  double settle_cpu = 0, indent_cpu = 0, indent_sweeps = 0;
+  for (const auto& r : rows) {
+    REQUIRE(std::isfinite(r.cpu_s));
+    REQUIRE(r.cpu_s >= 0);
+    (r.step <= 400 ? settle_cpu : indent_cpu) += r.cpu_s;
+    if (r.step > 400) indent_sweeps += r.iterations;
+  }
+  REQUIRE(settle_cpu > 0);  // 400 steps of 600 spheres take measurable CPU
+  CHECK(cost.at("settle").at("cpu_s").get<double>() == Approx(settle_cpu).epsilon(1e-12));
+  CHECK(cost.at("first_mm").at("cpu_s_per_step").get<double>() == Approx(indent_cpu / 676).epsilon(1e-12));
+  CHECK(cost.at("first_mm").at("sweeps_per_step").get<double>() == Approx(indent_sweeps / 676).epsilon(1e-12));
+  CHECK(cost.at("projected_cpu_s").get<double>() == Approx(settle_cpu + 1351 * indent_cpu / 676).epsilon(1e-12));
+  const double capped = cost.at("first_mm").at("capped_fraction").get<double>();
+  CHECK((capped >= 0 && capped <= 1));
 }

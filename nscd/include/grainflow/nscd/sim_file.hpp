@@ -84,6 +84,9 @@ struct SolverRecord {
   double max_overlap_mm = 0;
   double normal_impulse_sum = 0;  ///< Σ r_n in simulation units (for a check against the weight)
   double wall_s = 0;              ///< wall-clock seconds of the step
+  /// CPU seconds of the step, all threads of the process (the fair figure on a shared machine); NaN in files
+  /// written before this column existed.
+  double cpu_s = 0;
 };
 
 /// Everything needed to continue a run bit for bit from a saved frame: the solver's state in SIMULATION units

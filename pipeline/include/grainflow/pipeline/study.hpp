@@ -12,7 +12,7 @@ namespace grainflow::pipeline {
 enum class Scale {
   quick,     ///< data_samples/scenarios/quick.yaml: walled 3 mm slice, 2 mm of travel, μ 0.4, one seed
   standard,  ///< data_samples/scenarios/standard.yaml: periodic 5 mm slab, 6 mm of travel, 3 μ, 3 seeds, speed check
-  paper,     ///< data_samples/scenarios/paper_full.yaml: the paper's 233,069 spheres (far beyond this machine)
+  paper,     ///< data_samples/scenarios/paper.yaml: the paper's box and 233,069 spheres with the standard's choices
 };
 /// "quick" | "standard" | "paper"; InputError naming --scale and the valid values otherwise.
 Scale parse_scale(const std::string& text);
@@ -41,6 +41,7 @@ struct CaseSpec {
   double speed_mm_s = 15;   ///< punch.speed_mm_s
   int every_steps = 50;     ///< output.every_steps: the base's divided by the speed factor (same travel per frame)
   bool speed_check = false; ///< the fast case of the speed check
+  double travel_mm = 0;     ///< punch.travel_mm; 0 = the base scenario's
   /// "mu{μ}_seed{s}_v{speed}", e.g. mu0.4_seed1_v15: the case's folder under DIR/cases/.
   std::string name() const;
 };
@@ -51,15 +52,19 @@ struct StudyOptions {
   std::vector<double> mu;
   int seeds = 0;
   int speed_check = -1;  ///< −1 = the scale's default, 0 = off, 1 = on
+  /// Punch travel of every case, mm; 0 = the scale's. A shorter travel measures a scale's cost per step
+  /// (metrics.json projects it to the scale's travel) where the whole run would not fit (`--scale paper`).
+  double travel_mm = 0;
 };
 
 /// The cases in run order: μ = 0.4 (or the first μ) seeds 1..N, then the other μ at seed 1, then the speed check.
 /// `base_speed_mm_s` and `base_every_steps` come from the base scenario. InputError for μ ≤ 0, seeds < 1, a
-/// speed check without μ = 0.4 among the cases' μ.
+/// speed check without μ = 0.4 among the cases' μ, a travel that is not in (0, 1000] mm.
 std::vector<CaseSpec> study_cases(const StudyOptions& options, double base_speed_mm_s, int base_every_steps);
 
 /// The case's scenario as YAML text: the base file's blocks (comments dropped) with materials.ball_ball (and
-/// ball_wall when the scale says so) = μ, run.seed, punch.speed_mm_s and output.every_steps of the case.
+/// ball_wall when the scale says so) = μ, run.seed, punch.speed_mm_s and output.every_steps of the case, and
+/// punch.travel_mm when the case sets one.
 /// Validated by the scenario reader (ConfigError naming the base file otherwise).
 std::string case_scenario_yaml(const std::filesystem::path& base_scenario, const ScaleSpec& scale, const CaseSpec& c);
 
