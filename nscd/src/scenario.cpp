@@ -133,7 +133,9 @@ Scenario read_scenario(const ConfigDocument& doc) {
         .get("overlap_recovery", s.solver.overlap_recovery, 0, 1)
         .get_choice("sweep_order", s.solver.sweep_order, {"key", "height"})
         .get("symmetric", s.solver.symmetric)
-        .get("relaxation", s.solver.relaxation, 0, 2);
+        .get("relaxation", s.solver.relaxation, 0, 2)
+        .get("partitioned", s.solver.partitioned)
+        .get("domains", s.solver.domains, 2, 4096);
     if (!(s.solver.relaxation > 0 && s.solver.relaxation < 2))
       b.fail("relaxation", "must be in (0, 2): over-relaxation of the normal impulses (1 = plain Gauss–Seidel)");
     if (!(s.solver.overlap_recovery >= 0) || s.solver.overlap_recovery >= 1)

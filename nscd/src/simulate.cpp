@@ -219,6 +219,8 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   sp.sweep_order = s.solver.sweep_order == "height" ? SweepOrder::height : SweepOrder::key;
   sp.symmetric_sweeps = s.solver.symmetric;
   sp.relaxation = s.solver.relaxation;
+  sp.parallel_solver = s.solver.partitioned;
+  sp.solver_domains = s.solver.domains;
 
   auto frame_of = [&](long long at_step) {
     SimFrame f;

@@ -267,3 +267,28 @@ TEST_CASE("packing.settle_friction rejects a value that is not a number", "[simu
   yaml.replace(yaml.find("target_fraction: 0.45"), 21, "target_fraction: 0.45, settle_friction: nan");
   REQUIRE_THROWS_WITH(scenario_from_string(yaml, "bad.yaml"), Contains("settle_friction"));
 }
+
+TEST_CASE("solver.partitioned gives the same run on 1 and 2 threads, and another sweep order than the plain solve",
+          "[simulate]") {
+  const fs::path dir = temp_dir();
+  auto run = [&](const std::string& name, const std::string& solver_keys, int threads) {
+    std::string yaml = kMicro;
+    const std::string plain = "max_iterations: 100";
+    yaml.replace(yaml.find(plain), plain.size(), plain + solver_keys);
+    SimulateOptions opt;
+    opt.output = dir / (name + ".h5");
+    simulate(scenario_from_string(yaml, name + ".yaml"), opt, RunOptions{true, threads});
+    return opt.output;
+  };
+  const fs::path one = run("part1", ", partitioned: true, domains: 3", 1);
+  const fs::path two = run("part2", ", partitioned: true, domains: 3", 2);
+  const fs::path plain = run("plain", "", 1);
+  const std::size_t frames = SimReader(one).frame_count();
+  require_same_frames(one, two, frames);
+  const SimReader a(one), b(plain);
+  CHECK(a.frame(frames - 1).position_mm != b.frame(frames - 1).position_mm);  // the key reached the solver
+  std::string one_slab = kMicro;
+  one_slab.replace(one_slab.find("max_iterations: 100"), 19, "max_iterations: 100, domains: 1");
+  REQUIRE_THROWS_WITH(scenario_from_string(one_slab, "d.yaml"), Contains("domains"));
+  fs::remove_all(dir);
+}

@@ -86,6 +86,11 @@ struct SolverSpec {
   std::string sweep_order = "key";
   bool symmetric = false;    ///< alternate forward and backward sweeps (symmetric Gauss–Seidel)
   double relaxation = 1.0;   ///< over-relaxation ω of the normal impulses, in (0, 2); 1 = plain Gauss–Seidel
+  /// Sweep the bed as `domains` slabs of equal sphere count, concurrently on the run's threads
+  /// (StepParams::parallel_solver). The result is the same for any thread count, but not the same as the
+  /// unpartitioned sweep (another visiting order), so it is a choice of the scenario and not of --threads.
+  bool partitioned = false;
+  int domains = 4;           ///< slabs of the partitioned sweep (≥ 2; more than the threads keeps them busy)
 };
 
 /// Block `packing`: how the initial bed is made (see packing.hpp).
