@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "grainflow/core/errors.hpp"
 
@@ -226,6 +227,20 @@ UnitSystem Scenario::unit_system() const {
     u.gravity = gravity.g_m_s2 * 1e3;
   }
   return u;
+}
+
+bool same_run_but_travel(const std::string& a, const std::string& b) {
+  // Effective YAML comes from one emitter in block style, one key per line, and `travel_mm` is a key of the
+  // punch block only: without that line, equal texts are equal runs.
+  auto without_travel = [](const std::string& text) {
+    std::istringstream in(text);
+    std::string line, out;
+    while (std::getline(in, line))
+      if (line.find_first_not_of(' ') == std::string::npos || line.compare(line.find_first_not_of(' '), 10, "travel_mm:") != 0)
+        out += line + "\n";
+    return out;
+  };
+  return a == b || without_travel(a) == without_travel(b);
 }
 
 long Scenario::sphere_count() const {

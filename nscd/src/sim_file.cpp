@@ -616,6 +616,17 @@ SimWriter SimWriter::open_for_restart(const fs::path& path, RestartState& state_
 
 void SimWriter::add_solver_record(const SolverRecord& record) { impl_->pending.push_back(record); }
 
+void SimWriter::replace_scenario_yaml(const std::string& yaml) {
+  try {
+    H5::Group params = impl_->file.openGroup("parameters");
+    if (params.attrExists("scenario")) params.removeAttr("scenario");
+    h5::write_string_attribute(params, "scenario", yaml);
+    params.close();
+  } catch (const H5::Exception& e) {
+    throw InputError("cannot update the scenario of '" + impl_->path.string() + "': " + describe(e));
+  }
+}
+
 void SimWriter::write_frame(const SimFrame& frame, const double punch_force_N[3], RestartState restart) {
   Impl& w = *impl_;
   GF_ASSERT(frame.position_mm.size() == 3 * w.particles && frame.velocity_mm_s.size() == 3 * w.particles);

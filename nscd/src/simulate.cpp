@@ -162,9 +162,10 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   if (options.restart) {
     {
       const SimReader reader(options.output);
-      if (reader.info().scenario_yaml != s.yaml)
+      if (!same_run_but_travel(reader.info().scenario_yaml, s.yaml))
         throw InputError("cannot restart '" + options.output.string() + "': it was written with a different "
-                         "scenario; restart with the scenario stored in its /parameters/scenario attribute");
+                         "scenario (only punch.travel_mm may change on a restart); restart with the scenario "
+                         "stored in its /parameters/scenario attribute");
       if (reader.info().particle_count != n)
         throw InputError("cannot restart '" + options.output.string() + "': it holds " +
                          std::to_string(reader.info().particle_count) + " spheres, the scenario " + std::to_string(n));
@@ -177,6 +178,7 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
                        "; run without --restart");
     RestartState st;
     writer.emplace(SimWriter::open_for_restart(options.output, st));
+    writer->replace_scenario_yaml(s.yaml);  // a longer or shorter travel from here on
     for (const Vec3& p : unflatten(st.position)) world.add_sphere(p, r, 1.0, kBall);
     world.velocity = unflatten(st.velocity);
     world.angular_velocity = unflatten(st.angular_velocity);

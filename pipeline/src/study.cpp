@@ -4,10 +4,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
+#include "case_stages.hpp"
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/nscd/scenario.hpp"
@@ -141,6 +143,20 @@ std::string first_difference(const std::string& have, const std::string& want) {
 }
 }  // namespace
 
+namespace {
+/// The same run to another travel (--travel-mm changed): sim.h5 stays (the simulate stage continues it, or it is
+/// already long enough), and the stages computed from it for the old travel are redone.
+void retravel_case(const fs::path& case_dir, double from_mm, double to_mm) {
+  const detail::CasePaths p{case_dir};
+  std::printf("case folder %s: punch.travel_mm %s → %s mm; sim.h5 is kept and the camera path and 3D analyses "
+              "are redone\n", case_dir.c_str(), shortest(from_mm).c_str(), shortest(to_mm).c_str());
+  std::error_code ec;
+  fs::remove_all(p.rendered(), ec);
+  if (!ec) fs::remove(p.sim_analyses(), ec);
+  if (ec) throw InputError("cannot clear the old stage outputs of '" + case_dir.string() + "': " + ec.message());
+}
+}  // namespace
+
 void adopt_case_scenario(const fs::path& case_dir, const std::string& yaml) {
   const fs::path file = case_dir / "scenario.yaml";
   const nscd::Scenario want = nscd::scenario_from_string(yaml, "the study's scenario for " + file.string());
@@ -149,11 +165,12 @@ void adopt_case_scenario(const fs::path& case_dir, const std::string& yaml) {
     const nscd::Scenario have = nscd::load_scenario(file);
     // The effective YAML lists every key with the value the reader parsed (shortest round-trip form): equal
     // texts mean equal scenarios, whatever the files' layout, comments or number spelling.
-    if (have.yaml != want.yaml)
+    if (have.yaml == want.yaml) return;
+    if (!nscd::same_run_but_travel(have.yaml, want.yaml))
       throw InputError("case folder '" + case_dir.string() + "' holds another scenario than this study's: " +
                        first_difference(have.yaml, want.yaml) + ". Its sim.h5 would not be this case; move the " +
                        "folder away, or give reproduce another -o directory");
-    return;
+    retravel_case(case_dir, have.punch.travel_mm, want.punch.travel_mm);
   }
   fs::create_directories(case_dir, ec);
   if (ec) throw InputError("cannot create case folder '" + case_dir.string() + "': " + ec.message());

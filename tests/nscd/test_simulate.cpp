@@ -292,3 +292,32 @@ TEST_CASE("solver.partitioned gives the same run on 1 and 2 threads, and another
   REQUIRE_THROWS_WITH(scenario_from_string(one_slab, "d.yaml"), Contains("domains"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("a finished run continued with a longer punch.travel_mm ends as the longer run does, bit for bit",
+          "[simulate]") {
+  const fs::path dir = temp_dir();
+  std::string longer_yaml = kMicro;
+  longer_yaml.replace(longer_yaml.find("travel_mm: 0.5"), 14, "travel_mm: 0.8");
+  const Scenario shorter = scenario_from_string(kMicro, "micro.yaml");
+  const Scenario longer = scenario_from_string(longer_yaml, "longer.yaml");
+  CHECK(same_run_but_travel(shorter.yaml, longer.yaml));
+  CHECK_FALSE(same_run_but_travel(shorter.yaml, scenario_from_string(kMicro + "materials: { ball_ball: 0.2 }\n",
+                                                                     "mu.yaml").yaml));
+  SimulateOptions whole, continued;
+  whole.output = dir / "whole.h5";
+  continued.output = dir / "continued.h5";
+  simulate(longer, whole, RunOptions{true, 1});
+  simulate(shorter, continued, RunOptions{true, 1});
+  continued.restart = true;
+  const SimulateSummary more = simulate(longer, continued, RunOptions{true, 1});
+  CHECK(more.steps == longer.indentation_steps() - shorter.indentation_steps());
+  const SimReader a(whole.output), b(continued.output);
+  CHECK(b.info().scenario_yaml == longer.yaml);  // the file now says what it holds
+  const SimFrame fa = a.frame(a.frame_count() - 1), fb = b.frame(b.frame_count() - 1);
+  REQUIRE(fa.step == fb.step);
+  CHECK(fa.position_mm == fb.position_mm);  // bitwise
+  CHECK(fa.velocity_mm_s == fb.velocity_mm_s);
+  // The continued file has one frame more: the shorter run's last one, off the every_steps grid.
+  CHECK(b.frame_count() == a.frame_count() + 1);
+  fs::remove_all(dir);
+}

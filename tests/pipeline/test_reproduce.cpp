@@ -116,6 +116,20 @@ TEST_CASE("a case folder is adopted when its scenario is the study's, whatever i
   CHECK(s.materials.ball_punch == 2.0);
   CHECK(s.materials.punch_rolling == 1.0);
   CHECK(s.punch.travel_mm == 6.0);
+
+  // The same case to another travel (--travel-mm): adopted with the new travel; sim.h5 stays, the stages computed
+  // from it for the old travel go.
+  fs::create_directories(fresh / "rendered");
+  std::ofstream(fresh / "rendered" / "run.yaml") << "old\n";
+  std::ofstream(fresh / "sim_analyses.json") << "{}\n";
+  std::ofstream(fresh / "sim.h5") << "kept\n";
+  auto shorter = cases[3];
+  shorter.travel_mm = 1.5;
+  pipeline::adopt_case_scenario(fresh, pipeline::case_scenario_yaml(base, spec, shorter));
+  CHECK(nscd::load_scenario(fresh / "scenario.yaml").punch.travel_mm == 1.5);
+  CHECK_FALSE(fs::exists(fresh / "rendered"));
+  CHECK_FALSE(fs::exists(fresh / "sim_analyses.json"));
+  CHECK(read_file(fresh / "sim.h5") == "kept\n");
 }
 
 TEST_CASE("reproduce refuses bad options with exit 2 and a message naming the option", "[pipeline][cli]") {

@@ -186,4 +186,9 @@ Scenario read_scenario(const ConfigDocument& doc);
 Scenario load_scenario(const std::filesystem::path& path);
 Scenario scenario_from_string(const std::string& yaml, const std::string& source_name = "<string>");
 
+/// True when the effective scenarios `a` and `b` (Scenario::yaml) describe the same run except, at most, for
+/// `punch.travel_mm`: up to the shorter travel the two runs are the same step for step, so a run of one can be
+/// continued, or stopped, as a run of the other.
+bool same_run_but_travel(const std::string& a, const std::string& b);
+
 }  // namespace grainflow::nscd

@@ -132,6 +132,8 @@ class SimWriter {
 
   /// Buffer one step's statistics (written with the next frame).
   void add_solver_record(const SolverRecord& record);
+  /// Replace /parameters/scenario (a continued run whose travel was changed: same_run_but_travel).
+  void replace_scenario_yaml(const std::string& yaml);
   /// Append a frame (with `punch_force_N`), the buffered solver records and the restart state, then flush.
   void write_frame(const SimFrame& frame, const double punch_force_N[3], RestartState restart);
   /// Flush buffered solver records (before stopping).

@@ -69,8 +69,10 @@ std::vector<CaseSpec> study_cases(const StudyOptions& options, double base_speed
 std::string case_scenario_yaml(const std::filesystem::path& base_scenario, const ScaleSpec& scale, const CaseSpec& c);
 
 /// Write `yaml` as case_dir/scenario.yaml (atomically) when absent; when present, check that it describes the
-/// same scenario (the parsed scenarios compared, not the text). InputError naming the file, the first differing
-/// key and how to fix it otherwise.
+/// same scenario (the parsed scenarios compared, not the text). One that differs only in punch.travel_mm is the
+/// same run to another travel: it is rewritten, sim.h5 kept (the simulate stage continues it, or it is already
+/// long enough), and the camera path and 3D analyses of the old travel removed. InputError naming the file, the
+/// first differing key and how to fix it otherwise.
 void adopt_case_scenario(const std::filesystem::path& case_dir, const std::string& yaml);
 
 }  // namespace grainflow::pipeline
