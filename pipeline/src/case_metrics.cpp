@@ -242,7 +242,8 @@ std::vector<ResultRow> judge_flow(const CaseMetrics& ref, const std::vector<MuSu
   const double peak = m4 ? m4->v_perp_peak.mean : a.v_perp.peak_over_vp;
   const double to_face = std::min(a.v_perp.peak_z_mm, a.thickness_mm - a.v_perp.peak_z_mm);
   r7.ours = "peak " + fmt("%.2f %%", 100 * peak) + " of v_p at z = " + fmt("%.1f mm", a.v_perp.peak_z_mm) +
-            (a.periodic_z ? " (periodic z: no faces)" : "");
+            (a.periodic_z ? " (periodic z: no faces)" : "") + "; from frame-to-frame displacements (not judged) " +
+            fmt("%.2f %%", 100 * a.v_perp.frame_peak_over_vp) + " at z = " + fmt("%.1f mm", a.v_perp.frame_peak_z_mm);
   const bool face_ok = a.periodic_z || std::islessequal(to_face, 3 * a.diameter_mm);
   const bool peak_ok = within(peak, 0.02, 0.05);
   rows.push_back(verdict(r7, peak_ok && face_ok,

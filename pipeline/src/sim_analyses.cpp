@@ -50,6 +50,27 @@ struct VPerpSum {
   }
 };
 
+/// Accumulates ⟨|Δz|⟩ / Δt per z-plane between consecutive frames (plane of the later frame, same region).
+struct VPerpFrameSum {
+  std::vector<double> sum;
+  std::vector<long long> n;
+  void add(const nscd::SimFrame& before, const nscd::SimFrame& f, double bin_mm, double half_width_mm,
+           double depth_mm, double period_mm) {
+    const double dt = f.time_s - before.time_s;
+    if (!(dt > 0)) return;
+    const double y_min = f.punch_bottom_y_mm - depth_mm;
+    for (std::size_t i = 0; 3 * i + 2 < f.position_mm.size(); ++i) {
+      const double x = f.position_mm[3 * i], y = f.position_mm[3 * i + 1], z = f.position_mm[3 * i + 2];
+      if (std::abs(x) > half_width_mm || y < y_min) continue;
+      double dz = z - before.position_mm[3 * i + 2];
+      if (period_mm > 0) dz -= period_mm * std::round(dz / period_mm);  // the nearest image across the period
+      const long k = std::clamp(long(std::floor(z / bin_mm)), 0L, long(sum.size()) - 1);
+      sum[std::size_t(k)] += std::abs(dz) / dt;
+      ++n[std::size_t(k)];
+    }
+  }
+};
+
 /// Highest sphere top per x bin.
 std::vector<double> surface_heights(const nscd::SimFrame& f, const std::vector<double>& radius, double x0_mm,
                                     double bin_mm, std::size_t bins) {
@@ -155,24 +176,34 @@ SimAnalyses analyse_sim(const fs::path& sim_h5, const SimAnalysisParams& p) {
   const double D = 0.5 * a.punch_width_mm;
 
   VPerpSum vp;
+  VPerpFrameSum vpf;
   const double zbin = p.z_bin_d * d;
   const auto zbins = std::size_t(std::max(1.0, std::round(a.thickness_mm / zbin)));
   vp.sum.assign(zbins, 0.0), vp.n.assign(zbins, 0);
+  vpf.sum.assign(zbins, 0.0), vpf.n.assign(zbins, 0);
+  std::optional<nscd::SimFrame> previous;
   a.floor.floor_y_mm = read_floor_y_mm(sim_h5);
   double floor_sum = 0;
   std::optional<nscd::SimFrame> steady_first;
   for (std::size_t k = 0; k < nf; ++k) {
     check_interrupted();
-    const nscd::SimFrame f = k + 1 == nf ? last : reader.frame(k);
-    if (-f.punch_bottom_y_mm < from_mm) continue;
+    nscd::SimFrame f = k + 1 == nf ? last : reader.frame(k);
+    if (-f.punch_bottom_y_mm < from_mm) {
+      previous = std::move(f);
+      continue;
+    }
     if (!steady_first) steady_first = f;
     ++a.v_perp.frames;
     vp.add(f, a.thickness_mm / double(zbins), p.region_half_width_D * D, p.region_depth_D * D);
+    if (previous)
+      vpf.add(*previous, f, a.thickness_mm / double(zbins), p.region_half_width_D * D, p.region_depth_D * D,
+              a.periodic_z ? a.thickness_mm : 0.0);
     for (std::size_t i = 0; i < info.particle_count; ++i) {
       if (f.position_mm[3 * i + 1] - a.floor.floor_y_mm >= p.floor_band_d * d) continue;
       floor_sum += std::hypot(f.velocity_mm_s[3 * i], f.velocity_mm_s[3 * i + 1], f.velocity_mm_s[3 * i + 2]);
       ++a.floor.samples;
     }
+    previous = std::move(f);
   }
   if (a.v_perp.frames == 0)
     throw InputError("'" + sim_h5.string() + "' has no frame past " + std::to_string(from_mm) + " mm of penetration");
@@ -189,7 +220,13 @@ SimAnalyses analyse_sim(const fs::path& sim_h5, const SimAnalysisParams& p) {
     const double v = vp.n[k] > 0 ? vp.sum[k] / double(vp.n[k]) / a.punch_speed_mm_s : kNaN;
     a.v_perp.mean_abs_vz_over_vp.push_back(v);
     if (std::isfinite(v) && v > a.v_perp.peak_over_vp) a.v_perp.peak_over_vp = v, a.v_perp.peak_z_mm = a.v_perp.z_mm.back();
+    const double vf = vpf.n[k] > 0 ? vpf.sum[k] / double(vpf.n[k]) / a.punch_speed_mm_s : kNaN;
+    a.v_perp.frame_abs_dz_dt_over_vp.push_back(vf);
+    if (std::isfinite(vf) && !(vf <= a.v_perp.frame_peak_over_vp))
+      a.v_perp.frame_peak_over_vp = vf, a.v_perp.frame_peak_z_mm = a.v_perp.z_mm.back();
   }
+  if (a.v_perp.frame_peak_over_vp == 0 && std::none_of(vpf.n.begin(), vpf.n.end(), [](long long n) { return n > 0; }))
+    a.v_perp.frame_peak_over_vp = a.v_perp.frame_peak_z_mm = kNaN;  // one frame: no displacement to measure
   if (a.v_perp.peak_over_vp < 0)
     throw InputError("'" + sim_h5.string() + "': no sphere in the flow region for the v⊥ profile");
   a.surface = surface_profile(first, last, info, a, p);
@@ -204,7 +241,9 @@ void write_sim_analyses(const SimAnalyses& a, const fs::path& json_path) {
   j["periodic_z"] = a.periodic_z, j["thickness_mm"] = a.thickness_mm;
   j["v_perp"] = {{"z_mm", a.v_perp.z_mm}, {"mean_abs_vz_over_vp", a.v_perp.mean_abs_vz_over_vp},
                  {"samples", a.v_perp.samples}, {"peak_over_vp", a.v_perp.peak_over_vp},
-                 {"peak_z_mm", a.v_perp.peak_z_mm}, {"frames", a.v_perp.frames}};
+                 {"peak_z_mm", a.v_perp.peak_z_mm}, {"frames", a.v_perp.frames},
+                 {"frame_abs_dz_dt_over_vp", a.v_perp.frame_abs_dz_dt_over_vp},
+                 {"frame_peak_over_vp", a.v_perp.frame_peak_over_vp}, {"frame_peak_z_mm", a.v_perp.frame_peak_z_mm}};
   j["surface"] = {{"x_mm", a.surface.x_mm}, {"start_y_mm", a.surface.start_y_mm}, {"end_y_mm", a.surface.end_y_mm},
                   {"pileup_mm", a.surface.pileup_mm}, {"pileup_x_mm", a.surface.pileup_x_mm}};
   j["column"] = {{"start_x_mm", a.column.start_x_mm}, {"start_y_mm", a.column.start_y_mm},
@@ -246,6 +285,9 @@ SimAnalyses read_sim_analyses(const fs::path& json_path) {
     a.v_perp.samples = v.at("samples").get<std::vector<long long>>();
     a.v_perp.peak_over_vp = num(v.at("peak_over_vp")), a.v_perp.peak_z_mm = num(v.at("peak_z_mm"));
     a.v_perp.frames = v.at("frames").get<std::size_t>();
+    a.v_perp.frame_abs_dz_dt_over_vp = nums(v.at("frame_abs_dz_dt_over_vp"));
+    a.v_perp.frame_peak_over_vp = num(v.at("frame_peak_over_vp"));
+    a.v_perp.frame_peak_z_mm = num(v.at("frame_peak_z_mm"));
     const auto& s = j.at("surface");
     a.surface.x_mm = nums(s.at("x_mm")), a.surface.start_y_mm = nums(s.at("start_y_mm"));
     a.surface.end_y_mm = nums(s.at("end_y_mm"));

@@ -69,6 +69,7 @@ json case_json(const CaseMetrics& c) {
           {"vortex_y_over_D", c.vortex_y_over_D},
           {"v_perp_peak_over_vp", a.v_perp.peak_over_vp},
           {"v_perp_peak_z_mm", a.v_perp.peak_z_mm},
+          {"v_perp_frame_peak_over_vp", a.v_perp.frame_peak_over_vp},
           {"floor_speed_over_vp", a.floor.mean_speed_over_vp},
           {"floor_net_speed_over_vp", a.floor.net_speed_over_vp},
           {"surface_pileup_mm", a.surface.pileup_mm},

@@ -72,6 +72,62 @@ TEST_CASE("v_perp: a prescribed |v_z| per plane is returned exactly, steady fram
   CHECK(a.v_perp.peak_z_mm == Approx(5.5).margin(1e-12));
   CHECK_FALSE(a.periodic_z);
   CHECK(a.final_penetration_mm == Approx(3.0).margin(1e-12));
+  // The spheres rattle in place (their positions never change): no displacement from frame to frame.
+  REQUIRE(a.v_perp.frame_abs_dz_dt_over_vp.size() == 6);
+  for (double v : a.v_perp.frame_abs_dz_dt_over_vp) CHECK(v == 0.0);
+}
+
+TEST_CASE("v_perp from frame-to-frame displacements: a prescribed drift per plane is returned exactly, across "
+          "the period of a periodic slab too",
+          "[pipeline][analyses]") {
+  const double vp = 10.0;  // mm/s; the synthetic frames are 0.1 s apart (1 mm of travel at v_p)
+  for (const bool periodic : {false, true}) {
+    INFO("periodic " << periodic);
+    // Spheres of plane j (z = j + ½, j = 0..5) drift along ±z at 0.01 (j + 1) v_p (sign by index), staying in
+    // their plane; the instantaneous velocity says 3 v_p, a rattle the displacements must not see. In the
+    // periodic slab one more sphere crosses z = T = 6 between the two steady frames: 5.99 → 0.01 (|Δz| 0.02 mm).
+    test::SyntheticRun run;
+    run.periodic = periodic;
+    for (int k = 0; k < 4; ++k) {
+      std::vector<double> p, v;
+      std::size_t i = 0;
+      const double t = 0.1 * k;
+      for (double x = -4.5; x <= 4.5; x += 1.0)
+        for (double y = -9.5; y <= -0.5; y += 1.0)  // down to the floor band (floor at −10 mm)
+          for (int j = 0; j < 6; ++j, ++i) {
+            const double sign = i % 2 ? 1.0 : -1.0;
+            p.insert(p.end(), {x, y, j + 0.5 + sign * 0.01 * (j + 1) * vp * t});
+            v.insert(v.end(), {0.0, 0.0, 3 * vp});
+          }
+      for (double y = -9.5; y <= -0.5; y += 1.0) {  // a static column at x = 0, z = 3 (plane 3)
+        p.insert(p.end(), {0.0, y, 3.0});
+        v.insert(v.end(), {0.0, 0.0, 3 * vp});
+      }
+      if (periodic) {
+        p.insert(p.end(), {0.0, -5.5, k < 3 ? 5.99 : 0.01});
+        v.insert(v.end(), {0.0, 0.0, 3 * vp});
+      }
+      run.position.push_back(p), run.velocity.push_back(v);
+      run.punch_y_mm.push_back(-double(k));
+    }
+    const auto path = test::pipeline_scratch(periodic ? "vperp_frames_periodic.h5" : "vperp_frames.h5");
+    test::write_synthetic_sim(run, path);
+    const pipeline::SimAnalyses a = pipeline::analyse_sim(path);
+    REQUIRE(a.v_perp.frame_abs_dz_dt_over_vp.size() == 6);
+    // Frames 2 and 3 are steady; frame 2's displacement is from frame 1, frame 3's from frame 2: 2 per sphere.
+    for (std::size_t j = 0; j < 6; ++j) {
+      double expected = 0.01 * double(j + 1);
+      // Plane 0 also holds the crossing sphere at frame 3 (z = 0.01): 0.02 mm in 0.1 s = 0.02 v_p, and at
+      // frame 2 (z = 5.99, plane 5) it has not moved: 0.
+      // 10 × 10 spheres per plane and frame, 2 steady frames: 200 samples, 201 with the crossing sphere.
+      if (periodic && j == 0) expected = (200 * expected + 0.02) / 201.0;
+      if (periodic && j == 5) expected = (200 * expected + 0.0) / 201.0;
+      if (j == 3) expected = 200 * expected / 220.0;  // and the static column's 2 × 10 samples
+      CHECK(a.v_perp.frame_abs_dz_dt_over_vp[j] == Approx(expected).margin(1e-9));
+    }
+    CHECK(a.v_perp.frame_peak_z_mm == Approx(5.5).margin(1e-12));
+    for (double v : a.v_perp.mean_abs_vz_over_vp) CHECK(v == Approx(3.0).margin(1e-9));
+  }
 }
 
 TEST_CASE("floor flow: a static bed gives 0, a sliding bottom band gives its speed, rattling no net flow",

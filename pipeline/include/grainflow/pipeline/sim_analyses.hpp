@@ -35,6 +35,12 @@ struct VPerpProfile {
   std::vector<long long> samples;     ///< sphere-frames averaged per plane
   double peak_over_vp = 0, peak_z_mm = 0;
   std::size_t frames = 0;             ///< steady frames averaged
+  /// The same per plane from frame-to-frame displacements, ⟨|z(k) − z(k−1)|⟩ / (t(k) − t(k−1)) / v_p over the
+  /// steady frames k (a periodic slab's z unwrapped): what tracking the spheres would give. A sphere that
+  /// rattles in place has a large instantaneous |v_z| and no displacement; the two profiles measure how much of
+  /// the instantaneous one is rattling. Reported, not judged.
+  std::vector<double> frame_abs_dz_dt_over_vp;
+  double frame_peak_over_vp = 0, frame_peak_z_mm = 0;
 };
 
 /// A free-surface profile: the highest sphere top y + r per x bin (R8).
