@@ -6,7 +6,6 @@
 #include <set>
 
 #include "grainflow/core/errors.hpp"
-#include "grainflow/kinematics/gradients.hpp"
 
 namespace grainflow::compare {
 namespace {
@@ -53,41 +52,10 @@ GridField grid_fields(const TrackTable& tracks, const ViewGeometry& view, const 
       f.v_mm_s[k] = sv[k] / f.samples[k];
     }
   }
-  differentiate(f);
+  // ω and ε̇S come from the kinematics stage's Delaunay gradients (report.cpp), not from this grid.
+  f.vorticity.assign(cells, kNaN);
+  f.strain_rate.assign(cells, kNaN);
   return f;
-}
-
-void differentiate(GridField& f) {
-  const std::size_t cells = std::size_t(f.nx) * std::size_t(f.ny);
-  for (auto* col : {&f.dudx, &f.dudy, &f.dvdx, &f.dvdy, &f.vorticity, &f.strain_rate}) col->assign(cells, kNaN);
-  auto valid = [&](int i, int j) {
-    return i >= 0 && j >= 0 && i < f.nx && j < f.ny && !std::isnan(f.u_mm_s[f.index(i, j)]);
-  };
-  // Derivative of `values` at (i, j) along (di, dj): central where both neighbours exist, one-sided otherwise.
-  auto derivative = [&](const std::vector<double>& values, int i, int j, int di, int dj) {
-    const bool plus = valid(i + di, j + dj), minus = valid(i - di, j - dj);
-    if (plus && minus) return (values[f.index(i + di, j + dj)] - values[f.index(i - di, j - dj)]) / (2.0 * f.cell_mm);
-    if (plus) return (values[f.index(i + di, j + dj)] - values[f.index(i, j)]) / f.cell_mm;
-    if (minus) return (values[f.index(i, j)] - values[f.index(i - di, j - dj)]) / f.cell_mm;
-    return kNaN;
-  };
-  for (int j = 0; j < f.ny; ++j) {
-    for (int i = 0; i < f.nx; ++i) {
-      if (!valid(i, j)) continue;
-      const std::size_t k = f.index(i, j);
-      const double ux = derivative(f.u_mm_s, i, j, 1, 0), uy = derivative(f.u_mm_s, i, j, 0, 1);
-      const double vx = derivative(f.v_mm_s, i, j, 1, 0), vy = derivative(f.v_mm_s, i, j, 0, 1);
-      if (std::isnan(ux) || std::isnan(uy) || std::isnan(vx) || std::isnan(vy)) continue;
-      f.dudx[k] = ux;
-      f.dudy[k] = uy;
-      f.dvdx[k] = vx;
-      f.dvdy[k] = vy;
-      // Paper Sec. 2.3 through the kinematics stage's formula, y up (the grid's physical coordinates).
-      const kinematics::Rates r = kinematics::rates_from_gradient(ux, uy, vx, vy, /*y_down=*/false);
-      f.vorticity[k] = r.vorticity;
-      f.strain_rate[k] = r.strain_rate_invariant;
-    }
-  }
 }
 
 }  // namespace grainflow::compare

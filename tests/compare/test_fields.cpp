@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Gridded fields, rate measures (paper Sec. 2.3) against analytic cases, and the analytic punch flow.
+// Gridded fields and the analytic punch flow (the rate measures are the kinematics stage's: tests/kinematics).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -9,51 +9,6 @@
 
 using namespace grainflow;
 using namespace grainflow::compare;
-
-namespace {
-// A grid filled from an analytic velocity field (mm/s) sampled at the cell centres.
-template <class F>
-GridField analytic_grid(F velocity, int nx = 9, int ny = 7, double cell = 0.5) {
-  GridField g;
-  g.x0_mm = -2.0, g.y0_mm = -1.5, g.cell_mm = cell, g.nx = nx, g.ny = ny;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      double u, v;
-      velocity(g.x_mm(i), g.y_mm(j), u, v);
-      g.u_mm_s.push_back(u);
-      g.v_mm_s.push_back(v);
-      g.samples.push_back(1);
-    }
-  differentiate(g);
-  return g;
-}
-}  // namespace
-
-// ω with kinematics' convention (y up: ω = ∂v/∂x − ∂u/∂y, counter-clockwise > 0), as the report's fields.
-TEST_CASE("simple shear u = γ̇ y: ω = −γ̇ and ε̇S = γ̇/√3", "[compare][validation]") {
-  const double rate = 0.3;
-  GridField g = analytic_grid([&](double, double y, double& u, double& v) { u = rate * y, v = 0.0; });
-  for (std::size_t k = 0; k < g.vorticity.size(); ++k) {
-    REQUIRE(g.dudy[k] == Approx(rate));
-    REQUIRE(g.vorticity[k] == Approx(-rate));  // ω = ∂v/∂x − ∂u/∂y
-    REQUIRE(g.strain_rate[k] == Approx(rate / std::sqrt(3.0)));
-  }
-}
-
-TEST_CASE("counter-clockwise rigid rotation has ω = 2Ω and no strain rate", "[compare][validation]") {
-  const double omega = 0.7;  // counter-clockwise rotation rate
-  GridField g = analytic_grid([&](double x, double y, double& u, double& v) { u = -omega * y, v = omega * x; });
-  for (std::size_t k = 0; k < g.vorticity.size(); ++k) {
-    REQUIRE(g.vorticity[k] == Approx(2.0 * omega));
-    REQUIRE(g.strain_rate[k] == Approx(0.0).margin(1e-12));
-  }
-}
-
-TEST_CASE("pure shear u = a x, v = −a y: ε̇S = 2a/√3", "[compare][validation]") {
-  const double a = 0.25;
-  GridField g = analytic_grid([&](double x, double y, double& u, double& v) { u = a * x, v = -a * y; });
-  for (double e : g.strain_rate) REQUIRE(e == Approx(2.0 * a / std::sqrt(3.0)));
-}
 
 TEST_CASE("grid_fields bins tracked velocities into the punch frame in mm/s", "[compare]") {
   TrackTable t;
@@ -73,6 +28,7 @@ TEST_CASE("grid_fields bins tracked velocities into the punch frame in mm/s", "[
   REQUIRE(g.u_mm_s[g.index(0, 0)] == Approx(0.5));
   REQUIRE(g.v_mm_s[g.index(0, 0)] == Approx(1.0));
   REQUIRE(std::isnan(g.u_mm_s[g.index(1, 1)]));
+  REQUIRE(std::isnan(g.vorticity[g.index(0, 0)]));  // the rates are kinematics', filled by the report
   // Frames outside the window are ignored: one frame gives 2 samples, as many per frame as before.
   GridField one = grid_fields(t, view, grid, 1, 1, 2.0);
   REQUIRE(one.samples[one.index(0, 0)] == 2);

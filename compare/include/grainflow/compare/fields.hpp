@@ -25,11 +25,10 @@ struct GridField {
   int nx = 0, ny = 0;
   std::vector<double> u_mm_s, v_mm_s;  ///< mean punch-frame velocity per cell (y upwards)
   std::vector<int> samples;            ///< particle-frame samples per cell
-  std::vector<double> dudx, dudy, dvdx, dvdy;  ///< 1/s, central differences where both neighbours exist
-  /// ω (1/s) with the kinematics stage's convention (kinematics::rates_from_gradient, y up): counter-clockwise
-  /// rotation as seen on the image is positive, ω = ∂v/∂x − ∂u/∂y here.
+  /// ω (1/s) of the kinematics stage (its Delaunay gradients of the tracked particles, averaged onto this grid
+  /// by the report; NaN from grid_fields): counter-clockwise rotation as seen on the image is positive.
   std::vector<double> vorticity;
-  std::vector<double> strain_rate;     ///< ε̇S (paper Sec. 2.3, kinematics::rates_from_gradient), 1/s
+  std::vector<double> strain_rate;     ///< ε̇S (paper Sec. 2.3) of the kinematics stage, 1/s; NaN from grid_fields
 
   std::size_t index(int i, int j) const { return std::size_t(j) * std::size_t(nx) + std::size_t(i); }
   double x_mm(int i) const { return x0_mm + (i + 0.5) * cell_mm; }
@@ -53,12 +52,10 @@ inline void image_to_mm(const ViewGeometry& view, double pixel_size_mm, double x
 /// `grid` and differentiate. A cell carries a value only where there is material: on average at least
 /// `min_particles_per_frame` particles per frame with a velocity (a 1 mm cell of touching 1 mm balls holds
 /// about one), so that sparse spurious features in empty regions never make a cell. Rows with NaN velocity
-/// are skipped. `parity` 0 or 1 keeps only the even or odd frames (a split-half of one run), −1 all.
+/// are skipped. `parity` 0 or 1 keeps only the even or odd frames (a split-half of one run), −1 all. The rate
+/// fields are left NaN: they are the kinematics stage's, not finite differences of this grid.
 GridField grid_fields(const TrackTable& tracks, const ViewGeometry& view, const GridSpec& grid, long long first_frame,
                       long long last_frame, double min_particles_per_frame, int parity = -1);
-
-/// Fill dudx … strain_rate of `field` from its u, v by central differences (one-sided at data edges).
-void differentiate(GridField& field);
 
 /// A vortex centre (mm, punch frame); `found` false when no swirling cell exists on that side.
 struct VortexCentre {
