@@ -21,7 +21,7 @@ void compute_track_velocities(TrackTable& table, int frame_span) {
     return table.particle[a] != table.particle[b] ? table.particle[a] < table.particle[b]
                                                   : table.frame[a] < table.frame[b];
   });
-  const long long s = frame_span, back = s / 2, ahead = s - back;
+  const long long s = frame_span, back = s / 2;
   auto frame_at = [&](std::size_t k) { return table.frame[order[k]]; };
   for (std::size_t i = 0, j = 0; i < n; i = j) {
     j = i;
@@ -46,6 +46,20 @@ void compute_track_velocities(TrackTable& table, int frame_span) {
       table.v[order[k]] = (table.y[rb] - table.y[ra]) / static_cast<double>(elapsed);
     }
   }
+}
+
+VelocityParams read_velocity_params(const ConfigDocument& doc) {
+  VelocityParams p;
+  auto b = doc.block("velocity");
+  b.get("frame_span", p.frame_span, 1, 1e6);
+  if (p.frame_span < 1) b.fail("frame_span", "must be >= 1 (frames; the paper uses 15)");
+  b.finish();
+  return p;
+}
+
+std::pair<double, double> to_physical_mm_s(double u_px_frame, double v_px_frame, const CameraParams& camera) {
+  const double scale = camera.pixel_size_mm * camera.fps;
+  return {u_px_frame * scale, -v_px_frame * scale};
 }
 
 }  // namespace grainflow

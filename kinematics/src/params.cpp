@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/velocity.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
 
 namespace grainflow::kinematics {
@@ -130,12 +131,7 @@ KinematicsParams read_kinematics_params(const ConfigDocument& doc) {
   p.camera = read_camera(doc);
   p.camera_given = doc.has_block("camera");
   p.punch = read_punch(doc);
-  {
-    auto b = doc.block("velocity");
-    b.get("frame_span", p.velocity.frame_span, 1, 1e6);
-    if (p.velocity.frame_span < 1) b.fail("frame_span", "must be >= 1 (paper: 15)");
-    b.finish();
-  }
+  p.velocity = read_velocity_params(doc);
   p.gradients = read_gradient_params(doc);
   p.strain = read_strain_params(doc);
   p.geometry = read_geometry_params(doc);

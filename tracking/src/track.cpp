@@ -197,7 +197,7 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
                        "0 and let tracking.min_snr decide");
   table.u.resize(table.rows());
   table.v.resize(table.rows());
-  compute_velocities(table, config.velocity);
+  compute_track_velocities(table, config.velocity.frame_span);
   table.sort();
   if (summary) {
     *summary = summarize(table);

@@ -12,20 +12,16 @@
 #include "grainflow/kinematics/gradients.hpp"
 #include "grainflow/kinematics/grid.hpp"
 #include "grainflow/kinematics/slab3d.hpp"
+#include "grainflow/core/velocity.hpp"
 #include "grainflow/kinematics/strain.hpp"
 
 namespace grainflow::kinematics {
-
-/// YAML block `velocity` as the kinematics stage reads it (for tracks without u, v, e.g. a trackpy CSV).
-struct VelocityParams {
-  int frame_span = 15;  ///< velocity = displacement over frame_span frames / time (paper: 15)
-};
 
 /// Every block the stage reads (one struct per YAML block).
 struct KinematicsParams {
   CameraParams camera;
   PunchParams punch;
-  VelocityParams velocity;
+  VelocityParams velocity;  ///< core's `velocity` block: for tracks without u, v (e.g. a trackpy CSV)
   GradientParams gradients;
   StrainParams strain;
   GeometryParams geometry;

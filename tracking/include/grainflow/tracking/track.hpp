@@ -14,7 +14,7 @@
 #include "grainflow/tracking/features.hpp"
 #include "grainflow/tracking/frames.hpp"
 #include "grainflow/tracking/link.hpp"
-#include "grainflow/tracking/velocity.hpp"
+#include "grainflow/core/velocity.hpp"
 
 namespace grainflow::tracking {
 

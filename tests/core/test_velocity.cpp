@@ -4,10 +4,9 @@
 #include <cmath>
 
 #include "grainflow/core/errors.hpp"
-#include "grainflow/tracking/velocity.hpp"
+#include "grainflow/core/velocity.hpp"
 
 using namespace grainflow;
-using namespace grainflow::tracking;
 
 TEST_CASE("velocity: displacement over frame_span frames, centred, sliding at track ends", "[velocity]") {
   // Particle 0: x = 2 + 0.5 f + 0.01 f² over frames 0..29 (accelerating), y = 7 − 0.25 f.
@@ -16,7 +15,7 @@ TEST_CASE("velocity: displacement over frame_span frames, centred, sliding at tr
   for (long long f = 0; f < 30; ++f) t.push_back(f, 0, 2 + 0.5 * f + 0.01 * f * f, 7 - 0.25 * f);
   t.push_back(3, -1, 1.0, 1.0);          // unlinked row
   for (long long f = 0; f < 5; ++f) t.push_back(f, 1, double(f), 0.0);  // too short a track
-  compute_velocities(t, VelocityParams{15});
+  compute_track_velocities(t, 15);
   for (std::size_t r = 0; r < 30; ++r) {
     const long long f = t.frame[r];
     long long a = f - 7, b = f + 8;
@@ -34,14 +33,14 @@ TEST_CASE("velocity: displacement over frame_span frames, centred, sliding at tr
 TEST_CASE("velocity: memory gaps use the nearest frames and the true elapsed time", "[velocity]") {
   TrackTable t;
   for (long long f : {0, 1, 2, 4, 5, 6, 7, 9, 10}) t.push_back(f, 5, 3.0 * double(f), 0.0);
-  compute_velocities(t, VelocityParams{4});
+  compute_track_velocities(t, 4);
   for (std::size_t r = 0; r < t.rows(); ++r) CHECK(t.u[r] == Approx(3.0));
 }
 
 TEST_CASE("velocity: even spans are centred; mm/s conversion flips y", "[velocity]") {
   TrackTable t;
   for (long long f = 0; f < 10; ++f) t.push_back(f, 0, 0.1 * double(f * f), 0.0);
-  compute_velocities(t, VelocityParams{2});
+  compute_track_velocities(t, 2);
   CHECK(t.u[5] == Approx(0.1 * (36 - 16) / 2.0));  // window [4, 6] centred on 5: 2·0.1·5
   CameraParams cam;
   cam.pixel_size_mm = 0.06;
