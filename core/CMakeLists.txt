@@ -6,7 +6,7 @@ add_library(grainflow_core
   src/atomic_file.cpp
   src/tracks_io.cpp
   src/h5.cpp
-  src/child_call.cpp
+  src/validation_worker.cpp
   src/text.cpp
   src/velocity.cpp
   src/memory.cpp

@@ -4,14 +4,16 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
-#include "child_call.hpp"
+#include "validation_worker.hpp"
 
 namespace grainflow::h5 {
 
@@ -21,8 +23,13 @@ constexpr std::size_t kMaxStringBytes = 64u << 20;
 constexpr std::size_t kMaxDirectBytes = 64u << 20;  // always allowed, whatever the file's size
 constexpr double kAlwaysReadBytes = 64 << 10;        // read whatever the dataset's own storage claims
 constexpr double kMaxExpansion = 1100.0;            // deflate cannot expand more than ~1032×
-// A sane 64 MiB string reads in well under a second even under ASan on a loaded machine.
-constexpr std::chrono::milliseconds kVariableStringLimit{5000};
+// The CPU time of one probe: it reads about what its reader reads, at most the file (a sim.h5's frames beyond
+// a budget are skipped). The fuzz seeds (30-60 kB) take 2-8 ms of CPU under ASan, 21-49 ms as a fresh
+// worker's first probe (measured); 0.25 s leaves 5x that and keeps a looping fuzz input cheap. Larger files
+// get 1 s per 4 MiB on top (libhdf5 itself is not instrumented: reading runs near release speed).
+constexpr double kProbeBaseSeconds = 0.25;
+constexpr double kProbeBytesPerSecond = 4.0 * (1 << 20);
+constexpr double kProbeMaxSeconds = 600.0;
 
 /// A C-API identifier closed on scope exit.
 struct Id {
@@ -63,7 +70,9 @@ void check_scalar_numeric(const H5::Attribute& attr, const std::string& what) {
   if (H5Sget_simple_extent_npoints(space.id) != 1) throw InputError(what + " must hold exactly one value");
 }
 
-/// The variable-length read itself; run only through detail::call_in_child.
+/// The variable-length read itself. libhdf5 loops for ever (H5HG_read) or crashes on some corrupt global
+/// heaps, and the heap reference cannot be checked through its API before H5Aread follows it: every reader of
+/// an untrusted file has the whole read probed in the validation worker first (validate_in_worker).
 std::string read_variable_string(hid_t aid, hid_t file_type, hid_t space, const std::string& what) {
   Id mem{H5Tcopy(H5T_C_S1), H5Tclose};
   if (mem.id < 0 || H5Tset_size(mem.id, H5T_VARIABLE) < 0 || H5Tset_cset(mem.id, H5Tget_cset(file_type)) < 0)
@@ -80,7 +89,44 @@ std::string read_variable_string(hid_t aid, hid_t file_type, hid_t space, const 
 
 }  // namespace
 
-void silence_errors() { H5::Exception::dontPrint(); }
+void silence_errors() { H5Eset_auto2(H5E_DEFAULT, detail::note_hdf5_error, nullptr); }
+
+namespace {
+std::chrono::milliseconds probe_limit(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  const double s = kProbeBaseSeconds + (ec ? 0.0 : static_cast<double>(size) / kProbeBytesPerSecond);
+  return std::chrono::milliseconds(static_cast<long long>(1000 * std::min(s, kProbeMaxSeconds)));
+}
+
+std::string seconds_text(std::chrono::milliseconds ms) {
+  const std::string s = std::to_string(static_cast<double>(ms.count()) / 1000.0);
+  return s.substr(0, s.find('.') + 2);
+}
+}  // namespace
+
+void validate_in_worker(const std::filesystem::path& path, Probe probe, const std::string& writer) {
+  if (detail::in_validation_worker()) return;  // this is the probe: read in-process
+  const auto limit = probe_limit(path);
+  const detail::ProbeOutcome out = detail::run_probe(probe, path.string(), limit);
+  const std::string file = "HDF5 file '" + path.string() + "'";
+  const std::string rewrite = ": the file is corrupt; rewrite it with " + writer;
+  switch (out.kind) {
+    case detail::ProbeOutcome::kOk:
+      return;
+    case detail::ProbeOutcome::kInputError:
+      throw InputError(out.detail);
+    case detail::ProbeOutcome::kTimedOut:
+      throw InputError(file + ": libhdf5 loops on it (" + out.detail + "; it may use " + seconds_text(limit) +
+                       " s)" + rewrite);
+    case detail::ProbeOutcome::kDied:
+    case detail::ProbeOutcome::kOtherError:
+      break;
+  }
+  throw InputError(file + ": libhdf5 fails on it (" + out.detail + ")" + rewrite);
+}
+
+int validation_worker_pid() { return detail::validation_worker_pid(); }
 
 H5::H5File open_read(const std::filesystem::path& path) {
   silence_errors();
@@ -271,12 +317,7 @@ std::string read_string_attribute(const H5::H5Object& object, const std::string&
   if (H5Sget_simple_extent_npoints(space.id) != 1) throw InputError(what + " must be a single string");
   const htri_t variable = H5Tis_variable_str(type.id);
   if (variable < 0) throw InputError(what + " has an unreadable string type (corrupt file?)");
-  if (variable) {
-    // libhdf5 loops for ever (H5HG_read) or crashes on some corrupt global heaps, and the heap reference
-    // cannot be checked through its API before H5Aread follows it: read in a child with a time limit.
-    return detail::call_in_child([&] { return read_variable_string(aid, type.id, space.id, what); },
-                                 kVariableStringLimit, what);
-  }
+  if (variable) return read_variable_string(aid, type.id, space.id, what);
   const std::size_t size = H5Tget_size(type.id);
   if (size == 0 || size > kMaxStringBytes) throw InputError(what + " has an implausible length");
   Id mem{H5Tcopy(type.id), H5Tclose};

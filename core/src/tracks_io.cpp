@@ -132,7 +132,13 @@ void write_tracks_h5(const TrackTable& table, const std::filesystem::path& path)
   out.commit();
 }
 
+namespace {
+/// The validation worker's probe: the whole read (a tracks.h5 has nothing too large to read twice).
+void probe_tracks_h5(const std::string& path) { (void)read_tracks_h5(path); }
+}  // namespace
+
 TrackTable read_tracks_h5(const std::filesystem::path& path) {
+  h5::validate_in_worker(path, probe_tracks_h5, "grainflow track");
   H5::H5File file = h5::open_read(path);
   TrackTable t;
   try {

@@ -246,7 +246,13 @@ void write_fields_h5(const Fields& fields, const std::filesystem::path& path) {
   out.commit();
 }
 
+namespace {
+/// The validation worker's probe: the whole read (every group, dataset and attribute the reader opens).
+void probe_fields_h5(const std::string& path) { (void)read_fields_h5(path); }
+}  // namespace
+
 Fields read_fields_h5(const std::filesystem::path& path) {
+  h5::validate_in_worker(path, probe_fields_h5, "grainflow kinematics");
   H5::H5File file = h5::open_read(path);
   Fields f;
   try {

@@ -16,7 +16,11 @@ namespace grainflow::nscd {
 namespace fs = std::filesystem;
 
 namespace {
+double floor_y_mm(const fs::path& sim_h5);
+void probe_floor_y_mm(const std::string& sim_h5) { (void)floor_y_mm(sim_h5); }
+
 double floor_y_mm(const fs::path& sim_h5) {
+  h5::validate_in_worker(sim_h5, probe_floor_y_mm, "grainflow simulate");
   H5::H5File f = h5::open_read(sim_h5);
   return h5::read_double_attribute(f.openGroup("parameters"), "floor_y_mm");
 }

@@ -265,7 +265,31 @@ struct SimReader::Impl {
   std::size_t frames = 0;
 };
 
+namespace {
+constexpr const char* kSimWriter = "grainflow simulate";
+// Frames the probe reads in full before it skips to the last: a sim.h5 of a few hundred MB is read twice
+// (once here, once by the caller's frames); beyond that only the first frames and the last are probed.
+constexpr double kProbeFrameBytes = 256.0 * (1 << 20);
+
+/// The validation worker's probe of SimReader: the constructor's reads, then the frames as render and compare
+/// read them. An InputError of a frame is left to the caller's frame() (the libhdf5 part of the read is done
+/// by then; it is our own check that failed), so that a file with one bad frame still opens.
+void probe_sim_frames(const std::string& path) {
+  const SimReader reader(path);
+  const std::size_t n = reader.frame_count();
+  const double frame_bytes = 48.0 * static_cast<double>(reader.info().particle_count) + 24.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k + 1 < n && static_cast<double>(k) * frame_bytes > kProbeFrameBytes) k = n - 1;
+    try {
+      (void)reader.frame(k);
+    } catch (const InputError&) {
+    }
+  }
+}
+}  // namespace
+
 SimReader::SimReader(const fs::path& sim_h5) : impl_(std::make_unique<Impl>()) {
+  h5::validate_in_worker(sim_h5, probe_sim_frames, kSimWriter);
   impl_->path = sim_h5;
   impl_->file = h5::open_read(sim_h5);
   const std::string where = "'" + sim_h5.string() + "'";
@@ -351,34 +375,42 @@ SimFrame SimReader::frame(std::size_t index) const {
 
 // ---- SimWriter -------------------------------------------------------------------------------------------
 
-struct SimWriter::Impl {
-  fs::path path;
-  H5::H5File file;
-  std::size_t particles = 0;
+namespace {
+/// The datasets a writer appends to.
+struct WriterDatasets {
   Element position, velocity, punch_y, punch_force;
   std::vector<H5::DataSet> solver;  // in kSolverColumns order
   H5::Group restart;
+};
+
+void open_writer_datasets(const H5::H5File& file, WriterDatasets& d) {
+  H5::Group grains = file.openGroup(kGrains);
+  d.position = open_element(grains, "position");
+  d.velocity = open_element(grains, "velocity");
+  grains.close();
+  H5::Group obs = file.openGroup("observables");
+  d.punch_y = open_element(obs, "punch_bottom_y");
+  d.punch_force = open_element(obs, "punch_force");
+  obs.close();
+  H5::Group s = file.openGroup("solver");
+  d.solver.clear();
+  for (const char* c : kSolverColumns) d.solver.push_back(s.openDataSet(c));
+  s.close();
+  d.restart = file.openGroup("restart");
+}
+}  // namespace
+
+struct SimWriter::Impl : WriterDatasets {
+  fs::path path;
+  H5::H5File file;
+  std::size_t particles = 0;
   std::vector<SolverRecord> pending;
   long long frames = 0;
   long long solver_rows = 0;
 
   bool closed = false;
 
-  void open_datasets() {
-    H5::Group grains = file.openGroup(kGrains);
-    position = open_element(grains, "position");
-    velocity = open_element(grains, "velocity");
-    grains.close();
-    H5::Group obs = file.openGroup("observables");
-    punch_y = open_element(obs, "punch_bottom_y");
-    punch_force = open_element(obs, "punch_force");
-    obs.close();
-    H5::Group s = file.openGroup("solver");
-    solver.clear();
-    for (const char* c : kSolverColumns) solver.push_back(s.openDataSet(c));
-    s.close();
-    restart = file.openGroup("restart");
-  }
+  void open_datasets() { open_writer_datasets(file, *this); }
 
   /// Close every object (a forgotten one is an error, counted before the file is closed), the file, then fsync.
   void close_all() {
@@ -524,7 +556,12 @@ SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const Sim
   return SimWriter(std::move(impl));
 }
 
+namespace {
+void probe_restart_state(const std::string& path) { (void)read_restart_state(path); }
+}  // namespace
+
 RestartState read_restart_state(const fs::path& path) {
+  h5::validate_in_worker(path, probe_restart_state, kSimWriter);
   H5::H5File f = h5::open_read(path);
   RestartState s;
   try {
@@ -574,7 +611,22 @@ RestartState read_restart_state(const fs::path& path) {
   return s;
 }
 
+namespace {
+/// What open_for_restart opens, read-only: the restart state and every dataset it reopens to append to.
+void probe_restart_reopen(const std::string& path) {
+  (void)read_restart_state(path);
+  try {
+    const H5::H5File file = h5::open_read(path);
+    WriterDatasets datasets;
+    open_writer_datasets(file, datasets);
+  } catch (const H5::Exception& e) {
+    throw InputError("cannot reopen '" + path + "' to continue the run: " + describe(e));
+  }
+}
+}  // namespace
+
 SimWriter SimWriter::open_for_restart(const fs::path& path, RestartState& state_out) {
+  h5::validate_in_worker(path, probe_restart_reopen, kSimWriter);
   state_out = read_restart_state(path);
   auto impl = std::make_unique<Impl>();
   impl->path = path;
@@ -663,7 +715,12 @@ void SimWriter::flush() {
 const fs::path& SimWriter::path() const { return impl_->path; }
 long long SimWriter::frame_count() const { return impl_->frames; }
 
+namespace {
+void probe_solver_records(const std::string& path) { (void)read_solver_records(path); }
+}  // namespace
+
 std::vector<SolverRecord> read_solver_records(const fs::path& path) {
+  h5::validate_in_worker(path, probe_solver_records, kSimWriter);
   H5::H5File f = h5::open_read(path);
   std::vector<SolverRecord> out;
   try {

@@ -22,7 +22,11 @@ namespace fs = std::filesystem;
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+double read_floor_y_mm(const fs::path& sim_h5);
+void probe_floor_y_mm(const std::string& sim_h5) { (void)read_floor_y_mm(sim_h5); }
+
 double read_floor_y_mm(const fs::path& sim_h5) {
+  h5::validate_in_worker(sim_h5, probe_floor_y_mm, "grainflow simulate");
   try {
     const H5::H5File file = h5::open_read(sim_h5);
     const H5::Group params = file.openGroup("/parameters");

@@ -70,12 +70,28 @@ void check_numeric_dataset(const H5::DataSet& ds, const std::string& what);
 void write_string_attribute(H5::H5Object& object, const std::string& name, const std::string& value);
 void write_double_attribute(H5::H5Object& object, const std::string& name, double value);
 /// Reads a scalar string attribute, fixed- or variable-length, through the C API with every pointer and size
-/// checked (a corrupt variable-length string is an InputError, not a crash); at most 64 MiB.
+/// checked; at most 64 MiB. A corrupt variable-length string can crash libhdf5 itself: call it only on a file
+/// that validate_in_worker has probed.
 std::string read_string_attribute(const H5::H5Object& object, const std::string& name);
 /// Reads a scalar numeric attribute; throws InputError if it is missing, not numeric or not a single value.
 double read_double_attribute(const H5::H5Object& object, const std::string& name);
 long long read_int64_attribute(const H5::H5Object& object, const std::string& name);
 bool has_attribute(const H5::H5Object& object, const std::string& name);
+
+/// A probe of an untrusted file: opens `path` and does the HDF5 work that its reader will do (in practice it
+/// calls the reader), throwing InputError on a bad file. A plain function: it is sent to another process.
+using Probe = void (*)(const std::string& path);
+
+/// Runs `probe(path)` in grainflow's validation worker, a process forked on first use and forked again after
+/// any answer but success, so that libhdf5's own faults on a crafted file (a crash, a sanitizer's abort, a
+/// loop) cannot reach this process. Returns if the probe succeeded; rethrows its InputError; a worker that
+/// dies or runs past its time (5 s and 1 s per 4 MiB of file) is an InputError naming the file, saying to
+/// rewrite it with `writer` (e.g. "grainflow track"). Every reader of an HDF5 file calls it first; inside the
+/// worker it returns at once (the probe is the read).
+void validate_in_worker(const std::filesystem::path& path, Probe probe, const std::string& writer);
+
+/// Process id of the validation worker, 0 if none runs (for tests).
+int validation_worker_pid();
 
 /// Turns HDF5's automatic error printing off (errors surface as exceptions with our messages).
 void silence_errors();
