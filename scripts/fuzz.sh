@@ -42,8 +42,9 @@ for t in "${targets[@]}"; do
   [ -n "${FUZZ_RUNS:-}" ] && limit+=(-runs="$FUZZ_RUNS")
   echo "fuzz_$t: $seconds s${FUZZ_RUNS:+ or $FUZZ_RUNS runs}, $(ls "$work/corpus" | wc -l) seeds, -max_len=$(max_len "$t")" >&2
   start=$(date +%s)
-  # -timeout=15: above the 5 s bound of the guarded libhdf5 reads (core/src/child_call.cpp), so that an input
-  # that reaches that bound is a handled error and a real hang still stops the run.
+  # -timeout=15: well above the validation worker's CPU-time bound per probe (0.25 s for a 64 kB input;
+  # core/src/h5.cpp), so that an input on which libhdf5 loops is a handled error and a real hang still stops
+  # the run.
   (cd "$work" && ASAN_OPTIONS=detect_leaks=0 "$bin" "${limit[@]}" -max_len="$(max_len "$t")" -timeout=15 \
      -rss_limit_mb=2048 -print_final_stats=1 -print_pcs=0 "$work/corpus" > "$work/log" 2>&1) || true
   grep -E " cov: " "$work/log" | tail -n 1 >&2 || true  # coverage (cov: edges, ft: features) at the end

@@ -325,7 +325,8 @@ TEST_CASE("a trackpy CSV with absurd frame numbers or positions is exit-2 input,
 TEST_CASE("fuzz finding: a corrupt global heap behind a variable-length string attribute fails within a time bound",
           "[safety][crafted][fuzz]") {
   // Found by fuzz_tracks_h5: the collection of tracks.h5's `config` attribute zeroed; libhdf5's H5HG_read then
-  // loops for ever inside H5Aread. The reader must give up on its own, with the attribute named, and exit 2.
+  // loops for ever inside H5Aread. The reader's probe in the validation worker runs out of its CPU time
+  // (core/src/validation_worker.cpp): the file named, exit 2.
   const fs::path input = fs::path(GRAINFLOW_SOURCE_DIR) / "tests/data/fuzz/tracks_h5/vlstring_hhg_read_hang.h5";
   const fs::path dir = fresh_dir("fuzz_hhg");
   const auto start = std::chrono::steady_clock::now();
@@ -334,7 +335,8 @@ TEST_CASE("fuzz finding: a corrupt global heap behind a variable-length string a
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   INFO(r.output);
   CHECK(r.exit_code == 2);  // 137: killed by the test's bound, the reader hung
-  CHECK_THAT(r.output, Contains("attribute 'config'") && Contains("could not be read within"));
+  CHECK_THAT(r.output, Contains(input.filename().string()) && Contains("libhdf5 loops on it") &&
+                           Contains("rewrite it with grainflow track"));
   CHECK(seconds < 30);
   CHECK_FALSE(fs::exists(dir / "f.h5"));
 }
@@ -371,13 +373,14 @@ TEST_CASE("a dataset that claims more values than it stores is refused before it
 #endif
 #endif
 
-TEST_CASE("fuzz finding: a heap overflow inside libhdf5's variable-length read stays in the reading child",
+TEST_CASE("fuzz finding: a heap overflow inside libhdf5's variable-length read stays in the validation worker",
           "[safety][crafted][fuzz]") {
   // Found by fuzz_fields_h5: a crossed-over global heap makes H5Aread (H5T__conv_vlen) memcpy 1 MiB between
-  // two 4 kB blocks while it reads the `source` attribute. The read runs in a forked child
-  // (core/src/child_call.cpp), so the overflow corrupts only the child's copy of the heap. Under ASan the child
-  // stops at the overflow and the reader reports an InputError naming the file; a release child may survive
-  // it and return whatever it read. Either way this process is untouched (ASan would stop it otherwise).
+  // two 4 kB blocks while it reads the `source` attribute. The whole read is probed first in the validation
+  // worker (core/src/validation_worker.cpp), so the overflow corrupts only the worker's copy of the heap. Under
+  // ASan the worker stops at the overflow and the reader reports an InputError naming the file; a release
+  // worker may survive it and answer whatever it read. Either way this process is untouched (ASan would stop
+  // it otherwise).
   const fs::path input = fs::path(GRAINFLOW_SOURCE_DIR) / "tests/data/fuzz/fields_h5/vlen_attribute_heap_overflow.h5";
   bool input_error = false;
   try {
@@ -385,6 +388,9 @@ TEST_CASE("fuzz finding: a heap overflow inside libhdf5's variable-length read s
   } catch (const InputError& e) {
     input_error = true;
     CHECK_THAT(e.what(), Contains(input.filename().string()));
+#ifdef GRAINFLOW_TEST_ASAN
+    CHECK_THAT(e.what(), Contains("libhdf5 fails on it") && Contains("AddressSanitizer"));
+#endif
   }
 #ifdef GRAINFLOW_TEST_ASAN
   CHECK(input_error);
@@ -393,7 +399,7 @@ TEST_CASE("fuzz finding: a heap overflow inside libhdf5's variable-length read s
 #endif
 }
 
-TEST_CASE("variable-length string attributes of earlier files still read, through the guarded path",
+TEST_CASE("variable-length string attributes of earlier files still read, after the probe",
           "[safety][fuzz]") {
   // Every writer of grainflow ≤ 0.1 wrote variable-length strings; the fuzz seed is such a file.
   const TrackTable t = read_tracks_h5(fs::path(GRAINFLOW_SOURCE_DIR) / "fuzz/corpus/tracks_h5/small.h5");

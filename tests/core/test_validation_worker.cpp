@@ -1,0 +1,160 @@
+// SPDX-License-Identifier: MIT
+// The validation worker (core/src/validation_worker.cpp): every reader of an HDF5 file has it probed in a
+// separate process first, so that libhdf5's own faults on a crafted file become InputErrors (issue 12).
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "grainflow/core/errors.hpp"
+#include "grainflow/core/h5.hpp"
+#include "grainflow/core/tracks.hpp"
+#include "grainflow/kinematics/fields_io.hpp"
+#include "grainflow/kinematics/kinematics.hpp"
+#include "grainflow/nscd/sim_file.hpp"
+#include "../support/cli_run.hpp"
+
+using namespace grainflow;
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const fs::path kGoodTracks = fs::path(GRAINFLOW_SOURCE_DIR) / "fuzz/corpus/tracks_h5/small.h5";
+const fs::path kUseAfterFree = fs::path(GRAINFLOW_SOURCE_DIR) / "tests/data/fuzz/fields_h5/h5c_heap_use_after_free.h5";
+
+// Probes that stand for libhdf5 faulting or looping on a file (the real inputs below need ASan to fault).
+void crashing_probe(const std::string&) { std::raise(SIGSEGV); }
+void looping_probe(const std::string&) {
+  for (volatile unsigned long i = 0;; i = i + 1) {
+  }
+}
+void rejecting_probe(const std::string& path) { throw InputError("'" + path + "' is refused by our own check"); }
+/// Goes through one of libhdf5's error paths (opening a file that is not HDF5), then refuses the file.
+void libhdf5_error_probe(const std::string& path) {
+  h5::silence_errors();
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f >= 0) H5Fclose(f);
+  throw InputError("'" + path + "' is not HDF5");
+}
+
+/// Waits until `pid` has ended (a zombie until the library reaps it, which it does on its next request).
+bool wait_until_dead(int pid) {
+  for (int i = 0; i < 500; ++i) {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string s;
+    std::getline(stat, s);
+    const auto close = s.rfind(')');
+    if (!stat || close == std::string::npos || s.substr(close + 2, 1) == "Z") return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+fs::path text_file(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("grainflow_worker_" + std::to_string(getpid()) + "_" + name);
+  std::ofstream(p) << "not an HDF5 file\n";
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("a probe that crashes the validation worker is an InputError naming the file; the next file reads",
+          "[safety][worker]") {
+  (void)read_tracks_h5(kGoodTracks);
+  const int before = h5::validation_worker_pid();
+  REQUIRE(before > 0);
+  CHECK_THROWS_WITH(h5::validate_in_worker(kGoodTracks, crashing_probe, "grainflow track"),
+                    Contains(kGoodTracks.string()) && Contains("libhdf5 fails on it") && Contains("signal 11") &&
+                        Contains("rewrite it with grainflow track"));
+  const TrackTable t = read_tracks_h5(kGoodTracks);
+  CHECK(t.rows() > 0);
+  const int after = h5::validation_worker_pid();
+  CHECK(after > 0);
+  CHECK(after != before);  // the crashed worker was replaced
+}
+
+TEST_CASE("a probe that loops is stopped by its CPU-time bound and is an InputError", "[safety][worker]") {
+  const auto start = std::chrono::steady_clock::now();
+  CHECK_THROWS_WITH(h5::validate_in_worker(kGoodTracks, looping_probe, "grainflow track"),
+                    Contains(kGoodTracks.string()) && Contains("libhdf5 loops on it") && Contains("CPU time"));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  CHECK(seconds < 15);  // 0.25 s of CPU, on a loaded machine a few seconds of wall time
+  CHECK(read_tracks_h5(kGoodTracks).rows() > 0);
+}
+
+TEST_CASE("a validation worker killed from outside is forked again and the next good file reads",
+          "[safety][worker]") {
+  (void)read_tracks_h5(kGoodTracks);
+  const int pid = h5::validation_worker_pid();
+  REQUIRE(pid > 0);
+  REQUIRE(::kill(pid, SIGKILL) == 0);
+  REQUIRE(wait_until_dead(pid));
+  const TrackTable t = read_tracks_h5(kGoodTracks);
+  CHECK(t.rows() > 0);
+  CHECK_THAT(t.config, Contains("pixel_size_mm"));  // a variable-length string attribute, read in-process now
+  CHECK(h5::validation_worker_pid() != pid);
+}
+
+TEST_CASE("the worker stays after our own refusal; after libhdf5's error paths its next OK is asked again",
+          "[safety][worker]") {
+  (void)read_tracks_h5(kGoodTracks);
+  const int first = h5::validation_worker_pid();
+  const fs::path text = text_file("refused.txt");
+  CHECK_THROWS_WITH(h5::validate_in_worker(text, rejecting_probe, "grainflow track"), Contains("our own check"));
+  CHECK(h5::validation_worker_pid() == first);  // no libhdf5 error: the same worker answers on
+  (void)read_tracks_h5(kGoodTracks);
+  CHECK(h5::validation_worker_pid() == first);
+
+  CHECK_THROWS_WITH(h5::validate_in_worker(text, libhdf5_error_probe, "grainflow track"), Contains("is not HDF5"));
+  CHECK(h5::validation_worker_pid() == first);  // a rejection stands, from the same worker
+  (void)read_tracks_h5(kGoodTracks);            // an OK from it is not trusted: a fresh worker confirms it
+  const int confirmed = h5::validation_worker_pid();
+  CHECK(confirmed != first);
+  (void)read_tracks_h5(kGoodTracks);  // and the fresh one, clean, stays
+  CHECK(h5::validation_worker_pid() == confirmed);
+  fs::remove(text);
+}
+
+TEST_CASE("fuzz finding: the file on which libhdf5 used freed memory is an InputError through every reader",
+          "[safety][crafted][fuzz][worker]") {
+  // Found by a 20 s fuzz_fields_h5 run (fresh-clone .ci/run, 2026-12-18): read_fields_h5 made libhdf5 1.10
+  // copy from a metadata-cache entry it had freed (H5C_protect, H5MM_xfree), in grainflow's own process.
+  // Today the probe meets a heap-buffer-overflow in H5O__msg_iterate_real (H5Aexists of `source`) first. In
+  // the validation worker either ends the worker, not this process; under ASan this process would be
+  // stopped by its report otherwise, so the test fails if any reader touches the file in-process.
+  const std::string name = kUseAfterFree.filename().string();
+  CHECK_THROWS_WITH(kinematics::read_fields_h5(kUseAfterFree), Contains(name));
+  CHECK_THROWS_WITH(read_tracks_h5(kUseAfterFree), Contains(name));
+  CHECK_THROWS_WITH(nscd::SimReader(kUseAfterFree), Contains(name));
+  CHECK_THROWS_WITH(nscd::read_restart_state(kUseAfterFree), Contains(name));
+  CHECK_THROWS_WITH(nscd::read_solver_records(kUseAfterFree), Contains(name));
+  bool sim = true;
+  try {
+    sim = kinematics::is_sim_h5(kUseAfterFree);
+  } catch (const InputError& e) {
+    sim = false;
+    CHECK_THAT(e.what(), Contains(name));
+  }
+  CHECK_FALSE(sim);
+
+  // Through the CLI: exit 2, the file named, nothing written.
+  const fs::path dir = fs::temp_directory_path() / ("grainflow_worker_cli_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const std::string cmd : {"kinematics", "render"}) {
+    const auto r = test::run_cli(cmd + " '" + kUseAfterFree.string() + "' -o '" + (dir / "out").string() + "' --quiet",
+                                 120);
+    INFO(cmd << ": " << r.output);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Contains(name));
+    CHECK_FALSE(fs::exists(dir / "out"));
+  }
+  fs::remove_all(dir);
+}
