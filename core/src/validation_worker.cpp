@@ -390,7 +390,14 @@ ProbeOutcome run_probe(Probe probe, const std::string& path, std::chrono::millis
 // libhdf5's on a crafted file, contained and reported to the parent as an InputError: the report itself, and
 // above all its symbolisation (an llvm-symbolizer process loading this binary's debug information, measured
 // at a quarter of a fuzz run's CPU), would be wasted. GRAINFLOW_WORKER_REPORTS=1 keeps the reports.
-#if defined(__SANITIZE_ADDRESS__) || (defined(__has_feature) && __has_feature(address_sanitizer))
+#if defined(__SANITIZE_ADDRESS__)
+#define GRAINFLOW_WORKER_ASAN 1
+#elif defined(__has_feature)  // clang; GCC 12 cannot parse __has_feature(...) in a condition it lacks
+#if __has_feature(address_sanitizer)
+#define GRAINFLOW_WORKER_ASAN 1
+#endif
+#endif
+#ifdef GRAINFLOW_WORKER_ASAN
 extern "C" void __asan_on_error() {
   if (grainflow::detail::in_validation_worker() && !std::getenv("GRAINFLOW_WORKER_REPORTS"))
     _exit(grainflow::detail::kSanitizerExit);
