@@ -129,6 +129,25 @@ Image read_image(const std::filesystem::path& path) {
   return image;
 }
 
+Image image_from_grey(const void* pixels, int width, int height, std::size_t row_stride_bytes, GreyType type,
+                      const std::string& what, int sixteen_bit_depth) {
+  const std::size_t value_bytes = type == GreyType::u8 ? 1 : type == GreyType::u16 ? 2 : 4;
+  if (width < 1 || height < 1 || !pixels)
+    throw InputError(what + ": an image needs at least 1 x 1 pixels, not " + std::to_string(width) + " x " +
+                     std::to_string(height));
+  if (row_stride_bytes < value_bytes * std::size_t(width) || row_stride_bytes % value_bytes != 0)
+    throw InputError(what + ": rows are " + std::to_string(row_stride_bytes) + " bytes apart, fewer than a row of " +
+                     std::to_string(width) + " values or not a whole number of values; pass a C-contiguous array");
+  if (sixteen_bit_depth < 1 || sixteen_bit_depth > 16)
+    throw InputError(what + ": the 16-bit depth must be in [1, 16] bits, not " + std::to_string(sixteen_bit_depth));
+  const int cv_type = type == GreyType::u8 ? CV_8UC1 : type == GreyType::u16 ? CV_16UC1 : CV_32FC1;
+  // A header over the caller's pixels (no copy); mat_to_image reads it once into the float image.
+  const cv::Mat mat(height, width, cv_type, const_cast<void*>(pixels), row_stride_bytes);
+  Image image;
+  detail::mat_to_image(mat, image, what, sixteen_bit_depth);
+  return image;
+}
+
 void write_image(const Image& image, const std::filesystem::path& path, int bits) {
   const std::string ext = lower_extension(path);
   const bool sixteen_ok = ext == ".png" || ext == ".tif" || ext == ".tiff";
