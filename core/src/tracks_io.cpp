@@ -29,10 +29,12 @@ constexpr double kMaxFrame = 1e9, kMaxParticle = 1e12, kMaxPosition = 1e7, kMaxV
 
 /// Bad values are InputErrors naming the file, the column and the row: frame and particle are whole numbers
 /// in range, x and y finite and bounded, other columns NaN (undefined) or finite and bounded.
-void validate(const TrackTable& t, const std::string& source) {
+constexpr const char* kFileAdvice = "the file is corrupt or not a tracks file";
+
+void validate(const TrackTable& t, const std::string& source, const std::string& advice = kFileAdvice) {
   auto bad = [&](const std::string& col, std::size_t row, const std::string& why) {
-    throw InputError("'" + source + "': column '" + col + "', row " + std::to_string(row) + ": " + why +
-                     "; the file is corrupt or not a tracks file");
+    throw InputError("'" + source + "': column '" + col + "', row " + std::to_string(row) + ": " + why + "; " +
+                     advice);
   };
   for (std::size_t i = 0; i < t.rows(); ++i) {
     if (t.frame[i] < 0 || t.frame[i] > kMaxFrame) bad("frame", i, std::to_string(t.frame[i]) + " is outside [0, 1e9]");
@@ -50,10 +52,11 @@ void validate(const TrackTable& t, const std::string& source) {
   }
 }
 
-void validate_attributes(const TrackTable& t, const std::string& source) {
+void validate_attributes(const TrackTable& t, const std::string& source,
+                         const std::string& advice = "the file is corrupt") {
   auto bad = [&](const char* name, double v, const char* range) {
     throw InputError("'" + source + "': attribute '" + name + "' = " + std::to_string(v) + " is outside " + range +
-                     "; the file is corrupt");
+                     "; " + advice);
   };
   auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; };
   if (!in(t.pixel_size_mm, 0, 1e3)) bad("pixel_size_mm", t.pixel_size_mm, "(0, 1000] mm");
@@ -70,6 +73,16 @@ long long whole_number(double v, double lo, double hi, const std::string& where)
   return static_cast<long long>(v);
 }
 }  // namespace
+
+void validate_tracks(const TrackTable& table, const std::string& source, const std::string& advice) {
+  try {
+    table.check_consistent();
+  } catch (const std::logic_error&) {
+    throw InputError("'" + source + "': the columns have different lengths; " + advice);
+  }
+  validate_attributes(table, source, advice);
+  validate(table, source, advice);
+}
 
 const std::vector<std::string>& track_columns() {
   static const std::vector<std::string> cols = {"frame", "particle", "x", "y", "mass", "size", "ecc",

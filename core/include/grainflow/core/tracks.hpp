@@ -31,6 +31,11 @@ struct TrackTable {
   void sort();
 };
 
+/// Check a table built in memory (e.g. from a DataFrame) as the readers check a file: equal column lengths,
+/// frame and particle whole numbers in range, x and y finite, other columns NaN or finite, the attributes in
+/// range. Throws InputError "'<source>': column 'x', row 3: ...; <advice>".
+void validate_tracks(const TrackTable& table, const std::string& source, const std::string& advice);
+
 /// Column names of `/tracks` and of the CSV, in order.
 const std::vector<std::string>& track_columns();
 
