@@ -25,16 +25,7 @@ void register_kinematics(CLI::App& app) {
     if (!csv->empty()) { AtomicOutput probe(*csv); }
     const ConfigDocument doc = options->load_config();
     const kinematics::KinematicsParams params = kinematics::read_kinematics_params(doc);
-    kinematics::Fields fields;
-    if (kinematics::is_sim_h5(*input)) {
-      fields = kinematics::compute_fields_sim(*input, params, options->run_options());
-    } else {
-      std::vector<std::string> read_warnings;
-      fields = kinematics::compute_fields(kinematics::read_tracks_any(*input, params, &read_warnings), params,
-                                          options->run_options());
-      fields.warnings.insert(fields.warnings.begin(), read_warnings.begin(), read_warnings.end());
-      fields.meta.source = *input;
-    }
+    const kinematics::Fields fields = kinematics::compute_fields_file(*input, params, options->run_options());
     for (const std::string& w : fields.warnings) std::fprintf(stderr, "grainflow kinematics: warning: %s\n", w.c_str());
     kinematics::write_fields_h5(fields, options->output_path);
     if (!csv->empty()) kinematics::write_fields_csv(fields.particles, *csv);

@@ -331,4 +331,13 @@ TrackTable read_tracks_any(const std::filesystem::path& path, const KinematicsPa
   return t;
 }
 
+Fields compute_fields_file(const std::filesystem::path& path, const KinematicsParams& params, const RunOptions& run) {
+  if (is_sim_h5(path)) return compute_fields_sim(path, params, run);
+  std::vector<std::string> read_warnings;
+  Fields fields = compute_fields(read_tracks_any(path, params, &read_warnings), params, run);
+  fields.warnings.insert(fields.warnings.begin(), read_warnings.begin(), read_warnings.end());
+  fields.meta.source = path.string();
+  return fields;
+}
+
 }  // namespace grainflow::kinematics

@@ -61,6 +61,10 @@ Fields compute_fields_sim(const std::filesystem::path& sim_h5, const KinematicsP
 /// A CSV read with the default camera (no `camera` block) appends a warning to `warnings`.
 TrackTable read_tracks_any(const std::filesystem::path& path, const KinematicsParams& params,
                            std::vector<std::string>* warnings = nullptr);
+/// The stage on a file, as `grainflow kinematics TRACKS` runs it: a sim.h5 (is_sim_h5) through
+/// compute_fields_sim, else tracks.h5 or a trackpy CSV through read_tracks_any and compute_fields, the reader's
+/// warnings first in fields.warnings and meta.source = `path`.
+Fields compute_fields_file(const std::filesystem::path& path, const KinematicsParams& params, const RunOptions& run);
 /// One line for the terminal: rows, frames, rows with valid gradients, windows with a zone and θ's range.
 std::string summary_line(const Fields& fields);
 
