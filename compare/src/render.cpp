@@ -82,7 +82,49 @@ nscd::SimFrame blend(const nscd::SimFrame& a, const nscd::SimFrame& b, double w)
 
 }  // namespace
 
-RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const fs::path& out_dir,
+namespace {
+
+// Times of the output frames: every 1/fps from the first indentation frame, `first` (the last frame where the
+// punch still stands at the free surface); fps 0 = the file's own frame interval (its last frame, written at the
+// end of the run, may come sooner and is then left out).
+std::vector<double> output_times(const std::vector<double>& times, std::size_t first, double& fps,
+                                 const fs::path& sim_h5) {
+  if (!(fps > 0.0)) {
+    const double dt = times[first + 1] - times[first];
+    if (!(dt > 0.0)) throw InputError("'" + sim_h5.string() + "' has frames out of time order");
+    fps = 1.0 / dt;
+  }
+  std::vector<double> out;
+  for (long i = 0;; ++i) {
+    const double t = times[first] + double(i) / fps;
+    if (t > times.back() + 1e-9 / fps) break;
+    out.push_back(t);
+  }
+  return out;
+}
+
+nscd::CameraModel render_camera(const RenderParams& p, const nscd::SimInfo& info, double max_radius) {
+  nscd::CameraModel cam;
+  cam.pixel_size_mm = p.pixel_size_mm;
+  cam.width_px = int(std::lround(p.field_of_view_mm[0] / p.pixel_size_mm));
+  cam.height_px = int(std::lround(p.field_of_view_mm[1] / p.pixel_size_mm));
+  cam.centre_x_mm = p.center_mm[0];
+  cam.centre_y_mm = p.center_mm[1];
+  cam.punch_frame = p.punch_frame;
+  if (p.view == "front") {
+    cam.view = nscd::CameraView::glass;
+    cam.glass_depth_mm = 2.0 * max_radius;  // centres within one diameter of the glass: the first layer
+  } else {
+    cam.view = nscd::CameraView::slab;
+    cam.slab_centre_mm = 0.5 * info.box_thickness_mm;
+    cam.slab_thickness_mm = p.slab_thickness_mm;
+  }
+  return cam;
+}
+
+}  // namespace
+
+RenderSummary render_images(const fs::path& sim_h5, const RenderParams& p, const RenderSink& sink,
                             const RunOptions& options) {
   nscd::SimReader reader(sim_h5);
   const nscd::SimInfo& info = reader.info();
@@ -99,52 +141,32 @@ RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const
   }
   if (first + 1 >= n)
     throw InputError("'" + sim_h5.string() + "' has no frame after the punch started to move; simulate further");
-  // Output times every 1/fps from the first indentation frame; fps 0 = the file's own frame interval (its last
-  // frame, written at the end of the run, may come sooner and is then left out).
   double fps = p.fps;
-  if (!(fps > 0.0)) {
-    const double dt = times[first + 1] - times[first];
-    if (!(dt > 0.0)) throw InputError("'" + sim_h5.string() + "' has frames out of time order");
-    fps = 1.0 / dt;
-  }
-  std::vector<double> out_times;
-  for (long i = 0;; ++i) {
-    const double t = times[first] + double(i) / fps;
-    if (t > times[n - 1] + 1e-9 / fps) break;
-    out_times.push_back(t);
-  }
-  nscd::CameraModel cam;
-  cam.pixel_size_mm = p.pixel_size_mm;
-  cam.width_px = int(std::lround(p.field_of_view_mm[0] / p.pixel_size_mm));
-  cam.height_px = int(std::lround(p.field_of_view_mm[1] / p.pixel_size_mm));
-  cam.centre_x_mm = p.center_mm[0];
-  cam.centre_y_mm = p.center_mm[1];
-  cam.punch_frame = p.punch_frame;
+  const std::vector<double> out_times = output_times(times, first, fps, sim_h5);
   double max_radius = 0.0;
   for (double r : info.radius_mm) max_radius = std::max(max_radius, r);
-  if (p.view == "front") {
-    cam.view = nscd::CameraView::glass;
-    cam.glass_depth_mm = 2.0 * max_radius;  // centres within one diameter of the glass: the first layer
-  } else {
-    cam.view = nscd::CameraView::slab;
-    cam.slab_centre_mm = 0.5 * info.box_thickness_mm;
-    cam.slab_thickness_mm = p.slab_thickness_mm;
-  }
+  const nscd::CameraModel cam = render_camera(p, info, max_radius);
 
   RenderSummary summary;
   summary.fps = fps;
+  summary.width_px = cam.width_px;
+  summary.height_px = cam.height_px;
   summary.origin_x_px = 0.5 * (cam.width_px - 1) - cam.centre_x_mm / cam.pixel_size_mm;
   // camera.hpp: y_px = (H − 1)/2 − (y' − centre_y)/pixel; the face is y' = 0 (punch frame) or y_p (lab frame).
   const double face_y0 = p.punch_frame ? 0.0 : punch_y[first];
   summary.origin_y_px = 0.5 * (cam.height_px - 1) - (face_y0 - cam.centre_y_mm) / cam.pixel_size_mm;
   summary.start_penetration_mm = 0.0 - punch_y[first] + 0.0;  // + 0.0: no "-0" in run.yaml
+  summary.ball_diameter_px = 2.0 * max_radius / p.pixel_size_mm;
+  summary.punch_speed_mm_s = info.punch_speed_mm_s;
+  summary.punch_width_mm = info.punch_width_mm;
+  summary.friction = info.friction;
+  summary.frames = out_times.size();
 
-  AtomicOutput out(out_dir, "render");
-  fs::create_directories(out.temp_path() / "frames");
   ProgressBar bar("render", out_times.size(), !options.quiet);
   std::size_t k = first;
   nscd::SimFrame a = reader.frame(k), b = reader.frame(std::min(k + 1, n - 1));
   double visible = 0.0;
+  std::size_t drawn = 0;
   for (std::size_t i = 0; i < out_times.size(); ++i) {
     check_interrupted();
     const double t = out_times[i];
@@ -152,6 +174,10 @@ RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const
       ++k;
       a = std::move(b);
       b = reader.frame(k + 1);
+    }
+    if (sink.wanted && !sink.wanted(i)) {
+      bar.tick();
+      continue;
     }
     const double span = times[k + 1] - times[k];
     const double w = span > 0.0 ? std::clamp((t - times[k]) / span, 0.0, 1.0) : 0.0;
@@ -161,29 +187,41 @@ RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const
     discs.reserve(spheres.size());
     for (const nscd::VisibleSphere& s : spheres) discs.push_back({s.x_px, s.y_px, s.radius_px});
     visible += double(discs.size());
-    const tracking::Image img = tracking::render_balls(discs, cam.width_px, cam.height_px, p.look, p.sensor,
-                                                       std::uint64_t(p.seed) * 1000003ULL + i);
-    char name[40];
-    std::snprintf(name, sizeof name, "frame_%05zu.%s", i, p.format == "tiff" ? "tif" : "png");
-    tracking::write_image(img, out.temp_path() / "frames" / name, p.sensor.bit_depth);
+    ++drawn;
+    // The noise seed follows the frame's index in the sequence, so that a frame renders the same alone.
+    sink.take(i, t, tracking::render_balls(discs, cam.width_px, cam.height_px, p.look, p.sensor,
+                                           std::uint64_t(p.seed) * 1000003ULL + i));
     bar.tick();
   }
   bar.finish();
-  summary.frames = out_times.size();
-  summary.mean_visible_spheres = visible / double(out_times.size());
+  summary.mean_visible_spheres = drawn ? visible / double(drawn) : 0.0;
+  return summary;
+}
+
+RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const fs::path& out_dir,
+                            const RunOptions& options) {
+  AtomicOutput out(out_dir, "render");
+  fs::create_directories(out.temp_path() / "frames");
+  RenderSink sink;
+  sink.take = [&](std::size_t i, double, const tracking::Image& img) {
+    char name[40];
+    std::snprintf(name, sizeof name, "frame_%05zu.%s", i, p.format == "tiff" ? "tif" : "png");
+    tracking::write_image(img, out.temp_path() / "frames" / name, p.sensor.bit_depth);
+  };
+  const RenderSummary summary = render_images(sim_h5, p, sink, options);
 
   detail::RunFileInfo files;
   files.comment = "Written by grainflow render from " + sim_h5.string() + ".";
-  files.label = "simulation, mu = " + std::to_string(info.friction).substr(0, 5);
+  files.label = "simulation, mu = " + std::to_string(summary.friction).substr(0, 5);
   files.origin_x_px = summary.origin_x_px;
   files.origin_y_px = summary.origin_y_px;
   files.start_penetration_mm = summary.start_penetration_mm;
   files.pixel_size_mm = p.pixel_size_mm;
-  files.fps = fps;
-  files.punch_speed_mm_s = info.punch_speed_mm_s;
-  files.punch_width_mm = info.punch_width_mm;
-  files.friction = info.friction;
-  files.ball_diameter_px = 2.0 * max_radius / p.pixel_size_mm;
+  files.fps = summary.fps;
+  files.punch_speed_mm_s = summary.punch_speed_mm_s;
+  files.punch_width_mm = summary.punch_width_mm;
+  files.friction = summary.friction;
+  files.ball_diameter_px = summary.ball_diameter_px;
   files.sim_h5 = fs::absolute(sim_h5).lexically_normal().string();  // compare's simulation-only 3D figures
   detail::write_run_files(out.temp_path(), files);
   out.commit();

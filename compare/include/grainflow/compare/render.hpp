@@ -5,6 +5,7 @@
 // rendered frames and the tracking tests' frames come from one drawing code.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,14 +35,29 @@ struct RenderParams {
 /// Read block `render`; validates ranges (ConfigError naming the key).
 RenderParams read_render_params(const ConfigDocument& doc);
 
-/// What `render_frames` wrote.
+/// What `render_frames` wrote (or `render_images` drew).
 struct RenderSummary {
-  std::size_t frames = 0;
+  std::size_t frames = 0;                       ///< frames of the sequence (drawn or not)
   double fps = 0.0;
-  double mean_visible_spheres = 0.0;
+  double mean_visible_spheres = 0.0;            ///< per drawn frame
+  int width_px = 0, height_px = 0;              ///< image size
   double origin_x_px = 0.0, origin_y_px = 0.0;  ///< punch bottom-face midpoint in the images
   double start_penetration_mm = 0.0;
+  double ball_diameter_px = 0.0;                ///< largest sphere's diameter in the images
+  double punch_speed_mm_s = 0.0, punch_width_mm = 0.0, friction = 0.0;  ///< of the simulation
 };
+
+/// Where `render_images` hands its frames: `wanted(i)` (if set) says whether frame i of the sequence is drawn
+/// at all; `take(i, time_s, image)` receives each drawn frame, in order.
+struct RenderSink {
+  std::function<bool(std::size_t index)> wanted;
+  std::function<void(std::size_t index, double time_s, const tracking::Image& image)> take;
+};
+
+/// The frames `render_frames` writes, drawn in memory and handed to `sink` (intensities in [0, 1] before the
+/// files' quantisation to look.bit_depth). Throws InputError on bad input.
+RenderSummary render_images(const std::filesystem::path& sim_h5, const RenderParams& params, const RenderSink& sink,
+                            const RunOptions& options);
 
 /// Render sim.h5's indentation frames (from the last frame where the punch is still at y = 0) into the run
 /// directory `out_dir`, atomically: frames/frame_NNNN.{png,tif}, run.yaml (view geometry for `compare`) and
