@@ -11,13 +11,19 @@ namespace grainflow::opencv_io {
 namespace {
 constexpr const char* module_name = "libgrainflow_opencv_io.so";
 
-// Beside the running program (build/bin, or an installation's bin), then where the build put it, then the
-// loader's search path (LD_LIBRARY_PATH, an installation's lib).
+// Beside the running program (build/bin, or an installation's bin), beside the shared object this loader is
+// linked into (the Python module: the program is then python3), then where the build put it, then the loader's
+// search path (LD_LIBRARY_PATH, an installation's lib).
 std::vector<std::string> candidates() {
   std::vector<std::string> out;
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) out.push_back((exe.parent_path() / module_name).string());
+  Dl_info self{};
+  if (dladdr(reinterpret_cast<const void*>(&candidates), &self) != 0 && self.dli_fname) {
+    const auto here = std::filesystem::path(self.dli_fname).parent_path() / module_name;
+    if (out.empty() || here.string() != out.front()) out.push_back(here.string());
+  }
   out.push_back(GRAINFLOW_OPENCV_IO_BUILT);
   out.push_back(module_name);
   return out;
