@@ -19,6 +19,7 @@ endif()
 option(GRAINFLOW_BUILD_TESTS "Build the Catch2 tests" ${PROJECT_IS_TOP_LEVEL})
 option(GRAINFLOW_BUILD_BENCHMARKS "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(GRAINFLOW_FUZZ "Build the libFuzzer targets in fuzz/ (clang; see scripts/fuzz.sh)" OFF)
+option(GRAINFLOW_PYTHON "Build the Python module (python/, pybind11; docs/python.md)" ON)
 
 find_package(Threads REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -57,6 +58,16 @@ endfunction()
 # docs/BENCHMARKS.md ("-ffp-contract=off").
 add_compile_options(-ffp-contract=off)
 
+# The Python module is a shared object that links the static module libraries, so their code must be
+# position-independent. -fno-semantic-interposition lets GCC inline and optimise across functions of one library
+# as it does without -fPIC (nothing interposes grainflow's symbols); clang does so by default.
+if(GRAINFLOW_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-fno-semantic-interposition)
+  endif()
+endif()
+
 function(grainflow_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endfunction()
@@ -82,6 +93,9 @@ add_subdirectory(nscd)
 add_subdirectory(compare)
 add_subdirectory(pipeline)
 add_subdirectory(tools)
+if(GRAINFLOW_PYTHON)
+  add_subdirectory(python)
+endif()
 include(cmake/module_graph.cmake)
 grainflow_check_module_graph()
 

@@ -8,13 +8,15 @@ set(GRAINFLOW_ALLOWED_nscd "core")
 set(GRAINFLOW_ALLOWED_kinematics "core")
 set(GRAINFLOW_ALLOWED_compare "core;kinematics")
 set(GRAINFLOW_ALLOWED_pipeline "core;tracking;kinematics;nscd;compare")
+# The Python module is a front end like the CLI (tools/): it binds the stages, the orchestration stays in pipeline.
+set(GRAINFLOW_ALLOWED_python "core;tracking;kinematics;nscd;compare")
 # Edges that exist today against the graph, each with the move that removes it (issue 13). The list may only
 # shrink: an edge not listed here fails the configure.
 set(GRAINFLOW_PENDING_kinematics "nscd")          # the sim.h5 reader moves to core
 set(GRAINFLOW_PENDING_compare "tracking;nscd")    # rendering and the demo move to render/ and pipeline/
 
 function(grainflow_check_module_graph)
-  foreach(module core tracking nscd kinematics compare pipeline)
+  foreach(module core tracking nscd kinematics compare pipeline python)
     if(NOT TARGET grainflow_${module})
       continue()
     endif()
@@ -24,7 +26,7 @@ function(grainflow_check_module_graph)
     endif()
     foreach(lib ${links})
       string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" lib "${lib}")
-      if(NOT lib MATCHES "^grainflow(::|_)(core|tracking|nscd|kinematics|compare|pipeline|render)$")
+      if(NOT lib MATCHES "^grainflow(::|_)(core|tracking|nscd|kinematics|compare|pipeline|render|python)$")
         continue()
       endif()
       string(REGEX REPLACE "^grainflow(::|_)" "" dep "${lib}")
