@@ -32,3 +32,16 @@ foreach(module core tracking kinematics nscd compare pipeline)
   add_test(NAME ${module} COMMAND test_${module} --use-colour no ${GRAINFLOW_TEST_ARGS})
   set_tests_properties(${module} PROPERTIES TIMEOUT 1200)
 endforeach()
+
+# The Python module (python/): pytest on the Python it was built for (Debian's python3), with the package from
+# build/python and the CLI it is compared against; and the example of docs/python.md.
+if(GRAINFLOW_PYTHON)
+  set(_python_test_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "PYTHONDONTWRITEBYTECODE=1" "MPLBACKEND=Agg"
+      "GRAINFLOW_CLI=$<TARGET_FILE:grainflow>" "GRAINFLOW_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # -rs: the reason of each skip (trackpy missing) in the log; no cache in the source tree.
+  add_test(NAME python COMMAND ${GRAINFLOW_PYTHON_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider
+           ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME python_example COMMAND ${GRAINFLOW_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/docs/examples/python_example.py
+           ${CMAKE_CURRENT_BINARY_DIR}/python_example_out)
+  set_tests_properties(python python_example PROPERTIES ENVIRONMENT "${_python_test_env}" TIMEOUT 300)
+endif()
