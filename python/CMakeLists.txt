@@ -10,7 +10,9 @@ endif()
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 CONFIG REQUIRED)
 set(GRAINFLOW_PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE INTERNAL "the Python the module is built for (tests)")
-set(GRAINFLOW_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
+# lib/, not CMAKE_INSTALL_LIBDIR (lib/x86_64-linux-gnu for the prefix /usr): Debian's python3 searches
+# /usr/local/lib/python3.X/dist-packages and /usr/lib/python3.X/dist-packages.
+set(GRAINFLOW_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
     CACHE PATH "Where cmake --install puts the grainflow package (relative: under CMAKE_INSTALL_PREFIX)")
 
 set(_package_dir ${CMAKE_BINARY_DIR}/python/grainflow)

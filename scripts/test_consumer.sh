@@ -12,3 +12,11 @@ cmake -S "$here/tests/consumer" -B "$here/build/consumer" -G Ninja -DCMAKE_BUILD
   -DCMAKE_PREFIX_PATH="$prefix" > /dev/null
 cmake --build "$here/build/consumer" -j "${GRAINFLOW_JOBS:-2}" > /dev/null
 "$here/build/consumer/consumer"
+# The Python package of the install tree alone (not build/python): import it and read an RGBA frame, which needs
+# the OpenCV codecs module installed beside it.
+py_site="$(ls -d "$prefix"/lib/python3*/dist-packages 2>/dev/null | head -n 1)"
+if [ -n "$py_site" ]; then
+  PYTHONPATH="$py_site" /usr/bin/python3 -c "import grainflow, sys; f = grainflow.read_frames(sys.argv[1], last=0); \
+assert f.images.shape == (1, 424, 640), f.images.shape; print('installed python package:', grainflow.__file__)" \
+    "$here/data_samples/real/bulk_water"
+fi

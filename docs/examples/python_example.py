@@ -84,7 +84,9 @@ frames = grainflow.render(out / "sim.h5", pixel_size_mm=0.05, field_of_view_mm=[
 fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.5))
 front = last[last.z_mm < 1.0]
 a.scatter(front.x_mm, front.y_mm, s=8, c=np.hypot(front.vx_mm_s, front.vy_mm_s), cmap="viridis")
-a.axhline(sim.punch_bottom_y_mm[-1], color="k", lw=1)
+half_width = 0.5 * sim.info["punch_width_mm"]
+a.fill_between([-half_width, half_width], sim.punch_bottom_y_mm[-1], 0.5, color="0.6", label="punch")
+a.legend(loc="lower right")
 a.set_aspect("equal")
 a.set_xlabel("x (mm)")
 a.set_ylabel("y (mm)")

@@ -12,7 +12,7 @@ class Frames(typing.NamedTuple):
     """Frames as read_frames returns them."""
     images: "numpy.ndarray"  #: (frames, rows, columns) float32 intensities in [0, 1]
     index: "numpy.ndarray"   #: int64 index of each frame in the sequence (0-based, before ``step``)
-    names: list              #: file name of each frame ("stack.tif page 3" for multi-page TIFFs)
+    names: list              #: where each frame came from: its file's path, "<stack.tif> page 3", "<video> frame 12"
 
 
 def read_frames(path, **input_keys):
@@ -31,6 +31,7 @@ def read_frames(path, **input_keys):
     Frames
         ``images`` float32 (frames, rows, columns) with intensities in [0, 1] (8-bit values / 255, 16-bit values
         / (2^bit_depth - 1)), exactly the pixels ``grainflow track`` detects on; ``index``; ``names``.
+        Every frame is held in memory (frames x rows x columns x 4 bytes): select with first/last/step/roi.
     """
     r = _core.read_frames(path, block_config("input", input_keys))
     return Frames(r["images"], r["index"], r["names"])

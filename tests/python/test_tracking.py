@@ -1,5 +1,7 @@
 # SPDX-License-Identifier: MIT
 """grainflow's tracking functions against the CLI on the bundled frames: same frame and keys, same bits."""
+import pathlib
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -136,3 +138,21 @@ def test_bad_input_is_a_value_error_naming_the_file(tmp_path):
         grainflow.link(pd.DataFrame({"frame": [0], "y": [1.0]}), 5)
     with pytest.raises(ValueError, match="2D"):
         grainflow.locate(np.zeros((3, 4, 4)), 9)
+
+
+def test_read_frames_selects_as_the_input_block_does():
+    f = grainflow.read_frames(FRAMES, first=3, last=9, step=3, roi=ROI)
+    assert f.images.shape == (3, 120, 200) and list(f.index) == [3, 6, 9]
+    assert [pathlib.Path(n).name for n in f.names] == ["frame_0003.png", "frame_0006.png", "frame_0009.png"]
+    whole = grainflow.read_frames(FRAMES, first=6, last=6).images[0]
+    np.testing.assert_array_equal(f.images[1], whole[ROI[1]:ROI[1] + ROI[3], ROI[0]:ROI[0] + ROI[2]])
+    with pytest.raises(ValueError, match="input.step"):
+        grainflow.read_frames(FRAMES, step=0)
+
+
+def test_keyword_keys_merge_into_a_dict_config_but_not_into_a_file():
+    a = grainflow.batch(FRAMES, config={"tracking": {"diameter_px": 7}, "input": {"last": 0}}, diameter_px=9)
+    b = grainflow.batch(FRAMES, 9, config={"input": {"last": 0}})
+    pd.testing.assert_frame_equal(a, b, check_exact=True)
+    with pytest.raises(ValueError, match="keyword keys are not merged"):
+        grainflow.batch(FRAMES, 9, config=GOLDEN / "track.yaml")
