@@ -141,9 +141,7 @@ std::string first_difference(const std::string& have, const std::string& want) {
     if (la != lb || !ga || !gb) return "it has '" + la + "' where this study has '" + lb + "'";
   }
 }
-}  // namespace
 
-namespace {
 /// The same run to another travel (--travel-mm changed): sim.h5 stays (the simulate stage continues it, or it is
 /// already long enough), and the stages computed from it for the old travel are redone.
 void retravel_case(const fs::path& case_dir, double from_mm, double to_mm) {
