@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // libFuzzer target: the sim.h5 readers (frames as render and compare read them, the restart state as
 // simulate --restart reads it, the solver records as the report reads them) on arbitrary bytes.
+#include "fuzz_h5.hpp"
 #include "fuzz_input.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/h5.hpp"
@@ -8,7 +9,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace grainflow::nscd;
-  grainflow::h5::silence_errors();
+  grainflow::fuzz::prepare_hdf5_reader();
   const auto path = grainflow::fuzz::input_file(data, size, "sim.h5");
   try {
     const SimReader reader(path);

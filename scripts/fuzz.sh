@@ -7,6 +7,9 @@
 #   bash scripts/fuzz.sh 1800 sim_h5 locate       # 1800 s per target, these targets
 #   FUZZ_RUNS=1000000 nice -n 10 bash scripts/fuzz.sh 0 tracks_h5   # 10^6 executions, however long
 #   (the long runs of docs/BENCHMARKS.md; SECONDS and FUZZ_RUNS together: whichever comes first)
+#   GRAINFLOW_SANITIZERS=undefined GRAINFLOW_FUZZ_KEEP=/tmp/final FUZZ_RUNS=1000000 bash scripts/fuzz.sh 0 sim_h5
+#   (a long run in build-ubsan/, UBSan alone, keeping the final corpus in /tmp/final/sim_h5/; then
+#    scripts/fuzz_replay.sh /tmp/final replays it under ASan + UBSan)
 # Prints libFuzzer's final statistics per target. Exits 1 at the first target that leaves a crash-, leak-,
 # timeout- or oom- file, and says where it is: docs/sanitizers.md tells how to turn it into a regression test.
 set -euo pipefail
@@ -16,7 +19,11 @@ shift || true
 all=(config tracks_csv tracks_h5 fields_h5 sim_h5 locate)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
-# GRAINFLOW_FUZZ_BUILD=0: use build-asan/ as it is (a long run beside a build of the same tree).
+# GRAINFLOW_FUZZ_BUILD=0: use the build tree as it is (a long run beside a build of the same tree).
+# GRAINFLOW_SANITIZERS (scripts/sanitize-build.sh): address,undefined (build-asan/, the default) or undefined
+# (build-ubsan/).
+tree="$here/build-asan"
+[ "${GRAINFLOW_SANITIZERS:-address,undefined}" = undefined ] && tree="$here/build-ubsan"
 if [ "${GRAINFLOW_FUZZ_BUILD:-1}" != 0 ]; then
   bash "$here/scripts/sanitize-build.sh" --target "${targets[@]/#/fuzz_}" >/dev/null
 fi
@@ -31,7 +38,7 @@ max_len() {
 }
 
 for t in "${targets[@]}"; do
-  bin="$here/build-asan/bin/fuzz_$t"
+  bin="$tree/bin/fuzz_$t"
   [ -x "$bin" ] || { echo "fuzz.sh: no target '$t' (known: ${all[*]})" >&2; exit 2; }
   work="$(mktemp -d)"
   mkdir "$work/corpus"
@@ -64,6 +71,11 @@ for t in "${targets[@]}"; do
     tail -n 40 "$work/log" >&2
     echo "fuzz_$t did not finish its run (see the log above)" >&2
     exit 1
+  fi
+  if [ -n "${GRAINFLOW_FUZZ_KEEP:-}" ]; then  # the final corpus, for a replay under ASan (fuzz_replay.sh)
+    mkdir -p "$GRAINFLOW_FUZZ_KEEP/$t"
+    cp "$work/corpus/"* "$GRAINFLOW_FUZZ_KEEP/$t/"
+    cp "$work/log" "$GRAINFLOW_FUZZ_KEEP/$t.log"
   fi
   rm -rf "$work"
 done

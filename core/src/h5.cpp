@@ -149,6 +149,8 @@ void validate_in_worker(const std::filesystem::path& path, Probe probe, const st
 
 int validation_worker_pid() { return detail::validation_worker_pid(); }
 
+void set_recheck_after_errors(bool recheck) { detail::set_recheck_after_errors(recheck); }
+
 H5::H5File open_read(const std::filesystem::path& path) {
   silence_errors();
   if (!std::filesystem::exists(path)) throw InputError("file '" + path.string() + "' does not exist");

@@ -93,6 +93,13 @@ void validate_in_worker(const std::filesystem::path& path, Probe probe, const st
 /// Process id of the validation worker, 0 if none runs (for tests).
 int validation_worker_pid();
 
+/// Whether a success from a worker that has been through libhdf5's error paths is asked again of a freshly
+/// forked worker (the default, true). A fuzz harness turns it off: then this process reads every file that
+/// any worker accepted, a superset of what the default lets through, so the harness is at least as strict
+/// for the reader under test, and it saves the fork that costs 80 % of a fuzz input's CPU
+/// (docs/BENCHMARKS.md, "Fuzzing"). Not for the CLI.
+void set_recheck_after_errors(bool recheck);
+
 /// Turns HDF5's automatic error printing off (errors surface as exceptions with our messages).
 void silence_errors();
 
