@@ -22,6 +22,9 @@ targets=("$@")
 # GRAINFLOW_FUZZ_BUILD=0: use the build tree as it is (a long run beside a build of the same tree).
 # GRAINFLOW_SANITIZERS (scripts/sanitize-build.sh): address,undefined (build-asan/, the default) or undefined
 # (build-ubsan/).
+# Each input is written to a file and opened by libhdf5 several times: on a memory file system (tmpfs) an input
+# costs half the CPU and a third of the wall time it does on the disk's ext4 (docs/BENCHMARKS.md, "Fuzzing").
+if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 tree="$here/build-asan"
 [ "${GRAINFLOW_SANITIZERS:-address,undefined}" = undefined ] && tree="$here/build-ubsan"
 if [ "${GRAINFLOW_FUZZ_BUILD:-1}" != 0 ]; then
@@ -40,7 +43,7 @@ max_len() {
 for t in "${targets[@]}"; do
   bin="$tree/bin/fuzz_$t"
   [ -x "$bin" ] || { echo "fuzz.sh: no target '$t' (known: ${all[*]})" >&2; exit 2; }
-  work="$(mktemp -d)"
+  work="$(mktemp -d)"  # in TMPDIR
   mkdir "$work/corpus"
   cp "$here/fuzz/corpus/$t/"* "$work/corpus/"
   if [ -d "$here/tests/data/fuzz/$t" ]; then cp "$here/tests/data/fuzz/$t/"* "$work/corpus/"; fi

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
@@ -30,6 +31,7 @@ constexpr double kMaxExpansion = 1100.0;            // deflate cannot expand mor
 constexpr double kProbeBaseSeconds = 0.25;
 constexpr double kProbeBytesPerSecond = 4.0 * (1 << 20);
 constexpr double kProbeMaxSeconds = 600.0;
+std::atomic<double> g_probe_cpu_s{0.0};  // ValidationPolicy::probe_cpu_s
 
 /// A C-API identifier closed on scope exit.
 struct Id {
@@ -95,13 +97,14 @@ namespace {
 std::chrono::milliseconds probe_limit(const std::filesystem::path& path) {
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
-  const double s = kProbeBaseSeconds + (ec ? 0.0 : static_cast<double>(size) / kProbeBytesPerSecond);
+  const double s = g_probe_cpu_s > 0 ? g_probe_cpu_s.load()
+                                     : kProbeBaseSeconds + (ec ? 0.0 : static_cast<double>(size) / kProbeBytesPerSecond);
   return std::chrono::milliseconds(static_cast<long long>(1000 * std::min(s, kProbeMaxSeconds)));
 }
 
 std::string seconds_text(std::chrono::milliseconds ms) {
   const std::string s = std::to_string(static_cast<double>(ms.count()) / 1000.0);
-  return s.substr(0, s.find('.') + 2);
+  return s.substr(0, s.find('.') + 3);  // to 10 ms
 }
 
 /// True when this process holds `path` open through libhdf5 (a file it is writing, e.g. a sim.h5 between
@@ -149,7 +152,12 @@ void validate_in_worker(const std::filesystem::path& path, Probe probe, const st
 
 int validation_worker_pid() { return detail::validation_worker_pid(); }
 
-void set_recheck_after_errors(bool recheck) { detail::set_recheck_after_errors(recheck); }
+void set_validation_policy(const ValidationPolicy& policy) {
+  if (!(policy.probe_cpu_s >= 0 && policy.probe_cpu_s <= kProbeMaxSeconds))
+    throw std::invalid_argument("ValidationPolicy::probe_cpu_s must be in [0, 600] s");
+  g_probe_cpu_s = policy.probe_cpu_s;
+  detail::set_recheck_after_errors(policy.recheck_after_errors);
+}
 
 H5::H5File open_read(const std::filesystem::path& path) {
   silence_errors();

@@ -87,6 +87,14 @@ TEST_CASE("a probe that loops is stopped by its CPU-time bound and is an InputEr
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   CHECK(seconds < 15);  // 0.25 s of CPU, on a loaded machine a few seconds of wall time
   CHECK(read_tracks_h5(kGoodTracks).rows() > 0);
+
+  h5::set_validation_policy({.probe_cpu_s = 0.05});  // a fuzz harness's bound: the message says it
+  CHECK_THROWS_WITH(h5::validate_in_worker(kGoodTracks, looping_probe, "grainflow track"),
+                    Contains("libhdf5 loops on it") && Contains("it may use 0.05 s"));
+  h5::set_validation_policy({});
+  CHECK_THROWS_WITH(h5::validate_in_worker(kGoodTracks, looping_probe, "grainflow track"),
+                    Contains("it may use 0.2"));  // 0.25 s and 1 s per 4 MiB of this small file
+  CHECK_THROWS_AS(h5::set_validation_policy({.probe_cpu_s = -1}), std::invalid_argument);
 }
 
 TEST_CASE("a validation worker killed from outside is forked again and the next good file reads",
@@ -125,13 +133,13 @@ TEST_CASE("the worker stays after our own refusal; after libhdf5's error paths i
 TEST_CASE("a fuzz harness's switch: without the recheck, a dirty worker's OK stands; the default comes back",
           "[safety][worker]") {
   const fs::path text = text_file("refused_fuzz.txt");
-  h5::set_recheck_after_errors(false);
+  h5::set_validation_policy({.recheck_after_errors = false});
   CHECK_THROWS_WITH(h5::validate_in_worker(text, libhdf5_error_probe, "grainflow track"), Contains("is not HDF5"));
   const int dirty = h5::validation_worker_pid();
   (void)read_tracks_h5(kGoodTracks);  // the file is still read and checked, by the same (dirty) worker
   CHECK(h5::validation_worker_pid() == dirty);
   CHECK_THROWS_WITH(h5::validate_in_worker(text, rejecting_probe, "grainflow track"), Contains("our own check"));
-  h5::set_recheck_after_errors(true);
+  h5::set_validation_policy({});
   (void)read_tracks_h5(kGoodTracks);  // the default again: a fresh worker confirms the dirty one's OK
   CHECK(h5::validation_worker_pid() != dirty);
   fs::remove(text);
