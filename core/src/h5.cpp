@@ -156,7 +156,6 @@ void set_validation_policy(const ValidationPolicy& policy) {
   if (!(policy.probe_cpu_s >= 0 && policy.probe_cpu_s <= kProbeMaxSeconds))
     throw std::invalid_argument("ValidationPolicy::probe_cpu_s must be in [0, 600] s");
   g_probe_cpu_s = policy.probe_cpu_s;
-  detail::set_recheck_after_errors(policy.recheck_after_errors);
 }
 
 H5::H5File open_read(const std::filesystem::path& path) {

@@ -46,7 +46,6 @@ constexpr int kWallFactor = 20;
 constexpr std::chrono::milliseconds kWallMargin{10000};
 
 bool g_in_worker = false;
-std::atomic<bool> g_recheck_after_errors{true};
 std::atomic<unsigned long> g_hdf5_errors{0};
 // The worker's exit status when a sanitizer finds an error in it (see __asan_on_error below).
 constexpr int kSanitizerExit = 99;
@@ -359,8 +358,6 @@ ProbeOutcome ask(Worker& w, Probe probe, const std::string& path, std::chrono::m
 
 bool in_validation_worker() { return g_in_worker; }
 
-void set_recheck_after_errors(bool recheck) { g_recheck_after_errors = recheck; }
-
 herr_t note_hdf5_error(hid_t, void*) {
   ++g_hdf5_errors;
   return 0;
@@ -380,7 +377,7 @@ ProbeOutcome run_probe(Probe probe, const std::string& path, std::chrono::millis
   // Those paths are where libhdf5's faults live, and its free lists hide a use-after-free from ASan; so an
   // "OK" from a worker that has been through them is not trusted: a fresh worker answers again. A rejection
   // from it stands (it cannot make this process read a bad file; in the CLI the first one ends the run).
-  if (out.kind == ProbeOutcome::kOk && dirty && g_recheck_after_errors) {
+  if (out.kind == ProbeOutcome::kOk && dirty) {
     stop(g_worker);
     out = ask(g_worker, probe, path, cpu_limit, dirty);
   }

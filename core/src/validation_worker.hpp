@@ -29,9 +29,6 @@ struct ProbeOutcome {
 /// one file cannot poison a later answer. Serialised by a mutex (one worker, one request at a time).
 ProbeOutcome run_probe(Probe probe, const std::string& path, std::chrono::milliseconds cpu_limit);
 
-/// h5::set_recheck_after_errors: whether run_probe asks a fresh worker again after a "dirty" success.
-void set_recheck_after_errors(bool recheck);
-
 /// True inside the worker: a reader called by a probe reads in-process (it is the probe).
 bool in_validation_worker();
 

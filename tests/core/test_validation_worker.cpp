@@ -130,21 +130,6 @@ TEST_CASE("the worker stays after our own refusal; after libhdf5's error paths i
   fs::remove(text);
 }
 
-TEST_CASE("a fuzz harness's switch: without the recheck, a dirty worker's OK stands; the default comes back",
-          "[safety][worker]") {
-  const fs::path text = text_file("refused_fuzz.txt");
-  h5::set_validation_policy({.recheck_after_errors = false});
-  CHECK_THROWS_WITH(h5::validate_in_worker(text, libhdf5_error_probe, "grainflow track"), Contains("is not HDF5"));
-  const int dirty = h5::validation_worker_pid();
-  (void)read_tracks_h5(kGoodTracks);  // the file is still read and checked, by the same (dirty) worker
-  CHECK(h5::validation_worker_pid() == dirty);
-  CHECK_THROWS_WITH(h5::validate_in_worker(text, rejecting_probe, "grainflow track"), Contains("our own check"));
-  h5::set_validation_policy({});
-  (void)read_tracks_h5(kGoodTracks);  // the default again: a fresh worker confirms the dirty one's OK
-  CHECK(h5::validation_worker_pid() != dirty);
-  fs::remove(text);
-}
-
 TEST_CASE("fuzz finding: the file on which libhdf5 used freed memory is an InputError through every reader",
           "[safety][crafted][fuzz][worker]") {
   // Found by a 20 s fuzz_fields_h5 run (fresh-clone .ci/run, 2026-12-18): read_fields_h5 made libhdf5 1.10

@@ -93,13 +93,9 @@ void validate_in_worker(const std::filesystem::path& path, Probe probe, const st
 /// Process id of the validation worker, 0 if none runs (for tests).
 int validation_worker_pid();
 
-/// How validate_in_worker treats the worker's answers. The defaults are the CLI's; a fuzz harness relaxes
-/// both (fuzz/fuzz_h5.hpp), which makes each input several times cheaper (docs/BENCHMARKS.md, "Fuzzing").
+/// How validate_in_worker bounds the worker. The default is the CLI's; a fuzz harness tightens it
+/// (fuzz/fuzz_h5.hpp), which makes each input several times cheaper (docs/BENCHMARKS.md, "Fuzzing").
 struct ValidationPolicy {
-  /// Whether a success from a worker that has been through libhdf5's error paths is asked again of a freshly
-  /// forked worker. Off, this process reads every file that any worker accepted: a superset of what the
-  /// default lets through, so a harness is at least as strict for the reader under test.
-  bool recheck_after_errors = true;
   /// The CPU time a probe may take (s); 0: 0.25 s plus 1 s per 4 MiB of file. A harness's small files need a
   /// few ms; the inputs on which libhdf5 loops then stop sooner (rejected either way).
   double probe_cpu_s = 0;
