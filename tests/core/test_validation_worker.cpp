@@ -87,6 +87,14 @@ TEST_CASE("a probe that loops is stopped by its CPU-time bound and is an InputEr
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   CHECK(seconds < 15);  // 0.25 s of CPU, on a loaded machine a few seconds of wall time
   CHECK(read_tracks_h5(kGoodTracks).rows() > 0);
+
+  h5::set_validation_policy({.probe_cpu_s = 0.05});  // a fuzz harness's bound: the message says it
+  CHECK_THROWS_WITH(h5::validate_in_worker(kGoodTracks, looping_probe, "grainflow track"),
+                    Contains("libhdf5 loops on it") && Contains("it may use 0.05 s"));
+  h5::set_validation_policy({});
+  CHECK_THROWS_WITH(h5::validate_in_worker(kGoodTracks, looping_probe, "grainflow track"),
+                    Contains("it may use 0.2"));  // 0.25 s and 1 s per 4 MiB of this small file
+  CHECK_THROWS_AS(h5::set_validation_policy({.probe_cpu_s = -1}), std::invalid_argument);
 }
 
 TEST_CASE("a validation worker killed from outside is forked again and the next good file reads",

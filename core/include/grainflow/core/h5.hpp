@@ -93,6 +93,17 @@ void validate_in_worker(const std::filesystem::path& path, Probe probe, const st
 /// Process id of the validation worker, 0 if none runs (for tests).
 int validation_worker_pid();
 
+/// How validate_in_worker bounds the worker. The default is the CLI's; a fuzz harness tightens it
+/// (fuzz/fuzz_h5.hpp), which makes each input several times cheaper (docs/BENCHMARKS.md, "Fuzzing").
+struct ValidationPolicy {
+  /// The CPU time a probe may take (s); 0: 0.25 s plus 1 s per 4 MiB of file. A harness's small files need a
+  /// few ms; the inputs on which libhdf5 loops then stop sooner (rejected either way).
+  double probe_cpu_s = 0;
+};
+
+/// Sets the policy of every later validate_in_worker call in this process.
+void set_validation_policy(const ValidationPolicy& policy);
+
 /// Turns HDF5's automatic error printing off (errors surface as exceptions with our messages).
 void silence_errors();
 
