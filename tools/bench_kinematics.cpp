@@ -36,7 +36,7 @@ const Frame& frame_1e5() {
   return f;
 }
 
-void gradients_and_rates(benchmark::State& state, const char* method) {
+void gradients_and_rates(benchmark::State& state, GradientMethod method) {
   const Frame& f = frame_1e5();
   GradientParams params;
   params.method = method;
@@ -53,8 +53,8 @@ void gradients_and_rates(benchmark::State& state, const char* method) {
       benchmark::Counter(static_cast<double>(f.p.x.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void BM_GradientsRatesDelaunay(benchmark::State& state) { gradients_and_rates(state, "delaunay"); }
-void BM_GradientsRatesLeastSquares(benchmark::State& state) { gradients_and_rates(state, "least_squares"); }
+void BM_GradientsRatesDelaunay(benchmark::State& state) { gradients_and_rates(state, GradientMethod::delaunay); }
+void BM_GradientsRatesLeastSquares(benchmark::State& state) { gradients_and_rates(state, GradientMethod::least_squares); }
 
 void BM_TriangulationOnly(benchmark::State& state) {
   const Frame& f = frame_1e5();

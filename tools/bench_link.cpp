@@ -67,7 +67,7 @@ const std::vector<FramePositions>& frames_0p3d() {
   return frames;
 }
 
-void link_throughput(benchmark::State& state, const char* predictor) {
+void link_throughput(benchmark::State& state, Predictor predictor) {
   const auto& frames = frames_0p3d();
   LinkParams p;
   p.search_range_px = 6.0;
@@ -86,8 +86,8 @@ void link_throughput(benchmark::State& state, const char* predictor) {
   state.counters["particles_per_frame"] = double(frames[0].x_px.size());
 }
 
-void BM_link_neighbours(benchmark::State& state) { link_throughput(state, "neighbours"); }
-void BM_link_no_predictor(benchmark::State& state) { link_throughput(state, "none"); }
+void BM_link_neighbours(benchmark::State& state) { link_throughput(state, Predictor::neighbours); }
+void BM_link_no_predictor(benchmark::State& state) { link_throughput(state, Predictor::none); }
 BENCHMARK(BM_link_no_predictor)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_link_neighbours)->Unit(benchmark::kMillisecond);
 

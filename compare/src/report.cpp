@@ -409,7 +409,7 @@ kinematics::Fields side_kinematics(const Side& s, const CompareParams& p, double
   kp.punch.width_mm = punch_width_mm;
   kp.gradients.diameter_px = p.ball_diameter_mm / s.tracks.pixel_size_mm;
   kp.geometry.punch_bottom_px = {s.view.origin_x_px, s.view.origin_y_px};
-  kp.geometry.frame = "punch";
+  kp.geometry.frame = kinematics::ReferenceFrame::punch;
   kp.geometry.start_frame = 0;
   kp.stagnation = p.stagnation;
   return kinematics::compute_fields(s.tracks, kp, RunOptions{true, options.threads});

@@ -261,11 +261,21 @@ ConfigBlock& ConfigBlock::get(const char* key, std::vector<double>& value) {
 }
 
 ConfigBlock& ConfigBlock::get_choice(const char* key, std::string& value, std::initializer_list<const char*> choices) {
-  get(key, value);
-  std::vector<std::string> valid(choices.begin(), choices.end());
-  if (std::find(valid.begin(), valid.end(), value) == valid.end())
-    fail(key, "'" + value + "' is not one of: " + join(valid));
+  const std::vector<const char*> valid(choices.begin(), choices.end());
+  const auto is_default = [&](const char* c) { return value == c; };
+  const auto def = std::find_if(valid.begin(), valid.end(), is_default);
+  if (def == valid.end()) throw std::logic_error(where(key) + ": the default '" + value + "' is not a choice");
+  value = valid[choice_index(key, valid, static_cast<std::size_t>(def - valid.begin()))];
   return *this;
+}
+
+std::size_t ConfigBlock::choice_index(const char* key, const std::vector<const char*>& choices,
+                                      std::size_t default_index) {
+  std::string value = choices.at(default_index);
+  get(key, value);
+  for (std::size_t i = 0; i < choices.size(); ++i)
+    if (value == choices[i]) return i;
+  fail(key, "'" + value + "' is not one of: " + join(std::vector<std::string>(choices.begin(), choices.end())));
 }
 
 ConfigBlock ConfigBlock::sub(const char* key) {
@@ -324,7 +334,7 @@ CameraParams read_camera(const ConfigDocument& doc) {
 PunchParams read_punch(const ConfigDocument& doc) {
   PunchParams p;
   auto b = doc.block("punch");
-  b.get("speed_mm_s", p.speed_mm_s, 0, 1e4).get("width_mm", p.width_mm, 1e-3, 1e5).get_choice("align", p.align, {"none", "shift", "template"});
+  b.get("speed_mm_s", p.speed_mm_s, 0, 1e4).get("width_mm", p.width_mm, 1e-3, 1e5).get_enum("align", p.align, {{"none", PunchAlign::none}, {"shift", PunchAlign::shift}, {"template", PunchAlign::template_match}});
   if (!(p.speed_mm_s >= 0)) b.fail("speed_mm_s", "must be >= 0 (mm/s)");
   if (!(p.width_mm > 0)) b.fail("width_mm", "must be > 0 (mm)");
   b.finish();

@@ -89,9 +89,7 @@ FrameGradients compute_gradients(std::span<const double> x, std::span<const doub
   if (y.size() != n || u.size() != n || v.size() != n)
     throw InputError("compute_gradients: x, y, u, v must have equal lengths");
   if (!(diameter > 0)) throw InputError("compute_gradients: the particle diameter must be > 0");
-  const bool least_squares = params.method == "least_squares";
-  if (!least_squares && params.method != "delaunay")
-    throw InputError("gradients.method '" + params.method + "' is unknown; use delaunay or least_squares");
+  const bool least_squares = params.method == GradientMethod::least_squares;
 
   FrameGradients out;
   out.dudx.assign(n, kNaN);

@@ -99,7 +99,7 @@ void fill_kinematics(FieldsTable& t, double diameter, double rate_scale, bool y_
   parallel_for(frames.size(), threads, bar, [&](std::size_t k) {
     const auto& f = frames[k];
     const std::size_t n = f.end - f.begin;
-    const bool lag = params.strain.reference == "lag";
+    const bool lag = params.strain.reference == StrainReference::lag;
     const auto ref_it = lag ? frame_index.find(f.frame - params.strain.lag_frames) : frame_index.find(frames[0].frame);
     std::vector<double> ref(2 * n, NAN), cur(2 * n);
     if (ref_it != frame_index.end()) {
@@ -149,7 +149,7 @@ PunchFrame camera_punch_frame(const KinematicsParams& params, const TrackTable& 
   punch.punch_speed_mm_s = tracks.punch_speed_mm_s > 0 ? tracks.punch_speed_mm_s : params.punch.speed_mm_s;
   // In the lab frame the punch moves down the image (y grows) at its speed.
   punch.bottom_velocity_per_frame =
-      params.geometry.frame == "lab" ? punch.punch_speed_mm_s / tracks.pixel_size_mm / tracks.fps : 0.0;
+      params.geometry.frame == ReferenceFrame::lab ? punch.punch_speed_mm_s / tracks.pixel_size_mm / tracks.fps : 0.0;
   return punch;
 }
 

@@ -11,7 +11,7 @@ namespace grainflow::kinematics {
 GradientParams read_gradient_params(const ConfigDocument& doc) {
   GradientParams p;
   auto b = doc.block("gradients");
-  b.get_choice("method", p.method, {"delaunay", "least_squares"})
+  b.get_enum("method", p.method, {{"delaunay", GradientMethod::delaunay}, {"least_squares", GradientMethod::least_squares}})
       .get("diameter_px", p.diameter_px, 1e-3, 1e4)
       .get("max_edge_d", p.max_edge_d, 1, 1000)
       .get("max_circumradius_d", p.max_circumradius_d, 0.6, 1000);
@@ -27,7 +27,7 @@ StrainParams read_strain_params(const ConfigDocument& doc) {
   StrainParams p;
   auto b = doc.block("strain");
   b.get("cutoff_d", p.cutoff_d, 1, 100)
-      .get_choice("reference", p.reference, {"first", "lag"})
+      .get_enum("reference", p.reference, {{"first", StrainReference::first}, {"lag", StrainReference::lag}})
       .get("lag_frames", p.lag_frames, 1, 1e6)
       .get("min_neighbours", p.min_neighbours, 2, 1000);
   if (!(p.cutoff_d > 1)) b.fail("cutoff_d", "must be > 1 (neighbour cutoff in d; Falk & Langer: 1.5)");
@@ -41,7 +41,7 @@ GeometryParams read_geometry_params(const ConfigDocument& doc) {
   GeometryParams p;
   auto b = doc.block("geometry");
   long start = static_cast<long>(p.start_frame);
-  b.get("punch_bottom_px", p.punch_bottom_px, -1e7, 1e7).get_choice("frame", p.frame, {"punch", "lab"}).get("start_frame", start, 0, 1e9);
+  b.get("punch_bottom_px", p.punch_bottom_px, -1e7, 1e7).get_enum("frame", p.frame, {{"punch", ReferenceFrame::punch}, {"lab", ReferenceFrame::lab}}).get("start_frame", start, 0, 1e9);
   p.start_frame = start;
   if (!p.punch_bottom_px.empty() && p.punch_bottom_px.size() != 2)
     b.fail("punch_bottom_px", "must be [x, y]: the midpoint of the punch's bottom face in the image, px");
@@ -54,12 +54,11 @@ GeometryParams read_geometry_params(const ConfigDocument& doc) {
 StagnationParams read_stagnation_params(const ConfigDocument& doc) {
   StagnationParams p;
   auto b = doc.block("stagnation");
-  std::string method = theta_method_name(p.method);
   b.get("window_mm", p.window_mm, 1e-6, 1e3)
       .get("windows", p.windows, 1, 100000)
       .get("stationary_fraction", p.stationary_fraction, 1e-6, 0.5)
       .get("depth_D", p.depth_D, 1e-6, 100)
-      .get_choice("method", method, {"flank", "area", "corners"});
+      .get_enum("method", p.method, {{"flank", ThetaMethod::flank}, {"area", ThetaMethod::area}, {"corners", ThetaMethod::corners}});
   if (!(p.window_mm > 0 && p.window_mm <= 1e3))
     b.fail("window_mm", "must be in (0, 1000] mm of punch travel per window (paper: 0.4)");
   if (p.windows < 1 || p.windows > 100000) b.fail("windows", "must be in 1..100000 (paper: 10)");
@@ -68,7 +67,6 @@ StagnationParams read_stagnation_params(const ConfigDocument& doc) {
            "must be in (0, 0.5]: the far field moves by the whole punch travel relative to the punch, so a larger "
            "fraction cannot tell the zone from it (default 0.05, docs/kinematics.md)");
   if (!(p.depth_D > 0 && p.depth_D <= 100)) b.fail("depth_D", "must be in (0, 100] (search depth under the punch in D)");
-  p.method = method == "area" ? ThetaMethod::area : method == "corners" ? ThetaMethod::corners : ThetaMethod::flank;
   b.finish();
   return p;
 }

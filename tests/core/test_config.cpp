@@ -14,7 +14,7 @@ TEST_CASE("absent blocks and keys take the struct defaults", "[config]") {
   CHECK(cam.fps == 25.0);
   CHECK(cam.pixel_size_mm == 0.06);
   auto punch = read_punch(doc);
-  CHECK(punch.align == "none");
+  CHECK(punch.align == PunchAlign::none);
   // The effective YAML records every key actually used, defaults included.
   const auto eff = doc.effective_yaml();
   CHECK_THAT(eff, Contains("pixel_size_mm: 0.06"));

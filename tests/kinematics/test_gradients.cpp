@@ -87,10 +87,12 @@ test::Packing notched_packing(unsigned long long seed) {
   test::Region region{60 * d, 40 * d, 20 * d, 40 * d, 12 * d};
   return test::jittered_packing(region, d, 0.1, seed);
 }
+
+const char* name(GradientMethod m) { return m == GradientMethod::delaunay ? "delaunay" : "least_squares"; }
 }  // namespace
 
 TEST_CASE("linear fields give exact gradients at interior and boundary particles", "[gradients]") {
-  for (const char* method : {"delaunay", "least_squares"}) {
+  for (const GradientMethod method : {GradientMethod::delaunay, GradientMethod::least_squares}) {
     for (int layout = 0; layout < 2; ++layout) {
       const auto p = layout == 0 ? test::random_points(900, 600, 3000, 42) : notched_packing(7);
       GradientParams params;
@@ -106,7 +108,7 @@ TEST_CASE("linear fields give exact gradients at interior and boundary particles
         const double rel = gradient_error(g, p, f, i) / std::sqrt(0.013 * 0.013 + 0.007 * 0.007 + 0.004 * 0.004 + 0.021 * 0.021);
         worst = std::max(worst, rel);
       }
-      INFO(method << " layout " << layout << ": interior " << interior << " boundary " << boundary);
+      INFO(name(method) << " layout " << layout << ": interior " << interior << " boundary " << boundary);
       CHECK(worst < 1e-9);
       CHECK(boundary > 50);
       CHECK(interior > 1000);
@@ -124,7 +126,7 @@ TEST_CASE("rigid rotation: |vorticity| = 2 Omega, counter-clockwise on the image
   Field ccw{[=](double, double y) { return omega * (y - yc); }, [=](double x, double) { return -omega * (x - xc); },
             [](double, double) { return 0.0; }, [=](double, double) { return omega; },
             [=](double, double) { return -omega; }, [](double, double) { return 0.0; }};
-  for (const char* method : {"delaunay", "least_squares"}) {
+  for (const GradientMethod method : {GradientMethod::delaunay, GradientMethod::least_squares}) {
     GradientParams params;
     params.method = method;
     const auto g = run(p, ccw, params);
@@ -176,13 +178,13 @@ TEST_CASE("accuracy on a jittered dense packing: boundary error at most 3 times 
           "[gradients][validation]") {
   const auto p = notched_packing(11);
   const double d = p.diameter;
-  for (const char* method : {"delaunay", "least_squares"}) {
+  for (const GradientMethod method : {GradientMethod::delaunay, GradientMethod::least_squares}) {
     GradientParams params;
     params.method = method;
     for (int which = 0; which < 2; ++which) {
       const auto f = which == 0 ? quadratic_field(60 * d) : sinusoidal_field(20 * d);
       const auto e = split_errors(p, f, params);
-      WARN(method << (which == 0 ? " quadratic" : " sinusoidal") << ": interior " << e.interior_rms << " ("
+      WARN(name(method) << (which == 0 ? " quadratic" : " sinusoidal") << ": interior " << e.interior_rms << " ("
                   << e.interior << "), boundary " << e.boundary_rms << " (" << e.boundary << "), invalid "
                   << e.invalid << ", ratio " << e.boundary_rms / e.interior_rms);
       CHECK(e.boundary_rms <= 3 * e.interior_rms);

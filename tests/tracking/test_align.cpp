@@ -42,7 +42,7 @@ double interior_error(const Image& a, const Image& b, int margin) {
 TEST_CASE("align: shift moves frames up by the punch displacement (sign convention)", "[align]") {
   PunchParams punch;
   punch.speed_mm_s = 0.6;
-  punch.align = "shift";
+  punch.align = PunchAlign::shift;
   CameraParams cam;
   cam.pixel_size_mm = 0.06;
   cam.fps = 4;
@@ -60,7 +60,7 @@ TEST_CASE("align: shift moves frames up by the punch displacement (sign conventi
 
 TEST_CASE("align: template finds the punch shift by cross-correlation", "[align]") {
   PunchParams punch;
-  punch.align = "template";
+  punch.align = PunchAlign::template_match;
   CameraParams cam;
   PunchAligner aligner(punch, cam, Roi{8, 8, 64, 64});
   const Image first = texture(128, 128, 0, 0);

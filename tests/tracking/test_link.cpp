@@ -109,7 +109,7 @@ TEST_CASE("linking solves a competing subnetwork exactly, not greedily", "[link]
   LinkParams p;
   p.search_range_px = 4.0;
   p.memory = 0;
-  p.predictor = "none";
+  p.predictor = Predictor::none;
   Linker linker(p);
   auto a = linker.link(0, {0.0, 4.0}, {0.0, 0.0});
   auto b = linker.link(1, {7.0, 2.5}, {0.0, 0.0});
@@ -121,7 +121,7 @@ TEST_CASE("linking solves a competing subnetwork exactly, not greedily", "[link]
 TEST_CASE("linking keeps the id of a particle lost for up to `memory` frames", "[link]") {
   LinkParams p;
   p.search_range_px = 3.0;
-  p.predictor = "none";
+  p.predictor = Predictor::none;
   for (int memory : {0, 1, 2, 3}) {
     p.memory = memory;
     Linker linker(p);
@@ -143,7 +143,7 @@ TEST_CASE("linking: a subnetwork too large even after adaptive shrinking is a cl
   for (int i = 0; i < 40; ++i) x0.push_back(2.0 * i), x1.push_back(2.0 * i + 0.6);
   LinkParams p;
   p.search_range_px = 5.0;
-  p.predictor = "none";
+  p.predictor = Predictor::none;
   p.max_subnet_size = 5;
   p.adaptive_stop_px = 4.0;
   Linker strict(p);
@@ -168,9 +168,7 @@ TEST_CASE("linking rejects bad parameters and frames out of order", "[link]") {
   p.search_range_px = 0;
   CHECK_THROWS_AS(Linker(p), InputError);
   p.search_range_px = 5;
-  p.predictor = "kalman";
-  CHECK_THROWS_AS(Linker(p), InputError);
-  p.predictor = "none";
+  p.predictor = Predictor::none;
   Linker l(p);
   l.link(3, {1.0}, {1.0});
   CHECK_THROWS_AS(l.link(3, {1.0}, {1.0}), InputError);
@@ -182,7 +180,9 @@ TEST_CASE("linking rejects bad parameters and frames out of order", "[link]") {
   const LinkParams q = read_link_params(doc2);
   CHECK(q.search_range_px == 7.0);
   CHECK(q.memory == 1);
-  CHECK(q.predictor == "none");
+  CHECK(q.predictor == Predictor::none);
+  auto doc4 = ConfigDocument::from_string("linking: {predictor: kalman}\n", "t.yaml");
+  CHECK_THROWS_WITH(read_link_params(doc4), Catch::Contains("linking.predictor") && Catch::Contains("none, neighbours"));
   auto doc3 = ConfigDocument::from_string("linking: {search_range_px: -1}\n", "t.yaml");
   CHECK_THROWS_WITH(read_link_params(doc3), Catch::Contains("search_range_px"));
 }
@@ -198,7 +198,7 @@ void check_accuracy(double step, double range, std::uint64_t seed, double requir
   p.memory = 3;
   std::size_t n = 0;
   const double right = fraction_right(seq, link_sequence(seq.frames, p), &n);
-  p.predictor = "none";
+  p.predictor = Predictor::none;
   const double right_none = fraction_right(seq, link_sequence(seq.frames, p), nullptr);
   INFO("seed " << seed << ", links " << n << ", max step " << seq.max_step_px << " px, right " << right
                << ", without predictor " << right_none);

@@ -40,8 +40,6 @@ PunchAligner::PunchAligner(const PunchParams& punch, const CameraParams& camera,
   impl_->camera = camera;
   impl_->roi = template_roi;
   impl_->interpolation = interpolation;
-  if (punch.align != "none" && punch.align != "shift" && punch.align != "template")
-    throw InputError("punch.align must be none, shift or template, not '" + punch.align + "'");
 }
 PunchAligner::~PunchAligner() = default;
 PunchAligner::PunchAligner(PunchAligner&&) noexcept = default;
@@ -52,8 +50,8 @@ double PunchAligner::last_shift_y_px() const { return impl_->sy; }
 
 void PunchAligner::align(Image& image, double frames_elapsed) {
   Impl& s = *impl_;
-  if (s.punch.align == "none") return;
-  if (s.punch.align == "shift") {
+  if (s.punch.align == PunchAlign::none) return;
+  if (s.punch.align == PunchAlign::shift) {
     s.sx = 0;
     s.sy = punch_shift_px(frames_elapsed, s.punch, s.camera);
   } else {

@@ -16,7 +16,7 @@ LinkParams read_link_params(const ConfigDocument& doc) {
   auto b = doc.block("linking");
   b.get("search_range_px", p.search_range_px, 1e-3, 1000)
       .get("memory", p.memory, 0, 10000)
-      .get_choice("predictor", p.predictor, {"none", "neighbours"})
+      .get_enum("predictor", p.predictor, {{"none", Predictor::none}, {"neighbours", Predictor::neighbours}})
       .get("max_subnet_size", p.max_subnet_size, 1, 10000)
       .get("adaptive_stop_px", p.adaptive_stop_px, 0, 1000)
       .get("predictor_radius_px", p.predictor_radius_px, 0, 10000);
@@ -326,7 +326,7 @@ struct Linker::Impl {
     // 1. Predictions.
     px.resize(nt);
     py.resize(nt);
-    if (params.predictor == "neighbours" && nt > 0) {
+    if (params.predictor == Predictor::neighbours && nt > 0) {
       std::vector<double> pvx, pvy;
       predict_velocities(fx, fy, pvx, pvy);
       for (std::size_t k = 0; k < nt; ++k) {
@@ -431,8 +431,6 @@ Linker::Linker(LinkParams params) : impl_(std::make_unique<Impl>()) {
   if (!(params.search_range_px > 0)) throw InputError("linking: search_range_px must be > 0");
   if (params.memory < 0) throw InputError("linking: memory must be >= 0");
   if (params.max_subnet_size < 1) throw InputError("linking: max_subnet_size must be >= 1");
-  if (params.predictor != "none" && params.predictor != "neighbours")
-    throw InputError("linking: predictor must be 'none' or 'neighbours', not '" + params.predictor + "'");
   impl_->params = std::move(params);
 }
 Linker::~Linker() = default;

@@ -9,16 +9,12 @@ LocateParams read_locate_params(const ConfigDocument& doc) {
   LocateParams p;
   auto b = doc.block("tracking");
   b.get("diameter_px", p.diameter_px, 3, 1001).get("minmass", p.minmass, 0, 1e12).get("separation_px", p.separation_px, 0, 1000).get("invert", p.invert);
-  std::string refine = p.refine == Refinement::centroid ? "centroid" : "radial_symmetry";
-  std::string shape = "peak";
-  b.get_choice("shape", shape, {"peak", "disc"});
-  p.shape = shape == "disc" ? Shape::disc : Shape::peak;
-  b.get_choice("refine", refine, {"radial_symmetry", "centroid"})
+  b.get_enum("shape", p.shape, {{"peak", Shape::peak}, {"disc", Shape::disc}})
+      .get_enum("refine", p.refine, {{"radial_symmetry", Refinement::radial_symmetry}, {"centroid", Refinement::centroid}})
       .get("refine_radius_px", p.refine_radius_px, 0, 500)
       .get("noise_size_px", p.noise_size_px, 1e-3, 100)
       .get("min_snr", p.min_snr, 0, 1000)
       .get("max_rim_ratio", p.max_rim_ratio, 0, 100);
-  p.refine = refine == "centroid" ? Refinement::centroid : Refinement::radial_symmetry;
   if (p.refine_radius_px < 0) b.fail("refine_radius_px", "must be >= 0 (0 means 0.3 x diameter_px)");
   if (!(p.noise_size_px > 0)) b.fail("noise_size_px", "must be > 0 (about 1 px)");
   if (p.diameter_px < 3)

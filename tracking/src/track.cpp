@@ -60,11 +60,12 @@ TrackConfig read_track_config(const ConfigDocument& doc) {
     auto b = doc.block("input");
     long first = 0, last = -1, step = 1;
     std::vector<double> roi, template_roi;
-    std::string interpolation = "linear", bit_depth = "auto";
+    std::string bit_depth = "auto";
     b.get_choice("bit_depth", bit_depth, {"auto", "10", "12", "14", "16"});
     c.input.bit_depth = bit_depth == "auto" ? 0 : std::stoi(bit_depth);
     b.get("first", first, 0, 1e9).get("last", last, -1, 1e9).get("step", step, 1, 1e9).get("roi", roi);
-    b.get_choice("interpolation", interpolation, {"linear", "cubic"}).get("template_roi", template_roi);
+    b.get_enum("interpolation", c.interpolation, {{"linear", Interpolation::linear}, {"cubic", Interpolation::cubic}})
+        .get("template_roi", template_roi);
     if (first < 0) b.fail("first", "must be >= 0 (0-based frame index)");
     if (last < -1) b.fail("last", "must be >= first, or -1 for the end of the sequence");
     if (last >= 0 && last < first) b.fail("last", "must be >= first, or -1 for the end of the sequence");
@@ -74,7 +75,6 @@ TrackConfig read_track_config(const ConfigDocument& doc) {
     c.input.step = step;
     c.input.roi = read_roi(b, "roi", roi);
     c.template_roi = read_roi(b, "template_roi", template_roi);
-    c.interpolation = interpolation == "cubic" ? Interpolation::cubic : Interpolation::linear;
     b.finish();
   }
   c.yaml = doc.effective_yaml();
@@ -120,7 +120,7 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
   const std::size_t n_frames = source.size();
   const int threads = std::max(1, resolve_threads(run));
   PunchAligner aligner(config.punch, config.camera, config.template_roi, config.interpolation);
-  const bool serial_align = config.punch.align == "template";
+  const bool serial_align = config.punch.align == PunchAlign::template_match;
   Linker linker(config.link);
 
   TrackTable table;
@@ -135,7 +135,7 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
   if (serial_align)
     hooks.in_order = [&](Frame& f) { aligner.align(f.image, double(f.index - config.input.first)); };
   hooks.locate = [&](Frame& f) {
-    if (!serial_align && config.punch.align == "shift") {
+    if (!serial_align && config.punch.align == PunchAlign::shift) {
       const double s = punch_shift_px(double(f.index - config.input.first), config.punch, config.camera);
       f.image = shift_image(f.image, 0.0, -s, config.interpolation);
     }

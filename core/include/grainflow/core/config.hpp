@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace grainflow {
@@ -71,6 +72,19 @@ class ConfigBlock {
   ConfigBlock& get(const char* key, std::vector<double>& value);
   /// A string that must be one of `choices`.
   ConfigBlock& get_choice(const char* key, std::string& value, std::initializer_list<const char*> choices);
+  /// A choice parsed once into an enum: `names` pairs each accepted string with its value. An absent key keeps
+  /// `value` (the default, one of them); a string not among them is a ConfigError listing the names.
+  template <class Enum>
+  ConfigBlock& get_enum(const char* key, Enum& value, std::initializer_list<std::pair<const char*, Enum>> names) {
+    std::vector<const char*> choices;
+    std::size_t index = 0;
+    for (const auto& [name, v] : names) {
+      if (v == value) index = choices.size();
+      choices.push_back(name);
+    }
+    value = std::data(names)[choice_index(key, choices, index)].second;
+    return *this;
+  }
   /// A nested block (a mapping under `key`).
   ConfigBlock sub(const char* key);
   /// Throw ConfigError for a value that parsed but is out of range; `why` says what is allowed.
@@ -86,6 +100,8 @@ class ConfigBlock {
  private:
   friend class ConfigDocument;
   explicit ConfigBlock(std::unique_ptr<Impl> impl);
+  /// get_enum's untyped part: the index among `choices` of the key's string (absent: `default_index`).
+  std::size_t choice_index(const char* key, const std::vector<const char*>& choices, std::size_t default_index);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -13,11 +13,18 @@ struct CameraParams {
   double fps = 50.0;            ///< frames per second of the recording
 };
 
+/// `punch.align`: how frames are brought into the punch's frame of reference (tracking/align.hpp).
+enum class PunchAlign {
+  none,           ///< `none`: the frames are in the punch frame already
+  shift,          ///< `shift`: shifted by the punch's known travel (speed_mm_s)
+  template_match  ///< `template`: shifted by the punch's position found by template matching
+};
+
 /// YAML block `punch`.
 struct PunchParams {
-  double speed_mm_s = 0.2;    ///< punch speed v_p (paper: 0.02, 0.2, 2.0 mm/s)
-  double width_mm = 35.0;     ///< punch width 2D (paper: 35 mm); plots use x/D with D = width_mm / 2
-  std::string align = "none"; ///< none | shift | template: how frames are brought into the punch frame
+  double speed_mm_s = 0.2;              ///< punch speed v_p (paper: 0.02, 0.2, 2.0 mm/s)
+  double width_mm = 35.0;               ///< punch width 2D (paper: 35 mm); plots use x/D with D = width_mm / 2
+  PunchAlign align = PunchAlign::none;  ///< how frames are brought into the punch frame
 };
 
 /// The blocks of the measurement chain's config file (design.md): one file serves `track` and `kinematics`,

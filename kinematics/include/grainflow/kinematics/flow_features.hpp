@@ -11,14 +11,18 @@ namespace grainflow::kinematics {
 
 struct FieldsTable;
 
+/// `geometry.frame`: the frame of reference of camera data.
+enum class ReferenceFrame {
+  punch,  ///< the punch is fixed in the image, the material streams upwards
+  lab     ///< the camera is fixed and the punch moves down the image at punch.speed_mm_s
+};
+
 /// YAML block `geometry`: where the punch is in camera data.
 struct GeometryParams {
   /// Midpoint of the punch's bottom face in the image (px, image coordinates) at frame `start_frame`.
   /// Empty = not given: stagnation, vortices and layers are then skipped for camera data.
   std::vector<double> punch_bottom_px;
-  /// `punch`: the frames are in the punch's frame (punch fixed in the image, material streaming upwards);
-  /// `lab`: the camera is fixed and the punch moves down the image at punch.speed_mm_s.
-  std::string frame = "punch";
+  ReferenceFrame frame = ReferenceFrame::punch;  ///< `geometry.frame`
   long long start_frame = 0;  ///< frame at which indentation starts (penetration Y = 0)
 };
 GeometryParams read_geometry_params(const ConfigDocument& doc);

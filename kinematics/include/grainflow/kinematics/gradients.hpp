@@ -32,11 +32,15 @@ inline constexpr std::uint32_t kGradientInvalidMask =
 inline constexpr std::uint32_t kStrainInvalidMask =
     kFlagStrainNoReference | kFlagStrainFewNeighbours | kFlagStrainSingular;
 
+/// `gradients.method`.
+enum class GradientMethod {
+  delaunay,      ///< the paper's heightfield normals (area-weighted, see docs/kinematics.md)
+  least_squares  ///< linear least-squares fit over the Delaunay neighbours
+};
+
 /// YAML block `gradients`.
 struct GradientParams {
-  /// `delaunay`: the paper's heightfield normals (area-weighted, see docs/kinematics.md);
-  /// `least_squares`: linear least-squares fit over the Delaunay neighbours.
-  std::string method = "delaunay";
+  GradientMethod method = GradientMethod::delaunay;  ///< `gradients.method`
   /// Particle diameter d of camera data in px (simulation data use the simulated diameter in mm instead).
   double diameter_px = 15.0;
   /// Triangles with a longest edge above max_edge_d · d are not material (voids, across the punch, hull).

@@ -12,10 +12,16 @@
 
 namespace grainflow::kinematics {
 
+/// `strain.reference`: the configuration the strain is measured from.
+enum class StrainReference {
+  first,  ///< the first frame
+  lag     ///< the frame lag_frames earlier
+};
+
 /// YAML block `strain`.
 struct StrainParams {
   double cutoff_d = 1.5;        ///< neighbours: centres within cutoff_d · d in the reference frame
-  std::string reference = "first";  ///< `first`: the first frame; `lag`: the frame lag_frames earlier
+  StrainReference reference = StrainReference::first;  ///< `strain.reference`
   int lag_frames = 15;          ///< with reference = lag (≥ 1)
   int min_neighbours = 3;       ///< fewer neighbours (present in both frames) → flagged (2D ≥ 2, 3D ≥ 3)
 };

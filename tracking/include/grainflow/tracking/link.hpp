@@ -27,10 +27,16 @@
 namespace grainflow::tracking {
 
 /// YAML block `linking`.
+/// `linking.predictor`: where a track is expected in the next frame.
+enum class Predictor {
+  none,       ///< at its last position
+  neighbours  ///< moved by the median velocity of its neighbours' tracks (see above)
+};
+
 struct LinkParams {
   double search_range_px = 6.0;  ///< largest distance between a prediction and its feature (px); > 0
   int memory = 3;                ///< frames a lost particle may stay missing and keep its id (≥ 0)
-  std::string predictor = "neighbours";  ///< none | neighbours
+  Predictor predictor = Predictor::neighbours;  ///< `linking.predictor`
   int max_subnet_size = 30;      ///< most tracks solved together exactly; larger subnetworks shrink the range
   double adaptive_stop_px = 0.0; ///< smallest range adaptive search may reach (px); 0 = search_range_px / 4
   double predictor_radius_px = 0.0;  ///< neighbours whose motion predicts a track's (px); 0 = 3·search_range_px
