@@ -316,6 +316,34 @@ void write_string_attribute(H5::H5Object& object, const std::string& name, const
   type.close();
 }
 
+void write_fixed_string_attribute(H5::H5Object& object, const std::string& name, const std::string& value) {
+  write_fixed_string_array_attribute(object, name, {value}, /*scalar=*/true);
+}
+
+void write_fixed_string_array_attribute(H5::H5Object& object, const std::string& name,
+                                        const std::vector<std::string>& values, bool scalar) {
+  GF_ASSERT(!values.empty() && (!scalar || values.size() == 1));
+  // One width for every element (the longest plus its terminator), each element NUL-padded to it.
+  std::size_t width = 1;
+  for (const std::string& v : values) width = std::max(width, v.size() + 1);
+  std::vector<char> packed(width * values.size(), '\0');
+  for (std::size_t i = 0; i < values.size(); ++i) std::copy(values[i].begin(), values[i].end(), packed.begin() + i * width);
+  H5::StrType type(H5::PredType::C_S1, width);
+  type.setStrpad(H5T_STR_NULLTERM);
+  // ASCII as H5MD says; a text with other bytes (a YAML comment in UTF-8) is marked UTF-8 instead of mangled.
+  bool ascii = true;
+  for (const std::string& v : values)
+    for (unsigned char c : v) ascii = ascii && c < 0x80;
+  type.setCset(ascii ? H5T_CSET_ASCII : H5T_CSET_UTF8);
+  const hsize_t n = values.size();
+  H5::DataSpace space = scalar ? H5::DataSpace(H5S_SCALAR) : H5::DataSpace(1, &n);
+  H5::Attribute attr = object.createAttribute(name, type, space);
+  attr.write(type, packed.data());
+  attr.close();
+  space.close();
+  type.close();
+}
+
 void write_double_attribute(H5::H5Object& object, const std::string& name, double value) {
   H5::DataSpace scalar(H5S_SCALAR);
   H5::Attribute attr = object.createAttribute(name, H5::PredType::NATIVE_DOUBLE, scalar);

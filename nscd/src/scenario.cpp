@@ -158,7 +158,7 @@ Scenario read_scenario(const ConfigDocument& doc) {
   }
   {
     auto b = doc.block("output");
-    b.get("every_steps", s.output.every_steps, 1, 1e9);
+    b.get("every_steps", s.output.every_steps, 1, 1e9).get("author", s.output.author);
     if (s.output.every_steps < 1) b.fail("every_steps", "must be >= 1 (write a frame every k steps)");
     b.finish();
   }
@@ -231,13 +231,17 @@ UnitSystem Scenario::unit_system() const {
 
 bool same_run_but_travel(const std::string& a, const std::string& b) {
   // Effective YAML comes from one emitter in block style, one key per line, and `travel_mm` is a key of the
-  // punch block only: without that line, equal texts are equal runs.
+  // punch block only: without that line, equal texts are equal runs. `author` (output block) names who ran it,
+  // not the physics, and files from before the key have no such line: it is left out of the comparison too.
   auto without_travel = [](const std::string& text) {
     std::istringstream in(text);
     std::string line, out;
-    while (std::getline(in, line))
-      if (line.find_first_not_of(' ') == std::string::npos || line.compare(line.find_first_not_of(' '), 10, "travel_mm:") != 0)
-        out += line + "\n";
+    while (std::getline(in, line)) {
+      const std::size_t key = line.find_first_not_of(' ');
+      if (key != std::string::npos && (line.compare(key, 10, "travel_mm:") == 0 || line.compare(key, 7, "author:") == 0))
+        continue;
+      out += line + "\n";
+    }
     return out;
   };
   return a == b || without_travel(a) == without_travel(b);

@@ -2,10 +2,13 @@
 #include "grainflow/nscd/sim_file.hpp"
 
 #include <H5Cpp.h>
+#include <pwd.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 #include "grainflow/core/atomic_file.hpp"
@@ -107,19 +110,16 @@ void write_int_array_attribute(H5::H5Object& obj, const std::string& name, const
   space.close();
 }
 
-void write_string_array_attribute(H5::H5Object& obj, const std::string& name, const std::vector<std::string>& v) {
-  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
-  type.setCset(H5T_CSET_UTF8);
-  hsize_t n = v.size();
-  H5::DataSpace space(1, &n);
-  std::vector<const char*> ptrs;
-  for (const auto& s : v) ptrs.push_back(s.c_str());
-  H5::Attribute a = obj.createAttribute(name, type, space);
-  a.write(type, ptrs.data());
+void write_scalar_int_attribute(H5::H5Object& obj, const std::string& name, int v) {
+  H5::DataSpace scalar(H5S_SCALAR);
+  H5::Attribute a = obj.createAttribute(name, H5::PredType::NATIVE_INT, scalar);
+  a.write(H5::PredType::NATIVE_INT, &v);
   a.close();
-  space.close();
-  type.close();
+  scalar.close();
 }
+
+/// H5MD units module: a `unit` attribute (fixed-length string, e.g. "mm s-1") on a dataset.
+void set_unit(H5::DataSet& ds, const std::string& unit) { h5::write_fixed_string_attribute(ds, "unit", unit); }
 
 /// Scalar attribute that may already exist (rewritten in place, so the file does not grow per frame).
 template <class T>
@@ -189,11 +189,15 @@ struct Element {
   H5::DataSet step, time, value;
 };
 
-Element create_element(H5::Group& parent, const std::string& name, const std::vector<hsize_t>& row) {
+/// A new element whose value is in `unit` and whose time is in seconds (H5MD units module).
+Element create_element(H5::Group& parent, const std::string& name, const std::vector<hsize_t>& row,
+                       const std::string& unit) {
   H5::Group g = parent.createGroup(name);
   Element e{create_extendable(g, "step", H5::PredType::NATIVE_LLONG, {}),
             create_extendable(g, "time", H5::PredType::NATIVE_DOUBLE, {}),
             create_extendable(g, "value", H5::PredType::NATIVE_DOUBLE, row)};
+  set_unit(e.time, "s");
+  set_unit(e.value, unit);
   g.close();
   return e;
 }
@@ -243,6 +247,13 @@ bool is_integer_column(const std::string& c) {
   return c == "step" || c == "iterations" || c == "converged" || c == "contacts" || c == "active_contacts";
 }
 
+/// The unit of a /solver column, "" for counts and simulation-unit sums.
+std::string solver_column_unit(const std::string& c) {
+  if (c == "time" || c == "wall_s" || c == "cpu_s") return "s";
+  if (c == "max_overlap_mm") return "mm";
+  return "";
+}
+
 /// A solver column of a file being continued. A file from before the `cpu_s` column gets it, NaN for the rows
 /// already there (their CPU time was not recorded), so that the columns stay row for row.
 H5::DataSet open_solver_column(H5::Group& solver, const char* name) {
@@ -271,6 +282,25 @@ const InfoAttr kInfoAttrs[] = {
 };
 
 }  // namespace
+
+std::string resolve_author(const std::string& configured) {
+  if (!configured.empty()) return configured;
+  // The passwd entry's full name (GECOS: "Full Name,room,phone,..."), else its login name, else the shell's.
+  std::string name;
+  passwd entry{};
+  passwd* found = nullptr;
+  std::vector<char> buf(16384);
+  if (getpwuid_r(getuid(), &entry, buf.data(), buf.size(), &found) == 0 && found) {
+    if (found->pw_gecos) name = std::string(found->pw_gecos).substr(0, std::string(found->pw_gecos).find(','));
+    if (name.empty() && found->pw_name) name = found->pw_name;
+  }
+  for (const char* var : {"USER", "LOGNAME"})
+    if (const char* v = std::getenv(var); name.empty() && v && *v) name = v;
+  if (name.empty())
+    throw InputError("no author for sim.h5's /h5md/author/name: the user has no passwd entry and $USER is unset; "
+                     "set the scenario key output.author");
+  return name;
+}
 
 // ---- SimReader -------------------------------------------------------------------------------------------
 
@@ -396,16 +426,32 @@ namespace {
 /// The datasets a writer appends to.
 struct WriterDatasets {
   Element position, velocity, punch_y, punch_force;
+  // The box edges and the frame interval: absent from files written before H5MD 1.1 conformance, which are
+  // continued in their own layout.
+  bool has_edges_and_dt = false;
+  Element edges, dt;
   std::vector<H5::DataSet> solver;  // in kSolverColumns order
   H5::Group restart;
 };
+
+/// The nominal frame interval: output_every_steps time steps, in seconds of the physical system.
+double frame_interval_s(const SimParameters& p) {
+  return static_cast<double>(p.output_every_steps) * p.dt_sim / p.time_per_s;
+}
 
 void open_writer_datasets(const H5::H5File& file, WriterDatasets& d) {
   H5::Group grains = file.openGroup(kGrains);
   d.position = open_element(grains, "position");
   d.velocity = open_element(grains, "velocity");
-  grains.close();
+  H5::Group box = grains.openGroup("box");
   H5::Group obs = file.openGroup("observables");
+  d.has_edges_and_dt = box.nameExists("edges") && obs.nameExists("dt");
+  if (d.has_edges_and_dt) {
+    d.edges = open_element(box, "edges");
+    d.dt = open_element(obs, "dt");
+  }
+  box.close();
+  grains.close();
   d.punch_y = open_element(obs, "punch_bottom_y");
   d.punch_force = open_element(obs, "punch_force");
   obs.close();
@@ -428,6 +474,30 @@ struct SimWriter::Impl : WriterDatasets {
   long long solver_rows = 0;
 
   bool closed = false;
+  /// Box edge vectors (rows, mm: diag(L, H, T)) and nominal frame interval (s) written with every frame.
+  double edges_mm[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  double interval_s = 0;
+
+  /// Every element a frame appends a row to.
+  std::vector<Element*> elements() {
+    std::vector<Element*> out{&position, &velocity, &punch_y, &punch_force};
+    if (has_edges_and_dt) out.insert(out.end(), {&edges, &dt});
+    return out;
+  }
+
+  /// What every frame of a continued run appends to edges and dt, from the file's /parameters.
+  void read_box_and_interval() {
+    const H5::Group params = file.openGroup("parameters");
+    const std::string name = path.string();
+    edges_mm[0] = finite_attribute(params, "box_length_mm", name);
+    edges_mm[4] = finite_attribute(params, "box_height_mm", name);
+    edges_mm[8] = finite_attribute(params, "box_thickness_mm", name);
+    SimParameters p;
+    p.output_every_steps = static_cast<long long>(finite_attribute(params, "output_every_steps", name));
+    p.dt_sim = finite_attribute(params, "dt_sim", name);
+    p.time_per_s = finite_attribute(params, "time_per_s", name);
+    interval_s = frame_interval_s(p);
+  }
 
   void open_datasets() {
     // A file from before the cpu_s column gets it now (open_solver_column), so that every column is there.
@@ -439,7 +509,7 @@ struct SimWriter::Impl : WriterDatasets {
 
   /// Close every object (a forgotten one is an error, counted before the file is closed), the file, then fsync.
   void close_all() {
-    for (Element* e : {&position, &velocity, &punch_y, &punch_force}) close_element(*e);
+    for (Element* e : elements()) close_element(*e);
     for (auto& ds : solver) ds.close();
     solver.clear();
     restart.close();
@@ -484,6 +554,52 @@ struct SimWriter::Impl : WriterDatasets {
   }
 };
 
+namespace {
+/// /h5md: the H5MD version, author, creator and the units module, every string fixed-length (H5MD 1.1).
+void write_h5md_header(H5::H5File& f, const std::string& author_name) {
+  H5::Group h5md = f.createGroup("h5md");
+  write_int_array_attribute(h5md, "version", {1, 1});
+  H5::Group author = h5md.createGroup("author");
+  h5::write_fixed_string_attribute(author, "name", author_name);
+  author.close();
+  H5::Group creator = h5md.createGroup("creator");
+  h5::write_fixed_string_attribute(creator, "name", "grainflow simulate");
+  h5::write_fixed_string_attribute(creator, "version", GRAINFLOW_VERSION);
+  creator.close();
+  H5::Group modules = h5md.createGroup("modules");
+  H5::Group units = modules.createGroup("units");
+  write_int_array_attribute(units, "version", {1, 0});
+  units.close();
+  modules.close();
+  h5md.close();
+}
+
+/// /particles/grains: the box (scalar dimension, boundary, time-dependent edges), radius and the empty
+/// position and velocity elements.
+void write_grains_group(H5::H5File& f, const SimInfo& info, bool periodic_z) {
+  f.createGroup("particles").close();
+  H5::Group grains = f.createGroup(kGrains);
+  H5::Group box = grains.createGroup("box");
+  write_scalar_int_attribute(box, "dimension", 3);
+  h5::write_fixed_string_array_attribute(box, "boundary", {"none", "none", periodic_z ? "periodic" : "none"});
+  // A time-dependent element although the box is fixed, and the D × D form of a cuboid (edge vectors as rows):
+  // MDAnalysis reads edges/value[frame] only, as three edge vectors.
+  Element edges = create_element(box, "edges", {3, 3}, "mm");
+  close_element(edges);
+  box.close();
+  h5::write_vector(grains, "radius", info.radius_mm);
+  H5::DataSet radius = grains.openDataSet("radius");
+  set_unit(radius, "mm");
+  radius.close();
+  const hsize_t n = info.particle_count;
+  for (auto [e, unit] : {std::pair{"position", "mm"}, {"velocity", "mm s-1"}}) {
+    Element el = create_element(grains, e, {n, 3}, unit);
+    close_element(el);
+  }
+  grains.close();
+}
+}  // namespace
+
 SimWriter::SimWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 SimWriter::~SimWriter() {
   if (!impl_ || impl_->closed) return;
@@ -514,56 +630,43 @@ SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const Sim
   }
   try {
     H5::H5File& f = impl->file;
-    H5::Group h5md = f.createGroup("h5md");
-    write_int_array_attribute(h5md, "version", {1, 1});
-    H5::Group author = h5md.createGroup("author");
-    h5::write_string_attribute(author, "name", "grainflow");
-    H5::Group creator = h5md.createGroup("creator");
-    h5::write_string_attribute(creator, "name", "grainflow simulate");
-    h5::write_string_attribute(creator, "version", GRAINFLOW_VERSION);
-    creator.close();
-    author.close();
-    h5md.close();
-
-    f.createGroup("particles").close();
-    H5::Group grains = f.createGroup(kGrains);
-    H5::Group box = grains.createGroup("box");
-    write_int_array_attribute(box, "dimension", {3});
-    write_string_array_attribute(box, "boundary", {"none", "none", "none"});
-    box.close();
-    h5::write_vector(grains, "radius", info.radius_mm);
-    const hsize_t n = info.particle_count;
-    for (const char* e : {"position", "velocity"}) {
-      Element el = create_element(grains, e, {n, 3});
-      close_element(el);
-    }
-    grains.close();
+    write_h5md_header(f, resolve_author(p.author));
+    write_grains_group(f, info, p.periodic_z);
 
     // MDAnalysis's H5MD reader takes every child of /observables as a per-frame element (reads its
     // value[frame]): so the punch's elements sit directly in it, and the per-step solver rows outside it.
     H5::Group obs = f.createGroup("observables");
-    for (auto [e, row] : {std::pair{"punch_bottom_y", std::vector<hsize_t>{}}, {"punch_force", {3}}}) {
-      Element el = create_element(obs, e, row);
+    struct ObservableSpec {
+      const char* name;
+      std::vector<hsize_t> row;
+      const char* unit;
+    };
+    for (const ObservableSpec& o : {ObservableSpec{"punch_bottom_y", {}, "mm"}, {"punch_force", {3}, "N"},
+                                    {"dt", {}, "s"}}) {
+      Element el = create_element(obs, o.name, o.row, o.unit);
       close_element(el);
     }
     obs.close();
     H5::Group solver = f.createGroup("solver");
-    for (const char* c : kSolverColumns)
-      create_extendable(solver, c, is_integer_column(c) ? H5::PredType::NATIVE_LLONG : H5::PredType::NATIVE_DOUBLE,
-                        {}).close();
+    for (const char* c : kSolverColumns) {
+      H5::DataSet ds = create_extendable(solver, c, is_integer_column(c) ? H5::PredType::NATIVE_LLONG
+                                                                         : H5::PredType::NATIVE_DOUBLE, {});
+      if (const std::string unit = solver_column_unit(c); !unit.empty()) set_unit(ds, unit);
+      ds.close();
+    }
     solver.close();
 
     H5::Group params = f.createGroup("parameters");
     for (const auto& a : kInfoAttrs) h5::write_double_attribute(params, a.name, info.*(a.member));
-    h5::write_string_attribute(params, "scenario", info.scenario_yaml);
-    h5::write_string_attribute(params, "units",
+    h5::write_fixed_string_attribute(params, "scenario", info.scenario_yaml);
+    h5::write_fixed_string_attribute(params, "units",
                                "position: mm, velocity: mm/s, time: s, radius: mm, punch force: N (simulation "
                                "density in kg/m³), lengths of /parameters: mm; /restart holds the solver's own "
                                "units (see rescale)");
-    h5::write_string_attribute(params, "coordinates",
+    h5::write_fixed_string_attribute(params, "coordinates",
                                "x along the punch width, 0 at its centre line; y up, 0 at the initial free surface; "
                                "z from the glass (0) into the material");
-    h5::write_string_attribute(params, "rescale", p.rescale);
+    h5::write_fixed_string_attribute(params, "rescale", p.rescale);
     h5::write_double_attribute(params, "length_per_mm", p.length_per_mm);
     h5::write_double_attribute(params, "time_per_s", p.time_per_s);
     h5::write_double_attribute(params, "gravity_sim", p.gravity_sim);
@@ -575,6 +678,10 @@ SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const Sim
     params.close();
     f.createGroup("restart").close();
     impl->open_datasets();
+    impl->edges_mm[0] = info.box_length_mm;
+    impl->edges_mm[4] = info.box_height_mm;
+    impl->edges_mm[8] = info.box_thickness_mm;
+    impl->interval_s = frame_interval_s(p);
     f.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception& e) {
     throw InputError("cannot write '" + path.string() + "': " + describe(e));
@@ -662,8 +769,9 @@ SimWriter SimWriter::open_for_restart(const fs::path& path, RestartState& state_
     impl->particles = state_out.position.size() / 3;
     // Cut back anything written after the restart record (a stop between the two).
     const auto frames = static_cast<hsize_t>(state_out.frame_count);
-    for (Element* e : {&impl->position, &impl->velocity, &impl->punch_y, &impl->punch_force})
+    for (Element* e : impl->elements())
       for (H5::DataSet* ds : {&e->step, &e->time, &e->value}) truncate_rows(*ds, frames);
+    if (impl->has_edges_and_dt) impl->read_box_and_interval();
     for (auto& ds : impl->solver) truncate_rows(ds, static_cast<hsize_t>(state_out.solver_rows));
     impl->frames = state_out.frame_count;
     impl->solver_rows = state_out.solver_rows;
@@ -680,7 +788,7 @@ void SimWriter::replace_scenario_yaml(const std::string& yaml) {
   try {
     H5::Group params = impl_->file.openGroup("parameters");
     if (params.attrExists("scenario")) params.removeAttr("scenario");
-    h5::write_string_attribute(params, "scenario", yaml);
+    h5::write_fixed_string_attribute(params, "scenario", yaml);
     params.close();
   } catch (const H5::Exception& e) {
     throw InputError("cannot update the scenario of '" + impl_->path.string() + "': " + describe(e));
@@ -693,9 +801,13 @@ void SimWriter::write_frame(const SimFrame& frame, const double punch_force_N[3]
   try {
     const auto i64 = H5::PredType::NATIVE_LLONG;
     const auto f64 = H5::PredType::NATIVE_DOUBLE;
-    for (Element* e : {&w.position, &w.velocity, &w.punch_y, &w.punch_force}) {
+    for (Element* e : w.elements()) {
       append_rows(e->step, &frame.step, i64, 1);
       append_rows(e->time, &frame.time_s, f64, 1);
+    }
+    if (w.has_edges_and_dt) {
+      append_rows(w.edges.value, w.edges_mm, f64, 1);
+      append_rows(w.dt.value, &w.interval_s, f64, 1);
     }
     append_rows(w.position.value, frame.position_mm.data(), f64, 1);
     append_rows(w.velocity.value, frame.velocity_mm_s.data(), f64, 1);

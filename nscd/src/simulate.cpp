@@ -283,6 +283,8 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
     params.output_every_steps = s.output.every_steps;
     params.settle_steps = settle;
     params.seed = s.run.seed;
+    params.author = s.output.author;
+    params.periodic_z = s.box.periodic_z;
     writer.emplace(SimWriter::create(options.output, info, params));
   };
 

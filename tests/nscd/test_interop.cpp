@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The simulation's files open in the tools our users have (design.md, "File contract"): MDAnalysis reads
-// sim.h5 as H5MD, ASE's extended-XYZ reader (the format OVITO reads) reads --xyz, and the XDMF2 sidecar that
+// sim.h5 as H5MD, ASE's extended-XYZ reader (the format OVITO reads) reads --xyz, and the XDMF 3 sidecar that
 // ParaView opens resolves into sim.h5. Each reader runs as a real child process (tests/nscd/interop/*.py) on
 // files written by the real `grainflow simulate`; what it prints is compared with grainflow's own SimReader.
 #include <catch2/catch.hpp>
@@ -143,21 +143,28 @@ TEST_CASE("MDAnalysis opens sim.h5 as H5MD and reads grainflow's positions uncha
   REQUIRE(out.exit_code == 0);
   CHECK(out.all("error").empty());
 
-  // We store no `unit` attributes (MDAnalysis knows no mm), so its default convert_units=True refuses the
-  // file and users pass convert_units=False (docs/nscd.md); then it knows no units and converts nothing.
-  const auto refused = out.all("default_convert_units");
+  // sim.h5 states mm (H5MD units module), a unit MDAnalysis 2.4 refuses by name; with the two names registered
+  // (docs/nscd.md's recipe) and convert_units=False it reports the file's units and converts nothing.
+  const auto refused = out.all("default_open");
   REQUIRE(refused.size() == 1);
   CHECK(refused.front().fields.at(0) == "refused");
   const Record units = out.all("units").at(0);
-  CHECK(units.fields == std::vector<std::string>{"None", "None", "None"});
+  CHECK(units.fields == std::vector<std::string>{"s", "mm", "mm/s"});
 
   const std::size_t frames = reader.frame_count(), n = reader.info().particle_count;
   REQUIRE(frames >= 8);
   CHECK(out.count("frames") == frames);
   CHECK(out.count("particles") == n);
+  // dt: the time between frames in s (MDAnalysis's default would be 1 ps).
+  CHECK(out.all("dt").at(0).num(0) == Approx(reader.frame(2).time_s - reader.frame(1).time_s).epsilon(1e-9));
   for (std::size_t k = 0; k < frames; ++k) {
     INFO("frame " << k);
     const SimFrame fr = reader.frame(k);
+    const Record box = out.find("box", {k});  // float32 lengths, right angles
+    CHECK(box.num(1) == as_float32(reader.info().box_length_mm));
+    CHECK(box.num(2) == as_float32(reader.info().box_height_mm));
+    CHECK(box.num(3) == as_float32(reader.info().box_thickness_mm));
+    for (int c = 4; c < 7; ++c) CHECK(box.num(c) == 90.0);
     // MDAnalysis holds coordinates as float32: the values must be exactly ours rounded to float.
     const std::array<double, 3> sum = position_sum(std::vector<float>(fr.position_mm.begin(), fr.position_mm.end()));
     const Record fl = out.find("frame", {k});
@@ -205,7 +212,7 @@ TEST_CASE("ASE's extended-XYZ reader (OVITO's format) opens the --xyz trajectory
   }
 }
 
-TEST_CASE("the XDMF2 sidecar resolves into sim.h5 for every frame", "[interop]") {
+TEST_CASE("the XDMF 3 sidecar resolves into sim.h5 for every frame, and meshio reads it", "[interop]") {
   const Files& f = files();
   const SimReader reader(f.sim);
   const ReaderOutput out = run_reader("read_xdmf_h5py.py", f.xdmf);
@@ -219,7 +226,7 @@ TEST_CASE("the XDMF2 sidecar resolves into sim.h5 for every frame", "[interop]")
     CHECK(fl.num(1) == fr.time_s);
     const std::array<double, 3> sum = position_sum(fr.position_mm);
     for (int c = 0; c < 3; ++c) CHECK(fl.num(2 + c) == Approx(sum[c]).epsilon(1e-12).margin(1e-9));
-    // The hyperslab of frame k must select frame k itself: values are the stored doubles, bit for bit.
+    // The view of frame k must be frame k itself: values are the stored doubles, bit for bit.
     for (std::size_t i : kSample) {
       const Record p = out.find("pos", {k, i}), v = out.find("vel", {k, i});
       for (int c = 0; c < 3; ++c) {
@@ -229,6 +236,25 @@ TEST_CASE("the XDMF2 sidecar resolves into sim.h5 for every frame", "[interop]")
       CHECK(out.find("radius", {k, i}).num(2) == reader.info().radius_mm[i]);
     }
   }
-  // meshio (XDMF3-oriented) is informational: ParaView's XDMF2 reader is what users open the sidecar with.
-  for (const Record& m : out.all("meshio")) WARN("meshio: " << m.fields.at(0));
+  // meshio (Debian python3-meshio) reads the same frames: its positions of every frame are sim.h5's.
+  const auto meshio = out.all("meshio");
+  REQUIRE(meshio.size() == 1);
+  if (meshio.front().fields.at(0) == "missing") {
+    WARN("meshio is not installed (Debian: python3-meshio): its check is skipped");
+    return;
+  }
+  REQUIRE(meshio.front().fields.at(0) == "ok");
+  CHECK(meshio.front().num(1) == static_cast<double>(frames));
+  for (std::size_t k = 0; k < frames; ++k) {
+    INFO("meshio, frame " << k);
+    const SimFrame fr = reader.frame(k);
+    CHECK(out.find("meshio_frame", {k}).num(1) == fr.time_s);
+    for (std::size_t i : kSample) {
+      const Record p = out.find("meshio_pos", {k, i}), v = out.find("meshio_vel", {k, i});
+      for (int c = 0; c < 3; ++c) {
+        CHECK(p.num(2 + c) == fr.position_mm[3 * i + c]);
+        CHECK(v.num(2 + c) == fr.velocity_mm_s[3 * i + c]);
+      }
+    }
+  }
 }

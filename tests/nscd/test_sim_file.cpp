@@ -149,7 +149,11 @@ TEST_CASE("sim.h5 follows the H5MD layout MDAnalysis reads", "[sim_file]") {
   h5md.openAttribute("version").read(H5::PredType::NATIVE_INT, version);
   CHECK(version[0] == 1);
   CHECK(version[1] == 1);
-  CHECK(h5::read_string_attribute(f.openGroup("h5md/author"), "name") == "grainflow");
+  // A real author (H5MD): the user running it when the scenario names none, never the program.
+  const std::string author = h5::read_string_attribute(f.openGroup("h5md/author"), "name");
+  CHECK(author == resolve_author(""));
+  CHECK(author != "grainflow");
+  CHECK(resolve_author("Ada Lovelace") == "Ada Lovelace");
   CHECK(h5::read_string_attribute(f.openGroup("h5md/creator"), "name") == "grainflow simulate");
   H5::DataSet value = f.openDataSet("particles/grains/position/value");
   hsize_t dims[3], maxdims[3];
@@ -160,14 +164,22 @@ TEST_CASE("sim.h5 follows the H5MD layout MDAnalysis reads", "[sim_file]") {
   CHECK(maxdims[0] == H5S_UNLIMITED);  // extendable
   CHECK(maxdims[1] == 5);             // fixed particle count
   CHECK(value.getCreatePlist().getLayout() == H5D_CHUNKED);
-  for (const char* ds : {"particles/grains/position/value", "particles/grains/position/time",
-                         "particles/grains/velocity/value", "observables/punch_bottom_y/value"})
-    CHECK_FALSE(f.openDataSet(ds).attrExists("unit"));  // MDAnalysis does not know "mm"
-  // The scenario is a variable-length UTF-8 string, the form MDAnalysis and h5py read.
+  // H5MD units module: every element's value and time state their unit, as fixed-length strings (H5MD 1.1).
+  for (auto [ds, unit] : {std::pair{"particles/grains/position/value", "mm"}, {"particles/grains/position/time", "s"},
+                          {"particles/grains/velocity/value", "mm s-1"}, {"observables/punch_bottom_y/value", "mm"},
+                          {"observables/punch_force/value", "N"}, {"particles/grains/radius", "mm"},
+                          {"particles/grains/box/edges/value", "mm"}, {"observables/dt/value", "s"}}) {
+    INFO(ds);
+    H5::DataSet d = f.openDataSet(ds);
+    CHECK(h5::read_string_attribute(d, "unit") == unit);
+    CHECK_FALSE(d.openAttribute("unit").getStrType().isVariableStr());
+  }
+  // The scenario is a fixed-length string too, marked UTF-8 since this one holds µ and ≈.
   H5::Attribute scenario = f.openGroup("parameters").openAttribute("scenario");
   H5::StrType type = scenario.getStrType();
-  CHECK(type.isVariableStr());
+  CHECK_FALSE(type.isVariableStr());
   CHECK(type.getCset() == H5T_CSET_UTF8);
+  CHECK(h5::read_string_attribute(f.openGroup("parameters"), "scenario") == make_info(5).scenario_yaml);
   CHECK_THAT(h5::read_string_attribute(f.openGroup("parameters"), "units"), Contains("position: mm"));
 }
 

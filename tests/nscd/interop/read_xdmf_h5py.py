@@ -1,11 +1,12 @@
 # SPDX-License-Identifier: MIT
-"""Open grainflow's XDMF2 sidecar the way ParaView's XDMF2 reader does: parse the XML, resolve every DataItem
-(HyperSlab selections of HDF datasets, referenced relative to the .xdmf file) with h5py, and print what each
-temporal grid holds. meshio's XDMF reader is tried too; it reports its result as a "meshio" line.
+"""Open grainflow's XDMF 3 sidecar two ways: as ParaView's XDMF reader does (parse the XML, resolve every
+DataItem, HDF datasets referenced relative to the .xdmf file, with h5py) and with meshio's XDMF time-series
+reader, and print what each temporal grid holds.
 
 Usage: python3 read_xdmf_h5py.py sim.xdmf i1 i2 ...
 Output: frames F / particles N / frame k time sum_x sum_y sum_z / pos k i x y z / vel k i vx vy vz
-  radius k i r / meshio ok|fail <reason> / error <text> (any inconsistency)
+  radius k i r / meshio ok F | meshio missing | meshio fail <reason> / meshio_frame k time /
+  meshio_pos k i x y z / meshio_vel k i vx vy vz / error <text> (any inconsistency)
 """
 import os
 import sys
@@ -53,7 +54,7 @@ def resolve(item):
 
 
 root = ET.parse(path).getroot()
-if root.tag != "Xdmf" or root.get("Version") != "2.0":
+if root.tag != "Xdmf" or root.get("Version") != "3.0":
     print("error root", root.tag, root.get("Version"))
 collection = root.find("Domain/Grid")
 if collection.get("GridType") != "Collection" or collection.get("CollectionType") != "Temporal":
@@ -79,9 +80,21 @@ for k, grid in enumerate(grids):
 
 try:
     import meshio
-
-    with meshio.xdmf.TimeSeriesReader(path) as reader:
-        reader.read_points_cells()
-        print("meshio ok", reader.num_steps)
-except Exception as e:  # meshio targets XDMF3; record why it refuses, the check above is what counts
-    print("meshio fail", type(e).__name__, str(e).replace("\n", " ")[:200])
+except ImportError:
+    meshio = None
+    print("meshio missing")
+if meshio is not None:
+    try:
+        with meshio.xdmf.TimeSeriesReader(path) as reader:
+            points, cells = reader.read_points_cells()
+            print("meshio ok", reader.num_steps)
+            if points.shape != (int(grids[0].find("Topology").get("NumberOfElements")), 3):
+                print("error meshio points have shape", points.shape)
+            for k in range(reader.num_steps):
+                t, point_data, _ = reader.read_data(k)
+                print("meshio_frame", k, repr(float(t)))
+                for i in sample:
+                    print("meshio_pos", k, i, *(repr(float(v)) for v in point_data["position_mm"][i]))
+                    print("meshio_vel", k, i, *(repr(float(v)) for v in point_data["velocity_mm_s"][i]))
+    except Exception as e:  # the C++ test fails on this line: meshio must read the sidecar
+        print("meshio fail", type(e).__name__, str(e).replace("\n", " ")[:200])

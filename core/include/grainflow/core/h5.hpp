@@ -68,6 +68,13 @@ void check_numeric_dataset(const H5::DataSet& ds, const std::string& what);
 
 /// Variable-length UTF-8 string attribute (the form MDAnalysis and h5py read).
 void write_string_attribute(H5::H5Object& object, const std::string& name, const std::string& value);
+/// Fixed-length, NUL-terminated ASCII string attribute, scalar: the form H5MD 1.1 prescribes for its attributes
+/// (`unit`, author and creator names, ...). read_string_attribute reads it back.
+void write_fixed_string_attribute(H5::H5Object& object, const std::string& name, const std::string& value);
+/// Fixed-length ASCII string attribute: a 1-D array of `values` (one width, the longest), or a scalar if
+/// `scalar` (then `values` holds one string). H5MD's `box@boundary` is such an array.
+void write_fixed_string_array_attribute(H5::H5Object& object, const std::string& name,
+                                        const std::vector<std::string>& values, bool scalar = false);
 void write_double_attribute(H5::H5Object& object, const std::string& name, double value);
 /// Reads a scalar string attribute, fixed- or variable-length, through the C API with every pointer and size
 /// checked; at most 64 MiB. A corrupt variable-length string can crash libhdf5 itself: call it only on a file

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Viewers for sim.h5: an extended-XYZ trajectory for OVITO (which has no H5MD reader) and an XDMF2 sidecar
-// with which ParaView opens sim.h5 directly.
+// Viewers for sim.h5: an extended-XYZ trajectory for OVITO (which has no H5MD reader) and an XDMF 3 sidecar
+// with which ParaView and meshio open sim.h5.
 #include <filesystem>
 
 namespace grainflow::nscd {
@@ -14,9 +14,11 @@ namespace grainflow::nscd {
 /// The cell is the box (x ∈ [−L/2, L/2], y from the floor up, z ∈ [0, T]). Written atomically.
 void write_extended_xyz(const std::filesystem::path& sim_h5, const std::filesystem::path& xyz);
 
-/// Write an XDMF2 file next to `sim_h5` (or at `xdmf`): a temporal collection of Polyvertex grids whose
-/// geometry and attributes (velocity, radius) are hyperslabs of sim.h5's datasets, referenced by the file's
-/// name relative to the XDMF file. Written atomically.
+/// Write an XDMF 3 file next to `sim_h5` (or at `xdmf`) for ParaView and meshio: a temporal collection of
+/// Polyvertex grids whose geometry and attributes (position_mm, velocity_mm_s, radius_mm) are whole HDF5
+/// datasets of sim.h5, referenced by its name relative to the XDMF file. Per-frame positions and velocities are
+/// virtual datasets that `write_xdmf` adds to sim.h5 under /xdmf (views of frame k, no copy; replaced on a new
+/// call). Written atomically.
 void write_xdmf(const std::filesystem::path& sim_h5, const std::filesystem::path& xdmf);
 
 }  // namespace grainflow::nscd

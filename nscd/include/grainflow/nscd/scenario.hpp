@@ -109,6 +109,8 @@ struct PackingSpec {
 /// Block `output`.
 struct OutputParams {
   int every_steps = 100;  ///< write one sim.h5 frame every k steps
+  /// sim.h5's /h5md/author/name (H5MD); empty: the user running the simulation (nscd::resolve_author)
+  std::string author;
 };
 
 /// Block `camera`: what the recording camera sees (camera.hpp). Paper: 60 µm/px over 120 × 50 mm.

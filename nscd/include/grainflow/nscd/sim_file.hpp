@@ -3,13 +3,18 @@
 // sim.h5: the simulation's output in the H5MD layout (design.md, "File contract"). Physical units only:
 // positions mm, velocities mm/s, time s, of the unscaled system, whatever units the solver ran in.
 //
-//   /h5md                      attrs version = [1, 1]; /h5md/author (name), /h5md/creator (name, version)
-//   /particles/grains/box      attrs dimension = 3, boundary = [none, none, none]; edges (3) in mm
+// It follows H5MD 1.1 and its units module (docs/nscd.md, "sim.h5"): every string attribute that H5MD defines is a
+// fixed-length ASCII string, every element's `value` (and `time`) carries a `unit` attribute.
+//   /h5md                      attrs version = [1, 1]; /h5md/author (name: the user, resolve_author),
+//                              /h5md/creator (name, version); /h5md/modules/units (version = [1, 0])
+//   /particles/grains/box      attrs dimension = 3 (scalar), boundary = [none, none, none|periodic];
+//                              edges/{step,time,value}: (frames, 3, 3) edge vectors diag(L, H, T), mm
 //   /particles/grains/{position,velocity}/{step,time,value}
-//                              step (frames) int64, time (frames) s, value (frames, N, 3), chunked, extendable
+//                              step (frames) int64, time (frames) s, value (frames, N, 3) mm | mm s-1, chunked
 //   /particles/grains/radius   (N) mm
 //   /observables/punch_bottom_y/{step,time,value}      y_p of the punch's bottom face, mm
 //   /observables/punch_force/{step,time,value}         (frames, 3) mean force of the grains on the punch, N
+//   /observables/dt/{step,time,value}                  the nominal time between frames, s (MDAnalysis's ts.dt)
 //   /solver/{step,time,iterations,residual,converged,contacts,active_contacts,max_overlap_mm,
 //            normal_impulse_sum,wall_s}                 one row per time step (outside /observables, whose
 //                                                       children MDAnalysis reads as per-frame elements)
@@ -17,8 +22,8 @@
 //   /restart                   the complete state at the last frame (see RestartState), overwritten per frame
 //
 // Every frame is flushed to disk before the next step, so a run that is stopped keeps every complete frame.
-// No dataset carries a `unit` attribute (MDAnalysis rejects units it does not know, such as mm); units are
-// stated as attributes of /parameters instead.
+// Files written before H5MD 1.1 conformance (variable-length strings, no units, no edges, no dt) still read and
+// continue (the writer then appends only the elements the file has).
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -26,44 +31,29 @@
 #include <string>
 #include <vector>
 
+#include "grainflow/core/sim_frames.hpp"
+
 namespace grainflow::nscd {
 
 // ---- the shared reader contract (kinematics and compare code against it) ------------------------------
 
-/// What a sim.h5 describes: the run's geometry, all in physical mm, mm/s.
-struct SimInfo {
-  std::size_t particle_count = 0;
-  std::vector<double> radius_mm;                              ///< per particle
-  double box_length_mm = 0, box_height_mm = 0, box_thickness_mm = 0;       ///< x, y, z extents
-  double punch_width_mm = 0, punch_height_mm = 0, punch_thickness_mm = 0;  ///< 2D, Lp, Tp
-  double punch_speed_mm_s = 0;
-  double friction = 0;        ///< μ (ball–ball) for reports
-  std::string scenario_yaml;  ///< the scenario actually used
-};
-
-/// One output frame. Coordinates: x along the punch width (0 at its centre line), y up (0 at the initial free
-/// surface), z from the glass (0) into the material.
-struct SimFrame {
-  long long step = 0;
-  double time_s = 0;
-  double punch_bottom_y_mm = 0;       ///< y_p at this frame
-  std::vector<double> position_mm;    ///< 3N, xyz interleaved
-  std::vector<double> velocity_mm_s;  ///< 3N
-};
+// SimInfo and SimFrame live in core (sim_frames.hpp), shared with the readers of foreign simulations.
+using grainflow::SimFrame;
+using grainflow::SimInfo;
 
 /// Reads sim.h5 frame by frame (never the whole file).
-class SimReader {
+class SimReader final : public SimFrames {
  public:
   /// Throws InputError naming the file (and the missing dataset) on bad input.
   explicit SimReader(const std::filesystem::path& sim_h5);
-  ~SimReader();
+  ~SimReader() override;
   SimReader(SimReader&&) noexcept;
   SimReader& operator=(SimReader&&) noexcept;
 
-  const SimInfo& info() const;
-  std::size_t frame_count() const;
+  const SimInfo& info() const override;
+  std::size_t frame_count() const override;
   /// Frame `index` < frame_count(); throws InputError otherwise.
-  SimFrame frame(std::size_t index) const;
+  SimFrame frame(std::size_t index) const override;
 
  private:
   struct Impl;
@@ -114,7 +104,14 @@ struct SimParameters {
   long long output_every_steps = 1;
   long long settle_steps = 0; ///< steps before the punch moves
   long seed = 0;
+  std::string author;         ///< /h5md/author/name; empty: the user's name (resolve_author)
+  bool periodic_z = false;    ///< box boundary along z (H5MD box@boundary)
 };
+
+/// The H5MD author: `configured` if not empty (scenario key output.author), else the user's full name from the
+/// passwd entry (GECOS, up to its first comma), else $USER / $LOGNAME, else the login name of the uid; never
+/// the program's name. Throws InputError naming the key if nothing is found.
+std::string resolve_author(const std::string& configured);
 
 /// Appends frames to sim.h5. Create a new file with `create`, continue one with `open_for_restart`.
 class SimWriter {
