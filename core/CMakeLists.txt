@@ -10,6 +10,7 @@ add_library(grainflow_core
   src/text.cpp
   src/velocity.cpp
   src/memory.cpp
+  src/sim_frames.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/revision.cpp
 )
 # The git revision for `--version`, rewritten (only when it changes) at every build.

@@ -11,6 +11,7 @@ packages=(
   gnuplot-nox chromium fonts-dejavu-core
   clang libclang-rt-14-dev
   python3-mdanalysis python3-ase python3-h5py python3-meshio
+  liggghts
   python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-matplotlib
 )
 

@@ -6,8 +6,22 @@
 #include "grainflow/compare/report.hpp"
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/sim_frames.hpp"
+#include "grainflow/kinematics/kinematics.hpp"
 
 namespace grainflow::cli {
+
+namespace {
+/// A side: a run directory or tracks.h5 (tracked images), or a simulation file itself (sim.h5, a LAMMPS/LIGGGHTS
+/// H5MD or dump with block `foreign`), read without rendering.
+compare::Side load_any_side(const std::string& path, const compare::CompareParams& params, const std::string& label) {
+  if (detect_sim_file(path) == SimFileKind::none) return compare::load_side(path, label);
+  kinematics::KinematicsParams kp;
+  kp.foreign = params.foreign;
+  kp.foreign_given = params.foreign_given;
+  return compare::side_from_simulation(*kinematics::open_simulation(path, kp), path, label);
+}
+}  // namespace
 
 void register_compare(CLI::App& app) {
   auto* cmd = app.add_subcommand(
@@ -22,7 +36,10 @@ void register_compare(CLI::App& app) {
   auto sim_h5 = std::make_shared<std::string>();
   auto seed2 = std::make_shared<std::string>();
   cmd->add_option("--experiment", *experiment, "experiment run directory or tracks.h5")->required();
-  cmd->add_option("--simulation", *simulation, "simulation run directory (rendered and tracked) or tracks.h5")
+  cmd->add_option("--simulation", *simulation,
+                  "simulation run directory (rendered and tracked) or tracks.h5; or the simulation file itself "
+                  "(sim.h5, or a LAMMPS/LIGGGHTS H5MD file or dump with a `foreign` block in -c), read without "
+                  "rendering: its spheres at the glass seen by a punch-frame camera")
       ->required();
   cmd->add_option("--sim-h5", *sim_h5,
                   "the simulation's sim.h5 for the simulation-only 3D figures (default: run.yaml's sim_h5, "
@@ -34,10 +51,10 @@ void register_compare(CLI::App& app) {
   cmd->callback([options, experiment, simulation, sim_h5, seed2] {
     { AtomicOutput probe(options->output_path, "report"); }  // refused forms and unwritable places, first
     ConfigDocument doc = options->load_config();
-    doc.allow_blocks({"compare", "stagnation"});
+    doc.allow_blocks({"compare", "stagnation", "foreign"});
     const compare::CompareParams params = compare::read_compare_params(doc);
-    const compare::Side e = compare::load_side(*experiment, "experiment");
-    compare::Side s = compare::load_side(*simulation, "simulation");
+    const compare::Side e = load_any_side(*experiment, params, "experiment");
+    compare::Side s = load_any_side(*simulation, params, "simulation");
     if (!sim_h5->empty()) {
       if (!std::filesystem::is_regular_file(*sim_h5))
         throw InputError("--sim-h5 '" + *sim_h5 + "' does not exist; give the simulation's sim.h5");

@@ -26,6 +26,8 @@ CompareParams read_compare_params(const ConfigDocument& doc) {
   if (p.friction < 0.0) b.fail("friction", "must be ≥ 0 (0 = take it from the simulation's run.yaml)");
   b.finish();
   p.stagnation = kinematics::read_stagnation_params(doc);
+  p.foreign_given = doc.has_block("foreign");
+  if (p.foreign_given) p.foreign = read_foreign_sim_params(doc);
   p.effective_yaml = doc.effective_yaml();
   return p;
 }
@@ -108,6 +110,48 @@ Side load_side(const fs::path& run, const std::string& default_label) {
   }
   side.view.origin_x_px = origin_x;
   side.view.origin_y_px = origin_y;
+  return side;
+}
+
+Side side_from_simulation(const SimFrames& sim, const fs::path& source, const std::string& label) {
+  const SimInfo& info = sim.info();
+  const std::size_t nf = sim.frame_count();
+  if (nf < 2) throw InputError("'" + source.string() + "' has " + std::to_string(nf) + " frames; a comparison needs two");
+  double d = 0;
+  for (double r : info.radius_mm) d += 2 * r / static_cast<double>(info.radius_mm.size());
+  const SimFrame first = sim.frame(0), last = sim.frame(nf - 1);
+  const double dt = (last.time_s - first.time_s) / static_cast<double>(nf - 1);
+  if (!(dt > 0)) throw InputError("'" + source.string() + "': the frames' times do not increase");
+  Side side;
+  side.label = label;
+  side.source = source;
+  side.sim_h5 = source;
+  side.punch_width_mm = info.punch_width_mm;
+  side.friction = info.friction;
+  TrackTable& t = side.tracks;
+  t.pixel_size_mm = kSimulationViewPixelMm;
+  t.fps = 1.0 / dt;
+  t.punch_speed_mm_s = info.punch_speed_mm_s;
+  // The view's origin (the punch's bottom-face midpoint) sits at a fixed pixel; the material moves through it.
+  const double px = kSimulationViewPixelMm, x0_px = 0.5 * info.box_length_mm / px, y0_px = info.box_height_mm / px;
+  // The punch's mean velocity (y up): velocities go into the punch frame, as a camera riding with it sees them.
+  const double punch_v = (last.punch_bottom_y_mm - first.punch_bottom_y_mm) / (last.time_s - first.time_s);
+  for (std::size_t k = 0; k < nf; ++k) {
+    const SimFrame f = k == 0 ? first : sim.frame(k);
+    for (std::size_t i = 0; i < info.particle_count; ++i) {
+      if (f.position_mm[3 * i + 2] >= d) continue;
+      t.push_back(static_cast<long long>(k), static_cast<long long>(i), x0_px + f.position_mm[3 * i] / px,
+                  y0_px - (f.position_mm[3 * i + 1] - f.punch_bottom_y_mm) / px);
+      t.u.back() = f.velocity_mm_s[3 * i] * dt / px;
+      t.v.back() = -(f.velocity_mm_s[3 * i + 1] - punch_v) * dt / px;
+    }
+  }
+  if (t.rows() == 0)
+    throw InputError("'" + source.string() + "' has no sphere within one diameter of the glass (z < d); check "
+                     "foreign.origin_mm (z = 0 must be a face of the box)");
+  side.view.origin_x_px = x0_px;
+  side.view.origin_y_px = y0_px;
+  side.view.start_penetration_mm = 0.0 - first.punch_bottom_y_mm + 0.0;  // + 0.0: no "-0"
   return side;
 }
 

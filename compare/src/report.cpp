@@ -587,11 +587,17 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   if (!s.sim_h5.empty()) {
     // Simulation-only 3D analyses: the kinematics stage on the simulation's sim.h5 (slab3d defaults).
     check_interrupted();
-    if (!kinematics::is_sim_h5(s.sim_h5))
-      throw InputError("'" + s.sim_h5.string() + "' is not a simulation's sim.h5 (run.yaml sim_h5 / --sim-h5)");
+    if (!kinematics::is_simulation(s.sim_h5))
+      throw InputError("'" + s.sim_h5.string() + "' is not a simulation (sim.h5, H5MD or a LAMMPS dump; run.yaml "
+                       "sim_h5 / --sim-h5)");
     kinematics::KinematicsParams kp;
     kp.punch.width_mm = width;
-    const kinematics::Fields k3 = kinematics::compute_fields_sim(s.sim_h5, kp, RunOptions{true, options.threads});
+    kp.stagnation = p.stagnation;  // the same windows as the sides' (a short foreign run needs wider ones)
+    kp.foreign = p.foreign;
+    kp.foreign_given = p.foreign_given;
+    const auto sim = kinematics::open_simulation(s.sim_h5, kp);
+    const kinematics::Fields k3 =
+        kinematics::compute_fields_frames(*sim, s.sim_h5.string(), kp, RunOptions{true, options.threads});
     detail::plot_simulation_3d(dir, k3, figures, m.simulation_3d);
   } else {
     notes = "Simulation-only 3D analyses (η map, mean |v_z|/v_p against z, free-surface layer, column under the "

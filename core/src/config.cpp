@@ -307,7 +307,7 @@ namespace grainflow {
 const std::vector<std::string>& pipeline_config_blocks() {
   static const std::vector<std::string> blocks = {
       "camera", "punch",    "input",      "tracking", "linking", "velocity", "gradients",
-      "strain", "geometry", "stagnation", "vortices", "layers",  "grid",     "slab3d"};
+      "strain", "geometry", "stagnation", "vortices", "layers",  "grid",     "slab3d", "foreign"};
   return blocks;
 }
 

@@ -201,6 +201,24 @@ Fields compute_fields(const TrackTable& tracks_in, const KinematicsParams& param
 
 Fields compute_fields_sim(const std::filesystem::path& sim_h5, const KinematicsParams& params, const RunOptions& run) {
   const nscd::SimReader reader(sim_h5);
+  return compute_fields_frames(reader, sim_h5.string(), params, run);
+}
+
+std::unique_ptr<SimFrames> open_simulation(const std::filesystem::path& path, const KinematicsParams& params) {
+  const SimFileKind kind = detect_sim_file(path);
+  if (kind == SimFileKind::grainflow_sim) return std::make_unique<nscd::SimReader>(path);
+  if (kind == SimFileKind::none)
+    throw InputError("'" + path.string() + "' is not a simulation (sim.h5, H5MD with /particles, or a LAMMPS/LIGGGHTS "
+                     "dump starting with ITEM: TIMESTEP)");
+  if (!params.foreign_given)
+    throw InputError("'" + path.string() + "' is another code's simulation: give a `foreign` block in -c (length_unit, "
+                     "timestep, punch, ...; docs/kinematics.md \"Foreign simulations\")");
+  return open_foreign_sim(path, params.foreign);
+}
+
+Fields compute_fields_frames(const SimFrames& reader, const std::string& source, const KinematicsParams& params,
+                             const RunOptions& run) {
+  const std::filesystem::path sim_h5 = source;
   const auto& info = reader.info();
   const std::size_t nf = reader.frame_count();
   if (nf == 0) throw InputError("'" + sim_h5.string() + "' has no frames");
@@ -220,11 +238,11 @@ Fields compute_fields_sim(const std::filesystem::path& sim_h5, const KinematicsP
   out.has_3d = true;
   const double z_mid = 0.5 * info.box_thickness_mm, slab = params.slab3d.slab_width_d * d;
 
-  nscd::SimFrame first, last;
+  SimFrame first, last;
   FieldsTable& t = out.particles;
   for (std::size_t k = 0; k < nf; ++k) {
     check_interrupted();
-    nscd::SimFrame f = reader.frame(k);
+    SimFrame f = reader.frame(k);
     if (f.position_mm.size() != 3 * info.particle_count || f.velocity_mm_s.size() != 3 * info.particle_count)
       throw InputError("'" + sim_h5.string() + "' frame " + std::to_string(k) + " has the wrong particle count");
     for (std::size_t i : slab_particles(view(f), z_mid, slab))
@@ -337,8 +355,14 @@ TrackTable read_tracks_any(const std::filesystem::path& path, const KinematicsPa
   return t;
 }
 
+bool is_simulation(const std::filesystem::path& path) { return detect_sim_file(path) != SimFileKind::none; }
+
 Fields compute_fields_file(const std::filesystem::path& path, const KinematicsParams& params, const RunOptions& run) {
   if (is_sim_h5(path)) return compute_fields_sim(path, params, run);
+  if (detect_sim_file(path) != SimFileKind::none) {
+    const auto sim = open_simulation(path, params);
+    return compute_fields_frames(*sim, path.string(), params, run);
+  }
   std::vector<std::string> read_warnings;
   Fields fields = compute_fields(read_tracks_any(path, params, &read_warnings), params, run);
   fields.warnings.insert(fields.warnings.begin(), read_warnings.begin(), read_warnings.end());

@@ -140,6 +140,9 @@ KinematicsParams read_kinematics_params(const ConfigDocument& doc) {
   p.layers = read_layer_params(doc);
   p.grid = read_grid_params(doc);
   p.slab3d = read_slab3d_params(doc);
+  // Read only when given: its punch keys are required then, and other runs' effective YAML stays as it was.
+  p.foreign_given = doc.has_block("foreign");
+  if (p.foreign_given) p.foreign = read_foreign_sim_params(doc);
   p.effective_yaml = doc.effective_yaml();
   return p;
 }

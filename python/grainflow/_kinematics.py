@@ -80,10 +80,11 @@ def kinematics(tracks, config=None, *, quiet=False, threads=0):
         A DataFrame with ``frame``, ``particle``, ``x``, ``y`` (px, image coordinates) and optionally ``u``,
         ``v`` (px/frame; computed over ``velocity.frame_span`` frames when absent), e.g. from track,
         read_tracks or trackpy; its ``.attrs`` ``pixel_size_mm``, ``fps``, ``punch_speed_mm_s`` are used when
-        present, else the config's camera and punch blocks. Or a path: tracks.h5, a trackpy CSV or a sim.h5.
+        present, else the config's camera and punch blocks. Or a path: tracks.h5, a trackpy CSV, a sim.h5, or a
+        LAMMPS/LIGGGHTS dump or H5MD file (with the `foreign` block, docs/kinematics.md).
     config : dict or path, optional
         The kinematics config (YAML file or dict of blocks: camera, punch, velocity, gradients, strain,
-        geometry, stagnation, vortices, layers, grid, slab3d). The stagnation zone, theta and vortices of camera
+        geometry, stagnation, vortices, layers, grid, slab3d, foreign). The stagnation zone, theta and vortices of camera
         data need ``geometry.punch_bottom_px``.
     quiet : bool
         No progress bar.

@@ -8,6 +8,7 @@
 #include "grainflow/compare/fields.hpp"
 #include "grainflow/core/config.hpp"
 #include "grainflow/core/progress.hpp"
+#include "grainflow/core/sim_frames.hpp"
 #include "grainflow/core/tracks.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
 
@@ -26,10 +27,13 @@ struct CompareParams {
   /// Block `stagnation`: the kinematics stage's own block and reader, so that compare and kinematics cannot
   /// disagree on what is stationary (windows of punch travel, threshold a fraction of it).
   kinematics::StagnationParams stagnation;
+  /// Block `foreign` (kinematics' reader): the mapping of a LAMMPS/LIGGGHTS simulation given as --simulation.
+  ForeignSimParams foreign;
+  bool foreign_given = false;
   std::string effective_yaml;      ///< the configuration actually used (recorded in metrics.json)
 };
 
-/// Read blocks `compare` and `stagnation`; validates ranges.
+/// Read blocks `compare`, `stagnation` and (if present) `foreign`; validates ranges.
 CompareParams read_compare_params(const ConfigDocument& doc);
 
 /// One side of the comparison, loaded from a run directory or a tracks.h5 file.
@@ -53,6 +57,15 @@ struct Side {
 
 /// Load one side; throws InputError naming the missing file, key or empty table and how to fix it.
 Side load_side(const std::filesystem::path& run, const std::string& default_label);
+
+/// Pixel size of the view side_from_simulation makes (the paper camera's), mm.
+inline constexpr double kSimulationViewPixelMm = 0.06;
+
+/// The side of a simulation read without rendering (a foreign one has no images): the spheres within one
+/// diameter of the glass (z < d) as tracks in a punch-frame view of kSimulationViewPixelMm per pixel, with the
+/// simulation's exact velocities (u, v in px/frame, y down) and frame interval; sim_h5 = `source` for the 3D
+/// figures. InputError if fewer than two frames or no sphere at the glass.
+Side side_from_simulation(const SimFrames& sim, const std::filesystem::path& source, const std::string& label);
 
 /// θ at one punch penetration Y.
 struct ThetaPoint {

@@ -2,10 +2,13 @@
 #pragma once
 // The kinematics stage in one call: tracks (or simulated particles) in, fields.h5 content out.
 #include <filesystem>
+#include <memory>
+#include <string>
 
 #include "grainflow/core/config.hpp"
 #include "grainflow/core/params.hpp"
 #include "grainflow/core/progress.hpp"
+#include "grainflow/core/sim_frames.hpp"
 #include "grainflow/core/tracks.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
 #include "grainflow/kinematics/flow_features.hpp"
@@ -30,6 +33,8 @@ struct KinematicsParams {
   LayerParams layers;
   GridParams grid;
   Slab3dParams slab3d;
+  ForeignSimParams foreign;    ///< block `foreign`: how a LAMMPS/LIGGGHTS file maps onto our conventions
+  bool foreign_given = false;  ///< the config has a `foreign` block (a foreign file needs one)
   bool camera_given = false;   ///< the config has a `camera` block (a CSV carries no pixel size or fps)
   std::string effective_yaml;  ///< the configuration actually used (stored in fields.h5)
 };
@@ -51,6 +56,13 @@ PunchFrame camera_punch_frame(const KinematicsParams& params, const TrackTable& 
 /// The same for a simulation's sim.h5 (3D): the mid-plane slab is analysed like a camera view (positions mm,
 /// y up) and the 3D analyses are added. InputError naming the file on bad input.
 Fields compute_fields_sim(const std::filesystem::path& sim_h5, const KinematicsParams& params, const RunOptions& run);
+/// The same on any simulation's frames (grainflow's sim.h5 or a foreign file, core/sim_frames.hpp); `source`
+/// names it in fields.h5 and in messages.
+Fields compute_fields_frames(const SimFrames& sim, const std::string& source, const KinematicsParams& params,
+                             const RunOptions& run);
+/// A simulation file as kinematics and compare open it: grainflow's sim.h5, or a foreign H5MD file or dump with
+/// params.foreign (InputError if the config has no `foreign` block, or for a file that is no simulation).
+std::unique_ptr<SimFrames> open_simulation(const std::filesystem::path& path, const KinematicsParams& params);
 
 /// Read TRACKS as `grainflow kinematics` does: tracks.h5 (HDF5 signature) or a trackpy CSV, whose
 /// pixel_size_mm, fps and punch speed are taken from `params` (a CSV has no attributes).
@@ -66,5 +78,7 @@ std::string summary_line(const Fields& fields);
 
 /// True if `path` is an HDF5 file with the H5MD particle group of a simulation (sim.h5).
 bool is_sim_h5(const std::filesystem::path& path);
+/// True if `path` is a simulation kinematics reads: sim.h5, another code's H5MD or a LAMMPS/LIGGGHTS dump.
+bool is_simulation(const std::filesystem::path& path);
 
 }  // namespace grainflow::kinematics
