@@ -155,7 +155,10 @@ TEST_CASE("grainflow simulate writes sim.h5, extended XYZ and XDMF", "[simulate]
   std::ifstream xd(dir / "cli.xdmf");
   std::stringstream xs;
   xs << xd.rdbuf();
-  CHECK_THAT(xs.str(), Contains("cli.h5:/particles/grains/position/value"));
+  // XDMF 3: whole datasets of cli.h5, per-frame views under /xdmf (meshio reads no HyperSlab).
+  CHECK_THAT(xs.str(), Contains("<Xdmf Version=\"3.0\">"));
+  CHECK_THAT(xs.str(), Contains("cli.h5:/xdmf/frame_000000/position"));
+  CHECK_THAT(xs.str(), Contains("cli.h5:/particles/grains/radius"));
   CHECK_THAT(xs.str(), Contains("CollectionType=\"Temporal\""));
   std::size_t grids = 0;
   for (std::size_t p = xs.str().find("<Time "); p != std::string::npos; p = xs.str().find("<Time ", p + 1)) ++grids;
