@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // libFuzzer target: one frame through input and locate, as `grainflow track` reads it. The first byte picks
-// the decoder: even = a folder holding frame.png (OpenCV's imread, which sniffs the format from the bytes, so
-// PNG, BMP, JPEG and TIFF are all reached), odd = a multi-page TIFF file (libtiff, page by page). The second
+// the decoder: even = a folder holding frame.png (decoded by its content, as `grainflow track` does: grey PNGs
+// by the one-shot inflate + unfiltering path or libspng, TIFFs by libtiff, BMP, JPEG and colour PNGs by OpenCV's
+// imread), odd = a multi-page TIFF file (libtiff, page by page). The second
 // picks the detector (peak or disc) and the refinement.
 #include <cstdlib>
 

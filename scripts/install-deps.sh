@@ -7,6 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   libopencv-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev libtiff-dev libspng-dev
+  libisal-dev libdeflate-dev zlib1g-dev
   libhdf5-dev libyaml-cpp-dev catch2 libcli11-dev libbenchmark-dev nlohmann-json3-dev
   gnuplot-nox chromium fonts-dejavu-core
   clang libclang-rt-14-dev

@@ -9,7 +9,7 @@
 # A baseline build of main: git clone --shared . /tmp/gf-base && git -C /tmp/gf-base checkout <commit> &&
 # bash /tmp/gf-base/scripts/build.sh, then pass /tmp/gf-base/build/bin/grainflow.
 # Prints medians over the rounds: wall s, frames/s (frames / wall), CPU s (user + sys); and whether both builds
-# wrote the same tracks (h5diff of the datasets).
+# wrote the same tracks (the tracks.h5 files byte for byte).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 base="${1:?usage: $0 BASELINE_GRAINFLOW [ROUNDS] [DIR]}"
@@ -34,7 +34,8 @@ for r in $(seq "$rounds"); do
       run base "$base" "$input" "$threads" -1
       run new "$new" "$input" "$threads" -1
       if [ "$r" = 1 ] && [ "$threads" = 1 ]; then
-        same=$(h5diff "$out/base.h5" "$out/new.h5" /tracks /tracks > /dev/null 2>&1 && echo same || echo DIFFERENT)
+        # tracks.h5 stores no timestamps, so the same tracks make the same file (h5diff is not installed here).
+        same=$(cmp -s "$out/base.h5" "$out/new.h5" && echo same || echo DIFFERENT)
         echo "tracks of $input: baseline and this build $same" >&2
       fi
     done

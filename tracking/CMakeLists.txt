@@ -27,8 +27,14 @@ find_package(TIFF REQUIRED)
 # image codecs, whose start-up (GDAL and the other formats it links) costs more than decoding 20 frames.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
+# ISA-L inflates the common grey PNG's IDAT stream 2x faster than zlib (docs/BENCHMARKS.md, "Decode throughput").
+# Linked by name, as -lisal: the exported static library then needs nothing more from a consumer's
+# find_package(grainflow) than the library in the linker's path.
+find_library(GRAINFLOW_ISAL_LIBRARY isal REQUIRED)
+find_path(GRAINFLOW_ISAL_INCLUDE isa-l/igzip_lib.h REQUIRED)
+target_include_directories(grainflow_tracking SYSTEM PRIVATE ${GRAINFLOW_ISAL_INCLUDE})
 target_link_libraries(grainflow_tracking PUBLIC grainflow::core PRIVATE opencv_core opencv_imgproc
-                      grainflow_opencv_io_loader Eigen3::Eigen TIFF::TIFF PkgConfig::SPNG)
+                      grainflow_opencv_io_loader Eigen3::Eigen TIFF::TIFF PkgConfig::SPNG isal)
 grainflow_warnings(grainflow_tracking)
 grainflow_arch(grainflow_tracking)
 grainflow_install_module(grainflow_tracking tracking)

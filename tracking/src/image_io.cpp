@@ -96,7 +96,7 @@ void decode_file(const std::string& path, cv::Mat& out, std::vector<unsigned cha
     TiffPages tiff(path);
     if (tiff.read(0, out)) return;
   } else if (read_bytes(path, buffer, true) && is_png(buffer)) {
-    if (decode_grey_png(buffer, path, out)) return;
+    if (decode_grey_png(buffer, path, out) != PngDecoder::none) return;
   }
   out = opencv_io::table().imread(path);
 }
