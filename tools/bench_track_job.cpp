@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Throughput of the whole tracking job (decode + locate + link + velocities) on 20 dense-ball frames of
 // 2000×830 px (6,063 balls of 16.7 px, area fraction 0.8) as 8-bit PNGs, 16-bit TIFFs and an MJPEG video, on
-// 1 and 2 threads; and the decoding alone, the current readers against OpenCV's imread (the previous path).
+// 1 and 2 threads; the decoding alone, the current readers against OpenCV's imread (the previous path); and
+// writing the job's tracks.h5.
 //
 //   ./build/bin/bench_track_job --make /tmp/gf-job        # writes png8/, tif16/, mjpeg.avi, job.yaml once
 //   ./build/bin/bench_track_job --frames /tmp/gf-job --benchmark_repetitions=3
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "grainflow/core/config.hpp"
+#include "grainflow/core/tracks.hpp"
 #include "grainflow/tracking/frames.hpp"
 #include "grainflow/tracking/synthetic.hpp"
 #include "grainflow/tracking/track.hpp"
@@ -122,6 +124,17 @@ void whole_job(benchmark::State& state, fs::path input, int threads) {
   state.counters["rows"] = double(rows);
 }
 
+// Writing tracks.h5 (deflate level 1 on every dataset of more than 4,096 values) of the 8-bit job's tracks:
+// the part of a CLI job that the in-process figures above leave out.
+void write_tracks(benchmark::State& state, fs::path input) {
+  const TrackConfig cfg = read_track_config(ConfigDocument::from_string(kJobYaml, "job.yaml"));
+  const TrackTable t = track_frames(input, cfg, RunOptions{true, 1});
+  const fs::path out = fs::temp_directory_path() / "bench_track_job_tracks.h5";
+  for (auto _ : state) write_tracks_h5(t, out);
+  fs::remove(out);
+  state.counters["rows"] = double(t.rows());
+}
+
 void register_all(const fs::path& dir) {
   const auto ms = benchmark::kMillisecond;
   benchmark::RegisterBenchmark("decode/png8/opencv_imread", decode_opencv, dir / "png8")->Unit(ms);
@@ -136,6 +149,7 @@ void register_all(const fs::path& dir) {
           ->Unit(ms)
           ->UseRealTime()
           ->Iterations(3);
+  benchmark::RegisterBenchmark("write/tracks_h5", write_tracks, dir / "png8")->Unit(ms);
 }
 
 }  // namespace
