@@ -293,6 +293,8 @@ TEST_CASE("decode: damaged PNGs are InputErrors naming the file, from either dec
   // A header of 65536 × 65536 pixels over 1 KB of data: refused before a 4 GB buffer is allocated.
   Bytes huge = build_png(65536, 65536, 8, Bytes(1000, 0), 9, 1 << 20);
   bad.emplace_back("huge.png", huge);
+  // The same interlaced goes to libspng, which is guarded alike.
+  bad.emplace_back("huge_interlaced.png", build_png(65536, 65536, 16, Bytes(1000, 0), 9, 1 << 20, {}, 1));
 
   for (const auto& [name, bytes] : bad) {
     INFO(name);
@@ -300,7 +302,8 @@ TEST_CASE("decode: damaged PNGs are InputErrors naming the file, from either dec
     CHECK_THROWS_WITH(read_image(dir / name), Catch::Contains(name));
     CHECK_THROWS_AS(read_image(dir / name), InputError);
   }
-  CHECK_THROWS_WITH(read_image(dir / "huge.png"), Catch::Contains("too few for 65536 x 65536 pixels"));
+  for (const char* name : {"huge.png", "huge_interlaced.png"})
+    CHECK_THROWS_WITH(read_image(dir / name), Catch::Contains("too few for 65536 x 65536 pixels"));
   // Through the CLI, in a folder of frames: exit 2, the file named.
   test::ScratchDir seq("decode-bad-seq");
   write_file(seq / "frame_000.png", good);

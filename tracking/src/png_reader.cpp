@@ -101,6 +101,15 @@ bool inflate_exact(const std::vector<unsigned char>& in, std::vector<unsigned ch
   return err == ISAL_DECOMP_OK && state->block_state == ISAL_BLOCK_FINISH && state->avail_out == 0;
 }
 
+// Refuses, before its buffer is allocated, an image whose `raw_bytes` could not inflate from `compressed_bytes`.
+void check_inflatable(std::size_t raw_bytes, std::size_t compressed_bytes, std::size_t width, std::size_t height,
+                      const std::string& path) {
+  if (raw_bytes / max_inflate_ratio > compressed_bytes)
+    throw InputError(path + ": the PNG has at most " + std::to_string(compressed_bytes) + " bytes of image data, too few for " +
+                     std::to_string(width) + " x " + std::to_string(height) +
+                     " pixels; the file is truncated or corrupt: copy it again");
+}
+
 // The fast path: IDAT inflated in one call into a buffer of the size IHDR gives, then our own unfiltering.
 // False (nothing decided) for any file it does not take or any fault it meets; libspng then has the last word.
 bool decode_fast(const std::vector<unsigned char>& bytes, const std::string& path, cv::Mat& out) {
@@ -109,10 +118,7 @@ bool decode_fast(const std::vector<unsigned char>& bytes, const std::string& pat
   GreyLayout layout;
   if (!scan_chunks(bytes, layout, idat)) return false;
   const std::size_t raw_bytes = layout.height * (layout.row_bytes() + 1);
-  if (raw_bytes / max_inflate_ratio > idat.size())
-    throw InputError(path + ": the PNG holds " + std::to_string(idat.size()) + " bytes of image data, too few for " +
-                     std::to_string(layout.width) + " x " + std::to_string(layout.height) +
-                     " pixels; the file is truncated or corrupt: copy it again");
+  check_inflatable(raw_bytes, idat.size(), layout.width, layout.height, path);
   raw.resize(raw_bytes);
   if (!inflate_exact(idat, raw)) return false;
   out.create(int(layout.height), int(layout.width), layout.pixel_bytes == 2 ? CV_16UC1 : CV_8UC1);
@@ -136,6 +142,9 @@ bool decode_with_libspng(const std::vector<unsigned char>& bytes, const std::str
   if (err) fail(err);
   if (ihdr.color_type != SPNG_COLOR_TYPE_GRAYSCALE || (ihdr.bit_depth != 8 && ihdr.bit_depth != 16)) return false;
   const bool sixteen = ihdr.bit_depth == 16;
+  // The whole file bounds its image data (interlaced images inflate to a little more than one row per row).
+  check_inflatable(std::size_t(ihdr.width) * ihdr.height * (sixteen ? 2 : 1), bytes.size(), ihdr.width, ihdr.height,
+                   path);
   out.create(int(ihdr.height), int(ihdr.width), sixteen ? CV_16UC1 : CV_8UC1);
   // SPNG_FMT_RAW: the samples as stored, without transparency or gamma (OpenCV applies neither to grey).
   std::size_t size = 0;
