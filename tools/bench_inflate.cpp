@@ -125,7 +125,7 @@ double time_crc(const std::vector<Stream>& streams, std::uint32_t (*crc)(const S
 
 void run_group(const std::string& label, const std::vector<Stream>& streams, int rounds) {
   std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> d(libdeflate_alloc_decompressor(),
-                                                                                  libdeflate_free_decompressor);
+                                                                                 libdeflate_free_decompressor);
   auto state = std::make_unique<inflate_state>();
   std::size_t in = 0, raw = 0;
   for (const auto& s : streams) in += s.idat.size(), raw += s.raw_bytes;
@@ -137,13 +137,16 @@ void run_group(const std::string& label, const std::vector<Stream>& streams, int
       streams, [&](const Stream& s, std::vector<unsigned char>& o) { return inflate_libdeflate(d.get(), s, o); },
       rounds, same);
   const double i = time_inflater(
-      streams, [&](const Stream& s, std::vector<unsigned char>& o) { return inflate_isal(state.get(), s, o); },
-      rounds, same);
+      streams, [&](const Stream& s, std::vector<unsigned char>& o) { return inflate_isal(state.get(), s, o); }, rounds,
+      same);
   std::printf("  inflate  zlib %.3f ms  libdeflate %.3f ms (%.2fx)  ISA-L %.3f ms (%.2fx)  outputs %s\n", z, l, z / l,
               i, z / i, same ? "identical" : "DIFFERENT");
-  const double cz = time_crc(streams, [](const Stream& s) { return std::uint32_t(crc32(0, s.idat.data(), uInt(s.idat.size()))); }, rounds);
-  const double cl = time_crc(streams, [](const Stream& s) { return libdeflate_crc32(0, s.idat.data(), s.idat.size()); }, rounds);
-  const double ci = time_crc(streams, [](const Stream& s) { return crc32_gzip_refl(0, s.idat.data(), s.idat.size()); }, rounds);
+  const double cz = time_crc(
+      streams, [](const Stream& s) { return std::uint32_t(crc32(0, s.idat.data(), uInt(s.idat.size()))); }, rounds);
+  const double cl = time_crc(
+      streams, [](const Stream& s) { return libdeflate_crc32(0, s.idat.data(), s.idat.size()); }, rounds);
+  const double ci = time_crc(
+      streams, [](const Stream& s) { return crc32_gzip_refl(0, s.idat.data(), s.idat.size()); }, rounds);
   std::printf("  crc32    zlib %.3f ms  libdeflate %.3f ms  ISA-L %.3f ms\n", cz, cl, ci);
 }
 

@@ -2,9 +2,9 @@
 // The fast grey PNG decoder (one-shot inflate + our own unfiltering): pixels equal to the values written, and
 // to OpenCV's and libspng's decode, bit for bit, for every filter type, several zlib levels, 8 and 16 bits and
 // odd sizes; files it does not take go to libspng; damaged files are InputErrors naming the file (exit 2).
-#include <catch2/catch.hpp>
 #include <spng.h>
 #include <zlib.h>
+#include <catch2/catch.hpp>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -54,7 +54,12 @@ Bytes encode_spng(const std::vector<std::uint16_t>& v, int w, int h, int bits, i
                   bool interlaced = false) {
   std::unique_ptr<spng_ctx, void (*)(spng_ctx*)> ctx(spng_ctx_new(SPNG_CTX_ENCODER), spng_ctx_free);
   REQUIRE(ctx);
-  spng_ihdr ihdr{std::uint32_t(w), std::uint32_t(h), std::uint8_t(bits), SPNG_COLOR_TYPE_GRAYSCALE, 0, 0,
+  spng_ihdr ihdr{std::uint32_t(w),
+                 std::uint32_t(h),
+                 std::uint8_t(bits),
+                 SPNG_COLOR_TYPE_GRAYSCALE,
+                 0,
+                 0,
                  std::uint8_t(interlaced ? SPNG_INTERLACE_ADAM7 : SPNG_INTERLACE_NONE)};
   REQUIRE(spng_set_option(ctx.get(), SPNG_ENCODE_TO_BUFFER, 1) == 0);
   REQUIRE(spng_set_option(ctx.get(), SPNG_FILTER_CHOICE, filter_choice) == 0);
@@ -63,8 +68,11 @@ Bytes encode_spng(const std::vector<std::uint16_t>& v, int w, int h, int bits, i
   // SPNG_FMT_PNG takes 16-bit samples in host byte order.
   Bytes rows;
   for (std::uint16_t s : v) {
-    if (bits == 8) rows.push_back(std::uint8_t(s));
-    else rows.insert(rows.end(), reinterpret_cast<const unsigned char*>(&s), reinterpret_cast<const unsigned char*>(&s) + 2);
+    if (bits == 8)
+      rows.push_back(std::uint8_t(s));
+    else
+      rows.insert(rows.end(), reinterpret_cast<const unsigned char*>(&s),
+                  reinterpret_cast<const unsigned char*>(&s) + 2);
   }
   REQUIRE(spng_encode_image(ctx.get(), rows.data(), rows.size(), SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE) == 0);
   std::size_t len = 0;
@@ -152,8 +160,10 @@ Bytes unfiltered_rows(const std::vector<std::uint16_t>& v, int w, int h, int bit
 cv::Mat truth_mat(const std::vector<std::uint16_t>& v, int w, int h, int bits) {
   cv::Mat m(h, w, bits == 16 ? CV_16UC1 : CV_8UC1);
   for (std::size_t i = 0; i < v.size(); ++i) {
-    if (bits == 16) m.ptr<std::uint16_t>()[i] = v[i];
-    else m.data[i] = std::uint8_t(v[i]);
+    if (bits == 16)
+      m.ptr<std::uint16_t>()[i] = v[i];
+    else
+      m.data[i] = std::uint8_t(v[i]);
   }
   return m;
 }
@@ -192,12 +202,13 @@ bool same_mat(const cv::Mat& a, const cv::Mat& b) {
 
 }  // namespace
 
-TEST_CASE("decode: fast PNG path — every filter type, zlib levels 0/1/6/9, 8 and 16 bit, odd sizes: the values "
-          "written, and OpenCV's and libspng's pixels, bit for bit",
-          "[decode]") {
+TEST_CASE(
+    "decode: fast PNG path — every filter type, zlib levels 0/1/6/9, 8 and 16 bit, odd sizes: the values "
+    "written, and OpenCV's and libspng's pixels, bit for bit",
+    "[decode]") {
   test::ScratchDir dir("decode-png");
-  const std::pair<int, int> filters[] = {{SPNG_FILTER_CHOICE_NONE, 0}, {SPNG_FILTER_CHOICE_SUB, 1},
-                                         {SPNG_FILTER_CHOICE_UP, 2},   {SPNG_FILTER_CHOICE_AVG, 3},
+  const std::pair<int, int> filters[] = {{SPNG_FILTER_CHOICE_NONE, 0},  {SPNG_FILTER_CHOICE_SUB, 1},
+                                         {SPNG_FILTER_CHOICE_UP, 2},    {SPNG_FILTER_CHOICE_AVG, 3},
                                          {SPNG_FILTER_CHOICE_PAETH, 4}, {SPNG_FILTER_CHOICE_ALL, -1}};
   int files = 0;
   for (int bits : {8, 16})
@@ -224,9 +235,10 @@ TEST_CASE("decode: fast PNG path — every filter type, zlib levels 0/1/6/9, 8 a
         }
 }
 
-TEST_CASE("decode: fast PNG path takes split IDAT and ancillary chunks; interlaced files go to libspng, with the "
-          "same pixels",
-          "[decode]") {
+TEST_CASE(
+    "decode: fast PNG path takes split IDAT and ancillary chunks; interlaced files go to libspng, with the "
+    "same pixels",
+    "[decode]") {
   const int w = 37, h = 29;
   for (int bits : {8, 16}) {
     INFO(bits << " bit");
@@ -250,11 +262,13 @@ TEST_CASE("decode: fast PNG path takes split IDAT and ancillary chunks; interlac
     CHECK(decoder_of(trailing, out) == detail::PngDecoder::libspng);
     CHECK(same_mat(out, truth));
     CHECK_THROWS_AS(decoder_of(build_png(w, h, bits, rows, 6, 64, {{"ABCD", {1}}}), out), InputError);
+    // A chunk type that is not four letters is left to libspng too (which skips it, as before).
+    CHECK(decoder_of(build_png(w, h, bits, rows, 6, 64, {{"a1cd", {1}}}), out) == detail::PngDecoder::libspng);
+    CHECK(same_mat(out, truth));
   }
 }
 
-TEST_CASE("decode: damaged PNGs are InputErrors naming the file, from either decoder; the CLI exits 2",
-          "[decode]") {
+TEST_CASE("decode: damaged PNGs are InputErrors naming the file, from either decoder; the CLI exits 2", "[decode]") {
   test::ScratchDir dir("decode-bad");
   const int w = 41, h = 23;
   const auto v = samples(w, h, 8, 11);

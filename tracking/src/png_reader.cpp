@@ -6,6 +6,7 @@
 #include <spng.h>
 
 #include <bit>
+#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -69,6 +70,8 @@ bool scan_chunks(const std::vector<unsigned char>& bytes, GreyLayout& layout, st
     if (length > bytes.size() - at - 12) return false;  // truncated
     if (crc32_gzip_refl(0, chunk + 4, length + 4) != be32(chunk + 8 + length)) return false;
     const bool is_idat = std::memcmp(chunk + 4, "IDAT", 4) == 0;
+    for (int k = 4; k < 8; ++k)  // chunk types are four ASCII letters: any other is libspng's to judge
+      if (!std::isalpha(chunk[k])) return false;
     if (!seen_ihdr) {
       if (std::memcmp(chunk + 4, "IHDR", 4) != 0 || !read_ihdr(chunk + 8, length, layout)) return false;
       seen_ihdr = true;
@@ -105,8 +108,8 @@ bool inflate_exact(const std::vector<unsigned char>& in, std::vector<unsigned ch
 void check_inflatable(std::size_t raw_bytes, std::size_t compressed_bytes, std::size_t width, std::size_t height,
                       const std::string& path) {
   if (raw_bytes / max_inflate_ratio > compressed_bytes)
-    throw InputError(path + ": the PNG has at most " + std::to_string(compressed_bytes) + " bytes of image data, too few for " +
-                     std::to_string(width) + " x " + std::to_string(height) +
+    throw InputError(path + ": the PNG has at most " + std::to_string(compressed_bytes) +
+                     " bytes of image data, too few for " + std::to_string(width) + " x " + std::to_string(height) +
                      " pixels; the file is truncated or corrupt: copy it again");
 }
 

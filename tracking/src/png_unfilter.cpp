@@ -24,7 +24,9 @@ inline std::uint8_t paeth(int a, int b, int c) {
 template <int P>
 void unfilter_row(Filter f, const std::uint8_t* src, const std::uint8_t* prev, std::uint8_t* out, std::size_t n) {
   switch (f) {
-    case Filter::none: std::memcpy(out, src, n); return;
+    case Filter::none:
+      std::memcpy(out, src, n);
+      return;
     case Filter::sub:
       for (std::size_t i = 0; i < n && i < std::size_t(P); ++i) out[i] = src[i];
       for (std::size_t i = P; i < n; ++i) out[i] = std::uint8_t(src[i] + out[i - P]);
@@ -63,9 +65,12 @@ bool unfilter_all(const std::uint8_t* raw, std::size_t rows, std::size_t row_byt
 bool unfilter_rows(const std::uint8_t* raw, std::size_t rows, std::size_t row_bytes, int pixel_bytes,
                    std::uint8_t* out) {
   switch (pixel_bytes) {
-    case 1: return unfilter_all<1>(raw, rows, row_bytes, out);
-    case 2: return unfilter_all<2>(raw, rows, row_bytes, out);
-    default: return false;
+    case 1:
+      return unfilter_all<1>(raw, rows, row_bytes, out);
+    case 2:
+      return unfilter_all<2>(raw, rows, row_bytes, out);
+    default:
+      return false;
   }
 }
 
