@@ -6,17 +6,19 @@ set(GRAINFLOW_ALLOWED_core "")
 set(GRAINFLOW_ALLOWED_tracking "core")
 set(GRAINFLOW_ALLOWED_nscd "core")
 set(GRAINFLOW_ALLOWED_kinematics "core")
+set(GRAINFLOW_ALLOWED_render "core;tracking")     # tracking for its synthetic-image generator and image files
 set(GRAINFLOW_ALLOWED_compare "core;kinematics")
-set(GRAINFLOW_ALLOWED_pipeline "core;tracking;kinematics;nscd;compare")
+set(GRAINFLOW_ALLOWED_pipeline "core;tracking;kinematics;nscd;render;compare")
 # The Python module is a front end like the CLI (tools/): it binds the stages, the orchestration stays in pipeline.
-set(GRAINFLOW_ALLOWED_python "core;tracking;kinematics;nscd;compare")
+set(GRAINFLOW_ALLOWED_python "core;tracking;kinematics;nscd;render;compare")
 # Edges that exist today against the graph, each with the move that removes it (issue 13). The list may only
 # shrink: an edge not listed here fails the configure.
 set(GRAINFLOW_PENDING_kinematics "nscd")          # the sim.h5 reader moves to core
-set(GRAINFLOW_PENDING_compare "tracking;nscd")    # rendering and the demo move to render/ and pipeline/
+set(GRAINFLOW_PENDING_render "nscd")              # the same reader (render/src/sim_source.hpp); compare's two
+                                                  # edges went with rendering and the demo (render/, pipeline/)
 
 function(grainflow_check_module_graph)
-  foreach(module core tracking nscd kinematics compare pipeline python)
+  foreach(module core tracking nscd kinematics render compare pipeline python)
     if(NOT TARGET grainflow_${module})
       continue()
     endif()

@@ -21,7 +21,7 @@ pybind11_add_module(grainflow_python MODULE ${GRAINFLOW_PYTHON_SOURCES})
 set_target_properties(grainflow_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${_package_dir})
 target_include_directories(grainflow_python PRIVATE src)
 target_link_libraries(grainflow_python PRIVATE grainflow::core grainflow::tracking grainflow::kinematics
-                      grainflow::nscd grainflow::compare)
+                      grainflow::nscd grainflow::render)
 grainflow_warnings(grainflow_python)
 
 # The pure-Python part, copied beside the compiled module at build time (so that an edit shows after a build).

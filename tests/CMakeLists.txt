@@ -10,21 +10,29 @@ target_link_libraries(grainflow_test_main PUBLIC Catch2::Catch2 grainflow_hdf5)
 set(GRAINFLOW_TEST_ARGS "" CACHE STRING "Catch2 arguments added to every module's ctest command")
 
 # One test binary per module: tests/<module>/*.cpp. Tagged [validation] cases are the physics checks.
-foreach(module core tracking kinematics nscd compare pipeline)
+# Each binary links its own module and core, so that a test which reaches into another module fails to link
+# (docs/ARCHITECTURE.md). What a module's tests need beyond that, and why:
+set(GRAINFLOW_TEST_EXTRA_core util)                                # openpty, for the progress-bar test
+set(GRAINFLOW_TEST_EXTRA_tracking ${OpenCV_LIBS})                  # the image readers are checked against
+                                                                   # files OpenCV writes and decodes
+set(GRAINFLOW_TEST_EXTRA_kinematics grainflow::nscd)               # test_cli writes the sim.h5 that
+                                                                   # kinematics reads through nscd's writer
+set(GRAINFLOW_TEST_EXTRA_nscd "")
+set(GRAINFLOW_TEST_EXTRA_render grainflow::nscd)                   # the input sim.h5 files, through nscd's writer
+set(GRAINFLOW_TEST_EXTRA_compare grainflow::render grainflow::nscd) # render: the analytic flow's runs (the ground
+                                                                   # truth) and the streak composites; nscd: the
+                                                                   # sim.h5 of the simulation-only 3D figures
+# pipeline's tests run the chain and the cross-module checks (config ranges of every reader, crafted files
+# through every reader, killed commands): pipeline links every module.
+set(GRAINFLOW_TEST_EXTRA_pipeline "")
+foreach(module core tracking kinematics nscd render compare pipeline)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(NOT sources)
     continue()
   endif()
   add_executable(test_${module} ${sources})
-  target_link_libraries(test_${module} PRIVATE grainflow_test_main Catch2::Catch2 grainflow::core
-                        grainflow::tracking grainflow::kinematics grainflow::nscd grainflow::compare grainflow::pipeline
-                        Eigen3::Eigen)
-  if(module STREQUAL "core")
-    target_link_libraries(test_${module} PRIVATE util)  # openpty, for the progress-bar test
-  endif()
-  if(module STREQUAL "tracking" OR module STREQUAL "compare")
-    target_link_libraries(test_${module} PRIVATE ${OpenCV_LIBS})
-  endif()
+  target_link_libraries(test_${module} PRIVATE grainflow_test_main Catch2::Catch2 grainflow::core grainflow::${module}
+                        ${GRAINFLOW_TEST_EXTRA_${module}})
   target_compile_definitions(test_${module} PRIVATE
     GRAINFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GRAINFLOW_CLI="$<TARGET_FILE:grainflow>")

@@ -4,14 +4,14 @@ file(GLOB GRAINFLOW_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cm
 add_executable(grainflow grainflow.cpp cli_common.cpp ${GRAINFLOW_CLI_SOURCES})
 target_include_directories(grainflow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(grainflow PRIVATE grainflow::core grainflow::tracking grainflow::kinematics grainflow::nscd
-                      grainflow::compare grainflow::pipeline)
+                      grainflow::render grainflow::compare grainflow::pipeline)
 target_compile_definitions(grainflow PRIVATE GRAINFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 grainflow_warnings(grainflow)
 install(TARGETS grainflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The closed-loop θ study (docs/BENCHMARKS.md).
 add_executable(study_theta study_theta.cpp)
-target_link_libraries(study_theta PRIVATE grainflow::core grainflow::compare)
+target_link_libraries(study_theta PRIVATE grainflow::core grainflow::pipeline)
 
 # Benchmarks: one binary per tools/bench_<name>.cpp, Google Benchmark.
 if(GRAINFLOW_BUILD_BENCHMARKS)
@@ -21,7 +21,8 @@ if(GRAINFLOW_BUILD_BENCHMARKS)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE benchmark::benchmark grainflow::core grainflow::tracking
-                          grainflow::kinematics grainflow::nscd grainflow::compare ${OpenCV_LIBS} Eigen3::Eigen)
+                          grainflow::kinematics grainflow::nscd grainflow::render grainflow::compare grainflow::pipeline
+                          ${OpenCV_LIBS} Eigen3::Eigen)
     target_compile_definitions(${name} PRIVATE GRAINFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endforeach()
 endif()

@@ -6,12 +6,15 @@
 
 #include <filesystem>
 
-#include "grainflow/compare/demo.hpp"
 #include "grainflow/compare/report.hpp"
-#include "grainflow/compare/synthetic_flow.hpp"
+#include "grainflow/pipeline/demo.hpp"
+#include "grainflow/render/streaks.hpp"
+#include "grainflow/render/synthetic_flow.hpp"
 
 using namespace grainflow;
 using namespace grainflow::compare;
+using grainflow::pipeline::experiment_sample_params;
+using grainflow::render::SyntheticRunParams;
 namespace fs = std::filesystem;
 
 namespace {
@@ -44,7 +47,10 @@ static void BM_compare_report(benchmark::State& state) {
   CompareParams p;
   p.stagnation.window_mm = 0.5;
   for (auto _ : state) {
-    Metrics m = compare_runs(side, side, p, report, RunOptions{true, 1});
+    // The report's whole cost, with the streak composites its caller stacks (render) as compare once did.
+    Side with_streaks = side;
+    with_streaks.streaks = render::streak_composite(side.frames_dir, p.streak_frames);
+    Metrics m = compare_runs(with_streaks, with_streaks, p, report, RunOptions{true, 1});
     benchmark::DoNotOptimize(m.common_cells);
   }
   fs::remove_all(report);

@@ -40,8 +40,8 @@ EOF
 
 # The paper's camera: 60 µm/px through the glass, punch stationary in the images.
 cat > "$out/render.yaml" <<'EOF'
-render: { view: front, pixel_size_mm: 0.06, field_of_view_mm: [56, 20], center_mm: [0, -8], punch_frame: true,
-          look: { noise: 0.015, vignetting: 0.15 } }
+camera: { view: glass, pixel_size_mm: 0.06, field_of_view_mm: [56, 20], center_mm: [0, -8], frame: punch, fps: 0 }
+render: { look: { noise: 0.015, vignetting: 0.15 } }
 EOF
 # θ per 1 mm of penetration (34 frames), stationary = moving less than the default fraction (0.05) of the punch's
 # travel relative to it (the kinematics stage's stagnation block, docs/kinematics.md).

@@ -4,6 +4,7 @@
 
 #include "cli_common.hpp"
 #include "grainflow/compare/report.hpp"
+#include "grainflow/pipeline/run_side.hpp"
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 
@@ -36,8 +37,8 @@ void register_compare(CLI::App& app) {
     ConfigDocument doc = options->load_config();
     doc.allow_blocks({"compare", "stagnation"});
     const compare::CompareParams params = compare::read_compare_params(doc);
-    const compare::Side e = compare::load_side(*experiment, "experiment");
-    compare::Side s = compare::load_side(*simulation, "simulation");
+    const compare::Side e = pipeline::load_run_side(*experiment, "experiment", params.streak_frames);
+    compare::Side s = pipeline::load_run_side(*simulation, "simulation", params.streak_frames);
     if (!sim_h5->empty()) {
       if (!std::filesystem::is_regular_file(*sim_h5))
         throw InputError("--sim-h5 '" + *sim_h5 + "' does not exist; give the simulation's sim.h5");

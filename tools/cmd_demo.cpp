@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "cli_common.hpp"
-#include "grainflow/compare/demo.hpp"
+#include "grainflow/pipeline/demo.hpp"
 #include "grainflow/core/errors.hpp"
 
 namespace grainflow::cli {
@@ -23,15 +23,15 @@ void register_demo(CLI::App& app) {
                   "instead of the demo: regenerate the experiment sample (data_samples/experiment) into this directory");
   cmd->callback([options, short_run, samples, write_sample] {
     if (!write_sample->empty()) {
-      compare::write_experiment_sample(*write_sample, options->run_options());
+      pipeline::write_experiment_sample(*write_sample, options->run_options());
       std::printf("wrote the experiment sample into %s\n", write_sample->c_str());
       return;
     }
-    compare::DemoParams p;
+    pipeline::DemoParams p;
     if (!options->output_path.empty()) p.output_dir = options->output_path;
     p.samples_dir = *samples;
     p.short_run = *short_run;
-    const compare::DemoResult r = compare::run_demo(p, options->run_options());
+    const pipeline::DemoResult r = pipeline::run_demo(p, options->run_options());
     const compare::Metrics& m = r.metrics;
     std::printf("\nreport: %s/index.html  (%.0f s)\n", r.report_dir.c_str(), r.seconds);
     // θ per window of both sides: the experiment sample was built with a 21.8° wedge (tan⁻¹ 0.4), the

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The θ study of docs/BENCHMARKS.md: the closed loop (compare/theta_check.hpp) over built angles, transition
+// The θ study of docs/BENCHMARKS.md: the closed loop (pipeline/theta_check.hpp) over built angles, transition
 // widths, window lengths and stationarity fractions; one CSV row per window, to stdout.
 //   build/bin/study_theta [--truth] [--fractions 0.05,0.1] [--transitions 1,2,4,8] [--windows-mm 0.5,1,2,5]
 //                         [--angles 15,21.8,35,50] [--seeds 1] [--tracking YAML] [--punch-mm 35] [--pixel-mm 0.08]
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "grainflow/compare/theta_check.hpp"
+#include "grainflow/pipeline/theta_check.hpp"
 #include "grainflow/core/errors.hpp"
 
 using namespace grainflow;
@@ -56,13 +56,13 @@ int main(int argc, char** argv) {
     for (double angle : angles)
       for (double ell : transitions)
         for (double win : windows) {
-          compare::ThetaLoopParams p;
+          pipeline::ThetaLoopParams p;
           p.wedge_angle_deg = angle, p.transition_d = ell, p.seed = std::uint64_t(seed), p.camera = camera;
           p.tracking_yaml = tracking;
           p.punch_width_mm = punch_mm, p.pixel_size_mm = pixel_mm;
           p.stagnation.window_mm = win, p.stagnation.stationary_fraction = fractions.front();
           p.other_fractions.assign(fractions.begin() + 1, fractions.end());
-          const auto r = compare::run_theta_loop(p, work, RunOptions{true, 0});
+          const auto r = pipeline::run_theta_loop(p, work, RunOptions{true, 0});
           for (std::size_t q = 0; q < fractions.size(); ++q) {
             const auto& ws = q == 0 ? r.windows : r.other_windows[q - 1];
             for (std::size_t k = 0; k < ws.size(); ++k) {

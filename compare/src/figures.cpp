@@ -21,7 +21,6 @@
 #include "opencv_io.hpp"  // imwrite of the composed figure
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/text.hpp"
-#include "grainflow/tracking/image_io.hpp"
 
 namespace grainflow::compare::detail {
 namespace fs = std::filesystem;
@@ -115,51 +114,17 @@ void write_field_data(const fs::path& dir, const std::string& stem, const SideFi
 
 }  // namespace
 
-std::vector<unsigned char> streak_composite(const fs::path& frames_dir, int count, int& width, int& height, int& used) {
-  width = height = used = 0;
-  std::vector<std::string> names;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(frames_dir, ec)) {
-    std::string ext = e.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (ext == ".png" || ext == ".tif" || ext == ".tiff") names.push_back(e.path().filename().string());
-  }
-  std::sort(names.begin(), names.end(), natural_less);
-  cv::Mat acc;
-  for (const std::string& n : names) {
-    if (used >= count) break;
-    check_interrupted();
-    tracking::Image image = tracking::read_image(frames_dir / n);
-    cv::Mat f = cv::Mat(image.height, image.width, CV_32F, image.pixels.data()).clone();
-    if (acc.empty()) {
-      acc = f;
-    } else {
-      if (f.size() != acc.size())
-        throw InputError("frame '" + (frames_dir / n).string() + "' has a different size from the first frame");
-      cv::max(acc, f, acc);  // bright balls: the per-pixel maximum draws their paths (the paper's streaklines)
-    }
-    ++used;
-  }
-  if (acc.empty()) return {};
-  cv::Mat out8;
-  acc.convertTo(out8, CV_8U, 255.0);
-  width = out8.cols;
-  height = out8.rows;
-  return std::vector<unsigned char>(out8.datastart, out8.dataend);
-}
-
 bool write_streak_figure(const fs::path& dir, const std::string& id, const Side& experiment, const Side& simulation,
-                         int count, std::string& caption) {
+                         std::string& caption) {
   std::vector<cv::Mat> panels;
   std::ostringstream cap;
   for (const Side* s : {&experiment, &simulation}) {
-    int w = 0, h = 0, used = 0;
-    std::vector<unsigned char> px;
-    if (!s->frames_dir.empty()) px = streak_composite(s->frames_dir, count, w, h, used);
-    if (px.empty()) {
+    if (s->streaks.empty()) {
       cap << s->label << ": no frames. ";
       continue;
     }
+    const int w = s->streaks.width_px, h = s->streaks.height_px, used = s->streaks.frames;
+    std::vector<unsigned char> px(s->streaks.grey.begin(), s->streaks.grey.end());
     cv::Mat grey(h, w, CV_8U, px.data()), colour;
     cv::cvtColor(grey, colour, cv::COLOR_GRAY2BGR);
     // Punch outline: |x| ≤ D, y ≥ 0 in the punch frame.

@@ -21,14 +21,10 @@ struct Figure {
 
 using compare::run_gnuplot;  // grainflow/compare/gnuplot.hpp
 
-/// Per-pixel maximum of the first `count` frames of `frames_dir` (natural order), as 8-bit grey. Empty when the
-/// directory has no readable images.
-std::vector<unsigned char> streak_composite(const std::filesystem::path& frames_dir, int count, int& width,
-                                            int& height, int& used);
-
-/// Experiment above, simulation below, labelled; written as dir/<id>.png. False when neither side has frames.
+/// The sides' streak composites (Side::streaks), experiment above, simulation below, labelled; written as
+/// dir/<id>.png. False when neither side has one.
 bool write_streak_figure(const std::filesystem::path& dir, const std::string& id, const Side& experiment,
-                         const Side& simulation, int count, std::string& caption);
+                         const Side& simulation, std::string& caption);
 
 /// One side's analysed field, as the plots need it.
 struct SideFields {

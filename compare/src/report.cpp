@@ -15,6 +15,7 @@
 #include "figures.hpp"
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/numeric.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
 
 namespace grainflow::compare {
@@ -22,7 +23,6 @@ namespace fs = std::filesystem;
 using detail::SideFields;
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct FrameRange {
   long long first = 0, last = 0;
@@ -550,7 +550,7 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   std::vector<detail::Figure> figures;
   std::string caption;
   check_interrupted();
-  if (detail::write_streak_figure(dir, "streaks", e, s, p.streak_frames, caption))
+  if (detail::write_streak_figure(dir, "streaks", e, s, caption))
     figures.push_back({"streaks", "Streak composites (experiment above, simulation below)", caption, false});
   bar.tick();
   detail::plot_theta(dir, "theta", m.theta_experiment, m.theta_simulation, plot_label(e.label), plot_label(s.label),

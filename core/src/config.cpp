@@ -321,6 +321,31 @@ CameraParams read_camera(const ConfigDocument& doc) {
   return p;
 }
 
+void read_camera_spec(const ConfigDocument& doc, CameraSpec& c, CameraRate rate) {
+  auto b = doc.block("camera");
+  b.get("pixel_size_mm", c.pixel_size_mm, 1e-6, 1000)
+      .get("fps", c.fps, rate == CameraRate::file_rate_allowed ? 0.0 : 1e-6, 1e7)
+      .get("field_of_view_mm", c.field_of_view_mm, 1e-3, 1e5)
+      .get("center_mm", c.center_mm, -1e5, 1e5)
+      .get_choice("frame", c.frame, {"lab", "punch"})
+      .get_choice("view", c.view, {"glass", "slab"})
+      .get("slab_center_mm", c.slab_center_mm, -1e5, 1e5)
+      .get("slab_thickness_mm", c.slab_thickness_mm, 1e-3, 1e5);
+  const auto positive = [&b](const char* key, double v, const char* what) {
+    if (!(v > 0) || !std::isfinite(v)) b.fail(key, std::string("must be > 0 (") + what + ")");
+  };
+  positive("pixel_size_mm", c.pixel_size_mm, "mm per pixel, paper: 0.06");
+  if (rate == CameraRate::recording_only)
+    positive("fps", c.fps, "frames per second");
+  else if (!(c.fps >= 0) || !std::isfinite(c.fps))
+    b.fail("fps", "must be >= 0 (frames per second; 0 = one image per sim.h5 frame)");
+  if (c.field_of_view_mm.size() != 2 || !(c.field_of_view_mm[0] > 0) || !(c.field_of_view_mm[1] > 0))
+    b.fail("field_of_view_mm", "expected [width, height] in mm, both > 0 (paper: [120, 50])");
+  if (c.center_mm.size() != 2) b.fail("center_mm", "expected [x, y] in mm");
+  positive("slab_thickness_mm", c.slab_thickness_mm, "mm");
+  b.finish();
+}
+
 PunchParams read_punch(const ConfigDocument& doc) {
   PunchParams p;
   auto b = doc.block("punch");

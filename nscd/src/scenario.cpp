@@ -162,25 +162,7 @@ Scenario read_scenario(const ConfigDocument& doc) {
     if (s.output.every_steps < 1) b.fail("every_steps", "must be >= 1 (write a frame every k steps)");
     b.finish();
   }
-  {
-    auto b = doc.block("camera");
-    b.get("pixel_size_mm", s.camera.pixel_size_mm, 1e-6, 1000)
-        .get("fps", s.camera.fps, 1e-6, 1e7)
-        .get("field_of_view_mm", s.camera.field_of_view_mm, 1e-3, 1e5)
-        .get("center_mm", s.camera.center_mm, -1e5, 1e5)
-        .get_choice("frame", s.camera.frame, {"lab", "punch"})
-        .get_choice("view", s.camera.view, {"glass", "slab"})
-        .get("slab_center_mm", s.camera.slab_center_mm, -1e5, 1e5)
-        .get("slab_thickness_mm", s.camera.slab_thickness_mm, 1e-3, 1e5);
-    positive(b, "pixel_size_mm", s.camera.pixel_size_mm, "mm per pixel, paper: 0.06");
-    positive(b, "fps", s.camera.fps, "frames per second");
-    if (s.camera.field_of_view_mm.size() != 2 || !(s.camera.field_of_view_mm[0] > 0) ||
-        !(s.camera.field_of_view_mm[1] > 0))
-      b.fail("field_of_view_mm", "expected [width, height] in mm, both > 0 (paper: [120, 50])");
-    if (s.camera.center_mm.size() != 2) b.fail("center_mm", "expected [x, y] in mm");
-    positive(b, "slab_thickness_mm", s.camera.slab_thickness_mm, "mm");
-    b.finish();
-  }
+  read_camera_spec(doc, s.camera, CameraRate::recording_only);  // core/params.hpp: render reads it too
   {
     auto b = doc.block("run");
     b.get("seed", s.run.seed, -9e18, 9e18).get("threads", s.run.threads, 0, 1024);

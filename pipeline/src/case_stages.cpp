@@ -5,13 +5,14 @@
 #include <cmath>
 #include <cstdio>
 
-#include "grainflow/compare/render.hpp"
 #include "grainflow/compare/report.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
 #include "grainflow/nscd/sim_file.hpp"
 #include "grainflow/nscd/simulate.hpp"
 #include "grainflow/pipeline/sim_analyses.hpp"
+#include "grainflow/render/render.hpp"
+#include "track_stage.hpp"
 
 namespace grainflow::pipeline::detail {
 namespace fs = std::filesystem;
@@ -48,15 +49,23 @@ void skipped(const std::string& label, const char* stage, const std::string& why
 /// The camera of the study: the paper's pixel size; the bed's full width (at most 8 D, the paper's 120 mm for
 /// its 35 mm punch is 6.9 D), from 2 mm above the punch face (the pile-up) to 2 mm below the zone's candidate
 /// depth of 2 D; punch frame, as the paper's processed images. A periodic slab has no glass: its mid-plane
-/// is imaged instead (one d thick, as the glass layer).
-compare::RenderParams study_camera(const nscd::Scenario& s) {
-  compare::RenderParams p;
+/// is imaged instead (one d thick, as the glass layer). The study sets every key of the scenario's `camera`
+/// block but the slab's for a glass view, so that all cases are imaged alike; one image per sim.h5 frame.
+render::RenderParams study_camera(const nscd::Scenario& s) {
+  render::RenderParams p;
+  p.camera = s.camera;
   const double D = 0.5 * s.punch.width_mm;
-  p.pixel_size_mm = kPaperPixelMm;
-  p.field_of_view_mm = {std::min(s.box.length_mm, 8.0 * D), 2.0 * D + 4.0};
-  p.center_mm = {0.0, -D};
-  p.punch_frame = true;
-  if (s.box.periodic_z) p.view = "midplane", p.slab_thickness_mm = s.particles.diameter_mm;
+  p.camera.pixel_size_mm = kPaperPixelMm;
+  p.camera.field_of_view_mm = {std::min(s.box.length_mm, 8.0 * D), 2.0 * D + 4.0};
+  p.camera.center_mm = {0.0, -D};
+  p.camera.frame = "punch";
+  p.camera.fps = 0.0;
+  p.camera.view = "glass";
+  if (s.box.periodic_z) {
+    p.camera.view = "slab";
+    p.camera.slab_center_mm = 0.5 * s.box.thickness_mm;  // the mid-plane
+    p.camera.slab_thickness_mm = s.particles.diameter_mm;
+  }
   p.sensor.noise_sigma = 0.015;  // as the demo and the θ loop: a real camera's noise
   p.look.vignetting = 0.15;
   p.seed = s.run.seed;
@@ -103,7 +112,7 @@ void camera_stages(const CasePaths& p, const nscd::Scenario& s, const std::strin
     skipped(label, "render", "rendered/ complete", run);
   } else {
     const StageClock clock(label, "render");
-    const compare::RenderSummary r = compare::render_frames(p.sim_h5(), study_camera(s), p.rendered(), o);
+    const render::RenderSummary r = render::render_frames(p.sim_h5(), study_camera(s), p.rendered(), o);
     char what[160];
     std::snprintf(what, sizeof what, "%zu frames at %.3f mm/px, %.0f visible spheres per frame", r.frames,
                   kPaperPixelMm, r.mean_visible_spheres);
@@ -113,8 +122,8 @@ void camera_stages(const CasePaths& p, const nscd::Scenario& s, const std::strin
     skipped(label, "track", "tracks.h5 present", run);
   } else {
     const StageClock clock(label, "track");
-    const auto summary = compare::track_frames_into(p.rendered() / "frames", p.rendered() / "track.yaml", p.tracks(),
-                                                    count_frames(p.rendered() / "frames"), o);
+    const auto summary = track_frames_into(p.rendered() / "frames", p.rendered() / "track.yaml", p.tracks(),
+                                            count_frames(p.rendered() / "frames"), o);
     clock.done(summary.line());
   }
   if (fs::exists(p.fields(), ec)) {

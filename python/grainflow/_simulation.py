@@ -114,7 +114,12 @@ class Rendering(typing.NamedTuple):
     info: dict               #: geometry for tracking them (see render)
 
 
-def render(sim_path, config=None, frames=None, *, quiet=False, **render_keys):
+# Keys of the camera block (the scenario's, docs/nscd.md); every other keyword key belongs to the render block.
+_CAMERA_KEYS = frozenset({"pixel_size_mm", "fps", "field_of_view_mm", "center_mm", "frame", "view", "slab_center_mm",
+                          "slab_thickness_mm"})
+
+
+def render(sim_path, config=None, frames=None, *, quiet=False, **keys):
     """Render the frames a camera would record of a simulation (``grainflow render``, in memory).
 
     Parameters
@@ -122,15 +127,18 @@ def render(sim_path, config=None, frames=None, *, quiet=False, **render_keys):
     sim_path : str or os.PathLike
         sim.h5.
     config : dict or path, optional
-        A config with a ``render`` block (docs/compare.md): ``view`` ("front" | "midplane"),
-        ``pixel_size_mm`` (mm), ``field_of_view_mm`` ([width, height], mm), ``center_mm`` ([x, y], mm),
-        ``fps`` (0 = one image per sim.h5 frame), ``punch_frame``, ``look``: {...}, ``seed``.
+        A render config (docs/compare.md). The camera is the scenario's ``camera`` block stored in sim.h5; the
+        config's ``camera`` block sets keys over it: ``pixel_size_mm`` (mm), ``field_of_view_mm`` ([width,
+        height], mm), ``center_mm`` ([x, y], mm), ``fps`` (0 = one image per sim.h5 frame), ``frame``
+        ("lab" | "punch"), ``view`` ("glass" | "slab"), ``slab_center_mm``, ``slab_thickness_mm``. Its
+        ``render`` block: ``format``, ``seed``, ``look``: {...}.
     frames : None, int or sequence of int
         Images of the sequence to draw (the others are skipped); None = all.
     quiet : bool
         No progress bar.
-    **render_keys
-        Keys of the ``render`` block, merged over ``config``'s.
+    **keys
+        Keys of the ``camera`` block (the names above) and of the ``render`` block (the others), merged over
+        ``config``'s.
 
     Returns
     -------
@@ -141,5 +149,7 @@ def render(sim_path, config=None, frames=None, *, quiet=False, **render_keys):
         ``ball_diameter_px``, ``tracking_diameter_px`` (the tracker's diameter_px for them),
         ``pixel_size_mm``, ``punch_speed_mm_s``, ``punch_width_mm``, ``friction``, ``mean_visible_spheres``.
     """
-    r = _core.render(sim_path, block_config("render", render_keys, config), frames, quiet)
+    camera = {k: v for k, v in keys.items() if k in _CAMERA_KEYS}
+    look = {k: v for k, v in keys.items() if k not in _CAMERA_KEYS}
+    r = _core.render(sim_path, block_config("camera", camera, block_config("render", look, config)), frames, quiet)
     return Rendering(r["images"], r["frame"], r["time_s"], r["summary"])

@@ -6,10 +6,10 @@
 
 #include "bindings.hpp"
 #include "convert.hpp"
-#include "grainflow/compare/render.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/nscd/sim_file.hpp"
 #include "grainflow/nscd/simulate.hpp"
+#include "grainflow/render/render.hpp"
 
 namespace grainflow::python {
 
@@ -134,8 +134,9 @@ py::dict read_sim(const py::handle& path, const py::handle& frames) {
 py::dict render(const py::handle& sim, const py::handle& config, const py::handle& frames, bool quiet) {
   const std::filesystem::path p = to_path(sim);
   ConfigDocument doc = config_document(config, "<render config>");
-  doc.allow_blocks({"render"});
-  const compare::RenderParams params = compare::read_render_params(doc);
+  doc.allow_blocks({"camera", "render"});
+  // The camera is the scenario's (stored in sim.h5), with the config's `camera` keys over it.
+  const render::RenderParams params = render::read_render_params(doc, render::sim_camera(p));
   // The selection is over the rendered sequence, whose length only render_images knows: None is every frame,
   // else a set of indices checked against it afterwards.
   std::vector<long long> wanted_list;
@@ -146,7 +147,7 @@ py::dict render(const py::handle& sim, const py::handle& config, const py::handl
   std::vector<float> pixels;
   std::vector<long long> index;
   std::vector<double> time;
-  compare::RenderSink sink;
+  render::RenderSink sink;
   if (!frames.is_none())
     sink.wanted = [&](std::size_t i) {
       return std::find(wanted_list.begin(), wanted_list.end(), (long long)i) != wanted_list.end();
@@ -156,10 +157,10 @@ py::dict render(const py::handle& sim, const py::handle& config, const py::handl
     index.push_back((long long)i);
     time.push_back(t);
   };
-  compare::RenderSummary summary;
+  render::RenderSummary summary;
   {
     LongCall call;
-    summary = compare::render_images(p, params, sink, RunOptions{quiet, 0});
+    summary = render::render_images(p, params, sink, RunOptions{quiet, 0});
   }
   for (long long k : wanted_list)
     if (k < 0 || k >= (long long)summary.frames)
@@ -171,12 +172,12 @@ py::dict render(const py::handle& sim, const py::handle& config, const py::handl
   d["frame"] = to_numpy(std::move(index));
   d["time_s"] = to_numpy(std::move(time));
   using namespace py::literals;
-  const compare::RenderSummary& r = summary;
+  const render::RenderSummary& r = summary;
   const py::dict s("frames"_a = r.frames, "fps"_a = r.fps, "mean_visible_spheres"_a = r.mean_visible_spheres,
                    "origin_x_px"_a = r.origin_x_px, "origin_y_px"_a = r.origin_y_px,
                    "start_penetration_mm"_a = r.start_penetration_mm, "ball_diameter_px"_a = r.ball_diameter_px,
-                   "tracking_diameter_px"_a = compare::tracking_diameter_px(r.ball_diameter_px),
-                   "pixel_size_mm"_a = params.pixel_size_mm, "punch_speed_mm_s"_a = r.punch_speed_mm_s,
+                   "tracking_diameter_px"_a = render::tracking_diameter_px(r.ball_diameter_px),
+                   "pixel_size_mm"_a = params.camera.pixel_size_mm, "punch_speed_mm_s"_a = r.punch_speed_mm_s,
                    "punch_width_mm"_a = r.punch_width_mm, "friction"_a = r.friction);
   d["summary"] = s;
   return d;

@@ -11,15 +11,19 @@
 #include <sstream>
 
 #include "grainflow/compare/report.hpp"
-#include "grainflow/compare/synthetic_flow.hpp"
+#include "grainflow/render/streaks.hpp"
+#include "grainflow/render/synthetic_flow.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
 #include "grainflow/nscd/sim_file.hpp"
 #include "../support/cli_run.hpp"
-#include "scratch.hpp"
+#include "../support/sim_files.hpp"
+#include "../support/scratch.hpp"
 
 using namespace grainflow;
 using namespace grainflow::compare;
+using render::SyntheticRun;
+using render::SyntheticRunParams;
 namespace fs = std::filesystem;
 
 namespace {
@@ -56,18 +60,10 @@ fs::path small_sim() {
     for (int j = 0; j < 15; ++j)
       for (int i = -20; i <= 20; ++i) x0.push_back(i), y0.push_back(-0.5 - j), z0.push_back(0.5 + k);
   const std::size_t n = x0.size();
-  nscd::SimInfo info;
-  info.particle_count = n;
-  info.radius_mm.assign(n, 0.5);
-  info.box_length_mm = 42, info.box_height_mm = 16, info.box_thickness_mm = 3;
-  info.punch_width_mm = 35, info.punch_height_mm = 10, info.punch_thickness_mm = 3;
-  info.punch_speed_mm_s = vp;
-  info.friction = 0.4;
-  info.scenario_yaml = "# lattice test motion\n";
-  nscd::SimWriter writer = nscd::SimWriter::create(path, info, nscd::SimParameters{});
+  nscd::SimWriter writer = nscd::SimWriter::create(
+      path, test::sim_info(n, {42, 16, 3, 35, 10, 3}, vp, "# lattice test motion\n"), nscd::SimParameters{});
   std::vector<double> pos(3 * n), vel(3 * n);
   for (std::size_t i = 0; i < n; ++i) pos[3 * i] = x0[i], pos[3 * i + 1] = y0[i], pos[3 * i + 2] = z0[i];
-  const double force[3] = {0, 0, 0};
   for (int f = 0; f < 12; ++f) {
     for (std::size_t i = 0; i < n; ++i) {
       const double x = pos[3 * i], y = pos[3 * i + 1];
@@ -78,11 +74,7 @@ fs::path small_sim() {
     nscd::SimFrame frame;
     frame.step = f, frame.time_s = f * dt, frame.punch_bottom_y_mm = -vp * frame.time_s;
     frame.position_mm = pos, frame.velocity_mm_s = vel;
-    nscd::RestartState restart;
-    restart.step = f, restart.time = frame.time_s, restart.position = pos, restart.velocity = vel;
-    restart.angular_velocity.assign(3 * n, 0.0), restart.orientation.assign(4 * n, 0.0);
-    restart.punch_centre = {0, 0, 0}, restart.punch_velocity = {0, -vp, 0};
-    writer.write_frame(frame, force, restart);
+    test::write_frame(writer, frame, vp);
     for (std::size_t i = 0; i < 3 * n; ++i)
       if (i % 3 != 2) pos[i] += dt * vel[i];  // in-plane motion only: the layers stay apart
   }
@@ -104,6 +96,9 @@ TEST_CASE("a report of one run against itself shows zero differences", "[compare
   const fs::path report = scratch("same_report");
   Side e = load_side(run, "experiment"), s = load_side(run, "simulation");
   CompareParams params;
+  // The streak composites come from render (compare reads no images), as pipeline::load_run_side adds them.
+  e.streaks = s.streaks = render::streak_composite(e.frames_dir, params.streak_frames);
+  REQUIRE(e.streaks.frames > 0);
   Metrics m = compare_runs(e, s, params, report, RunOptions{true, 1});
   REQUIRE(m.common_cells > 500);
   REQUIRE_FALSE(m.theta_difference_deg.empty());
@@ -333,9 +328,11 @@ TEST_CASE("bad inputs give a clear InputError and no report", "[compare][report]
 TEST_CASE("every figure of the report loads in headless Chromium", "[compare][report][chromium][slow_under_asan]") {
   const fs::path run = analytic_run("browser", 21.8, true);
   const fs::path report = scratch("browser_report");
-  Side sim = load_side(run, "simulation");
+  Side sim = load_side(run, "simulation"), exp = load_side(run, "experiment");
   sim.sim_h5 = small_sim();  // the five simulation-only 3D figures too
-  compare_runs(load_side(run, "experiment"), sim, CompareParams{}, report, RunOptions{true, 1});
+  // The streak composites come from render (compare reads no images), as pipeline::load_run_side adds them.
+  exp.streaks = sim.streaks = render::streak_composite(exp.frames_dir, CompareParams{}.streak_frames);
+  compare_runs(exp, sim, CompareParams{}, report, RunOptions{true, 1});
   const fs::path profile = scratch("chromium_profile");
   fs::create_directories(profile);
   const std::string cmd = "timeout 180 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "

@@ -16,7 +16,6 @@
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/h5.hpp"
 #include "grainflow/core/tracks.hpp"
-#include "grainflow/kinematics/fields_io.hpp"
 #include "../support/cli_run.hpp"
 
 using namespace grainflow;
@@ -367,37 +366,6 @@ TEST_CASE("a dataset that claims more values than it stores is refused before it
   CHECK_THROWS_WITH(read_tracks_h5(p), Contains("/tracks/u") && Contains("stores only 0 bytes"));
 }
 
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define GRAINFLOW_TEST_ASAN 1
-#endif
-#endif
-
-TEST_CASE("fuzz finding: a heap overflow inside libhdf5's variable-length read stays in the validation worker",
-          "[safety][crafted][fuzz]") {
-  // Found by fuzz_fields_h5: a crossed-over global heap makes H5Aread (H5T__conv_vlen) memcpy 1 MiB between
-  // two 4 kB blocks while it reads the `source` attribute. The whole read is probed first in the validation
-  // worker (core/src/validation_worker.cpp), so the overflow corrupts only the worker's copy of the heap. Under
-  // ASan the worker stops at the overflow and the reader reports an InputError naming the file; a release
-  // worker may survive it and answer whatever it read. Either way this process is untouched (ASan would stop
-  // it otherwise).
-  const fs::path input = fs::path(GRAINFLOW_SOURCE_DIR) / "tests/data/fuzz/fields_h5/vlen_attribute_heap_overflow.h5";
-  bool input_error = false;
-  try {
-    (void)kinematics::read_fields_h5(input);
-  } catch (const InputError& e) {
-    input_error = true;
-    CHECK_THAT(e.what(), Contains(input.filename().string()));
-#ifdef GRAINFLOW_TEST_ASAN
-    CHECK_THAT(e.what(), Contains("libhdf5 fails on it") && Contains("AddressSanitizer"));
-#endif
-  }
-#ifdef GRAINFLOW_TEST_ASAN
-  CHECK(input_error);
-#else
-  (void)input_error;
-#endif
-}
 
 TEST_CASE("variable-length string attributes of earlier files still read, after the probe",
           "[safety][fuzz]") {

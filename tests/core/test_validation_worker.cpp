@@ -15,9 +15,6 @@
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/h5.hpp"
 #include "grainflow/core/tracks.hpp"
-#include "grainflow/kinematics/fields_io.hpp"
-#include "grainflow/kinematics/kinematics.hpp"
-#include "grainflow/nscd/sim_file.hpp"
 #include "../support/cli_run.hpp"
 
 using namespace grainflow;
@@ -122,39 +119,3 @@ TEST_CASE("the worker stays after our own refusal; after libhdf5's error paths i
   fs::remove(text);
 }
 
-TEST_CASE("fuzz finding: the file on which libhdf5 used freed memory is an InputError through every reader",
-          "[safety][crafted][fuzz][worker]") {
-  // Found by a 20 s fuzz_fields_h5 run (fresh-clone .ci/run, 2026-12-18): read_fields_h5 made libhdf5 1.10
-  // copy from a metadata-cache entry it had freed (H5C_protect, H5MM_xfree), in grainflow's own process.
-  // Today the probe meets a heap-buffer-overflow in H5O__msg_iterate_real (H5Aexists of `source`) first. In
-  // the validation worker either ends the worker, not this process; under ASan this process would be
-  // stopped by its report otherwise, so the test fails if any reader touches the file in-process.
-  const std::string name = kUseAfterFree.filename().string();
-  CHECK_THROWS_WITH(kinematics::read_fields_h5(kUseAfterFree), Contains(name));
-  CHECK_THROWS_WITH(read_tracks_h5(kUseAfterFree), Contains(name));
-  CHECK_THROWS_WITH(nscd::SimReader(kUseAfterFree), Contains(name));
-  CHECK_THROWS_WITH(nscd::read_restart_state(kUseAfterFree), Contains(name));
-  CHECK_THROWS_WITH(nscd::read_solver_records(kUseAfterFree), Contains(name));
-  bool sim = true;
-  try {
-    sim = kinematics::is_sim_h5(kUseAfterFree);
-  } catch (const InputError& e) {
-    sim = false;
-    CHECK_THAT(e.what(), Contains(name));
-  }
-  CHECK_FALSE(sim);
-
-  // Through the CLI: exit 2, the file named, nothing written.
-  const fs::path dir = fs::temp_directory_path() / ("grainflow_worker_cli_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  for (const std::string cmd : {"kinematics", "render"}) {
-    const auto r = test::run_cli(cmd + " '" + kUseAfterFree.string() + "' -o '" + (dir / "out").string() + "' --quiet",
-                                 120);
-    INFO(cmd << ": " << r.output);
-    CHECK(r.exit_code == 2);
-    CHECK_THAT(r.output, Contains(name));
-    CHECK_FALSE(fs::exists(dir / "out"));
-  }
-  fs::remove_all(dir);
-}

@@ -11,7 +11,8 @@ import grainflow
 from conftest import MICRO_SCENARIO, run_cli
 
 # A small camera over the micro box (12 x 10 mm): 120 x 80 px at 0.1 mm/px.
-RENDER = {"pixel_size_mm": 0.1, "field_of_view_mm": [12, 8], "center_mm": [0, -4]}
+# Camera keys over the micro scenario's camera block: one image per sim.h5 frame, in the punch frame.
+RENDER = {"pixel_size_mm": 0.1, "field_of_view_mm": [12, 8], "center_mm": [0, -4], "fps": 0, "frame": "punch"}
 
 
 def test_simulate_equals_the_cli_and_reports_progress(micro_sim, tmp_path):
@@ -95,8 +96,8 @@ def test_render_equals_the_cli_frames(micro_sim, tmp_path):
     r = grainflow.render(micro_sim, quiet=True, **RENDER)
     assert r.images.dtype == np.float32 and r.images.shape == (r.info["frames"], 80, 120)
     assert 0 <= r.images.min() and r.images.max() <= 1
-    (tmp_path / "render.yaml").write_text("render: { pixel_size_mm: 0.1, field_of_view_mm: [12, 8], "
-                                          "center_mm: [0, -4] }\n")
+    (tmp_path / "render.yaml").write_text("camera: { pixel_size_mm: 0.1, field_of_view_mm: [12, 8], "
+                                          "center_mm: [0, -4], fps: 0, frame: punch }\n")
     run_cli("render", micro_sim, "-c", tmp_path / "render.yaml", "-o", tmp_path / "run", "--quiet")
     files = grainflow.read_frames(tmp_path / "run" / "frames").images
     assert files.shape == r.images.shape

@@ -7,15 +7,11 @@
 #include <vector>
 
 #include "grainflow/core/tracks.hpp"
+#include "grainflow/core/run_view.hpp"
 
 namespace grainflow::compare {
 
-/// Where the punch is in one side's punch-frame images and when indentation started.
-struct ViewGeometry {
-  double origin_x_px = 0.0;           ///< image column of the midpoint of the punch's bottom face
-  double origin_y_px = 0.0;           ///< image row of that point
-  double start_penetration_mm = 0.0;  ///< punch penetration Y at frame 0
-};
+using grainflow::ViewGeometry;  // core/view_geometry.hpp: run.yaml's view, written by render
 
 /// A regular grid in physical punch-frame coordinates (mm; x along the punch width, y upwards, origin at the
 /// midpoint of the punch's bottom face). Cell (i, j) has its centre at (x0_mm + (i + ½)·cell_mm,
@@ -41,12 +37,7 @@ struct GridSpec {
   int nx = 0, ny = 0;
 };
 
-/// Physical punch-frame position (mm) of image point (x_px, y_px).
-inline void image_to_mm(const ViewGeometry& view, double pixel_size_mm, double x_px, double y_px, double& x_mm,
-                        double& y_mm) {
-  x_mm = (x_px - view.origin_x_px) * pixel_size_mm;
-  y_mm = (view.origin_y_px - y_px) * pixel_size_mm;
-}
+using grainflow::image_to_mm;
 
 /// Bin the velocities (columns u, v in px/frame) of the rows with frame in [first_frame, last_frame] onto
 /// `grid` and differentiate. A cell carries a value only where there is material: on average at least

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "grainflow/compare/fields.hpp"
+#include "grainflow/core/run_view.hpp"
 #include "grainflow/core/config.hpp"
 #include "grainflow/core/progress.hpp"
 #include "grainflow/core/tracks.hpp"
@@ -19,7 +20,8 @@ struct CompareParams {
   /// A grid cell is compared only where both sides have material: at least this many particles per frame on
   /// average (a 1 mm cell of touching 1 mm balls holds about 1; sparse spurious features far fewer).
   double min_particles_per_frame = 0.5;
-  int streak_frames = 100;         ///< consecutive frames stacked in the streak composites (paper: 100)
+  int streak_frames = 100;         ///< consecutive frames stacked in the streak composites (paper: 100); the
+                                   ///< caller makes them (Side::streaks)
   double ball_diameter_mm = 1.0;   ///< d, the unit of the vortex-centre offset
   double punch_width_mm = 0.0;     ///< 2D; 0 = from the runs' run.yaml, else 35
   double friction = 0.0;           ///< μ for the tan⁻¹ μ line; 0 = from the simulation's run.yaml
@@ -44,6 +46,9 @@ struct Side {
   TrackTable tracks;
   ViewGeometry view;
   std::filesystem::path frames_dir;  ///< empty when the run has no frames
+  /// The streak composite of the frames, for the report (render::streak_composite(frames_dir,
+  /// CompareParams::streak_frames), which the caller adds: compare reads no images); empty = no streak figure.
+  StreakComposite streaks;
   double punch_width_mm = 0.0;       ///< 0 when not stated
   double friction = 0.0;             ///< 0 when not stated
   /// The simulation's sim.h5 (run.yaml `sim_h5`, written by `grainflow render`, or `compare --sim-h5`): empty =

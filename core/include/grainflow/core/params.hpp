@@ -13,6 +13,30 @@ struct CameraParams {
   double fps = 50.0;            ///< frames per second of the recording
 };
 
+/// The recording camera of a simulation: the scenario's block `camera` (docs/nscd.md, "Camera model"), stored
+/// with the scenario in sim.h5, where `grainflow render` reads it (render/camera.hpp builds the model from it).
+/// Paper: 60 µm/px over 120 × 50 mm. In core because nscd (the scenario) and render (the images) both read it.
+struct CameraSpec {
+  double pixel_size_mm = 0.06;                        ///< object-space pixel size
+  double fps = 50.0;                                  ///< frames per second of the recording; render also takes
+                                                      ///< 0 = one image per sim.h5 frame (the file's own rate)
+  std::vector<double> field_of_view_mm = {120, 50};   ///< width (x) and height (y) of the image
+  std::vector<double> center_mm = {0, -20};           ///< physical (x, y) at the image centre
+  std::string frame = "lab";                          ///< lab | punch (punch stationary in the image)
+  std::string view = "glass";                         ///< glass (spheres touching the front face) | slab
+  double slab_center_mm = 12.5;                       ///< z of the slab centre (view: slab)
+  double slab_thickness_mm = 1.0;                     ///< slab thickness along z (view: slab)
+};
+
+/// Whether a camera block may ask for sim.h5's own frame rate (`fps: 0`): a render config may, a scenario
+/// (which describes a real recording) may not.
+enum class CameraRate { recording_only, file_rate_allowed };
+
+/// Read the keys of block `camera` that `doc` sets over `spec` (absent keys keep their value in `spec`), with
+/// range checks; ConfigError naming the key. The scenario reads it over the defaults, a render config over the
+/// scenario's camera stored in sim.h5: one reader for the one camera.
+void read_camera_spec(const ConfigDocument& doc, CameraSpec& spec, CameraRate rate);
+
 /// YAML block `punch`.
 struct PunchParams {
   double speed_mm_s = 0.2;    ///< punch speed v_p (paper: 0.02, 0.2, 2.0 mm/s)

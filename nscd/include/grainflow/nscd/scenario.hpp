@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "grainflow/core/config.hpp"
+#include "grainflow/core/params.hpp"  // CameraSpec, the scenario's block `camera`
 
 namespace grainflow::nscd {
 
@@ -109,18 +110,6 @@ struct PackingSpec {
 /// Block `output`.
 struct OutputParams {
   int every_steps = 100;  ///< write one sim.h5 frame every k steps
-};
-
-/// Block `camera`: what the recording camera sees (camera.hpp). Paper: 60 µm/px over 120 × 50 mm.
-struct CameraSpec {
-  double pixel_size_mm = 0.06;                        ///< object-space pixel size
-  double fps = 50.0;                                  ///< frames per second of the recording
-  std::vector<double> field_of_view_mm = {120, 50};   ///< width (x) and height (y) of the image
-  std::vector<double> center_mm = {0, -20};           ///< physical (x, y) at the image centre
-  std::string frame = "lab";                          ///< lab | punch (punch stationary in the image)
-  std::string view = "glass";                         ///< glass (spheres touching the front face) | slab
-  double slab_center_mm = 12.5;                       ///< z of the slab centre (view: slab)
-  double slab_thickness_mm = 1.0;                     ///< slab thickness along z (view: slab)
 };
 
 /// Block `run`.

@@ -7,13 +7,13 @@
 #include <string>
 #include <vector>
 
-#include "grainflow/compare/fields.hpp"
 #include "grainflow/core/progress.hpp"
 #include "grainflow/core/tracks.hpp"
+#include "grainflow/core/run_view.hpp"
 #include "grainflow/tracking/image.hpp"
 #include "grainflow/tracking/synthetic.hpp"
 
-namespace grainflow::compare {
+namespace grainflow::render {
 
 /// A steady, incompressible punch-frame flow past the punch and a rigid stagnation wedge under it.
 /// Stream function ψ = −v_p·x·s(d/ℓ), s the smoothstep 3t²−2t³ of the distance d to the punch ∪ wedge and ℓ the
@@ -59,4 +59,4 @@ SyntheticRun synthesize_run(const SyntheticRunParams& params, bool with_frames, 
 void write_run_directory(const SyntheticRun& run, const SyntheticRunParams& params, const std::string& label,
                          const std::filesystem::path& dir);
 
-}  // namespace grainflow::compare
+}  // namespace grainflow::render

@@ -9,7 +9,7 @@
 
 #include "../support/cli_run.hpp"
 #include "grainflow/core/config.hpp"
-#include "scratch.hpp"
+#include "../support/scratch.hpp"
 
 using namespace grainflow;
 namespace fs = std::filesystem;

@@ -15,14 +15,14 @@
 #include <random>
 #include <thread>
 
-#include "grainflow/compare/synthetic_flow.hpp"
+#include "grainflow/render/synthetic_flow.hpp"
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/tracks.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
 #include "grainflow/nscd/sim_file.hpp"
 #include "../support/nscd_scenarios.hpp"
-#include "scratch.hpp"
+#include "../support/scratch.hpp"
 
 using namespace grainflow;
 namespace fs = std::filesystem;
@@ -106,7 +106,7 @@ TEST_CASE("SIGKILL at random moments never leaves a corrupt output in place of a
   const fs::path dir = test::scratch("kill");
   fs::create_directories(dir);
   // An experiment-like run directory (frames, run.yaml, track.yaml) from the analytic flow.
-  compare::SyntheticRunParams p;
+  render::SyntheticRunParams p;
   p.frames = 16;
   p.pixel_size_mm = 0.2;
   p.width_px = 300;
@@ -114,7 +114,7 @@ TEST_CASE("SIGKILL at random moments never leaves a corrupt output in place of a
   p.view.origin_x_px = 150;
   p.view.origin_y_px = 40;
   const fs::path run = dir / "run";
-  compare::write_run_directory(compare::synthesize_run(p, true, RunOptions{true, 1}), p, "kill test", run);
+  render::write_run_directory(render::synthesize_run(p, true, RunOptions{true, 1}), p, "kill test", run);
 
   const fs::path tracks = run / "tracks.h5";
   std::size_t rows = 0;

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "grainflow/compare/theta_check.hpp"
-#include "scratch.hpp"
+#include "grainflow/pipeline/theta_check.hpp"
+#include "../support/scratch.hpp"
 
 using namespace grainflow;
 
@@ -27,11 +27,11 @@ TEST_CASE("theta through the camera path is the built wedge angle within 1.5 deg
   const Case cases[] = {{15.0, 8.0, 0.5, 3}, {21.8, 4.0, 1.0, 3}, {21.8, 8.0, 5.0, 2},
                         {35.0, 1.0, 2.0, 2}, {50.0, 2.0, 0.5, 3}, {50.0, 8.0, 2.0, 2}};
   for (const Case& c : cases) {
-    compare::ThetaLoopParams p;
+    pipeline::ThetaLoopParams p;
     p.wedge_angle_deg = c.angle_deg, p.transition_d = c.transition_d, p.windows = c.windows;
     p.stagnation.window_mm = c.window_mm;
     p.tracking_yaml = "tracking: { diameter_px: 13 }\n";  // a user's whole tracking config: the ball size
-    const auto r = compare::run_theta_loop(p, test::scratch("theta_loop"), RunOptions{true, 0});
+    const auto r = pipeline::run_theta_loop(p, test::scratch("theta_loop"), RunOptions{true, 0});
     INFO("built " << c.angle_deg << " deg, transition " << c.transition_d << " d, window " << c.window_mm << " mm; "
                   << r.features_per_frame << " features per frame for " << r.balls_per_frame << " balls");
     REQUIRE(r.windows.size() == std::size_t(c.windows));

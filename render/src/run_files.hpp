@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // The small YAML files of a run directory (docs/compare.md): run.yaml (where the punch is in the images, for
-// `compare`) and track.yaml (a tracking config matching the frames). Private to compare.
+// `compare`) and track.yaml (a tracking config matching the frames). Private to render (compare reads run.yaml: compare/src/inputs.cpp).
 #include <filesystem>
 #include <string>
 
-namespace grainflow::compare::detail {
+namespace grainflow::render::detail {
 
 struct RunFileInfo {
   std::string label;
@@ -23,4 +23,4 @@ struct RunFileInfo {
 /// Write DIR/run.yaml and DIR/track.yaml; throws InputError if they cannot be written.
 void write_run_files(const std::filesystem::path& dir, const RunFileInfo& info);
 
-}  // namespace grainflow::compare::detail
+}  // namespace grainflow::render::detail

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "grainflow/compare/render.hpp"
+#include "grainflow/render/render.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,33 +7,39 @@
 
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/tracks.hpp"
-#include "grainflow/nscd/camera.hpp"
-#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/render/camera.hpp"
 #include "grainflow/tracking/image_io.hpp"
 #include "run_files.hpp"
+#include "sim_source.hpp"
 
-namespace grainflow::compare {
+namespace grainflow::render {
 namespace fs = std::filesystem;
+using detail::sim::SimFrame;
+using detail::sim::SimInfo;
+using detail::sim::SimReader;
 
-RenderParams read_render_params(const ConfigDocument& doc) {
+CameraSpec sim_camera(const fs::path& sim_h5) {
+  const SimReader reader(sim_h5);
+  CameraSpec camera;
+  try {
+    const ConfigDocument scenario =
+        ConfigDocument::from_string(reader.info().scenario_yaml, sim_h5.string() + " (its scenario)");
+    read_camera_spec(scenario, camera, CameraRate::recording_only);
+  } catch (const ConfigError& e) {
+    throw InputError(std::string(e.what()) + "; the scenario stored in the file has a bad camera block: pass the "
+                     "camera in the render config's `camera` block");
+  }
+  return camera;
+}
+
+RenderParams read_render_params(const ConfigDocument& doc, const CameraSpec& scenario_camera) {
   RenderParams p;
+  p.camera = scenario_camera;
+  read_camera_spec(doc, p.camera, CameraRate::file_rate_allowed);
   ConfigBlock b = doc.block("render");
-  b.get_choice("view", p.view, {"front", "midplane"})
-      .get("slab_thickness_mm", p.slab_thickness_mm, 1e-3, 1e5)
-      .get("pixel_size_mm", p.pixel_size_mm, 1e-4, 1000)
-      .get("field_of_view_mm", p.field_of_view_mm, 1e-3, 1e5)
-      .get("center_mm", p.center_mm, -1e5, 1e5)
-      .get("fps", p.fps, 0, 1e7)
-      .get("punch_frame", p.punch_frame)
-      .get_choice("format", p.format, {"png", "tiff"})
-      .get("seed", p.seed, -9e18, 9e18);
-  if (!(p.pixel_size_mm > 0.0)) b.fail("pixel_size_mm", "must be > 0 (paper: 0.06)");
-  if (p.field_of_view_mm.size() != 2 || !(p.field_of_view_mm[0] > 0.0) || !(p.field_of_view_mm[1] > 0.0))
-    b.fail("field_of_view_mm", "must be [width, height] in mm, both > 0 (paper: [120, 50])");
-  if (p.center_mm.size() != 2) b.fail("center_mm", "must be [x, y] in mm");
-  if (p.fps < 0.0) b.fail("fps", "must be ≥ 0 (0 = the rate of sim.h5's frames)");
-  if (!(p.slab_thickness_mm > 0.0)) b.fail("slab_thickness_mm", "must be > 0");
+  std::string format = "png";
+  b.get_choice("format", format, {"png", "tiff"}).get("seed", p.seed, -9e18, 9e18);
+  p.format = format == "tiff" ? FrameFormat::tiff : FrameFormat::png;
   {
     ConfigBlock l = b.sub("look");
     std::vector<double> light = {p.look.light_dir_x, p.look.light_dir_y};
@@ -69,8 +75,8 @@ int tracking_diameter_px(double ball_diameter_px) {
 namespace {
 
 // Linear interpolation between two frames at weight w ∈ [0, 1].
-nscd::SimFrame blend(const nscd::SimFrame& a, const nscd::SimFrame& b, double w) {
-  nscd::SimFrame f = a;
+SimFrame blend(const SimFrame& a, const SimFrame& b, double w) {
+  SimFrame f = a;
   f.time_s = (1 - w) * a.time_s + w * b.time_s;
   f.punch_bottom_y_mm = (1 - w) * a.punch_bottom_y_mm + w * b.punch_bottom_y_mm;
   for (std::size_t i = 0; i < f.position_mm.size(); ++i) {
@@ -103,74 +109,62 @@ std::vector<double> output_times(const std::vector<double>& times, std::size_t f
   return out;
 }
 
-nscd::CameraModel render_camera(const RenderParams& p, const nscd::SimInfo& info, double max_radius) {
-  nscd::CameraModel cam;
-  cam.pixel_size_mm = p.pixel_size_mm;
-  cam.width_px = int(std::lround(p.field_of_view_mm[0] / p.pixel_size_mm));
-  cam.height_px = int(std::lround(p.field_of_view_mm[1] / p.pixel_size_mm));
-  cam.centre_x_mm = p.center_mm[0];
-  cam.centre_y_mm = p.center_mm[1];
-  cam.punch_frame = p.punch_frame;
-  if (p.view == "front") {
-    cam.view = nscd::CameraView::glass;
-    cam.glass_depth_mm = 2.0 * max_radius;  // centres within one diameter of the glass: the first layer
-  } else {
-    cam.view = nscd::CameraView::slab;
-    cam.slab_centre_mm = 0.5 * info.box_thickness_mm;
-    cam.slab_thickness_mm = p.slab_thickness_mm;
-  }
-  return cam;
-}
+// The frames' times and punch positions, and `first`: the last frame where the punch still stands at the free
+// surface, where indentation starts.
+struct Timeline {
+  std::vector<double> times, punch_y;
+  std::size_t first = 0;
+};
 
-}  // namespace
-
-RenderSummary render_images(const fs::path& sim_h5, const RenderParams& p, const RenderSink& sink,
-                            const RunOptions& options) {
-  nscd::SimReader reader(sim_h5);
-  const nscd::SimInfo& info = reader.info();
+Timeline read_timeline(const SimReader& reader, const fs::path& sim_h5) {
   const std::size_t n = reader.frame_count();
   if (n < 2) throw InputError("'" + sim_h5.string() + "' has " + std::to_string(n) + " frame(s); rendering needs 2 or more");
-  // Indentation starts at the last frame where the punch still stands at the free surface.
-  std::size_t first = 0;
-  std::vector<double> times(n), punch_y(n);
+  Timeline t;
+  t.times.resize(n), t.punch_y.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    const nscd::SimFrame f = reader.frame(k);
-    times[k] = f.time_s;
-    punch_y[k] = f.punch_bottom_y_mm;
-    if (f.punch_bottom_y_mm >= -1e-9) first = k;
+    const SimFrame f = reader.frame(k);
+    t.times[k] = f.time_s;
+    t.punch_y[k] = f.punch_bottom_y_mm;
+    if (f.punch_bottom_y_mm >= -1e-9) t.first = k;
   }
-  if (first + 1 >= n)
+  if (t.first + 1 >= n)
     throw InputError("'" + sim_h5.string() + "' has no frame after the punch started to move; simulate further");
-  double fps = p.fps;
-  const std::vector<double> out_times = output_times(times, first, fps, sim_h5);
-  double max_radius = 0.0;
-  for (double r : info.radius_mm) max_radius = std::max(max_radius, r);
-  const nscd::CameraModel cam = render_camera(p, info, max_radius);
+  return t;
+}
 
+// Where the punch and the balls are in the images, for run.yaml and the tracker.
+RenderSummary view_summary(const CameraModel& cam, const SimInfo& info, const Timeline& t, double max_radius) {
   RenderSummary summary;
-  summary.fps = fps;
   summary.width_px = cam.width_px;
   summary.height_px = cam.height_px;
   summary.origin_x_px = 0.5 * (cam.width_px - 1) - cam.centre_x_mm / cam.pixel_size_mm;
   // camera.hpp: y_px = (H − 1)/2 − (y' − centre_y)/pixel; the face is y' = 0 (punch frame) or y_p (lab frame).
-  const double face_y0 = p.punch_frame ? 0.0 : punch_y[first];
+  const double face_y0 = cam.punch_frame ? 0.0 : t.punch_y[t.first];
   summary.origin_y_px = 0.5 * (cam.height_px - 1) - (face_y0 - cam.centre_y_mm) / cam.pixel_size_mm;
-  summary.start_penetration_mm = 0.0 - punch_y[first] + 0.0;  // + 0.0: no "-0" in run.yaml
-  summary.ball_diameter_px = 2.0 * max_radius / p.pixel_size_mm;
+  summary.start_penetration_mm = 0.0 - t.punch_y[t.first] + 0.0;  // + 0.0: no "-0" in run.yaml
+  summary.ball_diameter_px = 2.0 * max_radius / cam.pixel_size_mm;
   summary.punch_speed_mm_s = info.punch_speed_mm_s;
   summary.punch_width_mm = info.punch_width_mm;
   summary.friction = info.friction;
-  summary.frames = out_times.size();
+  return summary;
+}
 
+// Draw the frames at `out_times` (positions interpolated between the file's frames) and hand them to `sink`;
+// returns the mean number of visible spheres per drawn frame.
+double draw_frames(const SimReader& reader, const Timeline& t, const std::vector<double>& out_times,
+                   const CameraModel& cam, const RenderParams& p, const RenderSink& sink, const RunOptions& options) {
+  const std::size_t n = reader.frame_count();
+  const std::vector<double>& times = t.times;
+  const std::vector<double>& radius_mm = reader.info().radius_mm;
   ProgressBar bar("render", out_times.size(), !options.quiet);
-  std::size_t k = first;
-  nscd::SimFrame a = reader.frame(k), b = reader.frame(std::min(k + 1, n - 1));
+  std::size_t k = t.first;
+  SimFrame a = reader.frame(k), b = reader.frame(std::min(k + 1, n - 1));
   double visible = 0.0;
   std::size_t drawn = 0;
   for (std::size_t i = 0; i < out_times.size(); ++i) {
     check_interrupted();
-    const double t = out_times[i];
-    while (k + 1 < n - 1 && times[k + 1] < t - 1e-12) {
+    const double time = out_times[i];
+    while (k + 1 < n - 1 && times[k + 1] < time - 1e-12) {
       ++k;
       a = std::move(b);
       b = reader.frame(k + 1);
@@ -180,21 +174,41 @@ RenderSummary render_images(const fs::path& sim_h5, const RenderParams& p, const
       continue;
     }
     const double span = times[k + 1] - times[k];
-    const double w = span > 0.0 ? std::clamp((t - times[k]) / span, 0.0, 1.0) : 0.0;
-    const nscd::SimFrame f = w <= 0.0 ? a : w >= 1.0 ? b : blend(a, b, w);
-    const std::vector<nscd::VisibleSphere> spheres = nscd::project_visible(cam, f, info.radius_mm);
+    const double w = span > 0.0 ? std::clamp((time - times[k]) / span, 0.0, 1.0) : 0.0;
+    const SimFrame f = w <= 0.0 ? a : w >= 1.0 ? b : blend(a, b, w);
+    const std::vector<VisibleSphere> spheres = project_visible(cam, f.position_mm, f.punch_bottom_y_mm, radius_mm, f.step);
     std::vector<tracking::Disc> discs;
     discs.reserve(spheres.size());
-    for (const nscd::VisibleSphere& s : spheres) discs.push_back({s.x_px, s.y_px, s.radius_px});
+    for (const VisibleSphere& s : spheres) discs.push_back({s.x_px, s.y_px, s.radius_px});
     visible += double(discs.size());
     ++drawn;
     // The noise seed follows the frame's index in the sequence, so that a frame renders the same alone.
-    sink.take(i, t, tracking::render_balls(discs, cam.width_px, cam.height_px, p.look, p.sensor,
-                                           std::uint64_t(p.seed) * 1000003ULL + i));
+    sink.take(i, time, tracking::render_balls(discs, cam.width_px, cam.height_px, p.look, p.sensor,
+                                              std::uint64_t(p.seed) * 1000003ULL + i));
     bar.tick();
   }
   bar.finish();
-  summary.mean_visible_spheres = drawn ? visible / double(drawn) : 0.0;
+  return drawn ? visible / double(drawn) : 0.0;
+}
+
+}  // namespace
+
+RenderSummary render_images(const fs::path& sim_h5, const RenderParams& p, const RenderSink& sink,
+                            const RunOptions& options) {
+  const SimReader reader(sim_h5);
+  const SimInfo& info = reader.info();
+  const Timeline timeline = read_timeline(reader, sim_h5);
+  double fps = p.camera.fps;  // 0: the file's own rate, set by output_times
+  const std::vector<double> out_times = output_times(timeline.times, timeline.first, fps, sim_h5);
+  double max_radius = 0.0;
+  for (double r : info.radius_mm) max_radius = std::max(max_radius, r);
+  // View glass: centres within one diameter of the glass, the first layer (the largest sphere's, so that a
+  // polydisperse first layer shows whole).
+  const CameraModel cam = camera_model(p.camera, 2.0 * max_radius);
+  RenderSummary summary = view_summary(cam, info, timeline, max_radius);
+  summary.fps = fps;
+  summary.frames = out_times.size();
+  summary.mean_visible_spheres = draw_frames(reader, timeline, out_times, cam, p, sink, options);
   return summary;
 }
 
@@ -205,7 +219,7 @@ RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const
   RenderSink sink;
   sink.take = [&](std::size_t i, double, const tracking::Image& img) {
     char name[40];
-    std::snprintf(name, sizeof name, "frame_%05zu.%s", i, p.format == "tiff" ? "tif" : "png");
+    std::snprintf(name, sizeof name, "frame_%05zu.%s", i, p.format == FrameFormat::tiff ? "tif" : "png");
     tracking::write_image(img, out.temp_path() / "frames" / name, p.sensor.bit_depth);
   };
   const RenderSummary summary = render_images(sim_h5, p, sink, options);
@@ -216,7 +230,7 @@ RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const
   files.origin_x_px = summary.origin_x_px;
   files.origin_y_px = summary.origin_y_px;
   files.start_penetration_mm = summary.start_penetration_mm;
-  files.pixel_size_mm = p.pixel_size_mm;
+  files.pixel_size_mm = p.camera.pixel_size_mm;
   files.fps = summary.fps;
   files.punch_speed_mm_s = summary.punch_speed_mm_s;
   files.punch_width_mm = summary.punch_width_mm;
@@ -228,15 +242,4 @@ RenderSummary render_frames(const fs::path& sim_h5, const RenderParams& p, const
   return summary;
 }
 
-tracking::TrackSummary track_frames_into(const fs::path& frames, const fs::path& track_yaml, const fs::path& tracks_h5,
-                                         std::size_t frame_count, const RunOptions& options) {
-  tracking::TrackConfig tc = tracking::read_track_config(ConfigDocument::load_file(track_yaml));
-  // The paper's 15-frame span needs twice as many frames to leave velocities in the middle of a short run.
-  tc.velocity.frame_span = int(std::clamp<std::size_t>(frame_count / 3, 1, std::size_t(tc.velocity.frame_span)));
-  tracking::TrackSummary summary;
-  const TrackTable tracks = tracking::track_frames(frames, tc, options, &summary);
-  write_tracks_h5(tracks, tracks_h5);
-  return summary;
-}
-
-}  // namespace grainflow::compare
+}  // namespace grainflow::render

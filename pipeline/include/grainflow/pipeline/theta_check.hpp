@@ -10,7 +10,7 @@
 #include "grainflow/core/progress.hpp"
 #include "grainflow/kinematics/flow_features.hpp"
 
-namespace grainflow::compare {
+namespace grainflow::pipeline {
 
 /// One closed-loop run. Geometry: a 1 mm ball diameter, a punch of `punch_width_mm`, the field of view two punch
 /// widths wide and 2 D + 2 mm deep below the face, the punch travelling 0.1 mm per frame.
@@ -45,4 +45,4 @@ struct ThetaLoopResult {
 ThetaLoopResult run_theta_loop(const ThetaLoopParams& params, const std::filesystem::path& work_dir,
                                const RunOptions& options);
 
-}  // namespace grainflow::compare
+}  // namespace grainflow::pipeline

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <fstream>
 
-#include "grainflow/compare/render.hpp"
+#include "grainflow/render/render.hpp"  // tracking_diameter_px
 #include "grainflow/core/errors.hpp"
 
-namespace grainflow::compare::detail {
+namespace grainflow::render::detail {
 
 namespace {
 /// A YAML double-quoted scalar: a label or path with a quote, backslash or newline must not break run.yaml.
@@ -52,4 +52,4 @@ void write_run_files(const std::filesystem::path& dir, const RunFileInfo& r) {
   if (!run || !track) throw InputError("cannot write run.yaml/track.yaml into '" + dir.string() + "'");
 }
 
-}  // namespace grainflow::compare::detail
+}  // namespace grainflow::render::detail

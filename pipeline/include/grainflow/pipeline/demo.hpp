@@ -6,10 +6,10 @@
 #include <string>
 
 #include "grainflow/compare/report.hpp"
-#include "grainflow/compare/synthetic_flow.hpp"
+#include "grainflow/render/synthetic_flow.hpp"
 #include "grainflow/core/progress.hpp"
 
-namespace grainflow::compare {
+namespace grainflow::pipeline {
 
 struct DemoParams {
   std::filesystem::path output_dir = "demo_out";  ///< experiment/, simulation/, report/ are written here
@@ -19,7 +19,7 @@ struct DemoParams {
 
 struct DemoResult {
   std::filesystem::path report_dir;
-  Metrics metrics;
+  compare::Metrics metrics;
   double seconds = 0.0;
 };
 
@@ -28,9 +28,9 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options);
 
 /// The analytic sequence that data_samples/experiment/ holds (README there): geometry of quick.yaml,
 /// 0.1 mm/px, 30 frames, wedge θ = tan⁻¹ 0.4.
-SyntheticRunParams experiment_sample_params();
+render::SyntheticRunParams experiment_sample_params();
 
 /// Regenerate data_samples/experiment/ into `dir` (frames/, run.yaml, track.yaml), atomically.
 void write_experiment_sample(const std::filesystem::path& dir, const RunOptions& options);
 
-}  // namespace grainflow::compare
+}  // namespace grainflow::pipeline

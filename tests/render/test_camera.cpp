@@ -2,10 +2,10 @@
 #include <catch2/catch.hpp>
 
 #include "grainflow/core/errors.hpp"
-#include "grainflow/nscd/camera.hpp"
+#include "grainflow/render/camera.hpp"
 
 using namespace grainflow;
-using namespace grainflow::nscd;
+using namespace grainflow::render;
 
 namespace {
 // A 10 × 5 mm field of view at 0.1 mm/px: 100 × 50 px, centred on (0, −2) mm.
@@ -17,19 +17,27 @@ CameraModel test_camera() {
   return camera_model(spec, 1.0);
 }
 
-SimFrame test_frame() {
-  SimFrame f;
-  f.step = 7;
-  f.punch_bottom_y_mm = -1.0;
+// One sim.h5 frame: its step, y_p and centres.
+struct TestFrame {
+  long long step = 7;
+  double punch_bottom_y_mm = -1.0;
+  std::vector<double> position_mm;
+};
+
+TestFrame test_frame() {
+  TestFrame f;
   f.position_mm = {1.0,  -1.0, 0.5,   // 0: visible, hand-computed below
                    0.0,  -2.0, 1.5,   // 1: second layer, hidden behind the first
                    -4.9, -4.4, 0.4,   // 2: near the lower-left corner
                    20.0, 0.0,  0.5,   // 3: far right of the image
                    5.2,  -2.0, 0.5};  // 4: centre beyond the right edge, disc still overlapping it
-  f.velocity_mm_s.assign(15, 0.0);
   return f;
 }
 const std::vector<double> kRadii(5, 0.5);
+
+std::vector<VisibleSphere> project(const CameraModel& cam, const TestFrame& f, const std::vector<double>& radii) {
+  return project_visible(cam, f.position_mm, f.punch_bottom_y_mm, radii, f.step);
+}
 }  // namespace
 
 TEST_CASE("camera image size follows the field of view", "[camera]") {
@@ -44,7 +52,7 @@ TEST_CASE("camera image size follows the field of view", "[camera]") {
 }
 
 TEST_CASE("spheres at the glass project to hand-computed pixels", "[camera]") {
-  const auto seen = project_visible(test_camera(), test_frame(), kRadii);
+  const auto seen = project(test_camera(), test_frame(), kRadii);
   REQUIRE(seen.size() == 3);
   // Farthest first; equal depths by id.
   CHECK(seen[0].id == 0);
@@ -65,7 +73,7 @@ TEST_CASE("spheres at the glass project to hand-computed pixels", "[camera]") {
 TEST_CASE("the punch frame moves the image with the punch", "[camera]") {
   CameraModel cam = test_camera();
   cam.punch_frame = true;
-  const auto seen = project_visible(cam, test_frame(), kRadii);
+  const auto seen = project(cam, test_frame(), kRadii);
   // y' = y − y_p = −1 − (−1) = 0 → y_px = 24.5 − (0 + 2)/0.1 = 4.5; x unchanged.
   REQUIRE(!seen.empty());
   CHECK(seen[0].id == 0);
@@ -78,7 +86,7 @@ TEST_CASE("a slab view sees the layer at its depth only", "[camera]") {
   cam.view = CameraView::slab;
   cam.slab_centre_mm = 1.5;
   cam.slab_thickness_mm = 1.0;
-  const auto seen = project_visible(cam, test_frame(), kRadii);
+  const auto seen = project(cam, test_frame(), kRadii);
   REQUIRE(seen.size() == 1);
   CHECK(seen[0].id == 1);
   CHECK(seen[0].x_px == Approx(49.5));
@@ -87,5 +95,5 @@ TEST_CASE("a slab view sees the layer at its depth only", "[camera]") {
 }
 
 TEST_CASE("camera model rejects mismatched input", "[camera]") {
-  REQUIRE_THROWS_AS(project_visible(test_camera(), test_frame(), std::vector<double>(4, 0.5)), InputError);
+  REQUIRE_THROWS_AS(project(test_camera(), test_frame(), std::vector<double>(4, 0.5)), InputError);
 }

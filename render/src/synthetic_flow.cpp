@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "grainflow/compare/synthetic_flow.hpp"
+#include "grainflow/render/synthetic_flow.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "grainflow/tracking/image_io.hpp"
 #include "run_files.hpp"
 
-namespace grainflow::compare {
+namespace grainflow::render {
 namespace {
 
 // Distance from (x, y) to the convex region punch ∪ wedge, and the unit gradient of that distance.
@@ -173,4 +173,4 @@ void write_run_directory(const SyntheticRun& run, const SyntheticRunParams& p, c
   out.commit();
 }
 
-}  // namespace grainflow::compare
+}  // namespace grainflow::render

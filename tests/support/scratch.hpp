@@ -9,7 +9,7 @@
 namespace grainflow::test {
 
 inline std::filesystem::path scratch(const std::string& name) {
-  std::filesystem::path p = std::filesystem::temp_directory_path() / ("gf_compare_" + std::to_string(getpid())) / name;
+  std::filesystem::path p = std::filesystem::temp_directory_path() / ("gf_test_" + std::to_string(getpid())) / name;
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p.parent_path());
   return p;

@@ -1,21 +1,25 @@
 // SPDX-License-Identifier: MIT
-#include "grainflow/compare/demo.hpp"
+#include "grainflow/pipeline/demo.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
-#include "grainflow/compare/render.hpp"
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
 #include "grainflow/nscd/scenario.hpp"
 #include "grainflow/nscd/simulate.hpp"
+#include "grainflow/pipeline/run_side.hpp"
+#include "grainflow/render/render.hpp"
 #include "grainflow/tracking/track.hpp"
+#include "track_stage.hpp"
 
-namespace grainflow::compare {
+namespace grainflow::pipeline {
 namespace fs = std::filesystem;
+using render::SyntheticRun;
+using render::SyntheticRunParams;
 
 SyntheticRunParams experiment_sample_params() {
   SyntheticRunParams p;
@@ -61,7 +65,7 @@ void stage(int k, const char* what) {
 // Track `frames` with `track_yaml` into run_dir/tracks.h5, then kinematics into run_dir/fields.h5.
 void track_and_analyse(const fs::path& frames, const fs::path& track_yaml, const fs::path& run_dir,
                        std::size_t frame_count, const RunOptions& options) {
-  const tracking::TrackSummary summary = track_frames_into(frames, track_yaml, run_dir / "tracks.h5", frame_count,
+  const tracking::TrackSummary summary = detail::track_frames_into(frames, track_yaml, run_dir / "tracks.h5", frame_count,
                                                            options);
   std::printf("      tracked: %s\n", summary.line().c_str());
   const TrackTable tracks = read_tracks_h5(run_dir / "tracks.h5");
@@ -121,14 +125,18 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
   // 3. Render at the experiment's scale and track the rendered frames.
   stage(3, "rendering the simulation at the experiment's scale");
   const SyntheticRunParams sample = experiment_sample_params();
+  // The demo's camera: the scenario's block with the experiment sample's view over it (its pixel size, field
+  // and centre, the punch frame), one image per sim.h5 frame.
   ConfigDocument rdoc = ConfigDocument::from_string(
-      "render: { pixel_size_mm: " + std::to_string(sample.pixel_size_mm) + ", field_of_view_mm: [" +
+      "camera: { pixel_size_mm: " + std::to_string(sample.pixel_size_mm) + ", field_of_view_mm: [" +
           std::to_string(sample.width_px * sample.pixel_size_mm) + ", " +
           std::to_string(sample.height_px * sample.pixel_size_mm) +
-          "], center_mm: [0, -10], punch_frame: true, look: { noise: 0.015, vignetting: 0.15 } }\n",
+          "], center_mm: [0, -10], frame: punch, view: glass, fps: 0 }\n"
+          "render: { look: { noise: 0.015, vignetting: 0.15 } }\n",
       "demo render");
   const fs::path rendered = sim_dir / "rendered";
-  const RenderSummary rs = render_frames(so.output, read_render_params(rdoc), rendered, options);
+  const render::RenderSummary rs =
+      render::render_frames(so.output, render::read_render_params(rdoc, scenario.camera), rendered, options);
   std::printf("      %zu frames, %.0f visible spheres per frame\n", rs.frames, rs.mean_visible_spheres);
   stage(4, "tracking and kinematics of the rendered frames");
   track_and_analyse(rendered / "frames", rendered / "track.yaml", rendered, rs.frames, options);
@@ -137,12 +145,13 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
   stage(5, "comparing");
   DemoResult result;
   result.report_dir = out / "report";
-  CompareParams cp;
+  compare::CompareParams cp;
   cp.stagnation = kinematics::read_stagnation_params(ConfigDocument::from_string(kDemoStagnation, "demo"));
-  result.metrics = compare_runs(load_side(exp_dir, "experiment"), load_side(rendered, "simulation"), cp,
-                                result.report_dir, options);
+  result.metrics = compare::compare_runs(load_run_side(exp_dir, "experiment", cp.streak_frames),
+                                         load_run_side(rendered, "simulation", cp.streak_frames), cp,
+                                         result.report_dir, options);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
 
-}  // namespace grainflow::compare
+}  // namespace grainflow::pipeline

@@ -10,12 +10,12 @@
 #include <fstream>
 #include <functional>
 
-#include "grainflow/compare/render.hpp"
 #include "grainflow/compare/report.hpp"
 #include "grainflow/core/config.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
 #include "grainflow/nscd/scenario.hpp"
+#include "grainflow/render/render.hpp"
 #include "grainflow/tracking/track.hpp"
 #include "../support/cli_run.hpp"
 #include "../support/nscd_scenarios.hpp"
@@ -44,7 +44,7 @@ std::vector<Reader> readers() {
   const auto tracking = [](const ConfigDocument& d) { tracking::read_track_config(d); };
   const auto kin = [](const ConfigDocument& d) { kinematics::read_kinematics_params(d); };
   const auto scenario = [](const ConfigDocument& d) { nscd::read_scenario(d); };
-  const auto render = [](const ConfigDocument& d) { compare::read_render_params(d); };
+  const auto rend = [](const ConfigDocument& d) { render::read_render_params(d, CameraSpec{}); };
   const auto comp = [](const ConfigDocument& d) { compare::read_compare_params(d); };
   // Scenario keys are tested on a scenario without their block (the micro scenario defines some blocks).
   return {
@@ -72,8 +72,9 @@ std::vector<Reader> readers() {
         {"packing", "max_sweeps"}, {"packing", "settle_friction"}, {"output", "every_steps"},
         {"camera", "pixel_size_mm"}, {"camera", "fps"}, {"camera", "slab_center_mm"},
         {"camera", "slab_thickness_mm"}, {"run", "seed"}, {"run", "threads"}}},
-      {"render", "", render,
-       {{"render", "slab_thickness_mm"}, {"render", "pixel_size_mm"}, {"render", "fps"}, {"render", "seed"},
+      {"render", "", rend,
+       {{"camera", "slab_thickness_mm"}, {"camera", "pixel_size_mm"}, {"camera", "fps"}, {"camera", "slab_center_mm"},
+        {"render", "seed"},
         {"render.look", "highlight"}, {"render.look", "highlight_sigma"}, {"render.look", "ball"},
         {"render.look", "rim_darkening"}, {"render.look", "background"}, {"render.look", "vignetting"},
         {"render.look", "noise"}, {"render.look", "bit_depth"}, {"render.look", "blur_px"}}},
@@ -101,12 +102,12 @@ TEST_CASE("infinite, NaN and huge values of every numeric key are refused, namin
 }
 
 TEST_CASE("list-valued keys hold finite numbers in range", "[config][limits]") {
-  CHECK_THROWS_WITH(compare::read_render_params(ConfigDocument::from_string(
-                        "render: { field_of_view_mm: [1e300, 5] }\n", "r.yaml")),
-                    Contains("render.field_of_view_mm"));
-  CHECK_THROWS_WITH(compare::read_render_params(ConfigDocument::from_string(
-                        "render: { center_mm: [.inf, 0] }\n", "r.yaml")),
-                    Contains("render.center_mm"));
+  CHECK_THROWS_WITH(render::read_render_params(ConfigDocument::from_string(
+                        "camera: { field_of_view_mm: [1e300, 5] }\n", "r.yaml"), CameraSpec{}),
+                    Contains("camera.field_of_view_mm"));
+  CHECK_THROWS_WITH(render::read_render_params(ConfigDocument::from_string(
+                        "camera: { center_mm: [.inf, 0] }\n", "r.yaml"), CameraSpec{}),
+                    Contains("camera.center_mm"));
   CHECK_THROWS_WITH(tracking::read_track_config(ConfigDocument::from_string("input: { roi: [2147483647, 0, 1, 1] }\n",
                                                                             "t.yaml")),
                     Contains("input.roi"));

@@ -1,15 +1,17 @@
 // SPDX-License-Identifier: MIT
-#include "grainflow/compare/theta_check.hpp"
+#include "grainflow/pipeline/theta_check.hpp"
 
 #include <cmath>
 
-#include "grainflow/compare/synthetic_flow.hpp"
+#include "grainflow/render/synthetic_flow.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
 #include "grainflow/tracking/track.hpp"
 
-namespace grainflow::compare {
+namespace grainflow::pipeline {
 namespace fs = std::filesystem;
+using render::SyntheticRun;
+using render::SyntheticRunParams;
 
 namespace {
 constexpr double kTravelPerFrameMm = 0.1;
@@ -79,4 +81,4 @@ ThetaLoopResult run_theta_loop(const ThetaLoopParams& p, const fs::path& work_di
   return out;
 }
 
-}  // namespace grainflow::compare
+}  // namespace grainflow::pipeline

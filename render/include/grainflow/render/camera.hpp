@@ -14,10 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "grainflow/nscd/scenario.hpp"
-#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/core/params.hpp"
 
-namespace grainflow::nscd {
+namespace grainflow::render {
 
 /// Which spheres are visible.
 enum class CameraView {
@@ -40,8 +39,9 @@ struct CameraModel {
 };
 
 /// The camera of a scenario's `camera` block; the image size is the field of view over the pixel size
-/// (rounded to whole pixels) and `glass_depth_mm` is one sphere diameter.
-CameraModel camera_model(const CameraSpec& spec, double diameter_mm);
+/// (rounded to whole pixels). `glass_depth_mm`: the deepest visible centre of view glass, mm (one diameter, the
+/// largest sphere's for a polydisperse bed, so that the whole first layer shows).
+CameraModel camera_model(const CameraSpec& spec, double glass_depth_mm);
 
 /// One sphere as the camera sees it.
 struct VisibleSphere {
@@ -52,10 +52,12 @@ struct VisibleSphere {
   double depth_mm = 0;    ///< centre's distance behind the glass, z
 };
 
-/// Spheres of `frame` the camera sees whose disc overlaps the image, sorted by decreasing depth (draw in this
-/// order so that nearer spheres cover farther ones), ties by id. `radius_mm` has one entry per particle.
-/// Throws InputError if the frame and radii disagree in size.
-std::vector<VisibleSphere> project_visible(const CameraModel& camera, const SimFrame& frame,
-                                           const std::vector<double>& radius_mm);
+/// Spheres of one frame the camera sees whose disc overlaps the image, sorted by decreasing depth (draw in this
+/// order so that nearer spheres cover farther ones), ties by id. `position_mm`: 3N centres, xyz interleaved
+/// (sim.h5's coordinates); `punch_bottom_y_mm`: y_p of the frame (used in the punch frame); `radius_mm`: one
+/// entry per particle. Throws InputError naming `step` if the positions and radii disagree in size.
+std::vector<VisibleSphere> project_visible(const CameraModel& camera, const std::vector<double>& position_mm,
+                                           double punch_bottom_y_mm, const std::vector<double>& radius_mm,
+                                           long long step = 0);
 
-}  // namespace grainflow::nscd
+}  // namespace grainflow::render

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// `grainflow render`: the frames a camera would have recorded of a simulation. Joins nscd's camera model (which
-// spheres are seen, where they project) with tracking's synthetic-image generator (how a steel ball looks), so
-// rendered frames and the tracking tests' frames come from one drawing code.
+// `grainflow render`: the frames a camera would have recorded of a simulation. Joins the camera model
+// (camera.hpp: which spheres are seen, where they project) with tracking's synthetic-image generator (how a steel
+// ball looks), so rendered frames and the tracking tests' frames come from one drawing code. The camera is the
+// scenario's block `camera`, stored in sim.h5 (`sim_camera`); a render config's own `camera` block sets keys over it.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -10,30 +11,37 @@
 #include <vector>
 
 #include "grainflow/core/config.hpp"
+#include "grainflow/core/params.hpp"
 #include "grainflow/core/progress.hpp"
+#include "grainflow/tracking/image.hpp"
 #include "grainflow/tracking/synthetic.hpp"
-#include "grainflow/tracking/track.hpp"
 
-namespace grainflow::compare {
+namespace grainflow::render {
 
-/// YAML block `render` (with the sub-block `look`).
+/// File format of the rendered frames.
+enum class FrameFormat { png, tiff };
+
+/// What to render: the camera (the scenario's block `camera`, keys of a render config's `camera` block over it)
+/// and the look of the balls (block `render`).
 struct RenderParams {
-  std::string view = "front";         ///< front: spheres within one diameter of the glass | midplane: a slab
-  double slab_thickness_mm = 1.0;     ///< view midplane: slab thickness around z = T/2
-  double pixel_size_mm = 0.06;        ///< object-space pixel size (paper: 60 µm/px)
-  std::vector<double> field_of_view_mm = {120.0, 50.0};  ///< width (x), height (y) of the image
-  std::vector<double> center_mm = {0.0, -20.0};          ///< (x, y') at the image centre, punch frame if set
-  double fps = 0.0;                   ///< frames per second; 0 = one frame per sim.h5 frame (its own rate)
-  bool punch_frame = true;            ///< the punch stands still in the images, as in the processed experiment
-  std::string format = "png";         ///< png | tiff
-  tracking::BallLook look;            ///< `look:` light [x, y], highlight, highlight_sigma, ball, rim_darkening,
-                                      ///< background, vignetting
-  tracking::SensorParams sensor;      ///< `look:` noise, bit_depth (8 | 16), blur_px
-  long seed = 1;                      ///< sensor noise (std::mt19937_64)
+  /// The recording camera. `camera.fps` 0 = one image per sim.h5 frame (the file's own rate); view glass shows
+  /// the centres within one (largest) sphere diameter of the glass.
+  CameraSpec camera;
+  FrameFormat format = FrameFormat::png;  ///< `render.format`: png | tiff
+  tracking::BallLook look;            ///< `render.look:` light [x, y], highlight, highlight_sigma, ball,
+                                      ///< rim_darkening, background, vignetting
+  tracking::SensorParams sensor;      ///< `render.look:` noise, bit_depth (8 | 16), blur_px
+  long seed = 1;                      ///< `render.seed`: sensor noise (std::mt19937_64)
 };
 
-/// Read block `render`; validates ranges (ConfigError naming the key).
-RenderParams read_render_params(const ConfigDocument& doc);
+/// The camera of the scenario that made `sim_h5` (its block `camera`, as stored in the file; the scenario's
+/// defaults where the block or the scenario is absent). Throws InputError naming the file.
+CameraSpec sim_camera(const std::filesystem::path& sim_h5);
+
+/// Read a render config: block `camera` (the scenario's keys, docs/nscd.md; each key given replaces the one of
+/// `scenario_camera`, and `fps: 0` asks for sim.h5's own frame rate) and block `render` (format, seed, look).
+/// Validates ranges (ConfigError naming the key).
+RenderParams read_render_params(const ConfigDocument& doc, const CameraSpec& scenario_camera);
 
 /// What `render_frames` wrote (or `render_images` drew).
 struct RenderSummary {
@@ -67,14 +75,7 @@ RenderSummary render_images(const std::filesystem::path& sim_h5, const RenderPar
 RenderSummary render_frames(const std::filesystem::path& sim_h5, const RenderParams& params,
                             const std::filesystem::path& out_dir, const RunOptions& options);
 
-/// Track `frames` with the tracking config `track_yaml` (e.g. a run directory's frames/ and track.yaml, as
-/// `render_frames` writes them) into `tracks_h5`, atomically. The velocity span is the config's (paper: 15
-/// frames) but at most a third of `frame_count`, so that a short run keeps velocities in its middle.
-tracking::TrackSummary track_frames_into(const std::filesystem::path& frames, const std::filesystem::path& track_yaml,
-                                         const std::filesystem::path& tracks_h5, std::size_t frame_count,
-                                         const RunOptions& options);
-
 /// Feature diameter (odd px) the tracker should use for balls of `ball_diameter_px`.
 int tracking_diameter_px(double ball_diameter_px);
 
-}  // namespace grainflow::compare
+}  // namespace grainflow::render

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
-#include "grainflow/nscd/camera.hpp"
+#include "grainflow/render/camera.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "grainflow/core/errors.hpp"
 
-namespace grainflow::nscd {
+namespace grainflow::render {
 
-CameraModel camera_model(const CameraSpec& spec, double diameter_mm) {
+CameraModel camera_model(const CameraSpec& spec, double glass_depth_mm) {
   CameraModel c;
   c.pixel_size_mm = spec.pixel_size_mm;
   c.width_px = static_cast<int>(std::lround(spec.field_of_view_mm.at(0) / spec.pixel_size_mm));
@@ -17,27 +17,28 @@ CameraModel camera_model(const CameraSpec& spec, double diameter_mm) {
   c.centre_y_mm = spec.center_mm.at(1);
   c.punch_frame = spec.frame == "punch";
   c.view = spec.view == "slab" ? CameraView::slab : CameraView::glass;
-  c.glass_depth_mm = diameter_mm;
+  c.glass_depth_mm = glass_depth_mm;
   c.slab_centre_mm = spec.slab_center_mm;
   c.slab_thickness_mm = spec.slab_thickness_mm;
   return c;
 }
 
-std::vector<VisibleSphere> project_visible(const CameraModel& cam, const SimFrame& frame,
-                                           const std::vector<double>& radius_mm) {
+std::vector<VisibleSphere> project_visible(const CameraModel& cam, const std::vector<double>& position_mm,
+                                           double punch_bottom_y_mm, const std::vector<double>& radius_mm,
+                                           long long step) {
   const std::size_t n = radius_mm.size();
-  if (frame.position_mm.size() != 3 * n)
-    throw InputError("camera model: the frame at step " + std::to_string(frame.step) + " has " +
-                     std::to_string(frame.position_mm.size() / 3) + " positions but " + std::to_string(n) +
+  if (position_mm.size() != 3 * n)
+    throw InputError("camera model: the frame at step " + std::to_string(step) + " has " +
+                     std::to_string(position_mm.size() / 3) + " positions but " + std::to_string(n) +
                      " radii were given");
   if (!(cam.pixel_size_mm > 0) || cam.width_px <= 0 || cam.height_px <= 0)
     throw InputError("camera model: pixel_size_mm and the image size must be > 0");
   const double cx = 0.5 * (cam.width_px - 1), cy = 0.5 * (cam.height_px - 1);
-  const double y_shift = cam.punch_frame ? frame.punch_bottom_y_mm : 0.0;
+  const double y_shift = cam.punch_frame ? punch_bottom_y_mm : 0.0;
   const double half_slab = 0.5 * cam.slab_thickness_mm;
   std::vector<VisibleSphere> out;
   for (std::size_t i = 0; i < n; ++i) {
-    const double x = frame.position_mm[3 * i], y = frame.position_mm[3 * i + 1], z = frame.position_mm[3 * i + 2];
+    const double x = position_mm[3 * i], y = position_mm[3 * i + 1], z = position_mm[3 * i + 2];
     const bool seen = cam.view == CameraView::glass ? z <= cam.glass_depth_mm
                                                     : std::abs(z - cam.slab_centre_mm) <= half_slab;
     if (!seen) continue;
@@ -59,4 +60,4 @@ std::vector<VisibleSphere> project_visible(const CameraModel& cam, const SimFram
   return out;
 }
 
-}  // namespace grainflow::nscd
+}  // namespace grainflow::render
