@@ -6,10 +6,10 @@
 #include <set>
 
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/numeric.hpp"
 
 namespace grainflow::compare {
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
 
 GridField grid_fields(const TrackTable& tracks, const ViewGeometry& view, const GridSpec& grid, long long first_frame,

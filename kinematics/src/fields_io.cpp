@@ -7,13 +7,13 @@
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/h5.hpp"
+#include "grainflow/core/numeric.hpp"
 #include "grainflow/core/text.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
 #include "grainflow/kinematics/gradients.hpp"
 
 namespace grainflow::kinematics {
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 using DoubleColumn = std::vector<double> FieldsTable::*;
 const std::vector<std::pair<std::string, DoubleColumn>>& double_columns() {

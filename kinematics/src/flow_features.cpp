@@ -8,6 +8,7 @@
 #include <string>
 
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/numeric.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
 #include "grainflow/kinematics/flow_features.hpp"
 #include "grainflow/kinematics/gradients.hpp"
@@ -16,7 +17,6 @@
 
 namespace grainflow::kinematics {
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Analysis windows of `window_frames` frames starting at the first frame: indices into `frames` of each
 // window's first and last available frame. A trailing window that spans less than 80 % of a full one is dropped

@@ -19,12 +19,12 @@
 #include <limits>
 
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/numeric.hpp"
 #include "grainflow/kinematics/gradients.hpp"
 #include "mesh.hpp"
 
 namespace grainflow::kinematics {
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Gradient2 {
   double ux, uy, vx, vy;

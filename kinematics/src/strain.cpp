@@ -9,13 +9,13 @@
 #include <thread>
 
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/numeric.hpp"
 #include "grainflow/kinematics/gradients.hpp"
 #include "grainflow/kinematics/strain.hpp"
 #include "neighbour_grid.hpp"
 
 namespace grainflow::kinematics {
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 StrainValue invalid(std::uint32_t flags) {
   StrainValue s;

@@ -5,12 +5,12 @@
 #include <limits>
 #include <vector>
 
+#include "grainflow/core/numeric.hpp"
 #include "grainflow/nscd/sim_file.hpp"
 
 namespace grainflow::pipeline::detail {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 StepCost sum_steps(const std::vector<nscd::SolverRecord>& rows, std::size_t begin, std::size_t end, int max_sweeps) {
   StepCost c;

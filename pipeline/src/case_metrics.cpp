@@ -8,13 +8,13 @@
 
 #include "grainflow/compare/report.hpp"
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/numeric.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
 
 namespace grainflow::pipeline::detail {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kSteadyFrom = 2.0 / 3.0;  ///< θ steady: windows whose middle lies in the last third of the travel
 constexpr double kInitialMm = 1.0;         ///< θ initial: windows that end within the first mm
 

@@ -14,13 +14,13 @@
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/h5.hpp"
+#include "grainflow/core/numeric.hpp"
 #include "grainflow/nscd/scenario.hpp"
 
 namespace grainflow::pipeline {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double read_floor_y_mm(const fs::path& sim_h5);
 void probe_floor_y_mm(const std::string& sim_h5) { (void)read_floor_y_mm(sim_h5); }

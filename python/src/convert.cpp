@@ -8,12 +8,12 @@
 #include <limits>
 
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/numeric.hpp"
 #include "grainflow/tracking/image_io.hpp"
 
 namespace grainflow::python {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 extern "C" void on_sigint(int) { set_interrupt_requested(true); }
 
