@@ -4,6 +4,7 @@
 
 #include "cli_common.hpp"
 #include "grainflow/compare/report.hpp"
+#include "grainflow/pipeline/run_side.hpp"
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/sim_frames.hpp"
@@ -15,7 +16,7 @@ namespace {
 /// A side: a run directory or tracks.h5 (tracked images), or a simulation file itself (sim.h5, a LAMMPS/LIGGGHTS
 /// H5MD or dump with block `foreign`), read without rendering.
 compare::Side load_any_side(const std::string& path, const compare::CompareParams& params, const std::string& label) {
-  if (detect_sim_file(path) == SimFileKind::none) return compare::load_side(path, label);
+  if (detect_sim_file(path) == SimFileKind::none) return pipeline::load_run_side(path, label, params.streak_frames);
   kinematics::KinematicsParams kp;
   kp.foreign = params.foreign;
   kp.foreign_given = params.foreign_given;
