@@ -2,6 +2,7 @@
 #include "validation_worker.hpp"
 
 #include <H5Cpp.h>
+#include <malloc.h>
 #include <poll.h>
 #include <signal.h>
 #include <time.h>
@@ -196,6 +197,11 @@ bool send_answer(int fd, ProbeOutcome& out, bool retire, bool dirty) {
   // it asks about (a sim.h5 that a running simulation extends): a shared lock would fail against its own.
   ::setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
   g_in_worker = true;
+  // Every file open has libhdf5 clear a metadata-cache block of several hundred kB. Above glibc's default
+  // thresholds it is mapped fresh, or its heap top trimmed, at each open, and each of its pages faults again;
+  // kept in the heap, a long-lived worker reuses it (a fifth of a fuzz input's page faults, docs/BENCHMARKS.md).
+  ::mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  ::mallopt(M_TRIM_THRESHOLD, 128 << 20);
   CpuAlarm alarm;
   const ssize_t baseline = open_hdf5_objects();
   for (;;) {
@@ -223,11 +229,213 @@ bool send_answer(int fd, ProbeOutcome& out, bool retire, bool dirty) {
 struct Worker {
   pid_t pid = -1;
   int fd = -1;
-  pid_t owner = -1;  // the process that forked it: a fork of ours (without exec) must not use our worker
+  pid_t owner = -1;         // the process that asked for it: a fork of ours (without exec) must not use it
+  bool via_zygote = false;  // the zygote's child, not ours: the zygote waits for it
 };
 
 Worker g_worker;
 std::mutex g_mutex;
+
+// ---- waiting for a child: in the parent, or in the zygote for its workers ----------------------------------
+
+/// kPoll: return at once; kBlock: until it ends; kGrace: up to 2 s (a worker that closed its socket is about
+/// to exit), then kill it.
+enum class WaitMode : std::uint8_t { kPoll, kBlock, kGrace };
+
+/// Waits for `pid`, a child of this process; true if it was reaped, its wait status in `status`.
+bool wait_child(pid_t pid, WaitMode mode, int& status) {
+  status = 0;
+  if (mode == WaitMode::kPoll) return ::waitpid(pid, &status, WNOHANG) == pid;
+  if (mode == WaitMode::kGrace) {
+    const auto until = Clock::now() + std::chrono::seconds(2);
+    pid_t r = 0;
+    while ((r = ::waitpid(pid, &status, WNOHANG)) == 0 && Clock::now() < until) ::usleep(1000);
+    if (r == pid) return true;
+    if (r < 0 && errno != EINTR) return false;
+    ::kill(pid, SIGKILL);  // closed its socket but still runs: not a state of ours, so end it
+  }
+  pid_t r = 0;
+  while ((r = ::waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
+  }
+  return r == pid;
+}
+
+// ---- the zygote --------------------------------------------------------------------------------------------
+// A process forked once, at the first request, that forks the workers. The parent then never forks again: a
+// fork makes every page of the parent copy-on-write, and the parent faults on each page it writes afterwards
+// (a fuzzer's tables; libhdf5's metadata-cache block, which every file open clears). Here a page fault costs
+// about 20 us of CPU, and a fresh worker cost ~800 of them, 24 ms of CPU, most of a fuzz input's time
+// (docs/BENCHMARKS.md, "Fuzzing"). The zygote runs no probe and never touches libhdf5, so each worker starts
+// from the state of libhdf5 at the zygote's fork, as a direct fork of the parent would.
+
+struct Zygote {
+  pid_t pid = -1;
+  int fd = -1;
+  pid_t owner = -1;
+};
+
+Zygote g_zygote;
+
+enum ZygoteOp : std::uint8_t { kSpawn = 1, kWait = 2 };
+
+/// One byte of payload and room for one descriptor: the message of send_fd and recv_fd (SCM_RIGHTS).
+struct FdMessage {
+  char byte = 0;
+  iovec iov{&byte, 1};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(int))] = {};
+  msghdr msg{};
+  FdMessage() {
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+  }
+  FdMessage(const FdMessage&) = delete;  // msg points into this object
+  FdMessage& operator=(const FdMessage&) = delete;
+};
+
+/// Passes a descriptor over a unix socket.
+bool send_fd(int sock, int fd) {
+  FdMessage m;
+  cmsghdr* c = CMSG_FIRSTHDR(&m.msg);
+  c->cmsg_level = SOL_SOCKET;
+  c->cmsg_type = SCM_RIGHTS;
+  c->cmsg_len = CMSG_LEN(sizeof(int));
+  std::memcpy(CMSG_DATA(c), &fd, sizeof(int));
+  ssize_t w = 0;
+  while ((w = ::sendmsg(sock, &m.msg, MSG_NOSIGNAL)) < 0 && errno == EINTR) {
+  }
+  return w == 1;
+}
+
+/// The descriptor sent by send_fd, or -1.
+int recv_fd(int sock) {
+  FdMessage m;
+  ssize_t r = 0;
+  while ((r = ::recvmsg(sock, &m.msg, MSG_CMSG_CLOEXEC)) < 0 && errno == EINTR) {
+  }
+  const cmsghdr* c = r == 1 ? CMSG_FIRSTHDR(&m.msg) : nullptr;
+  if (!c || c->cmsg_level != SOL_SOCKET || c->cmsg_type != SCM_RIGHTS) return -1;
+  int fd = -1;
+  std::memcpy(&fd, CMSG_DATA(c), sizeof(int));
+  return fd;
+}
+
+/// The zygote's loop: kSpawn (with the worker's end of a socket) forks a worker and answers its pid; kWait
+/// (pid, mode) waits for one of its workers and answers (reaped, status). It ends with the parent's socket.
+[[noreturn]] void zygote_main(int fd, pid_t parent) {
+  reset_inherited_handlers();
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // and its workers with it: theirs is the zygote's death
+  if (::getppid() != parent) _exit(0);
+  const pid_t self = ::getpid();
+  for (;;) {
+    std::uint8_t op = 0;
+    if (recv_all(fd, &op, 1, std::nullopt) != Received::kAll) _exit(0);
+    if (op == kSpawn) {
+      const int worker_fd = recv_fd(fd);
+      std::int32_t pid = -1;
+      if (worker_fd >= 0) {
+        pid = ::fork();
+        if (pid == 0) {
+          ::close(fd);
+          worker_main(worker_fd, self);
+        }
+        ::close(worker_fd);
+      }
+      if (!send_all(fd, &pid, sizeof pid)) _exit(0);
+    } else if (op == kWait) {
+      std::int32_t pid = 0;
+      WaitMode mode{};
+      if (recv_all(fd, &pid, sizeof pid, std::nullopt) != Received::kAll ||
+          recv_all(fd, &mode, sizeof mode, std::nullopt) != Received::kAll)
+        _exit(0);
+      int status = 0;
+      const std::int32_t answer[2] = {wait_child(pid, mode, status) ? 1 : 0, status};
+      if (!send_all(fd, answer, sizeof answer)) _exit(0);
+    } else {
+      _exit(0);
+    }
+  }
+}
+
+/// Forks a child that runs `child_main(its end of a new socket, our pid)`; the child's pid and our end.
+bool fork_with_socket(void (*child_main)(int fd, pid_t parent), pid_t& pid, int& fd) {
+  int fds[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0) return false;
+  const pid_t parent = ::getpid();
+  pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]), ::close(fds[1]);
+    return false;
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    child_main(fds[1], parent);
+    _exit(0);
+  }
+  ::close(fds[1]);
+  fd = fds[0];
+  return true;
+}
+
+void stop_zygote() {
+  if (g_zygote.fd >= 0) ::close(g_zygote.fd);  // it exits on the closed socket
+  if (g_zygote.pid > 0) {
+    int status = 0;
+    ::kill(g_zygote.pid, SIGKILL);
+    while (::waitpid(g_zygote.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+  }
+  g_zygote = Zygote{};
+}
+
+/// The zygote of this process, forked if none runs; false if it cannot be.
+bool ensure_zygote() {
+  if (g_zygote.pid > 0 && g_zygote.owner != ::getpid()) g_zygote = Zygote{};  // inherited: the parent's
+  if (g_zygote.pid > 0) {
+    int status = 0;
+    if (::waitpid(g_zygote.pid, &status, WNOHANG) == g_zygote.pid) {  // killed from outside
+      ::close(g_zygote.fd);
+      g_zygote = Zygote{};
+    }
+  }
+  if (g_zygote.pid > 0) return true;
+  pid_t pid = -1;
+  int fd = -1;
+  if (!fork_with_socket(zygote_main, pid, fd)) return false;
+  g_zygote = Zygote{pid, fd, ::getpid()};
+  return true;
+}
+
+/// Asks the zygote to fork a worker on `worker_fd` (the worker's end of its socket); its pid, or -1.
+pid_t spawn_from_zygote(int worker_fd) {
+  const std::uint8_t op = kSpawn;
+  std::int32_t pid = -1;
+  if (!send_all(g_zygote.fd, &op, 1) || !send_fd(g_zygote.fd, worker_fd) ||
+      recv_all(g_zygote.fd, &pid, sizeof pid, std::nullopt) != Received::kAll) {
+    stop_zygote();  // broken: the next request forks a fresh one
+    return -1;
+  }
+  return pid;
+}
+
+/// Waits for worker `w` (ours or the zygote's child); true if it was reaped, its wait status in `status`.
+bool wait_worker(const Worker& w, WaitMode mode, int& status) {
+  if (!w.via_zygote) return wait_child(w.pid, mode, status);
+  status = 0;
+  if (g_zygote.pid <= 0 || g_zygote.owner != ::getpid()) return true;  // the zygote is gone, and its workers
+  const std::uint8_t op = kWait;
+  const std::int32_t pid = w.pid;
+  std::int32_t answer[2] = {0, 0};
+  if (!send_all(g_zygote.fd, &op, 1) || !send_all(g_zygote.fd, &pid, sizeof pid) ||
+      !send_all(g_zygote.fd, &mode, sizeof mode) ||
+      recv_all(g_zygote.fd, answer, sizeof answer, std::nullopt) != Received::kAll) {
+    stop_zygote();
+    return true;
+  }
+  status = answer[1];
+  return answer[0] != 0;
+}
 
 /// Kills and reaps the worker; returns its wait status (0 if there was none).
 int stop(Worker& w) {
@@ -235,8 +443,7 @@ int stop(Worker& w) {
   if (w.fd >= 0) ::close(w.fd);
   if (w.pid > 0) {
     ::kill(w.pid, SIGKILL);
-    while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
-    }
+    wait_worker(w, WaitMode::kBlock, status);
   }
   w = Worker{};
   return status;
@@ -246,14 +453,7 @@ int stop(Worker& w) {
 int reap_dead(Worker& w) {
   int status = 0;
   if (w.fd >= 0) ::close(w.fd);
-  const auto until = Clock::now() + std::chrono::seconds(2);
-  pid_t r = 0;
-  while ((r = ::waitpid(w.pid, &status, WNOHANG)) == 0 && Clock::now() < until) ::usleep(1000);
-  if (r == 0) {  // closed its socket but still runs: not a state of ours, so end it
-    ::kill(w.pid, SIGKILL);
-    while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
-    }
-  }
+  wait_worker(w, WaitMode::kGrace, status);
   w = Worker{};
   return status;
 }
@@ -261,28 +461,34 @@ int reap_dead(Worker& w) {
 void stop_at_exit() {
   const std::lock_guard<std::mutex> lock(g_mutex);
   if (g_worker.owner == ::getpid()) stop(g_worker);
+  if (g_zygote.owner == ::getpid()) stop_zygote();
 }
 
-/// Forks the worker. The fork copies only the calling thread: the worker runs nothing but probes, which use
-/// libhdf5 (not thread-safe in Debian's build, so no other thread of ours is inside it) and malloc (which
-/// glibc makes fork-safe).
+/// Starts a worker: forked by the zygote, or by this process if no zygote can run. A fork copies only the
+/// calling thread: the zygote and the workers run nothing but probes, which use libhdf5 (not thread-safe in
+/// Debian's build, so no other thread of ours is inside it) and malloc (which glibc makes fork-safe).
 bool start(Worker& w) {
-  int fds[2];
-  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0) return false;
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    ::close(fds[0]), ::close(fds[1]);
-    return false;
-  }
-  if (pid == 0) {
-    ::close(fds[0]);
-    worker_main(fds[1], parent);
-  }
-  ::close(fds[1]);
   static const bool registered = std::atexit(stop_at_exit) == 0;
   (void)registered;
-  w = Worker{pid, fds[0], parent};
+  // The zygote first: forked after the socket, it would hold the worker's ends, and the worker's death would
+  // never reach us as an end of file.
+  const pid_t parent = ::getpid();
+  if (!ensure_zygote()) {
+    pid_t pid = -1;
+    int fd = -1;
+    if (!fork_with_socket(worker_main, pid, fd)) return false;
+    w = Worker{pid, fd, parent, false};
+    return true;
+  }
+  int fds[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0) return false;
+  const pid_t pid = spawn_from_zygote(fds[1]);
+  ::close(fds[1]);
+  if (pid <= 0) {
+    ::close(fds[0]);
+    return false;
+  }
+  w = Worker{pid, fds[0], parent, true};
   return true;
 }
 
@@ -291,7 +497,7 @@ bool ensure_running(Worker& w) {
   if (w.pid > 0 && w.owner != ::getpid()) w = Worker{};  // inherited through a fork: the parent's, not ours
   if (w.pid > 0) {
     int status = 0;
-    if (::waitpid(w.pid, &status, WNOHANG) == w.pid) {  // died between requests (killed from outside)
+    if (wait_worker(w, WaitMode::kPoll, status)) {  // died between requests (killed from outside)
       ::close(w.fd);
       w = Worker{};
     }

@@ -5,6 +5,8 @@
 // endless loop) end the worker instead of grainflow. A persistent worker instead of a fork per file: under
 // AddressSanitizer a fork costs tens of milliseconds of CPU in the parent and the child, which kept the HDF5
 // fuzz targets at 1–3 executions per second (docs/BENCHMARKS.md, "Fuzzing (issue 12)").
+// Workers are forked by a zygote, itself forked once at the first request, so that this process never forks
+// again and its pages are not made copy-on-write by each fresh worker (docs/BENCHMARKS.md, "zygote").
 #include <H5Epublic.h>
 
 #include <chrono>

@@ -10,6 +10,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "grainflow/core/errors.hpp"
@@ -52,6 +53,20 @@ bool wait_until_dead(int pid) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return false;
+}
+
+/// The parent process id of `pid` (field 4 of /proc/<pid>/stat), 0 if it cannot be read.
+int parent_of(int pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string s;
+  std::getline(stat, s);
+  const auto close = s.rfind(')');
+  if (!stat || close == std::string::npos) return 0;
+  std::istringstream rest(s.substr(close + 2));
+  std::string state;
+  int ppid = 0;
+  rest >> state >> ppid;
+  return ppid;
 }
 
 fs::path text_file(const std::string& name) {
@@ -127,3 +142,34 @@ TEST_CASE("the worker stays after our own refusal; after libhdf5's error paths i
   fs::remove(text);
 }
 
+
+TEST_CASE("workers are forked by one zygote, not by this process; a zygote killed from outside is replaced",
+          "[safety][worker]") {
+  (void)read_tracks_h5(kGoodTracks);
+  const int worker = h5::validation_worker_pid();
+  REQUIRE(worker > 0);
+  const int zygote = parent_of(worker);
+  CHECK(zygote > 0);
+  CHECK(zygote != ::getpid());
+  CHECK(parent_of(zygote) == ::getpid());
+
+  const fs::path text = text_file("zygote.txt");  // a libhdf5 error, then an OK: a fresh worker confirms it
+  CHECK_THROWS(h5::validate_in_worker(text, libhdf5_error_probe, "grainflow track"));
+  (void)read_tracks_h5(kGoodTracks);
+  const int fresh = h5::validation_worker_pid();
+  CHECK(fresh != worker);
+  CHECK(parent_of(fresh) == zygote);  // the same zygote forked it
+
+  REQUIRE(::kill(zygote, SIGKILL) == 0);  // its workers die with it
+  REQUIRE(wait_until_dead(fresh));
+  const TrackTable t = read_tracks_h5(kGoodTracks);
+  CHECK(t.rows() > 0);
+  const int after = h5::validation_worker_pid();
+  CHECK(after != fresh);
+  CHECK(parent_of(after) != zygote);
+  CHECK(parent_of(parent_of(after)) == ::getpid());
+
+  CHECK_THROWS_WITH(h5::validate_in_worker(kGoodTracks, crashing_probe, "grainflow track"),
+                    Contains("signal 11"));  // the zygote reports how its worker died
+  fs::remove(text);
+}
