@@ -6,6 +6,7 @@ add_library(grainflow_core
   src/atomic_file.cpp
   src/tracks_io.cpp
   src/h5.cpp
+  src/h5_deflate.cpp
   src/validation_worker.cpp
   src/text.cpp
   src/velocity.cpp
@@ -23,6 +24,11 @@ add_library(grainflow::core ALIAS grainflow_core)
 add_dependencies(grainflow_core grainflow_revision)
 target_include_directories(grainflow_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_definitions(grainflow_core PUBLIC GRAINFLOW_VERSION="${PROJECT_VERSION}")
-target_link_libraries(grainflow_core PUBLIC grainflow_hdf5 Threads::Threads PRIVATE yaml-cpp)
+# ISA-L deflates the chunks of compressed datasets (core/src/h5_deflate.hpp: 14x libhdf5's zlib at level 1);
+# tracking inflates PNG frames with it. Linked by name, as -lisal, like tracking (see there).
+find_library(GRAINFLOW_ISAL_LIBRARY isal REQUIRED)
+find_path(GRAINFLOW_ISAL_INCLUDE isa-l/igzip_lib.h REQUIRED)
+target_include_directories(grainflow_core SYSTEM PRIVATE ${GRAINFLOW_ISAL_INCLUDE})
+target_link_libraries(grainflow_core PUBLIC grainflow_hdf5 Threads::Threads PRIVATE yaml-cpp isal)
 grainflow_warnings(grainflow_core)
 grainflow_install_module(grainflow_core core)

@@ -27,6 +27,15 @@ run() {  # which binary input threads last
     --quiet --threads "$threads" --last "$last" > /dev/null
   echo "$which $input $threads $last $(cat "$out/t")" >> "$out/times"
 }
+same_values() {
+  /usr/bin/python3 - "$1" "$2" <<'PY' 2>/dev/null || echo DIFFERENT
+import sys, h5py, numpy as np
+a, b = (h5py.File(p, "r")["tracks"] for p in sys.argv[1:3])
+same = sorted(a) == sorted(b) and all(np.array_equal(a[k][()], b[k][()], equal_nan=True) for k in a)
+same = same and dict(a.attrs).keys() == dict(b.attrs).keys()
+print("same values (files differ in their bytes)" if same else "DIFFERENT")
+PY
+}
 for r in $(seq "$rounds"); do
   echo "round $r/$rounds $(date -u +%H:%M:%S) load $(cut -d' ' -f1 /proc/loadavg)" >&2
   for input in png8 tif16 mjpeg.avi; do
@@ -34,8 +43,9 @@ for r in $(seq "$rounds"); do
       run base "$base" "$input" "$threads" -1
       run new "$new" "$input" "$threads" -1
       if [ "$r" = 1 ] && [ "$threads" = 1 ]; then
-        # tracks.h5 stores no timestamps, so the same tracks make the same file (h5diff is not installed here).
-        same=$(cmp -s "$out/base.h5" "$out/new.h5" && echo same || echo DIFFERENT)
+        # tracks.h5 stores no timestamps, so the same tracks and the same compression make the same file; a build
+        # that compresses differently is compared value by value (h5py; h5diff is not installed here).
+        same=$(cmp -s "$out/base.h5" "$out/new.h5" && echo "same (byte for byte)" || same_values "$out/base.h5" "$out/new.h5")
         echo "tracks of $input: baseline and this build $same" >&2
       fi
     done

@@ -14,6 +14,7 @@
 
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
+#include "h5_deflate.hpp"
 #include "validation_worker.hpp"
 
 namespace grainflow::h5 {
@@ -245,13 +246,14 @@ void write_impl(H5::Group& group, const std::string& name, const std::vector<T>&
   H5::DataSpace space(1, dims);
   H5::DSetCreatPropList props;
   H5Pset_obj_track_times(props.getId(), false);
-  if (data.size() > 4096) {
-    hsize_t chunk[1] = {std::min<hsize_t>(data.size(), 65536)};
-    props.setChunk(1, chunk);
-    props.setDeflate(1);
-  }
+  const bool compressed = data.size() > 4096;
+  const std::size_t chunk = std::min(data.size(), detail::kChunkValues);
+  if (compressed) detail::set_shuffle_deflate(props.getId(), chunk);
   H5::DataSet ds = group.createDataSet(name, type, space, props);
-  if (!data.empty()) ds.write(data.data(), type);
+  if (compressed)
+    detail::write_shuffled_deflated(ds.getId(), data.data(), data.size(), sizeof(T), chunk);
+  else if (!data.empty())
+    ds.write(data.data(), type);
   ds.close();
   props.close();
   space.close();

@@ -1,5 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include <catch2/catch.hpp>
+
+#include <H5Dpublic.h>
+#include <H5Fpublic.h>
+#include <H5Ppublic.h>
+#include <H5Zpublic.h>
+
+#include <cstring>
+#include <random>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -114,4 +122,52 @@ TEST_CASE("natural sort orders frame numbers numerically", "[text]") {
   CHECK_FALSE(natural_less("frame10.png", "frame2.png"));
   CHECK(natural_less("a", "b"));
   CHECK(natural_less("img_009", "img_010"));
+}
+
+TEST_CASE("large tracks.h5 columns are shuffled and deflated chunk by chunk and read back bit for bit", "[io]") {
+  // 3 full chunks of 65,536 rows and a partial one: the edge chunk is stored padded, as libhdf5 does.
+  const std::size_t rows = 3 * 65536 + 12345;
+  TrackTable t;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> pos(0, 2000);
+  for (std::size_t i = 0; i < rows; ++i) t.push_back(static_cast<long long>(i / 5800), static_cast<long long>(i % 5800), pos(rng), pos(rng));
+  t.mass.resize(rows);
+  for (std::size_t i = 0; i < rows; ++i) t.mass[i] = i % 97 == 0 ? std::nan("") : 4 + 1e-3 * static_cast<double>(i % 1000);
+  t.u.assign(rows, 0.0);
+  t.u[rows - 1] = -1.5;
+  t.pixel_size_mm = 0.06;
+  t.fps = 50;
+  t.sort();
+  const fs::path d = temp_dir("deflate");
+  write_tracks_h5(t, d / "big.h5");
+  const TrackTable back = read_tracks_h5(d / "big.h5");  // through libhdf5's own shuffle and deflate filters
+  REQUIRE(back.rows() == rows);
+  CHECK(std::memcmp(back.x.data(), t.x.data(), rows * sizeof(double)) == 0);
+  CHECK(std::memcmp(back.y.data(), t.y.data(), rows * sizeof(double)) == 0);
+  CHECK(back.frame == t.frame);
+  CHECK(back.particle == t.particle);
+  CHECK(std::memcmp(back.mass.data(), t.mass.data(), rows * sizeof(double)) == 0);  // NaNs bit for bit
+  CHECK(back.u[rows - 1] == -1.5);
+
+  // The standard filters are declared (so h5py and MATLAB read the file), and the chunks are compressed.
+  const hid_t f = H5Fopen((d / "big.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  for (const char* name : {"tracks/frame", "tracks/x", "tracks/mass"}) {
+    const hid_t ds = H5Dopen2(f, name, H5P_DEFAULT);
+    REQUIRE(ds >= 0);
+    const hid_t dcpl = H5Dget_create_plist(ds);
+    REQUIRE(H5Pget_nfilters(dcpl) == 2);
+    unsigned flags = 0, values[4] = {};
+    std::size_t n = 4;
+    CHECK(H5Pget_filter2(dcpl, 0, &flags, &n, values, 0, nullptr, nullptr) == H5Z_FILTER_SHUFFLE);
+    n = 4;
+    CHECK(H5Pget_filter2(dcpl, 1, &flags, &n, values, 0, nullptr, nullptr) == H5Z_FILTER_DEFLATE);
+    const double stored = static_cast<double>(H5Dget_storage_size(ds)), raw = 8.0 * rows;
+    INFO(name << ": " << stored << " bytes stored of " << raw);
+    CHECK(stored < (std::strcmp(name, "tracks/x") == 0 ? 0.9 : 0.2) * raw);  // random doubles compress little
+    H5Pclose(dcpl);
+    H5Dclose(ds);
+  }
+  H5Fclose(f);
+  fs::remove_all(d);
 }
