@@ -10,7 +10,7 @@ packages=(
   libisal-dev libdeflate-dev zlib1g-dev
   libhdf5-dev libyaml-cpp-dev catch2 libcli11-dev libbenchmark-dev nlohmann-json3-dev
   gnuplot-nox chromium fonts-dejavu-core
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format-14
   python3-mdanalysis python3-ase python3-h5py python3-meshio
   liggghts
   python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-matplotlib
