@@ -308,7 +308,8 @@ struct Linker::Impl {
       if (!comp_tracks[c].empty() && !comp_edges[c].empty()) solve_subnet(comp_tracks[c], comp_edges[c], r);
   }
 
-  std::vector<long long> link(long frame, const std::vector<double>& fx, const std::vector<double>& fy) {
+  /// Refuses a frame out of order or with non-finite positions, before any state changes.
+  void check_frame(long frame, const std::vector<double>& fx, const std::vector<double>& fy) const {
     if (fx.size() != fy.size()) throw InputError("linking: x and y of frame " + std::to_string(frame) + " differ in length");
     if (frame <= last_frame)
       throw InputError("linking: frame " + std::to_string(frame) + " does not follow frame " + std::to_string(last_frame));
@@ -316,14 +317,12 @@ struct Linker::Impl {
       if (!std::isfinite(fx[j]) || !std::isfinite(fy[j]))
         throw InputError("linking: feature " + std::to_string(j) + " of frame " + std::to_string(frame) +
                          " has a non-finite position; drop such rows before linking");
-    last_frame = frame;
-    stats = LinkStats{};
-    const std::size_t nd = fx.size(), nt = id.size();
-    stats.tracks_active = nt;
-    dest_track.assign(nd, kNone);
-    const double r = params.search_range_px;
+  }
 
-    // 1. Predictions.
+  /// Where each track is expected in `frame` (px, py): its last position, moved by its neighbours' velocity
+  /// with the `neighbours` predictor.
+  void predict(long frame, const std::vector<double>& fx, const std::vector<double>& fy) {
+    const std::size_t nt = id.size();
     px.resize(nt);
     py.resize(nt);
     if (params.predictor == Predictor::neighbours && nt > 0) {
@@ -338,9 +337,13 @@ struct Linker::Impl {
       std::copy(x.begin(), x.end(), px.begin());
       std::copy(y.begin(), y.end(), py.begin());
     }
+  }
 
-    // 2. Candidates (edges sorted by track, then dest index: deterministic).
-    dest_grid.build(fx.data(), fy.data(), nd, r);
+  /// Every (track, dest) pair within the search range of the prediction, sorted by track, then dest index
+  /// (deterministic); edge_begin[k] indexes track k's first.
+  void gather_candidates(const std::vector<double>& fx, const std::vector<double>& fy, double r) {
+    const std::size_t nt = id.size();
+    dest_grid.build(fx.data(), fy.data(), fx.size(), r);
     edges.clear();
     edge_begin.assign(nt + 1, 0);
     for (std::size_t k = 0; k < nt; ++k) {
@@ -348,8 +351,12 @@ struct Linker::Impl {
       dest_grid.for_each_within(px[k], py[k], r, [&](int j, double d2) { edges.push_back({int(k), j, d2}); });
     }
     edge_begin[nt] = int(edges.size());
+  }
 
-    // 3. Subnetworks: components of tracks ∪ dests joined by edges.
+  /// Assigns dests to tracks (dest_track): components of tracks ∪ dests joined by edges, a lone track to its
+  /// nearest dest, every larger component solved as a subnetwork.
+  void assign_components(std::size_t nd, double r) {
+    const std::size_t nt = id.size();
     uf.reset(nt + nd);
     for (const Edge& e : edges) uf.unite(e.track, int(nt) + e.dest);
     std::vector<int> comp_size(nt, 0);
@@ -383,10 +390,13 @@ struct Linker::Impl {
           sub_edges.push_back(edges[std::size_t(e)]);
       solve_subnet(tracks, sub_edges, r);
     }
+  }
 
-    // 4. Update tracks, start new ones, retire the long lost.
+  /// Moves the linked tracks to their dests, retires tracks lost for longer than `memory` frames, starts a
+  /// track at every dest left; returns each dest's track id.
+  std::vector<long long> update_tracks(long frame, const std::vector<double>& fx, const std::vector<double>& fy) {
+    const std::size_t nd = fx.size(), nt = id.size();
     std::vector<long long> out(nd, -1);
-    std::vector<char> linked(nt, 0);
     for (std::size_t j = 0; j < nd; ++j) {
       const int k = dest_track[j];
       if (k == kNone) continue;
@@ -398,7 +408,6 @@ struct Linker::Impl {
       x[kk] = fx[j];
       y[kk] = fy[j];
       seen[kk] = frame;
-      linked[kk] = 1;
       out[j] = id[kk];
       ++stats.linked;
     }
@@ -424,6 +433,19 @@ struct Linker::Impl {
       ++stats.new_tracks;
     }
     return out;
+  }
+
+  std::vector<long long> link(long frame, const std::vector<double>& fx, const std::vector<double>& fy) {
+    check_frame(frame, fx, fy);
+    last_frame = frame;
+    stats = LinkStats{};
+    stats.tracks_active = id.size();
+    dest_track.assign(fx.size(), kNone);
+    const double r = params.search_range_px;
+    predict(frame, fx, fy);
+    gather_candidates(fx, fy, r);
+    assign_components(fx.size(), r);
+    return update_tracks(frame, fx, fy);
   }
 };
 
