@@ -225,15 +225,188 @@ void suppress_close(Workspace& ws, const std::vector<double>& xs, const std::vec
     if (ws.state[k] == keep) ws.kept.push_back(k);
 }
 
-}  // namespace
-
-FeatureTable locate(const Image& image, const LocateParams& params) {
+/// Refuses parameters and images locate cannot work with.
+void check_locate_input(const Image& image, const LocateParams& params) {
   if (params.diameter_px < 3 || params.diameter_px % 2 == 0)
     throw InputError("locate: diameter_px = " + std::to_string(params.diameter_px) +
                      " must be odd and >= 3 (about the ball diameter in pixels, rounded up to odd)");
   if (image.empty() || image.pixels.size() != std::size_t(image.width) * std::size_t(image.height))
     throw InputError("locate: the image is empty or its pixel count does not match width x height");
   if (!(params.noise_size_px > 0)) throw InputError("locate: noise_size_px must be > 0");
+}
+
+/// What the refinement of one tile's candidates reads: the frame, the parameters, the strip's band-pass, and
+/// the tile's geometry.
+struct TileView {
+  const Image& image;
+  const LocateParams& params;
+  const detail::BandPass& band;
+  cv::Rect core, ext, searchable;  // the tile's own pixels; with its margin; where a maximum's mask fits
+  int x_origin;                    // frame column of element 0 of the strip's rows
+  int r;                           // mask radius
+  float raw_offset;                // 1 for dark particles (the raw sum is of 1 − raw), else 0
+  double refine_radius;
+};
+
+/// The band-pass maxima inside `wanted` (frame pixels), in ws.xs/ys/score (tile coordinates, relative to
+/// `ext`) and ws.cand (indices into the band-pass candidates); then those closer than `sep` to a brighter one
+/// are dropped (ws.kept).
+void tile_maxima(Workspace& ws, const detail::BandPass& band, const cv::Rect& wanted, const cv::Rect& ext, double sep) {
+  const std::vector<detail::Candidate>& candidates = band.candidates();
+  ws.xs.clear();
+  ws.ys.clear();
+  ws.score.clear();
+  ws.cand.clear();
+  for (int y = wanted.y; y < wanted.y + wanted.height; ++y) {
+    const auto row_end = candidates.begin() + std::ptrdiff_t(band.row_begin(y + 1));
+    auto it = std::lower_bound(candidates.begin() + std::ptrdiff_t(band.row_begin(y)), row_end, wanted.x,
+                               [](const detail::Candidate& c, int x) { return c.x < x; });
+    for (; it != row_end && it->x < wanted.x + wanted.width; ++it) {
+      ws.xs.push_back(it->x - ext.x);
+      ws.ys.push_back(it->y - ext.y);
+      ws.score.push_back(it->value);
+      ws.cand.push_back(std::size_t(it - candidates.begin()));
+    }
+  }
+  suppress_close(ws, ws.xs, ws.ys, ws.score, sep, ext.width, ext.height);
+}
+
+/// Refines the maximum `c`: Crocker–Grier centroid, moments, and (by default) the radial-symmetry centre; a
+/// feature is appended to ws.all and ws.rim, a maximum with too little mass to out.rejected_mass.
+// Inlined into the tile loop, as it was written before it was split out (bench_locate: within 3 % of before).
+[[gnu::always_inline]] inline void refine_maximum(Workspace& ws, const TileView& t, const detail::Candidate& c,
+                                                  FeatureTable& out) {
+  const detail::RowRing& bp = t.band.bp();
+  const int r = t.r, height = t.image.height, width = t.image.width;
+  const float* raw_end = t.image.pixels.data() + t.image.pixels.size();
+  // Crocker–Grier centroid of the band-passed image in a circular mask of radius r (eq. 5), moving the mask by
+  // whole pixels while the centroid is more than 0.6 px off its centre.
+  int cx = c.x, cy = c.y;
+  double m = 0, ox = 0, oy = 0;
+  bool ok = true;
+  Moments mo{};
+  bool have_moments = false;  // mo belongs to (cx, cy)
+  const float** rows = ws.rows.data();
+  auto set_rows = [&] {  // rows[k] points at column cx of row cy − r + k
+    for (int k = 0; k <= 2 * r; ++k) rows[k] = bp.row(cy - r + k) + (cx - t.x_origin);
+  };
+  // Moments at (cx, cy); the raw image's 8-lane loads may run up to 7 px past the mask's last row.
+  auto moments = [&](float& sm, float& sx, float& sy) {
+    const float* raw_c = t.image.pixels.data() + std::size_t(cy) * std::size_t(width) + std::size_t(cx);
+    return cy + r + 1 < height ? mask_sums<true>(rows, raw_c, raw_end, t.raw_offset, ws.mask, sm, sx, sy)
+                               : mask_sums<true, false>(rows, raw_c, raw_end, t.raw_offset, ws.mask, sm, sx, sy);
+  };
+  set_rows();
+  for (int iter = 0; iter < 10; ++iter) {
+    float sm, sx, sy;
+    if (iter == 0) {
+      mo = moments(sm, sx, sy);
+      have_moments = true;
+    } else {
+      mask_sums<false>(rows, nullptr, nullptr, t.raw_offset, ws.mask, sm, sx, sy);
+    }
+    if (!(sm > 0)) {
+      ok = false;
+      break;
+    }
+    m = sm;
+    ox = double(sx) / m;
+    oy = double(sy) / m;
+    const int stepx = ox > 0.6 ? 1 : (ox < -0.6 ? -1 : 0);
+    const int stepy = oy > 0.6 ? 1 : (oy < -0.6 ? -1 : 0);
+    if (stepx == 0 && stepy == 0) break;
+    const int nx = cx + stepx, ny = cy + stepy;
+    const cv::Rect& ext = t.ext;
+    if (!t.searchable.contains(cv::Point(nx, ny)) || nx < ext.x + r || ny < ext.y + r ||
+        nx >= ext.x + ext.width - r || ny >= ext.y + ext.height - r)
+      break;
+    cx = nx;
+    cy = ny;
+    set_rows();
+    have_moments = false;
+  }
+  if (!ok || m < t.params.minmass) {
+    if (ok && m > 0) out.rejected_mass.push_back(m);
+    return;
+  }
+  double x = cx + ox, y = cy + oy;
+  // Size (radius of gyration about the centroid), eccentricity (trackpy's cos 2θ / sin 2θ moments), signal.
+  if (!have_moments) {
+    float sm, sx, sy;
+    mo = moments(sm, sx, sy);
+  }
+  const double rg2 = std::max(0.0, double(mo.r2) / m - (ox * ox + oy * oy));
+  const double ecc_den = m - double(bp.row(cy)[cx - t.x_origin]);
+  if (t.params.refine == Refinement::radial_symmetry) {
+    // Radial-symmetry centre on the noise-filtered image, within the particle's own disc: neighbours do not
+    // reach it, so touching balls cannot pull the estimate (unlike the centroid's mask and boxcar). Where it
+    // cannot be computed (window off the tile) the centroid stays. A second pass, with the window about the
+    // first estimate, runs only where that moved the window by ≥ 0.2 px (a poor start): from the centroid
+    // (0.07 px off in dense packings) one pass gives the same RMS error to 0.0001 px.
+    double rx = x, ry = y;
+    if (detail::radial_symmetry_centre(t.band.smooth(), t.x_origin, t.ext, t.refine_radius, 2, 0.2, rx, ry)) {
+      x = rx;
+      y = ry;
+    }
+  }
+  FeatureTable& all = ws.all;
+  all.x.push_back(x);
+  all.y.push_back(y);
+  all.mass.push_back(m);
+  all.size.push_back(std::sqrt(rg2));
+  all.ecc.push_back(ecc_den > 0 ? std::sqrt(double(mo.c2) * mo.c2 + double(mo.s2) * mo.s2) / ecc_den : 0.0);
+  all.signal.push_back(mo.max_v);
+  all.raw_mass.push_back(mo.raw);
+  // The band-pass on the mask's rim, relative to the peak: a particle's image falls off towards its rim in every
+  // direction, the band-passed edge of a bright flat region (a punch face) stays high along the edge.
+  float rim_max = 0.0f;
+  for (const auto& [row, dx] : ws.mask.rim) rim_max = std::max(rim_max, rows[row][dx]);
+  ws.rim.push_back(mo.max_v > 0 ? double(rim_max) / double(mo.max_v) : 1.0);
+}
+
+/// The columns of a feature table, in one order, for the steps that filter them all alike.
+std::array<std::vector<double>*, 8> columns_of(FeatureTable& t) {
+  return {&t.x, &t.y, &t.mass, &t.size, &t.ecc, &t.signal, &t.raw_mass, &t.ep};
+}
+
+/// Sets ws.all's static errors and keeps only its features that pass the acceptance rules (no feature without a
+/// particle); sets out's noise, threshold and rejection counts.
+void accept_features(Workspace& ws, const LocateParams& params, FeatureTable& out) {
+  FeatureTable& all = ws.all;
+  const detail::BandPass& band = ws.band;
+  // trackpy's static error: ep = σ_noise / mass · noise_size · sqrt(Σ_mask x²).
+  const double noise = noise_from_samples(ws.band.residuals(), ws.select_tmp, params.noise_size_px, band.gaussian_ksize());
+  const double ep_numerator = noise * params.noise_size_px * std::sqrt(ws.mask.sum_x2);
+  for (double m : all.mass) all.ep.push_back(ep_numerator / m);
+  // A maximum of pure noise has a band-passed mass of a fraction of A σ_bp (A = mask pixels, σ_bp = σ_noise ·
+  // ‖G − B‖₂ the noise of the band-passed image: its clipped positive part averages 0.4 σ_bp); a particle's is
+  // several A σ_bp. Edges of bright flat regions (a punch face) pass any mass rule: their band-pass stays high
+  // along the edge, so the mask's rim sees the peak again.
+  const double sigma_bp = noise * band_pass_noise_gain(band.gaussian_taps(), params.diameter_px);
+  out.noise_sigma = noise;
+  const double auto_threshold = params.min_snr * double(ws.mask.pixels) * sigma_bp;
+  out.mass_threshold = std::max(params.minmass, auto_threshold);
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < all.x.size(); ++k) {
+    if (all.mass[k] < out.mass_threshold || (params.max_rim_ratio > 0 && ws.rim[k] > params.max_rim_ratio)) {
+      out.rejected_mass.push_back(all.mass[k]);
+      continue;
+    }
+    for (std::vector<double>* col : columns_of(all)) (*col)[n] = (*col)[k];
+    ++n;
+  }
+  out.rejected = all.x.size() - n;
+  for (std::vector<double>* col : columns_of(all)) col->resize(n);
+  // Maxima the noise rule would have kept and minmass dropped (a minmass too high for these frames).
+  out.dropped_by_minmass = std::size_t(std::count_if(out.rejected_mass.begin(), out.rejected_mass.end(), [&](double m) {
+    return m < params.minmass && m >= auto_threshold;
+  }));
+}
+
+}  // namespace
+
+FeatureTable locate(const Image& image, const LocateParams& params) {
+  check_locate_input(image, params);
   if (params.shape == Shape::disc) return locate_discs(image, params);
   // Threads are used across frames; OpenCV's own pool inside one frame (image decoding, alignment) would only
   // compete with them.
@@ -251,11 +424,8 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
   // acceptance rules below, not the separation, reject the maxima in voids and empty regions.
   const double sep = params.separation_px > 0 ? params.separation_px : default_separation_px(params.diameter_px);
   const double refine_radius = params.refine_radius_px > 0 ? params.refine_radius_px : 0.3 * params.diameter_px;
-  const float raw_offset = params.invert ? 1.0f : 0.0f;
   ws.mask.build(r, width);
-  FeatureTable& all = ws.all;
-  for (std::vector<double>* col : {&all.x, &all.y, &all.mass, &all.size, &all.ecc, &all.signal, &all.raw_mass, &all.ep})
-    col->clear();
+  for (std::vector<double>* col : columns_of(ws.all)) col->clear();
   ws.rim.clear();
 
   // The frame is processed in vertical strips (tile_width px plus a margin each side). Down each strip the
@@ -269,10 +439,7 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
   const int margin = std::max({int(std::ceil(sep)) + 2, r + 4, patch + 2});
   detail::BandPass& band = ws.band;
   band.residuals().clear();
-  const detail::RowRing& bp = band.bp();
   ws.rows.resize(std::size_t(2 * r + 1));
-  const float* raw_end = image.pixels.data() + image.pixels.size();
-  const std::vector<detail::Candidate>& candidates = band.candidates();
   const cv::Rect frame(0, 0, width, height);
   const cv::Rect searchable(r, r, width - 2 * r, height - 2 * r);  // where a maximum's mask fits
   for (int tx = 0; tx < width; tx += tile_w) {
@@ -282,167 +449,33 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
     band.start(image.pixels.data(), width, height, ext_cols, maxima_cols, core_cols, params.diameter_px,
                params.noise_size_px, params.invert, std::min(tile_h, height) + 2 * margin,
                std::max(1, height / 32));
-    const int x_origin = ext_cols.begin;  // column of element 0 of the strip's rows
     for (int ty = 0; ty < height; ty += tile_h) {
       band.advance(std::min(height, ty + tile_h + margin));
-      const cv::Rect core = cv::Rect(tx, ty, tile_w, tile_h) & frame;
-      const cv::Rect ext = cv::Rect(tx - margin, ty - margin, tile_w + 2 * margin, tile_h + 2 * margin) & frame;
+      const TileView tile{image, params, band,
+                          cv::Rect(tx, ty, tile_w, tile_h) & frame,
+                          cv::Rect(tx - margin, ty - margin, tile_w + 2 * margin, tile_h + 2 * margin) & frame,
+                          searchable, ext_cols.begin, r, params.invert ? 1.0f : 0.0f, refine_radius};
       // Local maxima near the core, then, from the brightest, maxima closer than `sep` to a kept one are dropped.
+      const cv::Rect& core = tile.core;
       const cv::Rect wanted = cv::Rect(core.x - margin + 2, core.y - margin + 2, core.width + 2 * (margin - 2),
                                        core.height + 2 * (margin - 2)) &
                               searchable;
       if (wanted.area() <= 0) continue;
-      ws.xs.clear();
-      ws.ys.clear();
-      ws.score.clear();
-      ws.cand.clear();
-      for (int y = wanted.y; y < wanted.y + wanted.height; ++y) {
-        const auto row_end = candidates.begin() + std::ptrdiff_t(band.row_begin(y + 1));
-        auto it = std::lower_bound(candidates.begin() + std::ptrdiff_t(band.row_begin(y)), row_end, wanted.x,
-                                   [](const detail::Candidate& c, int x) { return c.x < x; });
-        for (; it != row_end && it->x < wanted.x + wanted.width; ++it) {
-          ws.xs.push_back(it->x - ext.x);
-          ws.ys.push_back(it->y - ext.y);
-          ws.score.push_back(it->value);
-          ws.cand.push_back(std::size_t(it - candidates.begin()));
-        }
-      }
-      suppress_close(ws, ws.xs, ws.ys, ws.score, sep, ext.width, ext.height);
-
+      tile_maxima(ws, band, wanted, tile.ext, sep);
       for (std::size_t kk : ws.kept) {
-        const detail::Candidate& c = candidates[ws.cand[kk]];
-        if (!core.contains(cv::Point(c.x, c.y))) continue;  // another tile's feature
-        // Crocker–Grier centroid of the band-passed image in a circular mask of radius r (eq. 5), moving the
-        // mask by whole pixels while the centroid is more than 0.6 px off its centre.
-        int cx = c.x, cy = c.y;
-        double m = 0, ox = 0, oy = 0;
-        bool ok = true;
-        Moments mo{};
-        bool have_moments = false;  // mo belongs to (cx, cy)
-        const float** rows = ws.rows.data();
-        auto set_rows = [&] {  // rows[k] points at column cx of row cy − r + k
-          for (int k = 0; k <= 2 * r; ++k) rows[k] = bp.row(cy - r + k) + (cx - x_origin);
-        };
-        // Moments at (cx, cy); the raw image's 8-lane loads may run up to 7 px past the mask's last row.
-        auto moments = [&](float& sm, float& sx, float& sy) {
-          const float* raw_c = image.pixels.data() + std::size_t(cy) * std::size_t(width) + std::size_t(cx);
-          return cy + r + 1 < height ? mask_sums<true>(rows, raw_c, raw_end, raw_offset, ws.mask, sm, sx, sy)
-                                     : mask_sums<true, false>(rows, raw_c, raw_end, raw_offset, ws.mask, sm, sx, sy);
-        };
-        set_rows();
-        for (int iter = 0; iter < 10; ++iter) {
-          float sm, sx, sy;
-          if (iter == 0) {
-            mo = moments(sm, sx, sy);
-            have_moments = true;
-          } else {
-            mask_sums<false>(rows, nullptr, nullptr, raw_offset, ws.mask, sm, sx, sy);
-          }
-          if (!(sm > 0)) {
-            ok = false;
-            break;
-          }
-          m = sm;
-          ox = double(sx) / m;
-          oy = double(sy) / m;
-          const int stepx = ox > 0.6 ? 1 : (ox < -0.6 ? -1 : 0);
-          const int stepy = oy > 0.6 ? 1 : (oy < -0.6 ? -1 : 0);
-          if (stepx == 0 && stepy == 0) break;
-          const int nx = cx + stepx, ny = cy + stepy;
-          if (!searchable.contains(cv::Point(nx, ny)) || nx < ext.x + r || ny < ext.y + r ||
-              nx >= ext.x + ext.width - r || ny >= ext.y + ext.height - r)
-            break;
-          cx = nx;
-          cy = ny;
-          set_rows();
-          have_moments = false;
-        }
-        if (!ok || m < params.minmass) {
-          if (ok && m > 0) out.rejected_mass.push_back(m);
-          continue;
-        }
-        double x = cx + ox, y = cy + oy;
-        // Size (radius of gyration about the centroid), eccentricity (trackpy's cos 2θ / sin 2θ moments), signal.
-        if (!have_moments) {
-          float sm, sx, sy;
-          mo = moments(sm, sx, sy);
-        }
-        const double rg2 = std::max(0.0, double(mo.r2) / m - (ox * ox + oy * oy));
-        const double ecc_den = m - double(bp.row(cy)[cx - x_origin]);
-        if (params.refine == Refinement::radial_symmetry) {
-          // Radial-symmetry centre on the noise-filtered image, within the particle's own disc: neighbours do
-          // not reach it, so touching balls cannot pull the estimate (unlike the centroid's mask and boxcar).
-          // Where it cannot be computed (window off the tile) the centroid stays. A second pass, with the window
-          // about the first estimate, runs only where that moved the window by ≥ 0.2 px (a poor start): from
-          // the centroid (0.07 px off in dense packings) one pass gives the same RMS error to 0.0001 px.
-          double rx = x, ry = y;
-          if (detail::radial_symmetry_centre(band.smooth(), x_origin, ext, refine_radius, 2, 0.2, rx, ry)) {
-            x = rx;
-            y = ry;
-          }
-        }
-        all.x.push_back(x);
-        all.y.push_back(y);
-        all.mass.push_back(m);
-        all.size.push_back(std::sqrt(rg2));
-        all.ecc.push_back(ecc_den > 0 ? std::sqrt(double(mo.c2) * mo.c2 + double(mo.s2) * mo.s2) / ecc_den : 0.0);
-        all.signal.push_back(mo.max_v);
-        all.raw_mass.push_back(mo.raw);
-        // The band-pass on the mask's rim, relative to the peak: a particle's image falls off towards its rim in
-        // every direction, the band-passed edge of a bright flat region (a punch face) stays high along the edge.
-        float rim_max = 0.0f;
-        for (const auto& [row, dx] : ws.mask.rim) rim_max = std::max(rim_max, rows[row][dx]);
-        ws.rim.push_back(mo.max_v > 0 ? double(rim_max) / double(mo.max_v) : 1.0);
+        const detail::Candidate& c = band.candidates()[ws.cand[kk]];
+        if (core.contains(cv::Point(c.x, c.y))) refine_maximum(ws, tile, c, out);  // else another tile's
       }
     }
   }
-  // trackpy's static error: ep = σ_noise / mass · noise_size · sqrt(Σ_mask x²).
-  const double noise = noise_from_samples(band.residuals(), ws.select_tmp, params.noise_size_px, band.gaussian_ksize());
-  const double ep_numerator = noise * params.noise_size_px * std::sqrt(ws.mask.sum_x2);
-  for (double m : all.mass) all.ep.push_back(ep_numerator / m);
-  // Acceptance (no feature without a particle). A maximum of pure noise has a band-passed mass of a fraction
-  // of A σ_bp (A = mask pixels, σ_bp = σ_noise · ‖G − B‖₂ the noise of the band-passed image: its clipped
-  // positive part averages 0.4 σ_bp); a particle's is several A σ_bp. Edges of bright flat regions (a punch
-  // face) pass any mass rule: their band-pass stays high along the edge, so the mask's rim sees the peak again.
-  const double sigma_bp = noise * band_pass_noise_gain(band.gaussian_taps(), params.diameter_px);
-  out.noise_sigma = noise;
-  const double auto_threshold = params.min_snr * double(ws.mask.pixels) * sigma_bp;
-  out.mass_threshold = std::max(params.minmass, auto_threshold);
-  out.rejected = 0;
-  {
-    std::size_t n = 0;
-    for (std::size_t k = 0; k < all.x.size(); ++k) {
-      if (all.mass[k] < out.mass_threshold || (params.max_rim_ratio > 0 && ws.rim[k] > params.max_rim_ratio)) {
-        out.rejected_mass.push_back(all.mass[k]);
-        continue;
-      }
-      for (std::vector<double>* col :
-           {&all.x, &all.y, &all.mass, &all.size, &all.ecc, &all.signal, &all.raw_mass, &all.ep})
-        (*col)[n] = (*col)[k];
-      ++n;
-    }
-    out.rejected = all.x.size() - n;
-    for (std::vector<double>* col : {&all.x, &all.y, &all.mass, &all.size, &all.ecc, &all.signal, &all.raw_mass, &all.ep})
-      col->resize(n);
-  }
-  // Maxima the noise rule would have kept and minmass dropped (a minmass too high for these frames).
-  out.dropped_by_minmass = std::size_t(std::count_if(out.rejected_mass.begin(), out.rejected_mass.end(), [&](double m) {
-    return m < params.minmass && m >= auto_threshold;
-  }));
+  accept_features(ws, params, out);
   // Two maxima on one ball converge to one position: keep the heavier.
-  suppress_close(ws, all.x, all.y, all.mass, sep, width, height);
-  auto take = [&](std::vector<double>& dst, const std::vector<double>& src) {
-    dst.reserve(ws.kept.size());
-    for (std::size_t k : ws.kept) dst.push_back(src[k]);
-  };
-  take(out.x, all.x);
-  take(out.y, all.y);
-  take(out.mass, all.mass);
-  take(out.size, all.size);
-  take(out.ecc, all.ecc);
-  take(out.signal, all.signal);
-  take(out.raw_mass, all.raw_mass);
-  take(out.ep, all.ep);
+  suppress_close(ws, ws.all.x, ws.all.y, ws.all.mass, sep, width, height);
+  const auto from = columns_of(ws.all), to = columns_of(out);
+  for (std::size_t c = 0; c < from.size(); ++c) {
+    to[c]->reserve(ws.kept.size());
+    for (std::size_t k : ws.kept) to[c]->push_back((*from[c])[k]);
+  }
   return out;
 }
 
