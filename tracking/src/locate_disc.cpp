@@ -68,13 +68,9 @@ bool fit_circle(const std::vector<double>& px, const std::vector<double>& py, co
   return true;
 }
 
-}  // namespace
-
-FeatureTable locate_discs(const Image& image, const LocateParams& params) {
-  FeatureTable out;
-  const double r0 = 0.5 * params.diameter_px;
-  if (image.width < params.diameter_px + 4 || image.height < params.diameter_px + 4) return out;
-  const cv::Mat raw = detail::as_mat(image);
+/// The smoothed image's contrast against its local background, particles positive: relative to the background
+/// for dark discs (uneven lighting multiplies), the difference for bright ones.
+cv::Mat contrast_image(const cv::Mat& raw, const LocateParams& params) {
   cv::Mat smooth;
   cv::GaussianBlur(raw, smooth, cv::Size(0, 0), params.noise_size_px, params.noise_size_px, cv::BORDER_REFLECT);
   // Local background: the brightest (dark discs) or darkest (bright discs) level within 1.25 diameters, which
@@ -87,8 +83,6 @@ FeatureTable locate_discs(const Image& image, const LocateParams& params) {
   else
     cv::erode(smooth, bg, box, cv::Point(-1, -1), 1, cv::BORDER_REFLECT);
   cv::blur(bg, bg, cv::Size(k, k), cv::Point(-1, -1), cv::BORDER_REFLECT);
-  // Contrast, particles positive: relative to the background for dark discs (uneven lighting multiplies), the
-  // difference for bright ones.
   cv::Mat c;
   if (params.invert) {
     cv::Mat den;
@@ -97,26 +91,34 @@ FeatureTable locate_discs(const Image& image, const LocateParams& params) {
   } else {
     c = smooth - bg;
   }
-  // Threshold: 60 % of the discs' contrast, taken as the 97th percentile of the contrast (discs cover ≥ 5 % of
-  // the frame); above half, so that lighter discs of half the contrast stay out of the seeds.
+  return c;
+}
+
+/// The discs' contrast: the 97th percentile of the contrast image (discs cover ≥ 5 % of the frame), from a
+/// sample of one pixel in 8; NaN if the image gives no sample.
+double disc_contrast(const cv::Mat& c) {
   std::vector<float> sample;
   sample.reserve(std::size_t(c.total() / 7 + 1));
   for (int y = 0; y < c.rows; y += 2)
     for (int x = y % 4; x < c.cols; x += 4) sample.push_back(c.at<float>(y, x));
-  if (sample.empty()) return out;
+  if (sample.empty()) return std::numeric_limits<double>::quiet_NaN();
   const auto q = sample.begin() + std::ptrdiff_t(0.97 * double(sample.size() - 1));
   std::nth_element(sample.begin(), q, sample.end());
-  const double level = *q, t = 0.6 * level;
-  if (!(level > 0)) return out;
-  cv::Mat mask = c > t;
+  return *q;
+}
+
+struct Seed {
+  int x, y;
+  float d;  // distance to the thresholded region's edge, px
+};
+
+/// Maxima of the distance transform of (contrast > threshold) at least half a radius deep, deepest first.
+std::vector<Seed> disc_seeds(const cv::Mat& c, double threshold, double r0) {
+  cv::Mat mask = c > threshold;
   cv::Mat dt;
   cv::distanceTransform(mask, dt, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   cv::Mat dmax;
   cv::dilate(dt, dmax, cv::Mat());
-  struct Seed {
-    int x, y;
-    float d;
-  };
   std::vector<Seed> seeds;
   const int border = int(std::ceil(r0)) + 1;
   for (int y = border; y < dt.rows - border; ++y) {
@@ -126,101 +128,136 @@ FeatureTable locate_discs(const Image& image, const LocateParams& params) {
       if (d[x] >= 0.5 * r0 && d[x] >= m[x]) seeds.push_back({x, y, d[x]});
   }
   std::stable_sort(seeds.begin(), seeds.end(), [](const Seed& a, const Seed& b) { return a.d > b.d; });
-  const double sep = params.separation_px > 0 ? params.separation_px : default_separation_px(params.diameter_px);
-  // ep from the fit: its RMS residual over sqrt(points / 2) (each coordinate of the centre sees half the points).
-  std::vector<double> kx, ky;  // kept centres, for the separation
-  const int rays = 64;
-  const double step = 0.25;
-  std::vector<double> px, py, prof;
+  return seeds;
+}
+
+/// Scratch buffers of one disc fit, reused across seeds.
+struct FitScratch {
+  std::vector<double> px, py, prof, res;
   std::vector<char> keep;
-  std::vector<double> res;
-  for (const Seed& s : seeds) {
-    bool close = false;
-    for (std::size_t j = 0; j < kx.size(); ++j)
-      if (std::hypot(kx[j] - s.x, ky[j] - s.y) < sep) {
-        close = true;
+};
+
+constexpr int kRays = 64;
+constexpr double kRayStepPx = 0.25;
+
+/// Edge points about (cx, cy) into s.px/py: along each ray, the steepest descent of the contrast between 0.55
+/// and 1.5 radii, refined by a parabola through the derivative; rays without a clear edge (a touching
+/// neighbour) are dropped.
+void edge_points(const cv::Mat& c, double cx, double cy, double r0, double level, FitScratch& s) {
+  s.px.clear();
+  s.py.clear();
+  const int n = int((1.5 - 0.55) * r0 / kRayStepPx) + 3;
+  for (int a = 0; a < kRays; ++a) {
+    const double th = 2.0 * M_PI * (a + 0.5) / kRays, ux = std::cos(th), uy = std::sin(th);
+    s.prof.assign(std::size_t(n), 0.0);
+    bool inside = true;
+    for (int i = 0; i < n; ++i) {
+      const double rr = 0.55 * r0 + (i - 1) * kRayStepPx;
+      const float v = bilinear(c, cx + rr * ux, cy + rr * uy);
+      if (std::isnan(v)) {
+        inside = false;
         break;
       }
-    if (close) continue;
-    double cx = s.x, cy = s.y;
-    Circle fit{};
-    bool ok = false;
-    for (int pass = 0; pass < 2; ++pass) {
-      px.clear();
-      py.clear();
-      // Edge points: along each ray, the steepest descent of the contrast between 0.55 and 1.5 radii, refined
-      // by a parabola through the derivative; rays without a clear edge (a touching neighbour) are dropped.
-      for (int a = 0; a < rays; ++a) {
-        const double th = 2.0 * M_PI * (a + 0.5) / rays, ux = std::cos(th), uy = std::sin(th);
-        const int n = int((1.5 - 0.55) * r0 / step) + 3;
-        prof.assign(std::size_t(n), 0.0);
-        bool inside = true;
-        for (int i = 0; i < n; ++i) {
-          const double rr = 0.55 * r0 + (i - 1) * step;
-          const float v = bilinear(c, cx + rr * ux, cy + rr * uy);
-          if (std::isnan(v)) {
-            inside = false;
-            break;
-          }
-          prof[std::size_t(i)] = v;
-        }
-        if (!inside) continue;
-        int best = -1;
-        double best_g = 0;
-        for (int i = 1; i + 1 < n; ++i) {
-          const double g = prof[std::size_t(i + 1)] - prof[std::size_t(i - 1)];  // 2 step · derivative
-          if (g < best_g) best_g = g, best = i;
-        }
-        // A real edge falls by about the disc's contrast over the blur width: demand ≥ 1/4 of it per 2 px.
-        if (best < 0 || -best_g / (2 * step) < 0.125 * level) continue;
-        double off = 0.0;
-        if (best >= 2 && best + 2 < n) {
-          const double gm = prof[std::size_t(best)] - prof[std::size_t(best - 2)];
-          const double gp = prof[std::size_t(best + 2)] - prof[std::size_t(best)];
-          const double den = gm - 2 * best_g + gp;
-          if (den > 0) off = std::clamp(0.5 * (gm - gp) / den, -0.5, 0.5);
-        }
-        const double rr = 0.55 * r0 + (best - 1 + off) * step;
-        px.push_back(cx + rr * ux);
-        py.push_back(cy + rr * uy);
-      }
-      keep.assign(px.size(), 1);
-      ok = fit_circle(px, py, keep, cx, cy, fit);
-      // Drop points off the circle (edges of neighbours, the cusps at contacts) and fit again.
-      for (int it = 0; ok && it < 4; ++it) {
-        // Robust scale: the median absolute residual of all points (a few far outliers do not widen it).
-        res.clear();
-        for (std::size_t k2 = 0; k2 < px.size(); ++k2) res.push_back(std::abs(std::hypot(px[k2] - fit.x, py[k2] - fit.y) - fit.r));
-        std::nth_element(res.begin(), res.begin() + std::ptrdiff_t(res.size() / 2), res.end());
-        const double lim = std::max(0.4, 3.0 * 1.4826 * res[res.size() / 2]);
-        bool changed = false;
-        for (std::size_t k2 = 0; k2 < px.size(); ++k2) {
-          const bool in = std::abs(std::hypot(px[k2] - fit.x, py[k2] - fit.y) - fit.r) <= lim;
-          if (bool(keep[k2]) != in) keep[k2] = in, changed = true;
-        }
-        if (!changed) break;
-        ok = fit_circle(px, py, keep, cx, cy, fit);
-      }
-      if (!ok) break;
-      cx = fit.x;
-      cy = fit.y;
+      s.prof[std::size_t(i)] = v;
     }
-    if (!ok || fit.used < std::size_t(rays) / 3 || fit.r < 0.7 * r0 || fit.r > 1.35 * r0) continue;
-    if (fit.x < 0 || fit.y < 0 || fit.x > image.width - 1 || fit.y > image.height - 1) continue;
-    // Mass and raw mass over the fitted disc (pixel centres inside).
+    if (!inside) continue;
+    int best = -1;
+    double best_g = 0;
+    for (int i = 1; i + 1 < n; ++i) {
+      const double g = s.prof[std::size_t(i + 1)] - s.prof[std::size_t(i - 1)];  // 2 step · derivative
+      if (g < best_g) best_g = g, best = i;
+    }
+    // A real edge falls by about the disc's contrast over the blur width: demand ≥ 1/4 of it per 2 px.
+    if (best < 0 || -best_g / (2 * kRayStepPx) < 0.125 * level) continue;
+    double off = 0.0;
+    if (best >= 2 && best + 2 < n) {
+      const double gm = s.prof[std::size_t(best)] - s.prof[std::size_t(best - 2)];
+      const double gp = s.prof[std::size_t(best + 2)] - s.prof[std::size_t(best)];
+      const double den = gm - 2 * best_g + gp;
+      if (den > 0) off = std::clamp(0.5 * (gm - gp) / den, -0.5, 0.5);
+    }
+    const double rr = 0.55 * r0 + (best - 1 + off) * kRayStepPx;
+    s.px.push_back(cx + rr * ux);
+    s.py.push_back(cy + rr * uy);
+  }
+}
+
+/// A circle through s.px/py, refitted without the points off it (edges of neighbours, the cusps at contacts),
+/// whose scale is the median absolute residual of all points (a few far outliers do not widen it).
+bool robust_circle(FitScratch& s, double cx, double cy, Circle& fit) {
+  s.keep.assign(s.px.size(), 1);
+  bool ok = fit_circle(s.px, s.py, s.keep, cx, cy, fit);
+  for (int it = 0; ok && it < 4; ++it) {
+    s.res.clear();
+    for (std::size_t k = 0; k < s.px.size(); ++k) s.res.push_back(std::abs(std::hypot(s.px[k] - fit.x, s.py[k] - fit.y) - fit.r));
+    std::nth_element(s.res.begin(), s.res.begin() + std::ptrdiff_t(s.res.size() / 2), s.res.end());
+    const double lim = std::max(0.4, 3.0 * 1.4826 * s.res[s.res.size() / 2]);
+    bool changed = false;
+    for (std::size_t k = 0; k < s.px.size(); ++k) {
+      const bool in = std::abs(std::hypot(s.px[k] - fit.x, s.py[k] - fit.y) - fit.r) <= lim;
+      if (bool(s.keep[k]) != in) s.keep[k] = in, changed = true;
+    }
+    if (!changed) break;
+    ok = fit_circle(s.px, s.py, s.keep, cx, cy, fit);
+  }
+  return ok;
+}
+
+/// The disc about `seed`: two passes of edge points and robust fit, the second about the first fit's centre;
+/// false unless a third of the rays agree on a circle of 0.7–1.35 radii inside the image.
+bool fit_disc(const cv::Mat& c, const Seed& seed, double r0, double level, FitScratch& s, Circle& fit) {
+  double cx = seed.x, cy = seed.y;
+  for (int pass = 0; pass < 2; ++pass) {
+    edge_points(c, cx, cy, r0, level, s);
+    if (!robust_circle(s, cx, cy, fit)) return false;
+    cx = fit.x;
+    cy = fit.y;
+  }
+  if (fit.used < std::size_t(kRays) / 3 || fit.r < 0.7 * r0 || fit.r > 1.35 * r0) return false;
+  return fit.x >= 0 && fit.y >= 0 && fit.x <= c.cols - 1 && fit.y <= c.rows - 1;
+}
+
+/// Mass (contrast) and raw mass (inverted for dark discs) over the pixel centres inside the fitted disc.
+void disc_sums(const cv::Mat& c, const cv::Mat& raw, bool invert, const Circle& fit, double& mass,
+               double& raw_mass, int& area) {
+  mass = raw_mass = 0;
+  area = 0;
+  const int ri = int(std::ceil(fit.r));
+  for (int y = int(fit.y) - ri; y <= int(fit.y) + ri; ++y) {
+    if (y < 0 || y >= c.rows) continue;
+    for (int x = int(fit.x) - ri; x <= int(fit.x) + ri; ++x) {
+      if (x < 0 || x >= c.cols) continue;
+      if ((x - fit.x) * (x - fit.x) + (y - fit.y) * (y - fit.y) > fit.r * fit.r) continue;
+      mass += c.at<float>(y, x);
+      raw_mass += invert ? 1.0 - raw.at<float>(y, x) : raw.at<float>(y, x);
+      ++area;
+    }
+  }
+}
+
+}  // namespace
+
+FeatureTable locate_discs(const Image& image, const LocateParams& params) {
+  FeatureTable out;
+  const double r0 = 0.5 * params.diameter_px;
+  if (image.width < params.diameter_px + 4 || image.height < params.diameter_px + 4) return out;
+  const cv::Mat raw = detail::as_mat(image);
+  const cv::Mat c = contrast_image(raw, params);
+  // Seeds above 60 % of the discs' contrast: above half, so that lighter discs of half the contrast stay out.
+  const double level = disc_contrast(c);
+  if (!(level > 0)) return out;
+  const std::vector<Seed> seeds = disc_seeds(c, 0.6 * level, r0);
+  const double sep = params.separation_px > 0 ? params.separation_px : default_separation_px(params.diameter_px);
+  std::vector<double> kx, ky;  // kept centres, for the separation
+  FitScratch scratch;
+  for (const Seed& s : seeds) {
+    bool close = false;
+    for (std::size_t j = 0; j < kx.size() && !close; ++j) close = std::hypot(kx[j] - s.x, ky[j] - s.y) < sep;
+    Circle fit{};
+    if (close || !fit_disc(c, s, r0, level, scratch, fit)) continue;
     double mass = 0, raw_mass = 0;
     int area = 0;
-    const int ri = int(std::ceil(fit.r));
-    for (int y = int(fit.y) - ri; y <= int(fit.y) + ri; ++y) {
-      if (y < 0 || y >= image.height) continue;
-      for (int x = int(fit.x) - ri; x <= int(fit.x) + ri; ++x) {
-        if (x < 0 || x >= image.width) continue;
-        if ((x - fit.x) * (x - fit.x) + (y - fit.y) * (y - fit.y) > fit.r * fit.r) continue;
-        mass += c.at<float>(y, x);
-        raw_mass += params.invert ? 1.0 - raw.at<float>(y, x) : raw.at<float>(y, x);
-        ++area;
-      }
-    }
+    disc_sums(c, raw, params.invert, fit, mass, raw_mass, area);
     if (mass < params.minmass) continue;
     kx.push_back(fit.x);
     ky.push_back(fit.y);
@@ -231,6 +268,7 @@ FeatureTable locate_discs(const Image& image, const LocateParams& params) {
     out.ecc.push_back(fit.rms);
     out.signal.push_back(area ? mass / area : 0.0);
     out.raw_mass.push_back(raw_mass);
+    // ep from the fit: its RMS residual over sqrt(points / 2) (each coordinate of the centre sees half the points).
     out.ep.push_back(fit.rms / std::sqrt(0.5 * double(fit.used)));
   }
   out.mass_threshold = params.minmass;
