@@ -155,6 +155,13 @@ struct FrameSource::Impl {
     if (mat.empty()) throw InputError(name + ": cannot read the frame (truncated, corrupt or not an image)");
   }
 
+  // The constructor's steps: open the sequence by kind (sets `total`), select first..last, read the first frame.
+  void open_folder();
+  void open_multipage();
+  void open_video();
+  void select_range();
+  void read_first_frame();
+
   void check_size(long index, const cv::Mat& mat) const {
     if (mat.cols != raw_width || mat.rows != raw_height)
       throw InputError(frame_name(index) + ": frame is " + std::to_string(mat.cols) + "x" +
@@ -164,94 +171,120 @@ struct FrameSource::Impl {
   }
 };
 
-FrameSource::FrameSource(const fs::path& path, FrameSourceOptions options) : impl_(std::make_unique<Impl>()) {
-  Impl& s = *impl_;
-  s.path = path;
-  s.options = options;
+namespace {
+
+/// Refuses options no sequence can satisfy, before the path is opened.
+void check_options(const fs::path& path, const FrameSourceOptions& options) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path.string() + ": no such file or folder of frames");
   if (options.step < 1) throw InputError("frame step must be >= 1, not " + std::to_string(options.step));
   if (options.first < 0) throw InputError("first frame must be >= 0, not " + std::to_string(options.first));
   if (options.roi.x < 0 || options.roi.y < 0 || options.roi.width < 0 || options.roi.height < 0)
     throw InputError("roi must have x, y >= 0 and width, height >= 0 (px)");
-
-  if (fs::is_directory(path, ec)) {
-    s.kind = Impl::Kind::folder;
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(path)) {
-      if (!entry.is_regular_file(ec)) continue;
-      const std::string name = entry.path().filename().string();
-      // macOS resource forks (._frame.png), .DS_Store, Windows' Thumbs.db: never frames, often unreadable.
-      if (name.starts_with(".") || lower(name) == "thumbs.db" || lower(name) == "desktop.ini") {
-        s.skipped.push_back(name);
-        continue;
-      }
-      if (is_image_extension(entry.path().extension().string())) names.push_back(name);
-    }
-    std::sort(s.skipped.begin(), s.skipped.end());
-    if (names.empty())
-      throw InputError(path.string() + ": folder contains no images (.png, .tif, .tiff, .bmp, .jpg, .jpeg)");
-    std::sort(names.begin(), names.end(), natural_less);
-    for (const auto& n : names) s.files.push_back(path / n);
-    s.total = s.files.size();
-  } else if (is_tiff(path)) {
-    s.kind = Impl::Kind::multipage;
-    s.tiff = std::make_unique<detail::TiffPages>(path.string());
-    s.total = s.tiff->pages();
-    if (s.total == 0) throw InputError(path.string() + ": cannot read the TIFF (no readable page)");
-    const TiffChain chain = walk_tiff(path);
-    const bool wants_all = options.last < 0 || std::size_t(options.last) >= s.total;
-    if (!chain.complete && wants_all)
-      throw InputError(path.string() + ": the multi-page TIFF is truncated: only " + std::to_string(s.total) +
-                       " page(s) are complete, the directory of the next lies beyond the end of the file. Copy "
-                       "the file again, or pass --last " + std::to_string(long(s.total) - 1) +
-                       " to track the complete pages only");
-  } else if (is_image_extension(path.extension().string())) {
-    throw InputError(path.string() + ": a single image is not a sequence; pass the folder that holds the frames");
-  } else {
-    s.kind = Impl::Kind::video;
-    // OpenCV's backends log their failed attempts loudly; the InputError below says what matters.
-    const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-    try {
-      s.video = opencv_io::Video(path.string());  // loads the video back-ends: only video input pays for them
-    } catch (const cv::Exception&) {
-    }
-    cv::utils::logging::setLogLevel(level);
-    if (!s.video.opened())
-      throw InputError(path.string() + ": unsupported file: not a folder of images, a multi-page TIFF or a video "
-                                       "OpenCV can open");
-    const double n = s.video.frame_count();
-    s.total = n > 0 ? std::size_t(n) : 0;
-    if (s.total == 0) throw InputError(path.string() + ": the video has no frames");
-  }
-
-  if (std::size_t(options.first) >= s.total)
-    throw InputError("first frame " + std::to_string(options.first) + " is beyond the sequence " + path.string() +
-                     " (" + std::to_string(s.total) + " frames)");
-  s.last = options.last < 0 ? long(s.total) - 1 : std::min(options.last, long(s.total) - 1);
-  if (s.last < options.first)
-    throw InputError("last frame " + std::to_string(options.last) + " is before the first frame " +
-                     std::to_string(options.first));
-  s.next_index = options.first;
-
-  // Read the first frame now: it fixes the size every other frame must have, and reports a bad first file early.
-  s.decode(options.first, s.mat, s.bytes);
-  s.raw_width = s.mat.cols;
-  s.raw_height = s.mat.rows;
-  s.file_bits = s.mat.depth() == CV_16U ? 16 : (s.mat.depth() == CV_8U ? 8 : 32);
   if (options.bit_depth != 0 && options.bit_depth != 10 && options.bit_depth != 12 && options.bit_depth != 14 &&
       options.bit_depth != 16)
     throw InputError("input.bit_depth " + std::to_string(options.bit_depth) +
                      " is not one of auto (0), 10, 12, 14, 16 (significant bits of 16-bit files)");
-  s.bits = s.file_bits == 16 ? (options.bit_depth ? options.bit_depth : detail::sixteen_bit_depth_of(s.mat))
-                             : s.file_bits;
-  s.held = 1;
+}
+
+}  // namespace
+
+void FrameSource::Impl::open_folder() {
+  kind = Kind::folder;
+  std::error_code ec;
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(path)) {
+    if (!entry.is_regular_file(ec)) continue;
+    const std::string name = entry.path().filename().string();
+    // macOS resource forks (._frame.png), .DS_Store, Windows' Thumbs.db: never frames, often unreadable.
+    if (name.starts_with(".") || lower(name) == "thumbs.db" || lower(name) == "desktop.ini") {
+      skipped.push_back(name);
+      continue;
+    }
+    if (is_image_extension(entry.path().extension().string())) names.push_back(name);
+  }
+  std::sort(skipped.begin(), skipped.end());
+  if (names.empty())
+    throw InputError(path.string() + ": folder contains no images (.png, .tif, .tiff, .bmp, .jpg, .jpeg)");
+  std::sort(names.begin(), names.end(), natural_less);
+  for (const auto& n : names) files.push_back(path / n);
+  total = files.size();
+}
+
+void FrameSource::Impl::open_multipage() {
+  kind = Kind::multipage;
+  tiff = std::make_unique<detail::TiffPages>(path.string());
+  total = tiff->pages();
+  if (total == 0) throw InputError(path.string() + ": cannot read the TIFF (no readable page)");
+  const TiffChain chain = walk_tiff(path);
+  const bool wants_all = options.last < 0 || std::size_t(options.last) >= total;
+  if (!chain.complete && wants_all)
+    throw InputError(path.string() + ": the multi-page TIFF is truncated: only " + std::to_string(total) +
+                     " page(s) are complete, the directory of the next lies beyond the end of the file. Copy "
+                     "the file again, or pass --last " + std::to_string(long(total) - 1) +
+                     " to track the complete pages only");
+}
+
+void FrameSource::Impl::open_video() {
+  kind = Kind::video;
+  // OpenCV's backends log their failed attempts loudly; the InputError below says what matters.
+  const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  try {
+    video = opencv_io::Video(path.string());  // loads the video back-ends: only video input pays for them
+  } catch (const cv::Exception&) {
+  }
+  cv::utils::logging::setLogLevel(level);
+  if (!video.opened())
+    throw InputError(path.string() + ": unsupported file: not a folder of images, a multi-page TIFF or a video "
+                                     "OpenCV can open");
+  const double n = video.frame_count();
+  total = n > 0 ? std::size_t(n) : 0;
+  if (total == 0) throw InputError(path.string() + ": the video has no frames");
+}
+
+void FrameSource::Impl::select_range() {
+  if (std::size_t(options.first) >= total)
+    throw InputError("first frame " + std::to_string(options.first) + " is beyond the sequence " + path.string() +
+                     " (" + std::to_string(total) + " frames)");
+  last = options.last < 0 ? long(total) - 1 : std::min(options.last, long(total) - 1);
+  if (last < options.first)
+    throw InputError("last frame " + std::to_string(options.last) + " is before the first frame " +
+                     std::to_string(options.first));
+  next_index = options.first;
+}
+
+void FrameSource::Impl::read_first_frame() {
+  // Read now: it fixes the size every other frame must have, and reports a bad first file early.
+  decode(options.first, mat, bytes);
+  raw_width = mat.cols;
+  raw_height = mat.rows;
+  file_bits = mat.depth() == CV_16U ? 16 : (mat.depth() == CV_8U ? 8 : 32);
+  bits = file_bits == 16 ? (options.bit_depth ? options.bit_depth : detail::sixteen_bit_depth_of(mat)) : file_bits;
+  held = 1;
   const Roi& r = options.roi;
   // In 64 bits: x + width of two ints can overflow.
-  if (!r.whole() && (std::int64_t{r.x} + r.width > s.raw_width || std::int64_t{r.y} + r.height > s.raw_height))
+  if (!r.whole() && (std::int64_t{r.x} + r.width > raw_width || std::int64_t{r.y} + r.height > raw_height))
     throw InputError("roi [" + std::to_string(r.x) + ", " + std::to_string(r.y) + ", " + std::to_string(r.width) +
-                     ", " + std::to_string(r.height) + "] does not fit in the " + std::to_string(s.raw_width) +
-                     "x" + std::to_string(s.raw_height) + " px frames of " + path.string());
+                     ", " + std::to_string(r.height) + "] does not fit in the " + std::to_string(raw_width) + "x" +
+                     std::to_string(raw_height) + " px frames of " + path.string());
+}
+
+FrameSource::FrameSource(const fs::path& path, FrameSourceOptions options) : impl_(std::make_unique<Impl>()) {
+  check_options(path, options);
+  Impl& s = *impl_;
+  s.path = path;
+  s.options = options;
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    s.open_folder();
+  else if (is_tiff(path))
+    s.open_multipage();
+  else if (is_image_extension(path.extension().string()))
+    throw InputError(path.string() + ": a single image is not a sequence; pass the folder that holds the frames");
+  else
+    s.open_video();
+  s.select_range();
+  s.read_first_frame();
 }
 
 FrameSource::~FrameSource() = default;
