@@ -11,11 +11,8 @@ set(GRAINFLOW_ALLOWED_compare "core;kinematics")
 set(GRAINFLOW_ALLOWED_pipeline "core;tracking;kinematics;nscd;render;compare")
 # The Python module is a front end like the CLI (tools/): it binds the stages, the orchestration stays in pipeline.
 set(GRAINFLOW_ALLOWED_python "core;tracking;kinematics;nscd;render;compare")
-# Edges that exist today against the graph, each with the move that removes it (issue 13). The list may only
-# shrink: an edge not listed here fails the configure.
-set(GRAINFLOW_PENDING_kinematics "nscd")          # the sim.h5 reader moves to core
-set(GRAINFLOW_PENDING_render "nscd")              # the same reader (render/src/sim_source.hpp); compare's two
-                                                  # edges went with rendering and the demo (render/, pipeline/)
+# No edge against the graph is tolerated any more: the pending list of issue 13 (kinematics → nscd and render →
+# nscd, for sim.h5's reader) emptied when the reader moved to core, and with it the list itself went.
 
 function(grainflow_check_module_graph)
   foreach(module core tracking nscd kinematics render compare pipeline python)
@@ -33,10 +30,6 @@ function(grainflow_check_module_graph)
       endif()
       string(REGEX REPLACE "^grainflow(::|_)" "" dep "${lib}")
       if(dep IN_LIST GRAINFLOW_ALLOWED_${module})
-        continue()
-      endif()
-      if(dep IN_LIST GRAINFLOW_PENDING_${module})
-        message(STATUS "module graph: ${module} -> ${dep} is against the graph (pending move, docs/ARCHITECTURE.md)")
         continue()
       endif()
       message(FATAL_ERROR "module graph: ${module} links ${dep}, which docs/ARCHITECTURE.md does not allow "

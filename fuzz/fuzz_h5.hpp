@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // What every HDF5 reader's fuzz target does before each input.
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 
 namespace grainflow::fuzz {
 

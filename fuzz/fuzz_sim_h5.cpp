@@ -4,8 +4,8 @@
 #include "fuzz_h5.hpp"
 #include "fuzz_input.hpp"
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/h5.hpp"
-#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/core/internal/h5.hpp"
+#include "grainflow/core/sim_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace grainflow::nscd;

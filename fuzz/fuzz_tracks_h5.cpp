@@ -4,7 +4,7 @@
 #include "fuzz_h5.hpp"
 #include "fuzz_input.hpp"
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 #include "grainflow/core/tracks.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -7,6 +7,11 @@ prefix="$here/build/install"
 rm -rf "$prefix" "$here/build/consumer"
 cmake --install "$here/build" --prefix "$prefix" > /dev/null
 test -x "$prefix/bin/grainflow"
+# No installed header names HDF5 (its helpers are internal to the build tree).
+if grep -rlE '#include <(H5Cpp|hdf5)\.h>|H5::|hid_t' "$prefix/include/grainflow"; then
+  echo "installed headers above name HDF5" >&2
+  exit 1
+fi
 "$prefix/bin/grainflow" --version
 cmake -S "$here/tests/consumer" -B "$here/build/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_PREFIX_PATH="$prefix" > /dev/null

@@ -2,7 +2,8 @@
 find_package(Catch2 2 REQUIRED)
 
 add_library(grainflow_test_main OBJECT test_main.cpp)
-target_link_libraries(grainflow_test_main PUBLIC Catch2::Catch2 grainflow_hdf5)
+# The tests craft and inspect HDF5 files through core's internal helpers (grainflow_core_h5).
+target_link_libraries(grainflow_test_main PUBLIC Catch2::Catch2 grainflow_core_h5)
 
 # Extra arguments of every module's ctest run. The sanitizer build (scripts/sanitize-build.sh) sets
 # "--durations;yes;~[slow_under_asan]": per-test times in the log, and the cases too slow under ASan left out
@@ -16,7 +17,8 @@ set(GRAINFLOW_TEST_EXTRA_core util)                                # openpty, fo
 set(GRAINFLOW_TEST_EXTRA_tracking ${OpenCV_LIBS})                  # the image readers are checked against
                                                                    # files OpenCV writes and decodes
 set(GRAINFLOW_TEST_EXTRA_kinematics grainflow::nscd)               # test_cli writes the sim.h5 that
-                                                                   # kinematics reads through nscd's writer
+                                                                   # kinematics reads (through core) with nscd's
+                                                                   # writer
 set(GRAINFLOW_TEST_EXTRA_nscd "")
 set(GRAINFLOW_TEST_EXTRA_render grainflow::nscd)                   # the input sim.h5 files, through nscd's writer
 set(GRAINFLOW_TEST_EXTRA_compare grainflow::render grainflow::nscd) # render: the analytic flow's runs (the ground

@@ -4,7 +4,8 @@ file(GLOB GRAINFLOW_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cm
 add_executable(grainflow grainflow.cpp cli_common.cpp ${GRAINFLOW_CLI_SOURCES})
 target_include_directories(grainflow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(grainflow PRIVATE grainflow::core grainflow::tracking grainflow::kinematics grainflow::nscd
-                      grainflow::render grainflow::compare grainflow::pipeline)
+                      grainflow::render grainflow::compare grainflow::pipeline
+                      grainflow_core_h5)  # h5::silence_errors at start-up
 target_compile_definitions(grainflow PRIVATE GRAINFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 grainflow_warnings(grainflow)
 install(TARGETS grainflow RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

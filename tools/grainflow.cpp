@@ -9,7 +9,7 @@
 
 #include "cli_common.hpp"
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 #include "grainflow/core/memory.hpp"
 #include "grainflow/core/version.hpp"
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -313,6 +313,7 @@ void write_vector(H5::Group& g, const std::string& n, const std::vector<int>& d)
 
 std::vector<double> read_vector_double(const H5::Group& g, const std::string& n) { return read_impl<double>(g, n, H5::PredType::NATIVE_DOUBLE); }
 std::vector<long long> read_vector_int64(const H5::Group& g, const std::string& n) { return read_impl<long long>(g, n, H5::PredType::NATIVE_LLONG); }
+std::vector<std::uint64_t> read_vector_uint64(const H5::Group& g, const std::string& n) { return read_impl<std::uint64_t>(g, n, H5::PredType::NATIVE_UINT64); }
 
 void write_string_attribute(H5::H5Object& object, const std::string& name, const std::string& value) {
   H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);

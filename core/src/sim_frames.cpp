@@ -11,7 +11,7 @@
 
 #include "grainflow/core/config.hpp"
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 
 namespace grainflow {
 namespace fs = std::filesystem;

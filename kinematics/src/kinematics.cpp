@@ -15,10 +15,10 @@
 #include <unordered_map>
 
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 #include "grainflow/core/velocity.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
-#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/core/sim_file.hpp"
 #include "frame_rows.hpp"
 
 namespace grainflow::kinematics {
@@ -132,7 +132,7 @@ void add_features(Fields& out, const PunchFrame& punch, const KinematicsParams& 
   out.layers = layer_profiles(out.particles, params.layers, punch, d);
 }
 
-Frame3d view(const nscd::SimFrame& f) { return {f.position_mm, f.velocity_mm_s}; }
+Frame3d view(const SimFrame& f) { return {f.position_mm, f.velocity_mm_s}; }
 }  // namespace
 
 PunchFrame camera_punch_frame(const KinematicsParams& params, const TrackTable& tracks) {
@@ -200,13 +200,13 @@ Fields compute_fields(const TrackTable& tracks_in, const KinematicsParams& param
 }
 
 Fields compute_fields_sim(const std::filesystem::path& sim_h5, const KinematicsParams& params, const RunOptions& run) {
-  const nscd::SimReader reader(sim_h5);
+  const SimReader reader(sim_h5);
   return compute_fields_frames(reader, sim_h5.string(), params, run);
 }
 
 std::unique_ptr<SimFrames> open_simulation(const std::filesystem::path& path, const KinematicsParams& params) {
   const SimFileKind kind = detect_sim_file(path);
-  if (kind == SimFileKind::grainflow_sim) return std::make_unique<nscd::SimReader>(path);
+  if (kind == SimFileKind::grainflow_sim) return std::make_unique<SimReader>(path);
   if (kind == SimFileKind::none)
     throw InputError("'" + path.string() + "' is not a simulation (sim.h5, H5MD with /particles, or a LAMMPS/LIGGGHTS "
                      "dump starting with ITEM: TIMESTEP)");

@@ -10,7 +10,7 @@
 
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 #include "grainflow/core/progress.hpp"
 #include "grainflow/nscd/sim_file.hpp"
 
@@ -18,15 +18,6 @@ namespace grainflow::nscd {
 namespace fs = std::filesystem;
 
 namespace {
-double floor_y_mm(const fs::path& sim_h5);
-void probe_floor_y_mm(const std::string& sim_h5) { (void)floor_y_mm(sim_h5); }
-
-double floor_y_mm(const fs::path& sim_h5) {
-  h5::validate_in_worker(sim_h5, probe_floor_y_mm, "grainflow simulate");
-  H5::H5File f = h5::open_read(sim_h5);
-  return h5::read_double_attribute(f.openGroup("parameters"), "floor_y_mm");
-}
-
 struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
@@ -35,7 +26,7 @@ struct FileCloser {
 void write_extended_xyz(const fs::path& sim_h5, const fs::path& xyz) {
   const SimReader reader(sim_h5);
   const SimInfo& info = reader.info();
-  const double y0 = floor_y_mm(sim_h5);
+  const double y0 = read_floor_y_mm(sim_h5);
   AtomicOutput out(xyz);
   std::unique_ptr<std::FILE, FileCloser> f(std::fopen(out.temp_path().c_str(), "w"));
   if (!f) throw InputError("cannot write '" + xyz.string() + "'");

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 #include "grainflow/nscd/packing.hpp"
 #include "grainflow/nscd/sim_file.hpp"
 #include "grainflow/nscd/stepper.hpp"

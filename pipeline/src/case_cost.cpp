@@ -6,17 +6,17 @@
 #include <vector>
 
 #include "grainflow/core/numeric.hpp"
-#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/core/sim_file.hpp"
 
 namespace grainflow::pipeline::detail {
 
 namespace {
 
-StepCost sum_steps(const std::vector<nscd::SolverRecord>& rows, std::size_t begin, std::size_t end, int max_sweeps) {
+StepCost sum_steps(const std::vector<SolverRecord>& rows, std::size_t begin, std::size_t end, int max_sweeps) {
   StepCost c;
   double sweeps = 0, capped = 0, contacts = 0, active = 0;
   for (std::size_t i = begin; i < end; ++i) {
-    const nscd::SolverRecord& r = rows[i];
+    const SolverRecord& r = rows[i];
     c.cpu_s += r.cpu_s, c.wall_s += r.wall_s;  // NaN (a file without CPU times) stays NaN
     sweeps += r.iterations, capped += r.iterations >= max_sweeps;
     contacts += double(r.contacts), active += double(r.active_contacts);
@@ -31,7 +31,7 @@ StepCost sum_steps(const std::vector<nscd::SolverRecord>& rows, std::size_t begi
 }  // namespace
 
 CaseCost case_cost(const std::filesystem::path& sim_h5, const nscd::Scenario& s, double full_travel_mm) {
-  const std::vector<nscd::SolverRecord> rows = nscd::read_solver_records(sim_h5);
+  const std::vector<SolverRecord> rows = read_solver_records(sim_h5);
   const long long settle_steps = s.settle_steps();
   const double step_s = s.time.step / s.unit_system().time_per_s;
   const double travel_per_step_mm = s.punch.speed_mm_s * step_s;

@@ -8,7 +8,7 @@
 #include "grainflow/compare/report.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
-#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/core/sim_file.hpp"
 #include "grainflow/nscd/simulate.hpp"
 #include "grainflow/pipeline/sim_analyses.hpp"
 #include "grainflow/render/render.hpp"
@@ -150,7 +150,7 @@ SimProgress sim_progress(const fs::path& sim_h5, const nscd::Scenario& s) {
   if (!fs::exists(sim_h5, ec)) return p;
   p.exists = true;
   try {
-    const nscd::SimReader reader(sim_h5);
+    const SimReader reader(sim_h5);
     p.frames = static_cast<long long>(reader.frame_count());
     if (p.frames == 0) return p;
     p.penetration_mm = -reader.frame(reader.frame_count() - 1).punch_bottom_y_mm;

@@ -13,7 +13,6 @@
 
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/h5.hpp"
 #include "grainflow/core/numeric.hpp"
 #include "grainflow/nscd/scenario.hpp"
 
@@ -22,27 +21,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double read_floor_y_mm(const fs::path& sim_h5);
-void probe_floor_y_mm(const std::string& sim_h5) { (void)read_floor_y_mm(sim_h5); }
-
-double read_floor_y_mm(const fs::path& sim_h5) {
-  h5::validate_in_worker(sim_h5, probe_floor_y_mm, "grainflow simulate");
-  try {
-    const H5::H5File file = h5::open_read(sim_h5);
-    const H5::Group params = file.openGroup("/parameters");
-    if (!h5::has_attribute(params, "floor_y_mm"))
-      throw InputError("'" + sim_h5.string() + "' has no /parameters attribute floor_y_mm (not a grainflow sim.h5?)");
-    return h5::read_double_attribute(params, "floor_y_mm");
-  } catch (const H5::Exception&) {
-    throw InputError("'" + sim_h5.string() + "' has no /parameters group (not a grainflow sim.h5?)");
-  }
-}
-
 /// Accumulates ⟨|v_z|⟩ per z-plane over the steady frames.
 struct VPerpSum {
   std::vector<double> sum;
   std::vector<long long> n;
-  void add(const nscd::SimFrame& f, double bin_mm, double half_width_mm, double depth_mm) {
+  void add(const SimFrame& f, double bin_mm, double half_width_mm, double depth_mm) {
     const double y_min = f.punch_bottom_y_mm - depth_mm;
     for (std::size_t i = 0; 3 * i + 2 < f.position_mm.size(); ++i) {
       const double x = f.position_mm[3 * i], y = f.position_mm[3 * i + 1], z = f.position_mm[3 * i + 2];
@@ -58,7 +41,7 @@ struct VPerpSum {
 struct VPerpFrameSum {
   std::vector<double> sum;
   std::vector<long long> n;
-  void add(const nscd::SimFrame& before, const nscd::SimFrame& f, double bin_mm, double half_width_mm,
+  void add(const SimFrame& before, const SimFrame& f, double bin_mm, double half_width_mm,
            double depth_mm, double period_mm) {
     const double dt = f.time_s - before.time_s;
     if (!(dt > 0)) return;
@@ -76,7 +59,7 @@ struct VPerpFrameSum {
 };
 
 /// Highest sphere top per x bin.
-std::vector<double> surface_heights(const nscd::SimFrame& f, const std::vector<double>& radius, double x0_mm,
+std::vector<double> surface_heights(const SimFrame& f, const std::vector<double>& radius, double x0_mm,
                                     double bin_mm, std::size_t bins) {
   std::vector<double> top(bins, -std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < radius.size(); ++i) {
@@ -98,7 +81,7 @@ double slope_x_on_y(const std::vector<double>& x, const std::vector<double>& y) 
   return syy > 0 ? sxy / syy : 0.0;
 }
 
-ColumnTrace trace_column(const nscd::SimFrame& first, const nscd::SimFrame& last, const SimAnalyses& a,
+ColumnTrace trace_column(const SimFrame& first, const SimFrame& last, const SimAnalyses& a,
                          const SimAnalysisParams& p, const fs::path& sim_h5) {
   const double d = a.diameter_mm, xc = p.column_x_D * 0.5 * a.punch_width_mm, zc = 0.5 * a.thickness_mm;
   std::vector<std::size_t> ids;
@@ -123,7 +106,7 @@ ColumnTrace trace_column(const nscd::SimFrame& first, const nscd::SimFrame& last
   return c;
 }
 
-SurfaceProfile surface_profile(const nscd::SimFrame& first, const nscd::SimFrame& last, const nscd::SimInfo& info,
+SurfaceProfile surface_profile(const SimFrame& first, const SimFrame& last, const SimInfo& info,
                                const SimAnalyses& a, const SimAnalysisParams& p) {
   const double bin = p.surface_bin_d * a.diameter_mm, x0 = -0.5 * info.box_length_mm;
   const auto bins = std::size_t(std::max(1.0, std::ceil(info.box_length_mm / bin)));
@@ -145,7 +128,7 @@ SurfaceProfile surface_profile(const nscd::SimFrame& first, const nscd::SimFrame
 }
 /// Mean |r(last) − r(first)| / (t_last − t_first) of the spheres in the floor band at `first`: the net flow,
 /// which the rattling of a static bed does not give. NaN when the steady part is a single frame.
-double net_floor_speed(const nscd::SimFrame& first, const nscd::SimFrame& last, const SimAnalyses& a,
+double net_floor_speed(const SimFrame& first, const SimFrame& last, const SimAnalyses& a,
                        const SimAnalysisParams& p) {
   const double dt = last.time_s - first.time_s;
   if (!(dt > 0)) return kNaN;
@@ -163,8 +146,8 @@ double net_floor_speed(const nscd::SimFrame& first, const nscd::SimFrame& last, 
 }  // namespace
 
 SimAnalyses analyse_sim(const fs::path& sim_h5, const SimAnalysisParams& p) {
-  const nscd::SimReader reader(sim_h5);
-  const nscd::SimInfo& info = reader.info();
+  const SimReader reader(sim_h5);
+  const SimInfo& info = reader.info();
   const std::size_t nf = reader.frame_count();
   if (nf < 2) throw InputError("'" + sim_h5.string() + "' has " + std::to_string(nf) + " frames; the 3D analyses need 2");
   SimAnalyses a;
@@ -174,7 +157,7 @@ SimAnalyses analyse_sim(const fs::path& sim_h5, const SimAnalysisParams& p) {
   a.diameter_mm = 2 * std::accumulate(info.radius_mm.begin(), info.radius_mm.end(), 0.0) / double(info.particle_count);
   a.periodic_z = nscd::scenario_from_string(info.scenario_yaml, sim_h5.string() + " /parameters/scenario").box.periodic_z;
   if (!(a.punch_speed_mm_s > 0)) throw InputError("'" + sim_h5.string() + "' has no punch speed");
-  const nscd::SimFrame first = reader.frame(0), last = reader.frame(nf - 1);
+  const SimFrame first = reader.frame(0), last = reader.frame(nf - 1);
   a.final_penetration_mm = -last.punch_bottom_y_mm;
   const double from_mm = p.steady_from_fraction * a.final_penetration_mm, d = a.diameter_mm;
   const double D = 0.5 * a.punch_width_mm;
@@ -185,13 +168,13 @@ SimAnalyses analyse_sim(const fs::path& sim_h5, const SimAnalysisParams& p) {
   const auto zbins = std::size_t(std::max(1.0, std::round(a.thickness_mm / zbin)));
   vp.sum.assign(zbins, 0.0), vp.n.assign(zbins, 0);
   vpf.sum.assign(zbins, 0.0), vpf.n.assign(zbins, 0);
-  std::optional<nscd::SimFrame> previous;
+  std::optional<SimFrame> previous;
   a.floor.floor_y_mm = read_floor_y_mm(sim_h5);
   double floor_sum = 0;
-  std::optional<nscd::SimFrame> steady_first;
+  std::optional<SimFrame> steady_first;
   for (std::size_t k = 0; k < nf; ++k) {
     check_interrupted();
-    nscd::SimFrame f = k + 1 == nf ? last : reader.frame(k);
+    SimFrame f = k + 1 == nf ? last : reader.frame(k);
     if (-f.punch_bottom_y_mm < from_mm) {
       previous = std::move(f);
       continue;

@@ -7,7 +7,7 @@
 #include "bindings.hpp"
 #include "convert.hpp"
 #include "grainflow/core/errors.hpp"
-#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/core/sim_file.hpp"
 #include "grainflow/nscd/simulate.hpp"
 #include "grainflow/render/render.hpp"
 
@@ -65,7 +65,7 @@ py::dict simulate(const py::handle& scenario, const py::handle& out, const py::o
   return summary_dict(summary);
 }
 
-py::dict info_dict(const nscd::SimInfo& i, std::size_t frame_count) {
+py::dict info_dict(const SimInfo& i, std::size_t frame_count) {
   using namespace py::literals;
   return py::dict("particle_count"_a = i.particle_count, "frame_count"_a = frame_count,
                   "box_length_mm"_a = i.box_length_mm, "box_height_mm"_a = i.box_height_mm,
@@ -102,7 +102,7 @@ std::vector<std::size_t> frame_selection(const py::handle& frames, std::size_t c
 
 py::dict read_sim(const py::handle& path, const py::handle& frames) {
   const std::filesystem::path p = to_path(path);
-  nscd::SimReader reader(p);
+  SimReader reader(p);
   const std::size_t n = reader.info().particle_count;
   const std::vector<std::size_t> selected = frame_selection(frames, reader.frame_count(), "read_sim");
   std::vector<double> position(selected.size() * 3 * n), velocity(selected.size() * 3 * n);
@@ -112,7 +112,7 @@ py::dict read_sim(const py::handle& path, const py::handle& frames) {
     LongCall call;
     for (std::size_t i = 0; i < selected.size(); ++i) {
       check_interrupted();
-      const nscd::SimFrame f = reader.frame(selected[i]);
+      const SimFrame f = reader.frame(selected[i]);
       std::memcpy(position.data() + i * 3 * n, f.position_mm.data(), 3 * n * sizeof(double));
       std::memcpy(velocity.data() + i * 3 * n, f.velocity_mm_s.data(), 3 * n * sizeof(double));
       time[i] = f.time_s, punch[i] = f.punch_bottom_y_mm, step[i] = f.step;

@@ -71,7 +71,7 @@ fs::path small_sim() {
       vel[3 * i] = 0.5 * vp * x / 17.5 * under, vel[3 * i + 1] = -vp * under;
       vel[3 * i + 2] = 0.1 * vp * std::sin(x);
     }
-    nscd::SimFrame frame;
+    SimFrame frame;
     frame.step = f, frame.time_s = f * dt, frame.punch_bottom_y_mm = -vp * frame.time_s;
     frame.position_mm = pos, frame.velocity_mm_s = vel;
     test::write_frame(writer, frame, vp);

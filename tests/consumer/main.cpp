@@ -1,8 +1,15 @@
 // SPDX-License-Identifier: MIT
 // Locates one Gaussian bead of known centre through the installed headers and library; exit 0 only when the
-// centre is found within 0.05 px.
+// centre is found within 0.05 px, and sim.h5's reader (core, over HDF5) refuses a missing file with InputError.
+// HDF5 stays inside grainflow: its headers must not be on this project's include path (docs/ARCHITECTURE.md).
+#if __has_include(<H5Cpp.h>) || __has_include(<hdf5.h>)
+#error "grainflow's package hands HDF5's include directories on to its consumers"
+#endif
 #include <cmath>
 #include <cstdio>
+
+#include <grainflow/core/errors.hpp>
+#include <grainflow/core/sim_file.hpp>
 
 #include <grainflow/core/version.hpp>
 #include <grainflow/tracking/features.hpp>
@@ -22,5 +29,12 @@ int main() {
   if (features.x.size() != 1) return 1;
   const double error = std::hypot(features.x[0] - cx, features.y[0] - cy);
   std::printf("centre (%.3f, %.3f), error %.4f px\n", features.x[0], features.y[0], error);
-  return error < 0.05 ? 0 : 1;
+  if (error >= 0.05) return 1;
+  try {
+    grainflow::SimReader reader("no_such_sim.h5");
+    return 1;
+  } catch (const grainflow::InputError& e) {
+    std::printf("SimReader: %s\n", e.what());
+  }
+  return 0;
 }

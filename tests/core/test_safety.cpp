@@ -14,7 +14,7 @@
 
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 #include "grainflow/core/tracks.hpp"
 #include "../support/cli_run.hpp"
 

@@ -13,7 +13,7 @@
 #include <thread>
 
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 #include "grainflow/core/tracks.hpp"
 #include "../support/cli_run.hpp"
 

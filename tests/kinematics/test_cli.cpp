@@ -164,7 +164,7 @@ TEST_CASE("sim.h5: mid-plane slab, |v_z| profile, followed layers and the tilted
       for (int i = -15; i <= 15; ++i) p0.insert(p0.end(), {i + jit(rng), -j + jit(rng), 0.5 + k});
   const std::size_t n = p0.size() / 3;
   const double omega = 0.01;
-  nscd::SimInfo info;
+  SimInfo info;
   info.particle_count = n;
   info.radius_mm.assign(n, 0.5);
   info.box_length_mm = 32, info.box_height_mm = 12, info.box_thickness_mm = 3;
@@ -174,7 +174,7 @@ TEST_CASE("sim.h5: mid-plane slab, |v_z| profile, followed layers and the tilted
     auto w = nscd::SimWriter::create(path, info, nscd::SimParameters{});
     const double force[3] = {0, 0, 0};
     for (int k = 0; k < 3; ++k) {
-      nscd::SimFrame f;
+      SimFrame f;
       f.step = k, f.time_s = k, f.punch_bottom_y_mm = -0.2 * k;
       const double c = std::cos(omega * k), sn = std::sin(omega * k);  // the bed turns rigidly
       for (std::size_t i = 0; i < n; ++i) {
@@ -182,7 +182,7 @@ TEST_CASE("sim.h5: mid-plane slab, |v_z| profile, followed layers and the tilted
         f.position_mm.insert(f.position_mm.end(), {x, y, z});
         f.velocity_mm_s.insert(f.velocity_mm_s.end(), {-omega * y, omega * x, 0.02 * z});
       }
-      nscd::RestartState rs;
+      RestartState rs;
       rs.position = f.position_mm, rs.velocity = f.velocity_mm_s;
       rs.angular_velocity.assign(3 * n, 0.0), rs.orientation.assign(4 * n, 0.0);
       rs.punch_centre = {0, 0, 0}, rs.punch_velocity = {0, 0, 0};

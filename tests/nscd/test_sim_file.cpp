@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 #include "grainflow/nscd/sim_file.hpp"
 
 using namespace grainflow;

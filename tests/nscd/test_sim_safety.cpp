@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 #include "grainflow/nscd/scenario.hpp"
 #include "grainflow/nscd/sim_file.hpp"
 #include "grainflow/nscd/simulate.hpp"

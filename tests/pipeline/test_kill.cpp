@@ -20,7 +20,7 @@
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/tracks.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
-#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/core/sim_file.hpp"
 #include "../support/nscd_scenarios.hpp"
 #include "../support/scratch.hpp"
 
@@ -157,7 +157,7 @@ TEST_CASE("SIGKILL at random moments never leaves a corrupt output in place of a
   bool killed = false;
   const double sim_ms = run_maybe_kill({"simulate", yaml.string(), "-o", sim.string(), "--quiet", "--threads", "1"},
                                        1e9, killed);
-  const std::size_t all_frames = nscd::SimReader(sim).frame_count();
+  const std::size_t all_frames = SimReader(sim).frame_count();
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> when(0.3 * sim_ms, 1.1 * sim_ms);
   for (int k = 0; k < 3; ++k) {
@@ -166,7 +166,7 @@ TEST_CASE("SIGKILL at random moments never leaves a corrupt output in place of a
     INFO("simulate, kill " << k << (killed ? " (killed)" : " (finished)"));
     if (!fs::exists(sim)) continue;  // killed before its first frame: nothing written
     try {
-      const nscd::SimReader r(sim);
+      const SimReader r(sim);
       for (std::size_t f = 0; f < r.frame_count(); ++f) REQUIRE(r.frame(f).position_mm.size() == 450);
     } catch (const InputError& e) {
       INFO(e.what());
@@ -175,14 +175,14 @@ TEST_CASE("SIGKILL at random moments never leaves a corrupt output in place of a
     // A restart record is written after its frame: a run killed before the first one is started anew.
     bool restartable = false;
     try {
-      (void)nscd::read_restart_state(sim);
+      (void)read_restart_state(sim);
       restartable = true;
     } catch (const InputError&) {
     }
     run_maybe_kill({"simulate", yaml.string(), "-o", sim.string(), restartable ? "--restart" : "--overwrite",
                     "--quiet", "--threads", "1"},
                    1e9, killed);
-    CHECK(nscd::SimReader(sim).frame_count() == all_frames);
+    CHECK(SimReader(sim).frame_count() == all_frames);
   }
 
   const fs::path rendered = dir / "rendered";

@@ -13,7 +13,7 @@
 #include "grainflow/core/tracks.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
-#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/core/sim_file.hpp"
 
 using namespace grainflow;
 namespace fs = std::filesystem;
@@ -65,9 +65,9 @@ TEST_CASE("fuzz finding: the file on which libhdf5 used freed memory is an Input
   const std::string name = kUseAfterFree.filename().string();
   CHECK_THROWS_WITH(kinematics::read_fields_h5(kUseAfterFree), Contains(name));
   CHECK_THROWS_WITH(read_tracks_h5(kUseAfterFree), Contains(name));
-  CHECK_THROWS_WITH(nscd::SimReader(kUseAfterFree), Contains(name));
-  CHECK_THROWS_WITH(nscd::read_restart_state(kUseAfterFree), Contains(name));
-  CHECK_THROWS_WITH(nscd::read_solver_records(kUseAfterFree), Contains(name));
+  CHECK_THROWS_WITH(SimReader(kUseAfterFree), Contains(name));
+  CHECK_THROWS_WITH(read_restart_state(kUseAfterFree), Contains(name));
+  CHECK_THROWS_WITH(read_solver_records(kUseAfterFree), Contains(name));
   bool sim = true;
   try {
     sim = kinematics::is_sim_h5(kUseAfterFree);

@@ -13,7 +13,7 @@
 #include "../support/cli_run.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/nscd/scenario.hpp"
-#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/core/sim_file.hpp"
 #include "grainflow/nscd/simulate.hpp"
 #include "grainflow/pipeline/reproduce.hpp"
 #include "synthetic_sim.hpp"
@@ -181,7 +181,7 @@ TEST_CASE("reproduce continues an incomplete sim.h5 with the library's restart a
   };
   REQUIRE_THROWS_AS(nscd::simulate(s, part, RunOptions{true, 1}), Interrupted);
   set_interrupt_requested(false);
-  REQUIRE(nscd::SimReader(dir / "sim.h5").frame_count() == 3);
+  REQUIRE(SimReader(dir / "sim.h5").frame_count() == 3);
 
   pipeline::ReproduceParams p;
   p.output_dir = out;
@@ -190,7 +190,7 @@ TEST_CASE("reproduce continues an incomplete sim.h5 with the library's restart a
   const auto first = pipeline::run_reproduce(p, RunOptions{true, 1});
   CHECK(first.simulations_run == 1);
   {
-    const nscd::SimReader reader(dir / "sim.h5");
+    const SimReader reader(dir / "sim.h5");
     CHECK(reader.frame_count() > 3);
     CHECK(-reader.frame(reader.frame_count() - 1).punch_bottom_y_mm >= s.punch.travel_mm - 1e-6);
   }
@@ -286,7 +286,7 @@ TEST_CASE("--travel-mm runs a shorter travel; metrics.json has the cost per step
   CHECK(cost.at("full_indentation_steps") == 1351);
 
   // The same sums, straight from the file.
-  const auto rows = nscd::read_solver_records(out / "cases" / "mu0.4_seed1_v15" / "sim.h5");
+  const auto rows = read_solver_records(out / "cases" / "mu0.4_seed1_v15" / "sim.h5");
   REQUIRE(rows.size() == 1076);
   double settle_cpu = 0, indent_cpu = 0, indent_sweeps = 0;
   for (const auto& r : rows) {

@@ -52,7 +52,7 @@ fs::path analytic_sim(const PunchFlowParams& flow) {
       nscd::SimParameters{});
   std::vector<double> x = x0, y = y0;
   for (int k = 0; k < kFrames; ++k) {
-    nscd::SimFrame f;
+    SimFrame f;
     f.step = k;
     f.time_s = k * kDt;
     f.punch_bottom_y_mm = -kSpeed * f.time_s;
@@ -112,7 +112,7 @@ TEST_CASE("render → track gives back the projected positions and velocities", 
   TrackTable tracks = tracking::track_frames(run / "frames", tc, RunOptions{true, 1});
   REQUIRE(tracks.rows() > 0);
 
-  nscd::SimReader reader(sim);
+  SimReader reader(sim);
   CameraModel cam;
   cam.pixel_size_mm = 0.06, cam.width_px = 600, cam.height_px = 300, cam.centre_x_mm = 0, cam.centre_y_mm = -6;
   cam.punch_frame = true, cam.view = CameraView::glass, cam.glass_depth_mm = 1.0;
@@ -124,7 +124,7 @@ TEST_CASE("render → track gives back the projected positions and velocities", 
   const std::size_t n = reader.info().particle_count;
   std::vector<std::vector<double>> px(kFrames), py(kFrames);
   for (int k = 0; k < kFrames; ++k) {
-    const nscd::SimFrame f = reader.frame(std::size_t(k));
+    const SimFrame f = reader.frame(std::size_t(k));
     for (std::size_t i = 0; i < n; ++i) {
       px[k].push_back(0.5 * (cam.width_px - 1) + f.position_mm[3 * i] / 0.06);
       py[k].push_back(0.5 * (cam.height_px - 1) - (f.position_mm[3 * i + 1] - f.punch_bottom_y_mm + 6.0) / 0.06);
@@ -132,7 +132,7 @@ TEST_CASE("render → track gives back the projected positions and velocities", 
   }
   const int span = tc.velocity.frame_span, back = span / 2, ahead = span - span / 2;
   for (int k = 0; k < kFrames; ++k) {
-    const nscd::SimFrame f = reader.frame(std::size_t(k));
+    const SimFrame f = reader.frame(std::size_t(k));
     std::vector<VisibleSphere> truth = project_visible(cam, f.position_mm, f.punch_bottom_y_mm, reader.info().radius_mm);
     std::vector<std::size_t> rows;
     for (std::size_t r = 0; r < tracks.rows(); ++r)
@@ -217,7 +217,7 @@ fs::path camera_sim(const std::string& name, const std::string& scenario_yaml) {
   nscd::SimWriter writer = nscd::SimWriter::create(
       path, test::sim_info(n, {20, 10, 3, 4, 5, 3}, kCamSpeed, scenario_yaml), nscd::SimParameters{});
   for (int k = 0; k < 4; ++k) {
-    nscd::SimFrame f;
+    SimFrame f;
     f.step = k;
     f.time_s = k * kCamDt;
     f.punch_bottom_y_mm = -kCamSpeed * f.time_s;

@@ -16,9 +16,9 @@ struct SimGeometry {
 };
 
 /// SimInfo of `n` spheres of radius 0.5 mm, μ = 0.4, the punch at `punch_speed_mm_s`, `scenario_yaml` stored.
-inline nscd::SimInfo sim_info(std::size_t n, const SimGeometry& g, double punch_speed_mm_s,
+inline SimInfo sim_info(std::size_t n, const SimGeometry& g, double punch_speed_mm_s,
                               const std::string& scenario_yaml) {
-  nscd::SimInfo info;
+  SimInfo info;
   info.particle_count = n;
   info.radius_mm.assign(n, 0.5);
   info.box_length_mm = g.box_length_mm, info.box_height_mm = g.box_height_mm, info.box_thickness_mm = g.box_thickness_mm;
@@ -31,9 +31,9 @@ inline nscd::SimInfo sim_info(std::size_t n, const SimGeometry& g, double punch_
 }
 
 /// Append `frame` (no force on the punch) with the restart state the frame itself gives.
-inline void write_frame(nscd::SimWriter& writer, const nscd::SimFrame& frame, double punch_speed_mm_s) {
+inline void write_frame(nscd::SimWriter& writer, const SimFrame& frame, double punch_speed_mm_s) {
   const std::size_t n = frame.position_mm.size() / 3;
-  nscd::RestartState restart;
+  RestartState restart;
   restart.step = frame.step, restart.time = frame.time_s;
   restart.position = frame.position_mm, restart.velocity = frame.velocity_mm_s;
   restart.angular_velocity.assign(3 * n, 0.0), restart.orientation.assign(4 * n, 0.0);

@@ -5,7 +5,7 @@
 
 #include <opencv2/videoio.hpp>
 
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 #include "grainflow/core/tracks.hpp"
 #include "grainflow/tracking/frames.hpp"
 #include "../support/cli_run.hpp"

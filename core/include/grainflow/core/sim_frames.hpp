@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// A particle simulation read frame by frame, whatever wrote it: grainflow's own sim.h5 (nscd::SimReader), the
+// A particle simulation read frame by frame, whatever wrote it: grainflow's own sim.h5 (SimReader, sim_file.hpp), the
 // H5MD file of another code (LAMMPS `dump h5md`: /particles/all/{position,velocity}), or a LAMMPS / LIGGGHTS
 // `dump custom` text file (id x y z vx vy vz radius, columns in any order, named by the ITEM: ATOMS header).
 // Every reader gives grainflow's conventions (design.md): mm, mm/s, s; x along the punch width (0 at its centre

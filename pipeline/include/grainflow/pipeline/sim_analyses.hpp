@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "grainflow/nscd/sim_file.hpp"
+#include "grainflow/core/sim_file.hpp"
 
 namespace grainflow::pipeline {
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Small helpers over the HDF5 C++ API for the datasets and attributes of grainflow's files.
+// Small helpers over the HDF5 C++ API for the datasets and attributes of grainflow's files. Internal to the modules
+// that read or write HDF5 (target grainflow_core_h5): no public header names an HDF5 type.
 //
 // Writers close every object they open (explicitly, so that a failed close is an exception, not a silent
 // destructor), and files are opened with the "semi" close degree: closing a file that still has an open
@@ -11,6 +12,7 @@
 #include <H5Cpp.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -61,6 +63,7 @@ void write_vector(H5::Group& group, const std::string& name, const std::vector<i
 /// if it is missing, not 1-D, not numeric, or larger than the file could hold.
 std::vector<double> read_vector_double(const H5::Group& group, const std::string& name);
 std::vector<long long> read_vector_int64(const H5::Group& group, const std::string& name);
+std::vector<std::uint64_t> read_vector_uint64(const H5::Group& group, const std::string& name);
 
 /// Element count of a dataset whose rows will be read: throws InputError if it is not numeric or if
 /// `count × element_bytes` exceeds what the file's size can encode (about 1100× the file with deflate).
