@@ -8,7 +8,7 @@
 #include "grainflow/core/sim_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace grainflow::nscd;
+  using namespace grainflow;
   grainflow::fuzz::prepare_hdf5_reader();
   const auto path = grainflow::fuzz::input_file(data, size, "sim.h5");
   try {

@@ -158,6 +158,14 @@ void set_validation_policy(const ValidationPolicy& policy) {
   g_probe_cpu_s = policy.probe_cpu_s;
 }
 
+H5::H5File open_file_for_reading(const std::filesystem::path& path) {
+  try {
+    return H5::H5File(path.string(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ);
+  } catch (const H5::Exception&) {
+    return H5::H5File(path.string(), H5F_ACC_RDONLY);
+  }
+}
+
 H5::H5File open_read(const std::filesystem::path& path) {
   silence_errors();
   if (!std::filesystem::exists(path)) throw InputError("file '" + path.string() + "' does not exist");
@@ -166,7 +174,7 @@ H5::H5File open_read(const std::filesystem::path& path) {
   try {
     if (!H5::H5File::isHdf5(path.string()))
       throw InputError("file '" + path.string() + "' is not an HDF5 file");
-    return H5::H5File(path.string(), H5F_ACC_RDONLY);
+    return open_file_for_reading(path);
   } catch (const H5::Exception& e) {
     throw InputError("cannot open HDF5 file '" + path.string() + "': " + e.getDetailMsg());
   }

@@ -83,7 +83,7 @@ SimFileKind detect_sim_file(const fs::path& path) {
   // Looking up groups runs libhdf5's metadata code on the file: the validation worker probes it first.
   h5::validate_in_worker(path, [](const std::string& p) { (void)detect_sim_file(p); }, "the simulation that wrote it");
   try {
-    H5::H5File file(path.string(), H5F_ACC_RDONLY);
+    const H5::H5File file = h5::open_file_for_reading(path);
     if (!file.nameExists("particles")) return SimFileKind::none;
     if (file.nameExists("particles/grains") && file.nameExists("parameters")) return SimFileKind::grainflow_sim;
     return file.nameExists("h5md") ? SimFileKind::foreign_h5md : SimFileKind::none;

@@ -39,6 +39,13 @@ struct SimReader::Impl {
 };
 
 namespace {
+/// A run stopped between datasets (or seen between two of a frame's appends) leaves them one frame apart: count
+/// only the frames complete in every dataset that frame() reads.
+std::size_t complete_frames(const Element& position, const Element& velocity, const Element& punch_y) {
+  return static_cast<std::size_t>(std::min({rows_of(position.step), rows_of(position.time), rows_of(position.value),
+                                            rows_of(velocity.value), rows_of(punch_y.value)}));
+}
+
 // Frames the probe reads in full before it skips to the last: a sim.h5 of a few hundred MB is read twice
 // (once here, once by the caller's frames); beyond that only the first frames and the last are probed.
 constexpr double kProbeFrameBytes = 256.0 * (1 << 20);
@@ -89,9 +96,7 @@ SimReader::SimReader(const fs::path& sim_h5) : impl_(std::make_unique<Impl>()) {
     impl_->position = open_element(grains, "position");
     impl_->velocity = open_element(grains, "velocity");
     impl_->punch_y = open_element(impl_->file.openGroup("observables"), "punch_bottom_y");
-    // A run stopped between datasets leaves them one frame apart: count only the frames complete in all.
-    impl_->frames = static_cast<std::size_t>(std::min({rows_of(impl_->position.value), rows_of(impl_->position.time),
-                                                       rows_of(impl_->velocity.value), rows_of(impl_->punch_y.value)}));
+    impl_->frames = complete_frames(impl_->position, impl_->velocity, impl_->punch_y);
     for (const char* e : {"position", "velocity"}) {
       const Element& el = std::string(e) == "position" ? impl_->position : impl_->velocity;
       const std::string name = std::string("/particles/grains/") + e + "/value";
@@ -113,6 +118,15 @@ SimReader& SimReader::operator=(SimReader&&) noexcept = default;
 
 const SimInfo& SimReader::info() const { return impl_->info; }
 std::size_t SimReader::frame_count() const { return impl_->frames; }
+
+std::size_t SimReader::refresh() {
+  for (const H5::DataSet* ds : {&impl_->position.step, &impl_->position.time, &impl_->position.value,
+                                &impl_->velocity.value, &impl_->punch_y.value})
+    if (H5Drefresh(ds->getId()) < 0)
+      throw InputError("cannot re-read the frames of '" + impl_->path.string() + "' (was it replaced?)");
+  impl_->frames = std::max(impl_->frames, complete_frames(impl_->position, impl_->velocity, impl_->punch_y));
+  return impl_->frames;
+}
 
 SimFrame SimReader::frame(std::size_t index) const {
   if (index >= impl_->frames)
@@ -149,12 +163,30 @@ namespace {
 void probe_restart_state(const std::string& path) { (void)read_restart_state(path); }
 }  // namespace
 
+namespace {
+/// /restart/rng_state: bytes in a dataset (SWMR files), or a string attribute (files written before).
+std::string read_rng_state(const H5::Group& g, const std::string& file) {
+  if (!g.nameExists("rng_state")) return h5::read_string_attribute(g, "rng_state");
+  const std::vector<long long> bytes = h5::read_vector_int64(g, "rng_state");
+  std::string text(bytes.size(), '\0');
+  for (std::size_t i = 0; i < bytes.size(); ++i) {
+    if (bytes[i] < -128 || bytes[i] > 255)
+      throw InputError("'" + file + "': /restart/rng_state[" + std::to_string(i) + "] = " + std::to_string(bytes[i]) +
+                       " is not a byte; the file is corrupt, run without --restart");
+    text[i] = static_cast<char>(bytes[i]);
+  }
+  return text;
+}
+}  // namespace
+
 RestartState read_restart_state(const fs::path& path) {
   h5::validate_in_worker(path, probe_restart_state, kWriter);
   H5::H5File f = h5::open_read(path);
   RestartState s;
   try {
-    if (!f.nameExists("restart") || !f.openGroup("restart").attrExists("step"))
+    // The writer creates /restart with step = -1 and writes the first real record with the first frame.
+    if (!f.nameExists("restart") || !f.openGroup("restart").attrExists("step") ||
+        h5::read_int64_attribute(f.openGroup("restart"), "step") == -1)
       throw InputError("'" + path.string() + "' has no restart state; it was not written by 'grainflow simulate' "
                        "or stopped before its first frame; run without --restart");
     H5::Group g = f.openGroup("restart");
@@ -168,7 +200,7 @@ RestartState read_restart_state(const fs::path& path) {
       throw InputError("'" + file + "': the counters of /restart (step " + std::to_string(s.step) + ", frame_count " +
                        std::to_string(s.frame_count) + ", solver_rows " + std::to_string(s.solver_rows) +
                        ") are inconsistent; the file is corrupt, run without --restart");
-    s.rng_state = h5::read_string_attribute(g, "rng_state");
+    s.rng_state = read_rng_state(g, file);
     s.position = h5::read_vector_double(g, "position");
     s.velocity = h5::read_vector_double(g, "velocity");
     s.angular_velocity = h5::read_vector_double(g, "angular_velocity");

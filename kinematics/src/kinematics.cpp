@@ -327,7 +327,7 @@ bool is_sim_h5(const std::filesystem::path& path) {
     if (!std::filesystem::is_regular_file(path) || !H5::H5File::isHdf5(path.string())) return false;
     // Opening the file and looking up two groups already runs libhdf5's metadata code on it.
     h5::validate_in_worker(path, probe_sim_h5_kind, "grainflow track (tracks.h5) or grainflow simulate (sim.h5)");
-    H5::H5File file(path.string(), H5F_ACC_RDONLY);
+    const H5::H5File file = h5::open_file_for_reading(path);
     return file.nameExists("/particles") && file.nameExists("/particles/grains");
   } catch (const H5::Exception&) {
     return false;

@@ -129,6 +129,10 @@ struct SimWriter::Impl : WriterDatasets {
   long long solver_rows = 0;
 
   bool closed = false;
+  /// SWMR writing (docs/nscd.md, "Watching a run"): a file in the 1.10 format can switch to it, once every object
+  /// exists; `swmr` tells whether it did. Files written before (superblock version < 3) are continued without.
+  bool swmr_capable = false;
+  bool swmr = false;
   /// Box edge vectors (rows, mm: diag(L, H, T)) and nominal frame interval (s) written with every frame.
   double edges_mm[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
   double interval_s = 0;
@@ -152,6 +156,18 @@ struct SimWriter::Impl : WriterDatasets {
     p.dt_sim = finite_attribute(params, "dt_sim", name);
     p.time_per_s = finite_attribute(params, "time_per_s", name);
     interval_s = frame_interval_s(p);
+  }
+
+  /// From here on the file takes no new object or attribute (SWMR's rule) and readers in other processes see
+  /// every flushed frame. Called before the first frame and the first flush, after any structural change (a
+  /// restart's cut back, its new scenario).
+  void start_swmr() {
+    if (swmr || !swmr_capable) return;
+    file.flush(H5F_SCOPE_GLOBAL);
+    if (H5Fstart_swmr_write(file.getId()) < 0)
+      throw InputError("cannot switch '" + path.string() + "' to SWMR writing (is it on a file system with POSIX "
+                       "write semantics?)");
+    swmr = true;
   }
 
   void open_datasets() {
@@ -210,6 +226,62 @@ struct SimWriter::Impl : WriterDatasets {
 };
 
 namespace {
+/// /restart: the state of the last frame, overwritten in place per frame (datasets resized, attributes
+/// rewritten), so that a SWMR writer never creates an object. Written once at creation with step = -1 ("no
+/// restart state yet"); `step` is written last, its value marks the record complete.
+void write_restart_record(H5::Group& g, const RestartState& r) {
+  const auto i64 = H5::PredType::NATIVE_LLONG;
+  const auto f64 = H5::PredType::NATIVE_DOUBLE;
+  write_resizable(g, "position", r.position, f64);
+  write_resizable(g, "velocity", r.velocity, f64);
+  write_resizable(g, "angular_velocity", r.angular_velocity, f64);
+  write_resizable(g, "orientation", r.orientation, f64);
+  write_resizable(g, "punch_centre", r.punch_centre, f64);
+  write_resizable(g, "punch_velocity", r.punch_velocity, f64);
+  write_resizable(g, "cache_key", r.cache_key, H5::PredType::NATIVE_UINT64);
+  write_resizable(g, "cache_impulse", r.cache_impulse, f64);
+  // The generator's state as bytes: a dataset can be resized under SWMR, a variable-length attribute cannot be
+  // rewritten (files before SWMR held it as an attribute; read_restart_state reads either).
+  write_resizable(g, "rng_state", r.rng_state.data(), r.rng_state.size(), H5::PredType::NATIVE_CHAR);
+  h5::set_scalar_attribute(g, "time", f64, &r.time);
+  h5::set_scalar_attribute(g, "surface_y", f64, &r.surface_y);
+  h5::set_scalar_attribute(g, "frame_count", i64, &r.frame_count);
+  h5::set_scalar_attribute(g, "solver_rows", i64, &r.solver_rows);
+  test_flush_pause();
+  h5::set_scalar_attribute(g, "step", i64, &r.step);
+}
+
+/// A restart record from before SWMR (rng_state an attribute) takes the dataset form, so that a continued run
+/// writes it in place.
+void upgrade_restart_record(H5::Group& g, const RestartState& state) {
+  if (g.nameExists("rng_state")) return;
+  write_resizable(g, "rng_state", state.rng_state.data(), state.rng_state.size(), H5::PredType::NATIVE_CHAR);
+  if (g.attrExists("rng_state")) g.removeAttr("rng_state");
+}
+
+/// File-access properties of a new sim.h5: the 1.10 format (superblock 3), which SWMR writing needs.
+H5::FileAccPropList swmr_format_access() {
+  H5::FileAccPropList fapl;
+  H5Pset_libver_bounds(fapl.getId(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  return fapl;
+}
+
+/// File-access properties that reopen a sim.h5 left by a killed SWMR writer: its superblock still says "open for
+/// writing", which libhdf5 refuses; h5clear's property (looked up by name, a no-op where it does not exist)
+/// clears the mark, as `h5clear -s` would.
+H5::FileAccPropList restart_access() {
+  H5::FileAccPropList fapl;
+  hbool_t clear = true;
+  if (H5Pexist(fapl.getId(), "clear_status_flags") > 0) H5Pset(fapl.getId(), "clear_status_flags", &clear);
+  return fapl;
+}
+
+/// Whether the open file's format allows SWMR writing (superblock version 3 or later).
+bool swmr_capable(const H5::H5File& file) {
+  H5F_info2_t info{};
+  return H5Fget_info2(file.getId(), &info) >= 0 && info.super.version >= 3;
+}
+
 /// /h5md: the H5MD version, author, creator and the units module, every string fixed-length (H5MD 1.1).
 void write_h5md_header(H5::H5File& f, const std::string& author_name) {
   H5::Group h5md = f.createGroup("h5md");
@@ -278,7 +350,8 @@ SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const Sim
   try {
     // Default close degree (not h5::strict_access()): readers in this process may open the same file while it is
     // written, and HDF5 requires one degree per file; close_all() counts the open objects itself instead.
-    impl->file = H5::H5File(path.string(), H5F_ACC_TRUNC);
+    impl->file = H5::H5File(path.string(), H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, swmr_format_access());
+    impl->swmr_capable = true;
   } catch (const H5::Exception& e) {
     throw InputError("cannot create '" + path.string() + "': " + describe(e) + "; check the directory exists and is "
                      "writable");
@@ -331,7 +404,11 @@ SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const Sim
     h5::write_double_attribute(params, "settle_steps", static_cast<double>(p.settle_steps));
     h5::write_double_attribute(params, "seed", static_cast<double>(p.seed));
     params.close();
-    f.createGroup("restart").close();
+    H5::Group restart = f.createGroup("restart");
+    RestartState none;
+    none.step = -1;
+    write_restart_record(restart, none);
+    restart.close();
     impl->open_datasets();
     impl->edges_mm[0] = info.box_length_mm;
     impl->edges_mm[4] = info.box_height_mm;
@@ -364,8 +441,16 @@ SimWriter SimWriter::open_for_restart(const fs::path& path, RestartState& state_
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   try {
-    impl->file = H5::H5File(path.string(), H5F_ACC_RDWR);
+    impl->file = H5::H5File(path.string(), H5F_ACC_RDWR, H5::FileCreatPropList::DEFAULT, restart_access());
+  } catch (const H5::Exception& e) {
+    // Readers hold a shared lock on the file (h5py, grainflow's reader, even of a SWMR file): a writer cannot open it.
+    throw InputError("cannot reopen '" + path.string() + "' to continue the run: " + describe(e) + "; is a reader "
+                     "(h5py, grainflow kinematics, ...) still holding it open? Close it, then restart");
+  }
+  try {
+    impl->swmr_capable = swmr_capable(impl->file);
     impl->open_datasets();
+    upgrade_restart_record(impl->restart, state_out);
     impl->particles = state_out.position.size() / 3;
     // Cut back anything written after the restart record (a stop between the two).
     const auto frames = static_cast<hsize_t>(state_out.frame_count);
@@ -399,6 +484,7 @@ void SimWriter::write_frame(const SimFrame& frame, const double punch_force_N[3]
   Impl& w = *impl_;
   GF_ASSERT(frame.position_mm.size() == 3 * w.particles && frame.velocity_mm_s.size() == 3 * w.particles);
   try {
+    w.start_swmr();
     const auto i64 = H5::PredType::NATIVE_LLONG;
     const auto f64 = H5::PredType::NATIVE_DOUBLE;
     for (Element* e : w.elements()) {
@@ -418,24 +504,7 @@ void SimWriter::write_frame(const SimFrame& frame, const double punch_force_N[3]
 
     restart.frame_count = w.frames;
     restart.solver_rows = w.solver_rows;
-    H5::Group& g = w.restart;
-    write_resizable(g, "position", restart.position, f64);
-    write_resizable(g, "velocity", restart.velocity, f64);
-    write_resizable(g, "angular_velocity", restart.angular_velocity, f64);
-    write_resizable(g, "orientation", restart.orientation, f64);
-    write_resizable(g, "punch_centre", restart.punch_centre, f64);
-    write_resizable(g, "punch_velocity", restart.punch_velocity, f64);
-    write_resizable(g, "cache_key", restart.cache_key, H5::PredType::NATIVE_UINT64);
-    write_resizable(g, "cache_impulse", restart.cache_impulse, f64);
-    h5::set_scalar_attribute(g, "time", f64, &restart.time);
-    h5::set_scalar_attribute(g, "surface_y", f64, &restart.surface_y);
-    h5::set_scalar_attribute(g, "frame_count", i64, &restart.frame_count);
-    h5::set_scalar_attribute(g, "solver_rows", i64, &restart.solver_rows);
-    if (g.attrExists("rng_state")) g.removeAttr("rng_state");
-    h5::write_string_attribute(g, "rng_state", restart.rng_state);
-    // Written last: its presence marks the restart record complete.
-    test_flush_pause();
-    h5::set_scalar_attribute(g, "step", i64, &restart.step);
+    write_restart_record(w.restart, restart);
     w.file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception& e) {
     throw InputError("cannot append frame at step " + std::to_string(frame.step) + " to '" + w.path.string() +
@@ -454,6 +523,7 @@ void SimWriter::close() {
 
 void SimWriter::flush() {
   try {
+    impl_->start_swmr();
     impl_->write_pending();
     impl_->file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception& e) {

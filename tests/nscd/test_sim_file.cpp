@@ -254,3 +254,74 @@ TEST_CASE("bad sim.h5 input is reported naming the file", "[sim_file]") {
   RestartState s;
   REQUIRE_THROWS_WITH(SimWriter::open_for_restart(other, s), Contains("has no restart state"));
 }
+
+namespace {
+/// Superblock version of `path` (3: the HDF5 1.10 format SWMR needs; 0: the default, earliest format).
+unsigned superblock_version(const fs::path& path) {
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  H5F_info2_t info{};
+  REQUIRE(H5Fget_info2(f, &info) >= 0);
+  H5Fclose(f);
+  return info.super.version;
+}
+
+/// `from` rewritten as grainflow wrote it before SWMR: the earliest file format (superblock 0, which cannot
+/// switch to SWMR) and /restart/rng_state a variable-length string attribute instead of a byte dataset.
+void write_pre_swmr_copy(const fs::path& from, const fs::path& to, const std::string& rng_state) {
+  const hid_t src = H5Fopen(from.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t dst = H5Fcreate(to.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  REQUIRE((src >= 0 && dst >= 0));
+  for (const char* g : {"h5md", "particles", "observables", "solver", "parameters", "restart"})
+    REQUIRE(H5Ocopy(src, g, dst, g, H5P_DEFAULT, H5P_DEFAULT) >= 0);
+  H5Fclose(src);
+  H5Fclose(dst);
+  H5::H5File f(to.string(), H5F_ACC_RDWR);
+  H5::Group restart = f.openGroup("restart");
+  restart.unlink("rng_state");
+  h5::write_string_attribute(restart, "rng_state", rng_state);
+}
+}  // namespace
+
+TEST_CASE("sim.h5 is in the SWMR-capable format; a file from before SWMR reads and continues in its own format",
+          "[sim_file][swmr]") {
+  const fs::path path = temp_file("swmr.h5"), old = temp_file("pre_swmr.h5");
+  const std::size_t n = 3;
+  write_run(path, n, 2);
+  CHECK(superblock_version(path) == 3);
+  CHECK(read_restart_state(path).rng_state == "12345 6789");
+
+  write_pre_swmr_copy(path, old, "old generator state");
+  REQUIRE(superblock_version(old) == 0);
+  {
+    const RestartState before = read_restart_state(old);  // the attribute form
+    CHECK(before.rng_state == "old generator state");
+    CHECK(before.step == 20);
+    CHECK(SimReader(old).frame_count() == 2);
+  }
+  RestartState state;
+  auto w = SimWriter::open_for_restart(old, state);
+  CHECK(state.rng_state == "old generator state");
+  const double force[3] = {0, 0, 0};
+  RestartState next = make_restart(n, 30);
+  next.rng_state = "a new state, longer than the last one";
+  w.write_frame(make_frame(n, 30), force, next);
+  w.close();
+  CHECK(superblock_version(old) == 0);
+  const SimReader reader(old);
+  REQUIRE(reader.frame_count() == 3);
+  CHECK(reader.frame(2).position_mm == make_frame(n, 30).position_mm);
+  const RestartState after = read_restart_state(old);  // now the dataset form
+  CHECK(after.rng_state == "a new state, longer than the last one");
+  CHECK(after.step == 30);
+}
+
+TEST_CASE("a new sim.h5 has no restart state until its first frame", "[sim_file][swmr]") {
+  const fs::path path = temp_file("empty.h5");
+  {
+    auto w = SimWriter::create(path, make_info(3), SimParameters{});
+    w.close();
+  }
+  CHECK_THROWS_WITH(read_restart_state(path), Contains("has no restart state"));
+  CHECK(SimReader(path).frame_count() == 0);
+}

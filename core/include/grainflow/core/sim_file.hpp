@@ -23,7 +23,9 @@
 //
 // nscd writes it (grainflow/nscd/sim_file.hpp); this header reads it, and holds the types reader and writer share.
 //
-// Every frame is flushed to disk before the next step, so a run that is stopped keeps every complete frame.
+// Every frame is flushed to disk before the next step, so a run that is stopped keeps every complete frame. The
+// file is written in SWMR mode (HDF5 1.10 format): while `simulate` runs, and after it was killed, a SWMR reader
+// (this one, h5py's File(..., swmr=True)) reads every flushed frame; docs/nscd.md, "Watching a run".
 // Files written before H5MD 1.1 conformance (variable-length strings, no units, no edges, no dt) still read and
 // continue (the writer then appends only the elements the file has).
 #include <cstddef>
@@ -50,6 +52,9 @@ class SimReader final : public SimFrames {
   std::size_t frame_count() const override;
   /// Frame `index` < frame_count(); throws InputError otherwise.
   SimFrame frame(std::size_t index) const override;
+  /// For a run still being written (docs/nscd.md, "Watching a run"): re-reads how many frames the file holds
+  /// complete now and returns the new frame_count(). The reader's view is the one of its open (or last refresh).
+  std::size_t refresh();
 
  private:
   struct Impl;

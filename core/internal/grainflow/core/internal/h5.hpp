@@ -19,7 +19,16 @@
 
 namespace grainflow::h5 {
 
-/// Open an HDF5 file for reading; throws InputError naming the file if it is missing or not HDF5.
+/// How every reader opens an HDF5 file: read-only, as a SWMR reader. sim.h5 is written in SWMR mode
+/// (docs/nscd.md, "Watching a run"): its superblock says "open for writing" while `simulate` runs and after a
+/// kill -9, and libhdf5 refuses a plain open of such a file; a SWMR reader sees every frame flushed so far.
+/// On a file not written in SWMR mode (tracks.h5, fields.h5, older sim.h5) it reads as a plain open. A file this
+/// process already holds open without SWMR (h5py in the same Python process, a writer) cannot be opened again
+/// as a SWMR reader (libhdf5: "SWMR read access flag not the same"): then it is opened as the holder did.
+/// Throws H5::Exception.
+H5::H5File open_file_for_reading(const std::filesystem::path& path);
+
+/// open_file_for_reading, checked first: throws InputError naming the file if it is missing or not HDF5.
 H5::H5File open_read(const std::filesystem::path& path);
 
 /// File-access properties of every file grainflow writes: close degree "semi" (see above).
