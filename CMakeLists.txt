@@ -28,11 +28,18 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(CGAL REQUIRED)
 
-# HDF5's CMake module gives variables, not a target; wrap them once.
+# HDF5's CMake module gives variables, not a target; wrap them once. Its headers and definitions are for the build
+# tree only: the installed package hands on the libraries alone (core links this PRIVATE, so a consumer's final
+# link gets them; no installed header includes HDF5's).
 add_library(grainflow_hdf5 INTERFACE)
-target_include_directories(grainflow_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
+foreach(dir ${HDF5_INCLUDE_DIRS})
+  target_include_directories(grainflow_hdf5 SYSTEM INTERFACE $<BUILD_INTERFACE:${dir}>)
+endforeach()
 target_link_libraries(grainflow_hdf5 INTERFACE ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
-target_compile_definitions(grainflow_hdf5 INTERFACE ${HDF5_DEFINITIONS})
+foreach(def ${HDF5_DEFINITIONS})
+  string(REGEX REPLACE "^-D" "" def "${def}")  # CMake strips -D itself only outside a generator expression
+  target_compile_definitions(grainflow_hdf5 INTERFACE $<BUILD_INTERFACE:${def}>)
+endforeach()
 
 # Target micro-architecture of the module libraries (-march=<value>). x86-64-v3 = AVX2 + FMA + BMI2 (every
 # machine we and CI run on); set -DGRAINFLOW_ARCH= (empty) for a portable baseline x86-64 build.

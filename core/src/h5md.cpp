@@ -94,22 +94,26 @@ void read_row(const H5::DataSet& ds, hsize_t index, const H5::PredType& type, vo
   ds.read(out, type, mem_space, file_space);
 }
 
-void write_resizable(H5::Group& g, const std::string& name, const void* data, hsize_t n, const H5::PredType& type) {
-  H5::DataSet ds;
-  if (g.nameExists(name)) {
-    ds = g.openDataSet(name);
-    ds.extend(&n);
-  } else {
-    hsize_t zero = 0, maxd = H5S_UNLIMITED, chunk = 4096;
-    H5::DataSpace space(1, &zero, &maxd);
-    H5::DSetCreatPropList props;
-    props.setChunk(1, &chunk);
-    ds = g.createDataSet(name, type, space, props);
-    props.close();
-    space.close();
-    ds.extend(&n);
-  }
+H5::DataSet open_resizable(H5::Group& g, const std::string& name, const H5::PredType& type) {
+  if (g.nameExists(name)) return g.openDataSet(name);
+  hsize_t zero = 0, maxd = H5S_UNLIMITED, chunk = 4096;
+  H5::DataSpace space(1, &zero, &maxd);
+  H5::DSetCreatPropList props;
+  props.setChunk(1, &chunk);
+  H5::DataSet ds = g.createDataSet(name, type, space, props);
+  props.close();
+  space.close();
+  return ds;
+}
+
+void write_resizable(H5::DataSet& ds, const void* data, hsize_t n, const H5::PredType& type) {
+  ds.extend(&n);
   if (n) ds.write(data, type);
+}
+
+void write_resizable(H5::Group& g, const std::string& name, const void* data, hsize_t n, const H5::PredType& type) {
+  H5::DataSet ds = open_resizable(g, name, type);
+  write_resizable(ds, data, n, type);
   ds.close();
 }
 

@@ -225,6 +225,11 @@ RestartState read_restart_state(const fs::path& path) {
     require_size(s.punch_centre, "punch_centre", 3);
     require_size(s.punch_velocity, "punch_velocity", 3);
     require_size(s.cache_impulse, "cache_impulse", 3 * s.cache_key.size());
+    // The warm start's keys are written sorted; anything else is a torn or damaged record.
+    for (std::size_t i = 1; i < s.cache_key.size(); ++i)
+      if (s.cache_key[i] <= s.cache_key[i - 1])
+        throw InputError("'" + file + "': /restart/cache_key is not strictly ascending at index " + std::to_string(i) +
+                         "; the restart record is damaged, run without --restart");
   } catch (const H5::Exception& e) {
     throw InputError("cannot read the restart state of '" + path.string() + "': " + describe(e));
   }

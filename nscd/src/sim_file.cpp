@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <map>
 
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
@@ -128,6 +129,10 @@ struct SimWriter::Impl : WriterDatasets {
   long long frames = 0;
   long long solver_rows = 0;
 
+  /// /restart's datasets, kept open: closing one writes its chunk at once, so that a kill before the frame's flush
+  /// would leave new data under the old record's sizes and attributes.
+  std::map<std::string, H5::DataSet> restart_sets;
+
   bool closed = false;
   /// SWMR writing (docs/nscd.md, "Watching a run"): a file in the 1.10 format can switch to it, once every object
   /// exists; `swmr` tells whether it did. Files written before (superblock version < 3) are continued without.
@@ -183,6 +188,8 @@ struct SimWriter::Impl : WriterDatasets {
     for (Element* e : elements()) close_element(*e);
     for (auto& ds : solver) ds.close();
     solver.clear();
+    for (auto& [name, ds] : restart_sets) ds.close();
+    restart_sets.clear();
     restart.close();
     file.flush(H5F_SCOPE_GLOBAL);
     if (const std::size_t open = h5::open_object_count(file))
@@ -229,20 +236,25 @@ namespace {
 /// /restart: the state of the last frame, overwritten in place per frame (datasets resized, attributes
 /// rewritten), so that a SWMR writer never creates an object. Written once at creation with step = -1 ("no
 /// restart state yet"); `step` is written last, its value marks the record complete.
-void write_restart_record(H5::Group& g, const RestartState& r) {
+void write_restart_record(H5::Group& g, std::map<std::string, H5::DataSet>& open, const RestartState& r) {
   const auto i64 = H5::PredType::NATIVE_LLONG;
   const auto f64 = H5::PredType::NATIVE_DOUBLE;
-  write_resizable(g, "position", r.position, f64);
-  write_resizable(g, "velocity", r.velocity, f64);
-  write_resizable(g, "angular_velocity", r.angular_velocity, f64);
-  write_resizable(g, "orientation", r.orientation, f64);
-  write_resizable(g, "punch_centre", r.punch_centre, f64);
-  write_resizable(g, "punch_velocity", r.punch_velocity, f64);
-  write_resizable(g, "cache_key", r.cache_key, H5::PredType::NATIVE_UINT64);
-  write_resizable(g, "cache_impulse", r.cache_impulse, f64);
+  auto put = [&](const char* name, const void* data, std::size_t n, const H5::PredType& type) {
+    auto it = open.find(name);
+    if (it == open.end()) it = open.emplace(name, h5::open_resizable(g, name, type)).first;
+    h5::write_resizable(it->second, data, n, type);
+  };
+  put("position", r.position.data(), r.position.size(), f64);
+  put("velocity", r.velocity.data(), r.velocity.size(), f64);
+  put("angular_velocity", r.angular_velocity.data(), r.angular_velocity.size(), f64);
+  put("orientation", r.orientation.data(), r.orientation.size(), f64);
+  put("punch_centre", r.punch_centre.data(), r.punch_centre.size(), f64);
+  put("punch_velocity", r.punch_velocity.data(), r.punch_velocity.size(), f64);
+  put("cache_key", r.cache_key.data(), r.cache_key.size(), H5::PredType::NATIVE_UINT64);
+  put("cache_impulse", r.cache_impulse.data(), r.cache_impulse.size(), f64);
   // The generator's state as bytes: a dataset can be resized under SWMR, a variable-length attribute cannot be
   // rewritten (files before SWMR held it as an attribute; read_restart_state reads either).
-  write_resizable(g, "rng_state", r.rng_state.data(), r.rng_state.size(), H5::PredType::NATIVE_CHAR);
+  put("rng_state", r.rng_state.data(), r.rng_state.size(), H5::PredType::NATIVE_CHAR);
   h5::set_scalar_attribute(g, "time", f64, &r.time);
   h5::set_scalar_attribute(g, "surface_y", f64, &r.surface_y);
   h5::set_scalar_attribute(g, "frame_count", i64, &r.frame_count);
@@ -404,12 +416,11 @@ SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const Sim
     h5::write_double_attribute(params, "settle_steps", static_cast<double>(p.settle_steps));
     h5::write_double_attribute(params, "seed", static_cast<double>(p.seed));
     params.close();
-    H5::Group restart = f.createGroup("restart");
+    f.createGroup("restart").close();
+    impl->open_datasets();
     RestartState none;
     none.step = -1;
-    write_restart_record(restart, none);
-    restart.close();
-    impl->open_datasets();
+    write_restart_record(impl->restart, impl->restart_sets, none);
     impl->edges_mm[0] = info.box_length_mm;
     impl->edges_mm[4] = info.box_height_mm;
     impl->edges_mm[8] = info.box_thickness_mm;
@@ -470,6 +481,7 @@ SimWriter SimWriter::open_for_restart(const fs::path& path, RestartState& state_
 void SimWriter::add_solver_record(const SolverRecord& record) { impl_->pending.push_back(record); }
 
 void SimWriter::replace_scenario_yaml(const std::string& yaml) {
+  GF_ASSERT(!impl_->swmr);  // SWMR writing creates no attribute
   try {
     H5::Group params = impl_->file.openGroup("parameters");
     if (params.attrExists("scenario")) params.removeAttr("scenario");
@@ -504,7 +516,7 @@ void SimWriter::write_frame(const SimFrame& frame, const double punch_force_N[3]
 
     restart.frame_count = w.frames;
     restart.solver_rows = w.solver_rows;
-    write_restart_record(w.restart, restart);
+    write_restart_record(w.restart, w.restart_sets, restart);
     w.file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception& e) {
     throw InputError("cannot append frame at step " + std::to_string(frame.step) + " to '" + w.path.string() +

@@ -28,14 +28,18 @@ struct SimParameters {
 /// the program's name. Throws InputError naming the key if nothing is found.
 std::string resolve_author(const std::string& configured);
 
-/// Appends frames to sim.h5. Create a new file with `create`, continue one with `open_for_restart`.
+/// Appends frames to sim.h5. Create a new file with `create`, continue one with `open_for_restart`. The file is
+/// written in HDF5's SWMR mode from the first frame or flush on (docs/nscd.md, "Watching a run"): readers in other
+/// processes see every flushed frame while it runs, and a kill -9 keeps them.
 class SimWriter {
  public:
-  /// Create `path` (replacing it) with the header, /parameters and empty extendable datasets.
+  /// Create `path` (replacing it) in the HDF5 1.10 format with the header, /parameters, empty extendable datasets
+  /// and an empty /restart record (step = -1), so that SWMR writing needs no new object later.
   static SimWriter create(const std::filesystem::path& path, const SimInfo& info, const SimParameters& params);
   /// Open an existing sim.h5 for appending after its /restart state; datasets longer than the restart's
-  /// counters (a crash between frame and restart record) are cut back. Throws InputError if `path` has no
-  /// restart state or does not match `info` (particle count).
+  /// counters (a crash between frame and restart record) are cut back. A file left marked "open for writing" by a
+  /// killed SWMR writer is reopened all the same; a file from before SWMR is continued without it. Throws
+  /// InputError if `path` has no restart state, or if a reader still holds it open (its lock).
   static SimWriter open_for_restart(const std::filesystem::path& path, RestartState& state_out);
 
   ~SimWriter();
@@ -44,7 +48,8 @@ class SimWriter {
 
   /// Buffer one step's statistics (written with the next frame).
   void add_solver_record(const SolverRecord& record);
-  /// Replace /parameters/scenario (a continued run whose travel was changed: same_run_but_travel).
+  /// Replace /parameters/scenario (a continued run whose travel was changed: same_run_but_travel). Before the
+  /// first write_frame or flush: SWMR writing allows no new attribute after that.
   void replace_scenario_yaml(const std::string& yaml);
   /// Append a frame (with `punch_force_N`), the buffered solver records and the restart state, then flush.
   void write_frame(const SimFrame& frame, const double punch_force_N[3], RestartState restart);

@@ -39,6 +39,10 @@ void read_row(const H5::DataSet& ds, hsize_t index, const H5::PredType& type, st
 
 /// A 1-D dataset overwritten in place every frame (resized to the data, created on first use).
 void write_resizable(H5::Group& group, const std::string& name, const void* data, hsize_t n, const H5::PredType& type);
+/// The same on a dataset kept open (open_resizable): its data stay in the chunk cache until the file is flushed,
+/// where closing a dataset would write them at once, ahead of the attributes that describe them.
+H5::DataSet open_resizable(H5::Group& group, const std::string& name, const H5::PredType& type);
+void write_resizable(H5::DataSet& ds, const void* data, hsize_t n, const H5::PredType& type);
 template <class T>
 void write_resizable(H5::Group& group, const std::string& name, const std::vector<T>& data, const H5::PredType& type) {
   write_resizable(group, name, data.data(), data.size(), type);
