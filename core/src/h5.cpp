@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -159,6 +159,14 @@ void set_validation_policy(const ValidationPolicy& policy) {
   g_probe_cpu_s = policy.probe_cpu_s;
 }
 
+H5::H5File open_file_for_reading(const std::filesystem::path& path) {
+  try {
+    return H5::H5File(path.string(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ);
+  } catch (const H5::Exception&) {
+    return H5::H5File(path.string(), H5F_ACC_RDONLY);
+  }
+}
+
 H5::H5File open_read(const std::filesystem::path& path) {
   silence_errors();
   if (!std::filesystem::exists(path)) throw InputError("file '" + path.string() + "' does not exist");
@@ -167,7 +175,7 @@ H5::H5File open_read(const std::filesystem::path& path) {
   try {
     if (!H5::H5File::isHdf5(path.string()))
       throw InputError("file '" + path.string() + "' is not an HDF5 file");
-    return H5::H5File(path.string(), H5F_ACC_RDONLY);
+    return open_file_for_reading(path);
   } catch (const H5::Exception& e) {
     throw InputError("cannot open HDF5 file '" + path.string() + "': " + e.getDetailMsg());
   }
@@ -315,6 +323,7 @@ void write_vector(H5::Group& g, const std::string& n, const std::vector<int>& d)
 
 std::vector<double> read_vector_double(const H5::Group& g, const std::string& n) { return read_impl<double>(g, n, H5::PredType::NATIVE_DOUBLE); }
 std::vector<long long> read_vector_int64(const H5::Group& g, const std::string& n) { return read_impl<long long>(g, n, H5::PredType::NATIVE_LLONG); }
+std::vector<std::uint64_t> read_vector_uint64(const H5::Group& g, const std::string& n) { return read_impl<std::uint64_t>(g, n, H5::PredType::NATIVE_UINT64); }
 
 void write_string_attribute(H5::H5Object& object, const std::string& name, const std::string& value) {
   H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);

@@ -11,7 +11,7 @@
 
 #include "grainflow/core/config.hpp"
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/h5.hpp"
+#include "grainflow/core/internal/h5.hpp"
 
 namespace grainflow {
 namespace fs = std::filesystem;
@@ -83,7 +83,7 @@ SimFileKind detect_sim_file(const fs::path& path) {
   // Looking up groups runs libhdf5's metadata code on the file: the validation worker probes it first.
   h5::validate_in_worker(path, [](const std::string& p) { (void)detect_sim_file(p); }, "the simulation that wrote it");
   try {
-    H5::H5File file(path.string(), H5F_ACC_RDONLY);
+    const H5::H5File file = h5::open_file_for_reading(path);
     if (!file.nameExists("particles")) return SimFileKind::none;
     if (file.nameExists("particles/grains") && file.nameExists("parameters")) return SimFileKind::grainflow_sim;
     return file.nameExists("h5md") ? SimFileKind::foreign_h5md : SimFileKind::none;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Small helpers over the HDF5 C++ API for the datasets and attributes of grainflow's files.
+// Small helpers over the HDF5 C++ API for the datasets and attributes of grainflow's files. Internal to the modules
+// that read or write HDF5 (target grainflow_core_h5): no public header names an HDF5 type.
 //
 // Writers close every object they open (explicitly, so that a failed close is an exception, not a silent
 // destructor), and files are opened with the "semi" close degree: closing a file that still has an open
@@ -11,13 +12,23 @@
 #include <H5Cpp.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 namespace grainflow::h5 {
 
-/// Open an HDF5 file for reading; throws InputError naming the file if it is missing or not HDF5.
+/// How every reader opens an HDF5 file: read-only, as a SWMR reader. sim.h5 is written in SWMR mode
+/// (docs/nscd.md, "Watching a run"): its superblock says "open for writing" while `simulate` runs and after a
+/// kill -9, and libhdf5 refuses a plain open of such a file; a SWMR reader sees every frame flushed so far.
+/// On a file not written in SWMR mode (tracks.h5, fields.h5, older sim.h5) it reads as a plain open. A file this
+/// process already holds open without SWMR (h5py in the same Python process, a writer) cannot be opened again
+/// as a SWMR reader (libhdf5: "SWMR read access flag not the same"): then it is opened as the holder did.
+/// Throws H5::Exception.
+H5::H5File open_file_for_reading(const std::filesystem::path& path);
+
+/// open_file_for_reading, checked first: throws InputError naming the file if it is missing or not HDF5.
 H5::H5File open_read(const std::filesystem::path& path);
 
 /// File-access properties of every file grainflow writes: close degree "semi" (see above).
@@ -61,6 +72,7 @@ void write_vector(H5::Group& group, const std::string& name, const std::vector<i
 /// if it is missing, not 1-D, not numeric, or larger than the file could hold.
 std::vector<double> read_vector_double(const H5::Group& group, const std::string& name);
 std::vector<long long> read_vector_int64(const H5::Group& group, const std::string& name);
+std::vector<std::uint64_t> read_vector_uint64(const H5::Group& group, const std::string& name);
 
 /// Element count of a dataset whose rows will be read: throws InputError if it is not numeric or if
 /// `count × element_bytes` exceeds what the file's size can encode (about 1100× the file with deflate).
