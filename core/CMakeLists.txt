@@ -3,6 +3,7 @@ add_library(grainflow_core
   src/config.cpp
   src/errors.cpp
   src/progress.cpp
+  src/parallel.cpp
   src/atomic_file.cpp
   src/tracks_io.cpp
   src/h5.cpp

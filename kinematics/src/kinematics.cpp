@@ -5,17 +5,15 @@
 #include <H5Cpp.h>
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cstdio>
 #include <cmath>
+#include <functional>
 #include <numeric>
-#include <mutex>
-#include <thread>
 #include <unordered_map>
 
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/h5.hpp"
+#include "grainflow/core/parallel.hpp"
 #include "grainflow/core/velocity.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
 #include "grainflow/nscd/sim_file.hpp"
@@ -33,38 +31,11 @@ std::string shortest(double v) {
 // Run fn(k) for k in [0, count) on `threads` workers; the calling thread draws the progress bar and polls for
 // interrupts (an interrupt stops the workers and is rethrown here). Work items write disjoint outputs, so the
 // result does not depend on the thread count.
-template <class Fn>
-void parallel_for(std::size_t count, int threads, ProgressBar& bar, Fn fn) {
-  std::atomic<std::size_t> next{0}, done{0};
-  std::atomic<bool> stop{false};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t k = next++;
-      if (k >= count || stop) return;
-      try {
-        fn(k);
-      } catch (...) {
-        std::lock_guard lock(error_mutex);
-        if (!error) error = std::current_exception();
-        stop = true;
-      }
-      ++done;
-    }
-  };
-  {
-    std::vector<std::jthread> pool;
-    for (int w = 0; w < std::max(1, threads); ++w) pool.emplace_back(worker);
-    while (done < count && !stop) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      bar.set(done);
-      if (interrupt_requested()) stop = true;
-    }
-  }
-  if (error) std::rethrow_exception(error);
-  check_interrupted();
-  bar.set(done);
+void parallel_frames(std::size_t count, int threads, ProgressBar& bar, const std::function<void(std::size_t)>& fn) {
+  ParallelHooks hooks;
+  hooks.progress = [&bar](std::size_t done) { bar.set(done); };
+  hooks.stop_on_interrupt = true;
+  parallel_for(count, threads, fn, hooks);
 }
 
 // Gradients, rates (scaled to 1/s by rate_scale) and accumulated strain of every row of `t` (sorted by frame).
@@ -74,7 +45,7 @@ void fill_kinematics(FieldsTable& t, double diameter, double rate_scale, bool y_
   const int threads = resolve_threads(run);
   {
     ProgressBar bar("gradients", frames.size(), !run.quiet);
-    parallel_for(frames.size(), threads, bar, [&](std::size_t k) {
+    parallel_frames(frames.size(), threads, bar, [&](std::size_t k) {
       const auto& f = frames[k];
       const std::size_t n = f.end - f.begin;
       auto sub = [&](const std::vector<double>& c) { return std::span<const double>(c.data() + f.begin, n); };
@@ -96,7 +67,7 @@ void fill_kinematics(FieldsTable& t, double diameter, double rate_scale, bool y_
   std::unordered_map<long long, std::size_t> frame_index;
   for (std::size_t k = 0; k < frames.size(); ++k) frame_index.emplace(frames[k].frame, k);
   ProgressBar bar("strain", frames.size(), !run.quiet);
-  parallel_for(frames.size(), threads, bar, [&](std::size_t k) {
+  parallel_frames(frames.size(), threads, bar, [&](std::size_t k) {
     const auto& f = frames[k];
     const std::size_t n = f.end - f.begin;
     const bool lag = params.strain.reference == StrainReference::lag;

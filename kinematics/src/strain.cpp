@@ -6,9 +6,10 @@
 
 #include <cmath>
 #include <limits>
-#include <thread>
+#include <algorithm>
 
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/parallel.hpp"
 #include "grainflow/core/numeric.hpp"
 #include "grainflow/kinematics/gradients.hpp"
 #include "grainflow/kinematics/strain.hpp"
@@ -96,18 +97,13 @@ std::vector<StrainValue> strain_dim(std::span<const double> ref, std::span<const
   const std::size_t n = ref.size() / Dim;
   std::vector<StrainValue> out(n);
   const detail::NeighbourGrid<Dim> grid(ref, params.cutoff_d * diameter);
-  const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads), n / 2048 + 1));
-  if (workers == 1) {
-    strain_range<Dim>(ref, cur, grid, params, diameter, 0, n, out);
-    return out;
-  }
-  {
-    std::vector<std::jthread> pool;  // joined at the end of this scope, before `out` is returned
-    for (std::size_t w = 0; w < workers; ++w)
-      pool.emplace_back([&, w] {
-        strain_range<Dim>(ref, cur, grid, params, diameter, n * w / workers, n * (w + 1) / workers, out);
-      });
-  }
+  // One part per 2048 particles up to `threads`; each particle's value is written by exactly one part, so the
+  // result does not depend on the partition.
+  const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), n / 2048 + 1));
+  parallel_ranges(n, static_cast<int>(std::min<std::size_t>(workers, kMaxParallelThreads)),
+                  [&](std::size_t begin, std::size_t end, int) {
+                    strain_range<Dim>(ref, cur, grid, params, diameter, begin, end, out);
+                  });
   return out;
 }
 }  // namespace

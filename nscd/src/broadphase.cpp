@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "parallel.hpp"
+#include "grainflow/core/parallel.hpp"
 
 namespace grainflow::nscd::detail {
 

@@ -6,10 +6,10 @@
 #include <bit>
 #include <cmath>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/parallel.hpp"
 #include "grainflow/nscd/solver.hpp"
 
 namespace grainflow::nscd {
@@ -276,7 +276,8 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
   const std::size_t groups = domains + 1;
   std::vector<double> group_delta(groups, 0), group_impulse(groups, 0), group_approach(groups, 0);
 
-  const int threads = partitioned ? std::max(1, params.threads) : 1;
+  // Clamped as run_workers clamps, so that the barrier waits for exactly the workers that run.
+  const int threads = partitioned ? std::clamp(params.threads, 1, kMaxParallelThreads) : 1;
   std::atomic<std::size_t> next{0};
   int sweep = 0;
   bool interface_phase = false;
@@ -331,8 +332,10 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
       on_phase_end();
     }
   } else if (!done) {
+    // The relaxations do arithmetic only and do not throw, so no worker leaves the barrier early.
     std::barrier sync(threads, on_phase_end);
-    auto worker = [&](bool first) {
+    run_workers(threads, [&](int worker) {
+      const bool first = worker == 0;
       while (!done) {
         // Symmetric Gauss–Seidel: odd sweeps run backwards.
         const bool backward = params.symmetric && sweep % 2 == 1;
@@ -345,10 +348,7 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
         if (first) relax_group(domains, backward);
         sync.arrive_and_wait();
       }
-    };
-    std::vector<std::jthread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker, false);
-    worker(true);
+    });
   }
 
   for (const auto& c : contacts) {

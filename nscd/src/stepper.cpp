@@ -10,7 +10,7 @@
 
 #include "broadphase.hpp"
 #include "grainflow/core/errors.hpp"
-#include "parallel.hpp"
+#include "grainflow/core/parallel.hpp"
 
 namespace grainflow::nscd {
 
@@ -160,7 +160,7 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
   P.inv_mass.resize(n);
   P.inv_inertia.resize(n);
   double v_max = 0, r_min = n ? world.radius[0] : 1.0;
-  detail::parallel_ranges(n, detail::parts_for(n, threads), [&](std::size_t begin, std::size_t end, int) {
+  parallel_ranges(n, parts_for(n, threads), [&](std::size_t begin, std::size_t end, int) {
     for (std::size_t i = begin; i < end; ++i) {
       world.position[i] += half * world.velocity[i];
       if (period_z > 0) world.position[i].z -= period_z * std::floor(world.position[i].z / period_z);
@@ -223,7 +223,7 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
     P.rolling_impulse.resize(m);
   }
   const bool rolling_cache = rolling && cache.rolling.size() == cache.key.size();
-  detail::parallel_ranges(m, detail::parts_for(m, threads), [&](std::size_t begin, std::size_t end, int) {
+  parallel_ranges(m, parts_for(m, threads), [&](std::size_t begin, std::size_t end, int) {
     // Warm start: the cache is sorted by key like the contacts, so a moving cursor finds each match.
     std::size_t cursor = begin < m ? static_cast<std::size_t>(
                                          std::lower_bound(cache.key.begin(), cache.key.end(), s.all[begin].key) -

@@ -5,10 +5,10 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
-#include <thread>
 #include <vector>
 
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/parallel.hpp"
 
 namespace grainflow::tracking::detail {
 
@@ -24,19 +24,20 @@ struct Slot {
 class Pipeline {
  public:
   Pipeline(FrameSource& source, int threads, const PipelineHooks& hooks)
-      : source_(source), hooks_(hooks), threads_(std::max(1, threads)), slots_(std::size_t(2 * threads_)) {}
+      : source_(source), hooks_(hooks), threads_(std::clamp(threads, 1, kMaxParallelThreads)), slots_(std::size_t(2 * threads_)) {}
 
   std::size_t run() {
-    {
-      std::vector<std::jthread> workers;  // joined on every way out, exceptions included
-      for (int t = 1; t < threads_; ++t) workers.emplace_back([this] { work_loop(); });
+    // Worker 0 (this thread) consumes in order; the others read and locate ahead. run_workers joins them all
+    // on every way out; the consumer stops them first, since they would otherwise wait for free slots.
+    run_workers(threads_, [this](int worker) {
+      if (worker > 0) return work_loop();
       try {
         consume_loop();
       } catch (...) {
         fail(std::current_exception());
       }
       stop();
-    }
+    });
     if (error_) std::rethrow_exception(error_);
     return most_ahead_;
   }
