@@ -10,10 +10,10 @@
 
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/parallel.hpp"
+#include "grainflow/core/uniform_grid.hpp"
 #include "grainflow/core/numeric.hpp"
 #include "grainflow/kinematics/gradients.hpp"
 #include "grainflow/kinematics/strain.hpp"
-#include "neighbour_grid.hpp"
 
 namespace grainflow::kinematics {
 namespace {
@@ -29,16 +29,38 @@ StrainValue invalid(std::uint32_t flags) {
 }
 
 template <int Dim>
-void strain_range(std::span<const double> ref, std::span<const double> cur, const detail::NeighbourGrid<Dim>& grid,
+std::array<double, Dim> point_at(std::span<const double> p, std::size_t i) {
+  std::array<double, Dim> q;
+  for (int k = 0; k < Dim; ++k) q[static_cast<std::size_t>(k)] = p[i * Dim + static_cast<std::size_t>(k)];
+  return q;
+}
+
+template <int Dim>
+bool finite_point(std::span<const double> p, std::size_t i) {
+  for (int k = 0; k < Dim; ++k)
+    if (!std::isfinite(p[i * Dim + static_cast<std::size_t>(k)])) return false;
+  return true;
+}
+
+/// f(j, l⁰) for every reference neighbour j ≠ i within the cutoff, l⁰ = x⁰_j − x⁰_i.
+template <int Dim, class F>
+void for_each_neighbour(const UniformGrid<Dim>& grid, std::span<const double> ref, double cutoff, std::size_t i, F&& f) {
+  const auto xi = point_at<Dim>(ref, i);
+  grid.for_each_within(xi, cutoff, [&](std::size_t j, double) {
+    if (j == i) return;
+    std::array<double, Dim> sep;
+    for (std::size_t k = 0; k < Dim; ++k) sep[k] = ref[j * Dim + k] - xi[k];
+    f(j, sep);
+  });
+}
+
+template <int Dim>
+void strain_range(std::span<const double> ref, std::span<const double> cur, const UniformGrid<Dim>& grid, double cutoff,
                   const StrainParams& params, double diameter, std::size_t begin, std::size_t end,
                   std::vector<StrainValue>& out) {
   using Mat = Eigen::Matrix<double, Dim, Dim>;
   using Vec = Eigen::Matrix<double, Dim, 1>;
-  auto finite_at = [](std::span<const double> p, std::size_t i) {
-    for (int k = 0; k < Dim; ++k)
-      if (!std::isfinite(p[i * Dim + k])) return false;
-    return true;
-  };
+  auto finite_at = [](std::span<const double> p, std::size_t i) { return finite_point<Dim>(p, i); };
   for (std::size_t i = begin; i < end; ++i) {
     if (!finite_at(cur, i)) {
       out[i] = invalid(kFlagBadInput | kFlagStrainNoReference);
@@ -51,7 +73,7 @@ void strain_range(std::span<const double> ref, std::span<const double> cur, cons
     // X = Σ l⁰ l⁰ᵀ, Y = Σ lᵗ l⁰ᵀ over neighbours present in both frames; F = Y X⁻¹ minimises Σ |lᵗ − F l⁰|².
     Mat X = Mat::Zero(), Y = Mat::Zero();
     int count = 0;
-    grid.for_each_neighbour(i, [&](std::size_t j, const std::array<double, Dim>& sep) {
+    for_each_neighbour<Dim>(grid, ref, cutoff, i, [&](std::size_t j, const std::array<double, Dim>& sep) {
       if (!finite_at(cur, j)) return;
       Vec l0, lt;
       for (int k = 0; k < Dim; ++k) l0[k] = sep[k], lt[k] = cur[j * Dim + k] - cur[i * Dim + k];
@@ -72,7 +94,7 @@ void strain_range(std::span<const double> ref, std::span<const double> cur, cons
     const Mat F = Y * X.inverse();
     // D²min = Σ |lᵗ − F l⁰|², evaluated as a second pass for accuracy (no cancellation).
     double d2 = 0;
-    grid.for_each_neighbour(i, [&](std::size_t j, const std::array<double, Dim>& sep) {
+    for_each_neighbour<Dim>(grid, ref, cutoff, i, [&](std::size_t j, const std::array<double, Dim>& sep) {
       if (!finite_at(cur, j)) return;
       Vec l0, lt;
       for (int k = 0; k < Dim; ++k) l0[k] = sep[k], lt[k] = cur[j * Dim + k] - cur[i * Dim + k];
@@ -96,13 +118,19 @@ std::vector<StrainValue> strain_dim(std::span<const double> ref, std::span<const
                                     const StrainParams& params, double diameter, int threads) {
   const std::size_t n = ref.size() / Dim;
   std::vector<StrainValue> out(n);
-  const detail::NeighbourGrid<Dim> grid(ref, params.cutoff_d * diameter);
+  const double cutoff = params.cutoff_d * diameter;
+  UniformGrid<Dim> grid;
+  // Cells of the cutoff, growing by 1.5 past 4 cells per point + 64: the neighbour sums below run in the
+  // grid's visit order, so this sizing is part of the results.
+  grid.build(
+      n, [&](std::size_t i) { return point_at<Dim>(ref, i); }, [&](std::size_t i) { return finite_point<Dim>(ref, i); },
+      cutoff, GridSizing{1.5, 4, 64});
   // One part per 2048 particles up to `threads`; each particle's value is written by exactly one part, so the
   // result does not depend on the partition.
   const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), n / 2048 + 1));
   parallel_ranges(n, static_cast<int>(std::min<std::size_t>(workers, kMaxParallelThreads)),
                   [&](std::size_t begin, std::size_t end, int) {
-                    strain_range<Dim>(ref, cur, grid, params, diameter, begin, end, out);
+                    strain_range<Dim>(ref, cur, grid, cutoff, params, diameter, begin, end, out);
                   });
   return out;
 }

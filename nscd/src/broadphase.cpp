@@ -25,57 +25,15 @@ void CellGrid::find_pairs(const std::vector<Vec3>& position, const std::vector<d
   const std::size_t n = position.size();
   if (n < 2) return;
   double r_max = 0;
-  Vec3 lo = position[0], hi = position[0];
-  for (std::size_t i = 0; i < n; ++i) {
-    r_max = std::max(r_max, radius[i]);
-    const Vec3& p = position[i];
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-  }
+  for (std::size_t i = 0; i < n; ++i) r_max = std::max(r_max, radius[i]);
   const bool periodic = period_z > 0;
-  if (periodic) {
-    lo.z = 0;
-    hi.z = period_z;
-  }
   // A cell at least as wide as the largest interaction distance: neighbours lie in the 27 surrounding cells.
-  double cell = 2 * r_max + std::max(margin, 0.0);
-  auto dims_for = [&](double c) {
-    return std::array<std::size_t, 3>{static_cast<std::size_t>((hi.x - lo.x) / c) + 1,
-                                      static_cast<std::size_t>((hi.y - lo.y) / c) + 1,
-                                      static_cast<std::size_t>((hi.z - lo.z) / c) + 1};
-  };
-  auto dims = dims_for(cell);
-  // A few far-flung spheres must not make the grid huge: cap the cell count at ~4 per sphere.
-  while (static_cast<double>(dims[0]) * static_cast<double>(dims[1]) * static_cast<double>(dims[2]) >
-         4.0 * static_cast<double>(n) + 64) {
-    cell *= 1.25;
-    dims = dims_for(cell);
-  }
-  // Periodic z: a whole number of cells over the period, each at least one interaction distance wide.
-  if (periodic) dims[2] = std::max<std::size_t>(1, static_cast<std::size_t>(period_z / cell));
-  const std::size_t nx = dims[0], ny = dims[1], nz = dims[2], cells = nx * ny * nz;
-  const double inv_cell = 1.0 / cell, inv_cell_z = periodic ? static_cast<double>(nz) / period_z : inv_cell;
-  auto cell_coord = [&](const Vec3& p) {
-    const double fz = (p.z - lo.z) * inv_cell_z;
-    return std::array<std::size_t, 3>{std::min(nx - 1, static_cast<std::size_t>((p.x - lo.x) * inv_cell)),
-                                      std::min(ny - 1, static_cast<std::size_t>((p.y - lo.y) * inv_cell)),
-                                      std::min(nz - 1, static_cast<std::size_t>(fz > 0 ? fz : 0.0))};
-  };
-
-  // Counting sort of the spheres by cell (stable: ascending sphere index within a cell).
-  cell_of_.resize(n);
-  cell_start_.assign(cells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = cell_coord(position[i]);
-    cell_of_[i] = static_cast<std::uint32_t>((c[2] * ny + c[1]) * nx + c[0]);
-    ++cell_start_[cell_of_[i] + 1];
-  }
-  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
-  sorted_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  // Periodic z: a whole number of cells over the period (the period exceeds twice that distance). The output
+  // is sorted, so the grid's sizing does not reach the results.
+  grid_.build(
+      n, [&](std::size_t i) { return std::array<double, 3>{position[i].x, position[i].y, position[i].z}; },
+      [](std::size_t) { return true; }, 2 * r_max + std::max(margin, 0.0), GridSizing{1.25, 4, 64},
+      {0.0, 0.0, periodic ? period_z : 0.0});
 
   const int parts = parts_for(n, threads);
   parts_.resize(static_cast<std::size_t>(parts));
@@ -86,32 +44,16 @@ void CellGrid::find_pairs(const std::vector<Vec3>& position, const std::vector<d
     for (std::size_t i = begin; i < end; ++i) {
       const Vec3 p = position[i];
       const double ri = radius[i];
-      const auto c = cell_coord(p);
       mine.clear();
-      // The z cells to scan: the neighbours, wrapped when periodic (each at most once).
-      std::size_t zs[3], nzs = 0;
-      if (periodic) {
-        for (const std::size_t z : {(c[2] + nz - 1) % nz, c[2], (c[2] + 1) % nz})
-          if (std::find(zs, zs + nzs, z) == zs + nzs) zs[nzs++] = z;
-      } else {
-        for (std::size_t z = c[2] > 0 ? c[2] - 1 : 0; z <= std::min(nz - 1, c[2] + 1); ++z) zs[nzs++] = z;
-      }
-      for (std::size_t iz = 0; iz < nzs; ++iz)
-        for (std::size_t y = c[1] > 0 ? c[1] - 1 : 0; y <= std::min(ny - 1, c[1] + 1); ++y)
-          for (std::size_t x = c[0] > 0 ? c[0] - 1 : 0; x <= std::min(nx - 1, c[0] + 1); ++x) {
-            const std::size_t id = (zs[iz] * ny + y) * nx + x;
-            for (std::uint32_t s = cell_start_[id]; s < cell_start_[id + 1]; ++s) {
-              const std::uint32_t j = sorted_[s];
-              if (j <= i) continue;
-              Vec3 d = position[j] - p;
-              if (periodic) d.z -= period_z * std::round(d.z / period_z);
-              const double reach = ri + radius[j] + margin;
-              const double d2 = norm2(d);
-              if (d2 < reach * reach)
-                mine.push_back(sphere_pair(static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), d, d2, ri,
-                                           radius[j]));
-            }
-          }
+      grid_.for_each_near(grid_.cell_of({p.x, p.y, p.z}), [&](std::size_t j) {
+        if (j <= i) return;
+        Vec3 d = position[j] - p;
+        if (periodic) d.z -= period_z * std::round(d.z / period_z);
+        const double reach = ri + radius[j] + margin;
+        const double d2 = norm2(d);
+        if (d2 < reach * reach)
+          mine.push_back(sphere_pair(static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), d, d2, ri, radius[j]));
+      });
       std::sort(mine.begin(), mine.end(), [](const Candidate& u, const Candidate& v) { return u.b < v.b; });
       local.insert(local.end(), mine.begin(), mine.end());
     }

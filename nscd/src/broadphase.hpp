@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Private: contact detection (uniform cell grid broad phase + sphere/sphere, sphere/plane, sphere/box narrow
+// Private: contact detection (core's uniform cell grid as broad phase + sphere/sphere, sphere/plane, sphere/box narrow
 // phase). O(N) per step for bounded densities.
 #pragma once
 #include <cstddef>
@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "grainflow/core/uniform_grid.hpp"
 #include "grainflow/nscd/contact_problem.hpp"
 #include "grainflow/nscd/world.hpp"
 
@@ -38,9 +39,7 @@ class CellGrid {
                   std::vector<Candidate>& out, double period_z = 0);
 
  private:
-  std::vector<std::uint32_t> cell_of_;
-  std::vector<std::uint32_t> cell_start_;
-  std::vector<std::uint32_t> sorted_;
+  UniformGrid<3> grid_;
   std::vector<std::vector<Candidate>> parts_;
 };
 
