@@ -23,20 +23,11 @@ bool is_isotropic(const std::array<double, 9>& W) {
   return off <= 1e-12 * scale && std::abs(W[4] - W[8]) <= 1e-12 * scale;
 }
 
-/// Closed form for W = diag(wn, wt, wt): the normal part decouples (U_n = wn r_n + q_n), the tangential one is
-/// the projection of the sticking impulse onto the disc |r_t| ≤ μ r_n, which is exact because W_t is a
-/// multiple of the identity (the sliding direction is then −q_t).
+/// Closed form for W = diag(wn, wt, wt) in the local frame: U_n = wn r_n + q_n decouples, and the sticking
+/// tangential impulse is −q_t / wt (isotropic_coulomb).
 Vec3 solve_isotropic(double wn, double wt, const Vec3& q, double mu) {
-  const double rn = q.x < 0 ? -q.x / wn : 0.0;
-  Vec3 r{rn, -q.y / wt, -q.z / wt};
-  const double lim = mu * rn;
-  const double rt2 = r.y * r.y + r.z * r.z;
-  if (rt2 > lim * lim) {
-    const double s = lim / std::sqrt(q.y * q.y + q.z * q.z);
-    r.y = -q.y * s;
-    r.z = -q.z * s;
-  }
-  return r;
+  const CoulombImpulse r = isotropic_coulomb(-q.x / wn, {0, -q.y / wt, -q.z / wt}, mu);
+  return {r.normal, r.tangential.y, r.tangential.z};
 }
 
 /// Projection onto the Coulomb cone K = {|r_t| ≤ μ r_n}.
@@ -241,12 +232,9 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
       // In the global frame, with W = diag(w_n, w_t, w_t): r_n,GS = p_n − (u_n + bias)/w_n and the sticking
       // tangential impulse p_t − u_t/w_t, projected onto the disc |r_t| ≤ μ r_n (exact for W_t ∝ I).
       const double un = dot(U, c.n), pn = dot(c.impulse, c.n);
-      const double rn = std::max(0.0, pn - omega * (un + c.bias) * c.inv_wn);
-      const double lim = c.mu * rn;
-      Vec3 rt = (c.impulse - pn * c.n) - (U - un * c.n) * c.inv_wt;
-      const double rt2 = norm2(rt);
-      if (rt2 > lim * lim) rt *= lim / std::sqrt(rt2);
-      P = rn * c.n + rt;
+      const CoulombImpulse r = isotropic_coulomb(pn - omega * (un + c.bias) * c.inv_wn,
+                                                 (c.impulse - pn * c.n) - (U - un * c.n) * c.inv_wt, c.mu);
+      P = r.normal * c.n + r.tangential;
     } else {
       const auto& f = problem.frame[c.index];
       const auto& W = problem.delassus[c.index];
@@ -256,13 +244,9 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
                    dot(U, f[2]) - (W[6] * r0.x + W[7] * r0.y + W[8] * r0.z)};
       Vec3 r = solve_local_coulomb(W, q, c.mu);
       if (omega != 1.0) {
-        r.x = std::max(0.0, r0.x + omega * (r.x - r0.x));
-        const double lim = c.mu * r.x, rt2 = r.y * r.y + r.z * r.z;
-        if (rt2 > lim * lim) {
-          const double s = lim / std::sqrt(rt2);
-          r.y *= s;
-          r.z *= s;
-        }
+        // Over-relaxed normal impulse, the tangential one projected back onto its disc.
+        const CoulombImpulse relaxed = isotropic_coulomb(r0.x + omega * (r.x - r0.x), {0, r.y, r.z}, c.mu);
+        r = {relaxed.normal, relaxed.tangential.y, relaxed.tangential.z};
       }
       P = r.x * f[0] + r.y * f[1] + r.z * f[2];
     }

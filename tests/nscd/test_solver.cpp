@@ -48,6 +48,33 @@ TEST_CASE("Local Coulomb solve: separation, sticking, sliding (closed form)", "[
   CHECK(r.z == Approx(-0.4));
 }
 
+TEST_CASE("isotropic_coulomb: the closed form on hand-computed impulses", "[solver]") {
+  // W = diag(2, 4, 4), q = (−6, 8, 0): r_n = 6/2 = 3, sticking r_t = −8/4 = −2. With μ = 0.5 the disc has
+  // radius 1.5, so r = (3, −1.5, 0) and U = W r + q = (0, 2, 0): sliding at |r_t| = μ r_n against U_t.
+  CoulombImpulse r = isotropic_coulomb(3.0, {0, -2, 0}, 0.5);
+  CHECK(r.normal == 3.0);
+  CHECK(r.tangential.x == 0.0);
+  CHECK(r.tangential.y == Approx(-1.5).margin(1e-15));
+  CHECK(r.tangential.z == 0.0);
+  CHECK(solve_local_coulomb({2, 0, 0, 0, 4, 0, 0, 0, 4}, {-6, 8, 0}, 0.5).y == Approx(-1.5).margin(1e-15));
+  // μ = 1: inside the disc (2 ≤ 3), the sticking impulse comes back bit for bit.
+  r = isotropic_coulomb(3.0, {0, -2, 0}, 1.0);
+  CHECK(r.tangential.y == -2.0);
+  // A global tangential vector (3, 4, 0) ⊥ n = z, r_n = 2, μ = 0.5: |r_t| = 5 → 1 along (0.6, 0.8, 0).
+  r = isotropic_coulomb(2.0, {3, 4, 0}, 0.5);
+  CHECK(r.normal == 2.0);
+  CHECK(r.tangential.x == Approx(0.6).margin(1e-15));
+  CHECK(r.tangential.y == Approx(0.8).margin(1e-15));
+  CHECK(r.tangential.z == 0.0);
+  // Separating (negative trial): no impulse at all, whatever the sticking impulse.
+  r = isotropic_coulomb(-1.0, {3, 4, 0}, 0.5);
+  CHECK(r.normal == 0.0);
+  CHECK(r.tangential == Vec3{0, 0, 0});
+  // Frictionless: only the normal part survives.
+  r = isotropic_coulomb(2.0, {3, 4, 0}, 0.0);
+  CHECK(r.tangential == Vec3{0, 0, 0});
+}
+
 TEST_CASE("Local Coulomb solve satisfies the conditions for general W", "[solver]") {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> n01;

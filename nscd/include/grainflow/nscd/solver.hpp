@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <string>
@@ -57,6 +59,25 @@ class NsgsSolver final : public ContactSolver {
 
 /// A solver by name ("nsgs"); InputError listing the valid names otherwise.
 std::unique_ptr<ContactSolver> make_solver(const std::string& name);
+
+/// A contact impulse split into its normal magnitude and tangential vector.
+struct CoulombImpulse {
+  double normal = 0;  ///< r_n ≥ 0
+  Vec3 tangential;    ///< r_t, in the frame the sticking impulse was given in, |r_t| ≤ μ r_n
+};
+
+/// The isotropic Coulomb closed form, for W_ii = diag(w_n, w_t, w_t) (spheres, planes, the punch): the
+/// normal part decouples, r_n = max(0, rn_trial) with rn_trial the unclamped Signorini impulse, and the
+/// tangential impulse is the sticking one, rt_stick, scaled onto the disc |r_t| ≤ μ r_n. This is exact because
+/// W_t is a multiple of the identity, so the sliding impulse points along the sticking one. rt_stick may be the
+/// local (0, r_t1, r_t2) or a global vector ⊥ n; impulses in N·s (or any one unit), μ dimensionless.
+/// Within the disc rt_stick is returned unchanged, bit for bit.
+inline CoulombImpulse isotropic_coulomb(double rn_trial, Vec3 rt_stick, double mu) {
+  const double rn = std::max(0.0, rn_trial);
+  const double lim = mu * rn, rt2 = norm2(rt_stick);
+  if (rt2 > lim * lim) rt_stick *= lim / std::sqrt(rt2);
+  return {rn, rt_stick};
+}
 
 /// The exact solution of one contact's Coulomb problem: find R with U = W R + q satisfying the conditions of
 /// ContactProblem (q already holds the bias in its normal component). W row-major, local frame.
