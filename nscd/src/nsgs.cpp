@@ -60,55 +60,40 @@ struct alignas(64) Body {
   double inv_mass, inv_inertia;
 };
 
-}  // namespace
 
-Vec3 solve_local_coulomb(const std::array<double, 9>& W, const Vec3& q, double mu) {
-  if (is_isotropic(W)) return solve_isotropic(W[0], W[4], q, mu);
-  // General W: De Saxcé's fixed point R = proj_K(R − ρ (U + μ|U_t| e_n)), U = W R + q, iterated to machine
-  // precision; ρ below 1/λ_max(W) keeps it contracting.
-  const double rho = 1.0 / (std::abs(W[0]) + std::abs(W[4]) + std::abs(W[8]));
-  Vec3 r = solve_isotropic(W[0], 0.5 * (W[4] + W[8]), q, mu);
-  for (int it = 0; it < 100000; ++it) {
-    const Vec3 u{W[0] * r.x + W[1] * r.y + W[2] * r.z + q.x, W[3] * r.x + W[4] * r.y + W[5] * r.z + q.y,
-                 W[6] * r.x + W[7] * r.y + W[8] * r.z + q.z};
-    const Vec3 ud{u.x + mu * std::sqrt(u.y * u.y + u.z * u.z), u.y, u.z};
-    const Vec3 next = project_cone(r - rho * ud, mu);
-    const double change = norm(next - r);
-    r = next;
-    if (change <= 1e-15 * (norm(r) + 1e-300)) break;
-  }
-  return r;
-}
+/// Rolling resistance of one packed contact: the rolling angular impulse M (global, ⊥ n), the cone's radius
+/// η R* and 1 / (1/I_a + 1/I_b).
+struct Roll {
+  Vec3 m;
+  double radius, inv_wr;
+};
 
-SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& params) {
-  GF_ASSERT(params.max_iterations >= 1);
-  if (!(params.relaxation > 0 && params.relaxation < 2))
-    throw InputError("NSGS: relaxation must be in (0, 2), got " + std::to_string(params.relaxation));
-  SolverResult result;
-  const std::size_t m = problem.contact_count();
-  const std::size_t nb = problem.body_count();
-  const double omega = params.relaxation;
+/// The contacts in sweep order and their groups. Plain: one group, the problem's sweep order. Partitioned:
+/// the contacts inside each spatial domain form one group per domain (groups share no sphere, so they may be
+/// relaxed concurrently, each in its own fixed order, with the same result as one after the other), followed
+/// by the interface group of contacts joining two domains, relaxed by one thread after a barrier.
+struct SweepGroups {
+  std::vector<std::uint32_t> order;      ///< problem index of each sweep position
+  std::vector<std::size_t> group_start;  ///< group g is [group_start[g], group_start[g + 1])
+  std::size_t domains = 0;               ///< internal groups; the interface group comes after them
+  bool partitioned = false;
+};
 
-  std::vector<Body> bodies(nb);
-  for (std::size_t i = 0; i < nb; ++i)
-    bodies[i] = {problem.velocity[i], problem.angular_velocity[i], problem.inv_mass[i], problem.inv_inertia[i]};
-
-  // Sweep order and groups. Plain: one group, the problem's sweep order. Partitioned: the contacts inside
-  // each spatial domain form one group per domain (groups share no sphere, so they may be relaxed
-  // concurrently, each in its own fixed order, with the same result as one after the other), followed by the
-  // interface group of contacts joining two domains, relaxed by one thread after a barrier.
+SweepGroups sweep_groups(const ContactProblem& problem, const SolverParams& params) {
+  const std::size_t m = problem.contact_count(), nb = problem.body_count();
+  SweepGroups sg;
+  std::vector<std::uint32_t>& order = sg.order;
+  std::vector<std::size_t>& group_start = sg.group_start;
+  std::size_t& domains = sg.domains;
+  order.resize(m);
   std::vector<std::uint32_t> base(m);
   if (problem.sweep_order.size() == m) {
     base = problem.sweep_order;
   } else {
     for (std::size_t i = 0; i < m; ++i) base[i] = static_cast<std::uint32_t>(i);
   }
-  const bool partitioned =
-      params.partitioned && m > 0 && problem.body_domain.size() == nb && nb > 0;
-  std::size_t domains = 0;  // internal groups; the interface group comes after them
-  std::vector<std::uint32_t> order(m);
-  std::vector<std::size_t> group_start;
-  if (partitioned) {
+  sg.partitioned = params.partitioned && m > 0 && problem.body_domain.size() == nb && nb > 0;
+  if (sg.partitioned) {
     for (const auto dom : problem.body_domain) domains = std::max<std::size_t>(domains, dom + 1u);
     std::vector<std::uint32_t> group(m);
     std::vector<std::size_t> count(domains + 1, 0);
@@ -128,7 +113,12 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
     group_start = {0, m};
   }
 
-  // The contacts are stored in sweep order, so that a sweep streams through them.
+  return sg;
+}
+
+/// The contacts stored in sweep order, so that a sweep streams through them; impulses in the global frame.
+std::vector<Packed> pack_contacts(const ContactProblem& problem, const std::vector<std::uint32_t>& order) {
+  const std::size_t m = order.size();
   std::vector<Packed> contacts(m);
   for (std::size_t s = 0; s < m; ++s) {
     const std::size_t i = order[s];
@@ -150,36 +140,20 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
                    static_cast<std::uint8_t>(iso),
                    static_cast<std::uint8_t>(problem.kind[i] == ContactKind::sphere_punch)};
   }
+  return contacts;
+}
 
-  // Rolling resistance, per packed contact (only when the problem has it): the rolling angular impulse M
-  // (global, ⊥ n), the cone's radius η R* and 1 / (1/I_a + 1/I_b).
-  struct Roll {
-    Vec3 m;
-    double radius, inv_wr;
-  };
-  const bool rolling = problem.rolling.size() == m && problem.rolling_impulse.size() == m && m > 0;
-  std::vector<Roll> rolls(rolling ? m : 0);
-  if (rolling)
-    for (std::size_t s = 0; s < m; ++s) {
-      const std::size_t i = order[s];
-      const Packed& c = contacts[s];
-      double w = bodies[static_cast<std::size_t>(c.b)].inv_inertia;
-      if (c.a >= 0) w += bodies[static_cast<std::size_t>(c.a)].inv_inertia;
-      rolls[s] = {problem.rolling_impulse[i], problem.rolling[i], w > 0 ? 1.0 / w : 0.0};
-    }
-  // The angular velocities that go with a rolling impulse dM (on b, −dM on a).
-  auto apply_rolling = [&](const Packed& c, const Vec3& dM) {
-    Body& B = bodies[static_cast<std::size_t>(c.b)];
-    B.w += B.inv_inertia * dM;
-    if (c.a >= 0) {
-      Body& A = bodies[static_cast<std::size_t>(c.a)];
-      A.w -= A.inv_inertia * dM;
-    }
-  };
-  for (std::size_t s = 0; s < rolls.size(); ++s) apply_rolling(contacts[s], rolls[s].m);
+/// One NSGS sweep's state and its per-contact updates: the bodies' velocities, the packed contacts and their
+/// rolling parts. relax and relax_rolling add |ΔP| and |P| of their contact to the sweep's sums.
+struct Relaxation {
+  const ContactProblem& problem;
+  double omega;  ///< over-relaxation of the normal impulses
+  std::vector<Body> bodies;
+  std::vector<Packed> contacts;
+  std::vector<Roll> rolls;  ///< one per contact, or empty when nothing resists rolling
 
   // u = u_free + M⁻¹ Hᵀ ΔP, applied in place for one contact.
-  auto apply = [&](const Packed& c, const Vec3& dP) {
+  void apply(const Packed& c, const Vec3& dP) {
     Body& B = bodies[static_cast<std::size_t>(c.b)];
     const Vec3 ndp = cross(c.n, dP);
     B.v += B.inv_mass * dP;
@@ -189,22 +163,27 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
       A.v -= A.inv_mass * dP;
       A.w -= (A.inv_inertia * c.lever_a) * ndp;
     }
-  };
-  // Warm start: the velocities that go with the initial impulses.
-  for (const auto& c : contacts) apply(c, c.impulse);
+  }
 
-  // One contact: exact local solve given every other contact's current impulse, then over-relaxation of the
-  // normal part, r_n ← max(0, r_n,old + ω (r_n,GS − r_n,old)), with the tangential part projected on the
-  // resulting cone (ω = 1: plain Gauss–Seidel).
+  // The angular velocities that go with a rolling impulse dM (on b, −dM on a).
+  void apply_rolling(const Packed& c, const Vec3& dM) {
+    Body& B = bodies[static_cast<std::size_t>(c.b)];
+    B.w += B.inv_inertia * dM;
+    if (c.a >= 0) {
+      Body& A = bodies[static_cast<std::size_t>(c.a)];
+      A.w -= A.inv_inertia * dM;
+    }
+  }
+
   // Rolling part of one contact, after its normal and tangential parts (a block Gauss–Seidel split of the
   // 5-D rolling-friction cone): the sticking M that stops the relative rolling Ω_t, projected onto the disc
   // |M| ≤ η R* r_n of the current r_n. Its change enters the residual as an impulse, ΔM / r_b.
-  auto relax_rolling = [&](const Packed& c, Roll& roll, double& delta_sum, double& impulse_sum) {
+  void relax_rolling(const Packed& c, Roll& roll, double& delta_sum, double& impulse_sum) {
     if (roll.radius <= 0) return;
     const Body& B = bodies[static_cast<std::size_t>(c.b)];
-    Vec3 omega = B.w;
-    if (c.a >= 0) omega -= bodies[static_cast<std::size_t>(c.a)].w;
-    const Vec3 omega_t = omega - dot(omega, c.n) * c.n;
+    Vec3 spin = B.w;  // relative angular velocity
+    if (c.a >= 0) spin -= bodies[static_cast<std::size_t>(c.a)].w;
+    const Vec3 omega_t = spin - dot(spin, c.n) * c.n;
     Vec3 mr = roll.m - roll.inv_wr * omega_t;
     mr -= dot(mr, c.n) * c.n;
     const double lim = roll.radius * std::max(0.0, dot(c.impulse, c.n));
@@ -215,8 +194,12 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
     apply_rolling(c, dM);
     delta_sum += norm(dM) / c.lever_b;
     impulse_sum += norm(mr) / c.lever_b;
-  };
-  auto relax = [&](Packed& c, double& delta_sum, double& impulse_sum, double& approach_max) {
+  }
+
+  // One contact: exact local solve given every other contact's current impulse, then over-relaxation of the
+  // normal part, r_n ← max(0, r_n,old + ω (r_n,GS − r_n,old)), with the tangential part projected on the
+  // resulting cone (ω = 1: plain Gauss–Seidel).
+  void relax(Packed& c, double& delta_sum, double& impulse_sum, double& approach_max) {
     const Body& B = bodies[static_cast<std::size_t>(c.b)];
     Vec3 U = B.v - c.lever_b * cross(B.w, c.n);
     if (c.a >= 0) {
@@ -255,17 +238,48 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
     apply(c, dP);
     delta_sum += norm(dP);
     impulse_sum += norm(P);
-  };
+  }
 
+  // Relaxes sweep positions [begin, end), backwards for the odd sweeps of symmetric Gauss–Seidel; returns
+  // the group's Σ|ΔP|, Σ|P| and largest closing velocity beyond the gap's allowance.
+  std::array<double, 3> relax_group(std::size_t begin, std::size_t end, bool backward) {
+    double delta = 0, total = 0, approach = 0;
+    const bool rolling = !rolls.empty();
+    if (backward)
+      for (std::size_t s = end; s-- > begin;) {
+        relax(contacts[s], delta, total, approach);
+        if (rolling) relax_rolling(contacts[s], rolls[s], delta, total);
+      }
+    else
+      for (std::size_t s = begin; s < end; ++s) {
+        relax(contacts[s], delta, total, approach);
+        if (rolling) relax_rolling(contacts[s], rolls[s], delta, total);
+      }
+    return {delta, total, approach};
+  }
+};
+
+/// What the sweeps reached.
+struct SweepOutcome {
+  int sweeps = 0;
+  double residual = 0, approach = 0;
+};
+
+/// Sweeps until the relative impulse change is ≤ tolerance (and the approach ≤ approach_tolerance) or
+/// max_iterations. Partitioned: the domains' groups on `threads` workers, then the interface group on one,
+/// each phase closed by a barrier; the residual is summed in group order, so it does not depend on threads.
+SweepOutcome run_sweeps(Relaxation& relax, const SweepGroups& sg, const SolverParams& params) {
+  const std::size_t domains = sg.domains;
+  const std::vector<std::size_t>& group_start = sg.group_start;
   const std::size_t groups = domains + 1;
   std::vector<double> group_delta(groups, 0), group_impulse(groups, 0), group_approach(groups, 0);
 
   // Clamped as run_workers clamps, so that the barrier waits for exactly the workers that run.
-  const int threads = partitioned ? std::clamp(params.threads, 1, kMaxParallelThreads) : 1;
+  const int threads = sg.partitioned ? std::clamp(params.threads, 1, kMaxParallelThreads) : 1;
   std::atomic<std::size_t> next{0};
   int sweep = 0;
   bool interface_phase = false;
-  bool done = m == 0;
+  bool done = relax.contacts.empty();
   double residual = 0, approach_ = 0;
 
   // Runs once per barrier phase: after the domains' phase it opens the interface phase; after that it closes
@@ -290,21 +304,10 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
   };
 
   auto relax_group = [&](std::size_t g, bool backward) {
-    double delta = 0, total = 0, approach = 0;
-    const std::size_t begin = group_start[g], end = group_start[g + 1];
-    if (backward)
-      for (std::size_t s = end; s-- > begin;) {
-        relax(contacts[s], delta, total, approach);
-        if (rolling) relax_rolling(contacts[s], rolls[s], delta, total);
-      }
-    else
-      for (std::size_t s = begin; s < end; ++s) {
-        relax(contacts[s], delta, total, approach);
-        if (rolling) relax_rolling(contacts[s], rolls[s], delta, total);
-      }
-    group_delta[g] = delta;
-    group_impulse[g] = total;
-    group_approach[g] = approach;
+    const auto sums = relax.relax_group(group_start[g], group_start[g + 1], backward);
+    group_delta[g] = sums[0];
+    group_impulse[g] = sums[1];
+    group_approach[g] = sums[2];
   };
   if (!done && threads == 1) {
     // One thread: the same phases without barriers.
@@ -334,20 +337,70 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
       }
     });
   }
+  return {sweep, residual, approach_};
+}
 
-  for (const auto& c : contacts) {
+}  // namespace
+
+Vec3 solve_local_coulomb(const std::array<double, 9>& W, const Vec3& q, double mu) {
+  if (is_isotropic(W)) return solve_isotropic(W[0], W[4], q, mu);
+  // General W: De Saxcé's fixed point R = proj_K(R − ρ (U + μ|U_t| e_n)), U = W R + q, iterated to machine
+  // precision; ρ below 1/λ_max(W) keeps it contracting.
+  const double rho = 1.0 / (std::abs(W[0]) + std::abs(W[4]) + std::abs(W[8]));
+  Vec3 r = solve_isotropic(W[0], 0.5 * (W[4] + W[8]), q, mu);
+  for (int it = 0; it < 100000; ++it) {
+    const Vec3 u{W[0] * r.x + W[1] * r.y + W[2] * r.z + q.x, W[3] * r.x + W[4] * r.y + W[5] * r.z + q.y,
+                 W[6] * r.x + W[7] * r.y + W[8] * r.z + q.z};
+    const Vec3 ud{u.x + mu * std::sqrt(u.y * u.y + u.z * u.z), u.y, u.z};
+    const Vec3 next = project_cone(r - rho * ud, mu);
+    const double change = norm(next - r);
+    r = next;
+    if (change <= 1e-15 * (norm(r) + 1e-300)) break;
+  }
+  return r;
+}
+
+SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& params) {
+  GF_ASSERT(params.max_iterations >= 1);
+  if (!(params.relaxation > 0 && params.relaxation < 2))
+    throw InputError("NSGS: relaxation must be in (0, 2), got " + std::to_string(params.relaxation));
+  const std::size_t m = problem.contact_count();
+  const std::size_t nb = problem.body_count();
+  const SweepGroups sg = sweep_groups(problem, params);
+  Relaxation relax{problem, params.relaxation, std::vector<Body>(nb), pack_contacts(problem, sg.order), {}};
+  for (std::size_t i = 0; i < nb; ++i)
+    relax.bodies[i] = {problem.velocity[i], problem.angular_velocity[i], problem.inv_mass[i], problem.inv_inertia[i]};
+  const bool rolling = problem.rolling.size() == m && problem.rolling_impulse.size() == m && m > 0;
+  if (rolling) {
+    relax.rolls.resize(m);
+    for (std::size_t s = 0; s < m; ++s) {
+      const std::size_t i = sg.order[s];
+      const Packed& c = relax.contacts[s];
+      double w = relax.bodies[static_cast<std::size_t>(c.b)].inv_inertia;
+      if (c.a >= 0) w += relax.bodies[static_cast<std::size_t>(c.a)].inv_inertia;
+      relax.rolls[s] = {problem.rolling_impulse[i], problem.rolling[i], w > 0 ? 1.0 / w : 0.0};
+    }
+  }
+  // Warm start: the velocities that go with the initial impulses (rolling first, as they were stored).
+  for (std::size_t s = 0; s < relax.rolls.size(); ++s) relax.apply_rolling(relax.contacts[s], relax.rolls[s].m);
+  for (const auto& c : relax.contacts) relax.apply(c, c.impulse);
+
+  const SweepOutcome out = run_sweeps(relax, sg, params);
+
+  for (const auto& c : relax.contacts) {
     const auto& f = problem.frame[c.index];
     problem.impulse[c.index] = {dot(c.impulse, f[0]), dot(c.impulse, f[1]), dot(c.impulse, f[2])};
   }
-  for (std::size_t s = 0; s < rolls.size(); ++s) problem.rolling_impulse[contacts[s].index] = rolls[s].m;
+  for (std::size_t s = 0; s < relax.rolls.size(); ++s) problem.rolling_impulse[relax.contacts[s].index] = relax.rolls[s].m;
   for (std::size_t i = 0; i < nb; ++i) {
-    problem.velocity[i] = bodies[i].v;
-    problem.angular_velocity[i] = bodies[i].w;
+    problem.velocity[i] = relax.bodies[i].v;
+    problem.angular_velocity[i] = relax.bodies[i].w;
   }
-  result.iterations = sweep;
-  result.residual = residual;
-  result.converged = residual <= params.tolerance && approach_ <= params.approach_tolerance;
-  result.approach = approach_;
+  SolverResult result;
+  result.iterations = out.sweeps;
+  result.residual = out.residual;
+  result.converged = out.residual <= params.tolerance && out.approach <= params.approach_tolerance;
+  result.approach = out.approach;
   return result;
 }
 
