@@ -115,7 +115,7 @@ void read_gravity(const ConfigDocument& doc, Scenario& s) {
 /// Block `units`.
 void read_units(const ConfigDocument& doc, Scenario& s) {
   auto b = doc.block("units");
-  b.get_choice("rescale", s.units.rescale, {"paper", "none"});
+  b.get_enum("rescale", s.units.rescale, {{"paper", UnitRescale::paper}, {"none", UnitRescale::none}});
   b.finish();
 }
 
@@ -134,7 +134,7 @@ void read_solver(const ConfigDocument& doc, Scenario& s) {
   b.get("tolerance", s.solver.tolerance, 1e-15, 1)
       .get("max_iterations", s.solver.max_iterations, 1, 1e6)
       .get("overlap_recovery", s.solver.overlap_recovery, 0, 1)
-      .get_choice("sweep_order", s.solver.sweep_order, {"key", "height"})
+      .get_enum("sweep_order", s.solver.sweep_order, {{"key", SweepOrder::key}, {"height", SweepOrder::height}})
       .get("symmetric", s.solver.symmetric)
       .get("relaxation", s.solver.relaxation, 0, 2)
       .get("partitioned", s.solver.partitioned)
@@ -236,9 +236,11 @@ Scenario scenario_from_string(const std::string& yaml, const std::string& source
   return read_scenario(ConfigDocument::from_string(yaml, source_name));
 }
 
+const char* unit_rescale_name(UnitRescale rescale) { return rescale == UnitRescale::paper ? "paper" : "none"; }
+
 UnitSystem Scenario::unit_system() const {
   UnitSystem u;
-  if (units.rescale == "paper") {
+  if (units.rescale == UnitRescale::paper) {
     u.length_per_mm = kPaperLengthPerMetre * 1e-3;
     u.time_per_s = kPaperTimePerSecond;
     u.gravity = kPaperGravity;

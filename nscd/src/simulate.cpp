@@ -218,7 +218,7 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   sp.tolerance = s.solver.tolerance;
   sp.max_iterations = s.solver.max_iterations;
   sp.overlap_recovery = s.solver.overlap_recovery;
-  sp.sweep_order = s.solver.sweep_order == "height" ? SweepOrder::height : SweepOrder::key;
+  sp.sweep_order = s.solver.sweep_order;
   sp.symmetric_sweeps = s.solver.symmetric;
   sp.relaxation = s.solver.relaxation;
   sp.parallel_solver = s.solver.partitioned;
@@ -274,7 +274,7 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
     info.friction = s.materials.ball_ball;
     info.scenario_yaml = s.yaml;
     SimParameters params;
-    params.rescale = s.units.rescale;
+    params.rescale = unit_rescale_name(s.units.rescale);
     params.length_per_mm = u.length_per_mm;
     params.time_per_s = u.time_per_s;
     params.gravity_sim = u.gravity;

@@ -81,6 +81,11 @@ TEST_CASE("the paper's rescaling maps physical numbers to g = 10 units", "[scena
   CHECK(s.indentation_steps() == 2373375);
 
   Scenario none = scenario_from_string("units: {rescale: none}\ngravity: {g_m_s2: 9.81}\nparticles: {count: 100}\n", "n.yaml");
+  // Parsed once into the enum; sim.h5 gets the name back.
+  CHECK(none.units.rescale == UnitRescale::none);
+  CHECK(std::string(unit_rescale_name(none.units.rescale)) == "none");
+  CHECK(s.units.rescale == UnitRescale::paper);
+  CHECK(std::string(unit_rescale_name(s.units.rescale)) == "paper");
   const UnitSystem v = none.unit_system();
   CHECK(v.length(2.0) == 2.0);
   CHECK(v.time(2.0) == 2.0);
@@ -130,7 +135,7 @@ TEST_CASE("bad scenario values are rejected with advice", "[scenario]") {
                       Contains("solver.relaxation: must be in (0, 2)"));
   REQUIRE_THROWS_WITH(scenario_from_string("solver: {sweep_order: random}\n" + ok, "r.yaml"), Contains("sweep_order"));
   const Scenario tuned = scenario_from_string("solver: {sweep_order: height, symmetric: true, relaxation: 1.3}\n" + ok, "r.yaml");
-  CHECK(tuned.solver.sweep_order == "height");
+  CHECK(tuned.solver.sweep_order == SweepOrder::height);
   CHECK(tuned.solver.symmetric);
   CHECK(tuned.solver.relaxation == 1.3);
   REQUIRE_THROWS_WITH(scenario_from_string("output: {every_steps: 0}\n" + ok, "o.yaml"),

@@ -2,12 +2,14 @@
 #pragma once
 // The NSCD scenario file: one parameter struct per YAML block, the user's numbers in PHYSICAL units (mm, s,
 // mm/s, m/s², kg/m³) as the paper gives them, and the unit system the simulation runs in (`units.rescale`).
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "grainflow/core/config.hpp"
 #include "grainflow/core/params.hpp"  // CameraSpec, the scenario's block `camera`
+#include "grainflow/nscd/stepper.hpp"  // SweepOrder
 
 namespace grainflow::nscd {
 
@@ -65,8 +67,13 @@ struct GravityParams {
 ///   speeds ×(10³/31.645 = 31.60, the paper rounds to 31.62) from m/s, and g = 10.
 /// - `none`: mm, s, mm/s and g = g_m_s2 × 10³ mm/s².
 /// Output files are always in physical mm and s whichever is chosen.
+enum class UnitRescale : std::uint8_t { paper, none };
+
+/// The name `units.rescale` gives a choice ("paper", "none"), as sim.h5 records it.
+const char* unit_rescale_name(UnitRescale rescale);
+
 struct UnitsParams {
-  std::string rescale = "paper";  ///< paper | none
+  UnitRescale rescale = UnitRescale::paper;  ///< paper | none
 };
 
 /// Block `time`.
@@ -82,9 +89,9 @@ struct SolverSpec {
   /// Fraction of an existing overlap removed per step (StepParams::overlap_recovery); 0 = never push apart.
   /// A small value (0.1) bounds the overlap creep of loose tolerances.
   double overlap_recovery = 0.0;
-  /// Contact visiting order: "key" (by body pair; the bodies are numbered bottom up by the packing) or
-  /// "height" (contact points top down, StepParams::sweep_order).
-  std::string sweep_order = "key";
+  /// Contact visiting order: `key` (by body pair; the bodies are numbered bottom up by the packing) or
+  /// `height` (contact points top down), as StepParams::sweep_order.
+  SweepOrder sweep_order = SweepOrder::key;
   bool symmetric = false;    ///< alternate forward and backward sweeps (symmetric Gauss–Seidel)
   double relaxation = 1.0;   ///< over-relaxation ω of the normal impulses, in (0, 2); 1 = plain Gauss–Seidel
   /// Sweep the bed as `domains` slabs of equal sphere count, concurrently on the run's threads
