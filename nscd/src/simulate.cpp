@@ -134,85 +134,101 @@ void check_output(const SimulateOptions& o) {
   }
 }
 
-}  // namespace
 
-SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, const RunOptions& run) {
-  const auto start = std::chrono::steady_clock::now();
-  const UnitSystem u = s.unit_system();
-  const double d = u.length(s.particles.diameter_mm), r = 0.5 * d;
-  const double half_w = 0.5 * u.length(s.punch.width_mm), punch_h = u.length(s.punch.height_mm);
-  const double punch_t = u.length(s.punch.thickness_mm);
-  const double v_punch = u.speed(s.punch.speed_mm_s);
-  const long long settle = s.settle_steps(), total = settle + s.indentation_steps();
-  // Masses: the World runs with density 1 (impulses of order 1 for the solver); forces are converted with the
-  // scenario's density: 1 simulation mass unit = ρ · (1 simulation length)³.
-  const double mass_kg = s.particles.density_kg_m3 * std::pow(1e-3 / u.length_per_mm, 3);
-  const double force_to_n = mass_kg * (1e-3 / u.length_per_mm) * u.time_per_s * u.time_per_s;
+/// Lengths and speeds of one scenario in simulation units.
+struct SimGeometry {
+  double d, r;             ///< sphere diameter and radius
+  double half_w, punch_h;  ///< punch half-width (x) and height (y)
+  double punch_t;          ///< punch thickness (z)
+  double v_punch;          ///< punch speed
+};
 
-  SimulateSummary summary;
-  World world = make_empty_world(s, u);
+SimGeometry sim_geometry(const Scenario& s, const UnitSystem& u) {
+  SimGeometry g;
+  g.d = u.length(s.particles.diameter_mm), g.r = 0.5 * g.d;
+  g.half_w = 0.5 * u.length(s.punch.width_mm), g.punch_h = u.length(s.punch.height_mm);
+  g.punch_t = u.length(s.punch.thickness_mm);
+  g.v_punch = u.speed(s.punch.speed_mm_s);
+  return g;
+}
+
+/// What a run carries from step to step besides the World: the stepper's warm-start cache, the random
+/// generator, the step reached, the free surface (y = 0 of the output) and the open sim.h5 once indenting.
+struct RunState {
   Stepper stepper;
-  std::mt19937_64 rng(static_cast<std::uint64_t>(s.run.seed));
+  std::mt19937_64 rng;
   long long step = 0;
   double surface_y = 0;
   std::optional<SimWriter> writer;
+};
 
-  const auto n = static_cast<std::size_t>(s.sphere_count());
-  check_output(options);
-  if (options.restart) {
-    {
-      const SimReader reader(options.output);
-      if (!same_run_but_travel(reader.info().scenario_yaml, s.yaml))
-        throw InputError("cannot restart '" + options.output.string() + "': it was written with a different "
-                         "scenario (only punch.travel_mm may change on a restart); restart with the scenario "
-                         "stored in its /parameters/scenario attribute");
-      if (reader.info().particle_count != n)
-        throw InputError("cannot restart '" + options.output.string() + "': it holds " +
-                         std::to_string(reader.info().particle_count) + " spheres, the scenario " + std::to_string(n));
-    }
-    // Validated (sizes, finiteness) before the file is opened for writing, which cuts it back.
-    const RestartState checked = read_restart_state(options.output);
-    if (checked.position.size() != 3 * n)
-      throw InputError("cannot restart '" + options.output.string() + "': its /restart state holds " +
-                       std::to_string(checked.position.size() / 3) + " spheres, the scenario " + std::to_string(n) +
-                       "; run without --restart");
-    RestartState st;
-    writer.emplace(SimWriter::open_for_restart(options.output, st));
-    writer->replace_scenario_yaml(s.yaml);  // a longer or shorter travel from here on
-    for (const Vec3& p : unflatten(st.position)) world.add_sphere(p, r, 1.0, kBall);
-    world.velocity = unflatten(st.velocity);
-    world.angular_velocity = unflatten(st.angular_velocity);
-    for (std::size_t i = 0; i < n; ++i)
-      world.orientation[i] = {st.orientation[4 * i], st.orientation[4 * i + 1], st.orientation[4 * i + 2],
-                              st.orientation[4 * i + 3]};
-    world.time = st.time;
-    world.punch = Punch{{st.punch_centre.at(0), st.punch_centre.at(1), st.punch_centre.at(2)},
-                        {half_w, 0.5 * punch_h, 0.5 * punch_t},
-                        {st.punch_velocity.at(0), st.punch_velocity.at(1), st.punch_velocity.at(2)},
-                        kPunch};
-    set_materials(world, s.materials);  // frames, and so restarts, exist only from the indentation on
-    stepper.set_cache(ContactCache{st.cache_key, unflatten(st.cache_impulse), {}});
-    std::istringstream in(st.rng_state);
-    in >> rng;
-    step = st.step;
-    surface_y = st.surface_y;
-  } else {
-    PackingParams pp;
-    const double half_l = 0.5 * u.length(s.box.length_mm);
-    pp.lower = {-half_l, 0, 0};
-    pp.upper = {half_l, u.length(s.bed_height_mm(s.packing.target_fraction)), u.length(s.box.thickness_mm)};
-    pp.count = n;
-    pp.diameter = d;
-    pp.seed = rng();
-    pp.max_sweeps = s.packing.max_sweeps;
-    const Packing packing = make_packing(pp, run);
-    summary.packing_fraction = packing.packing_fraction;
-    summary.coordination = packing.coordination;
-    summary.q6 = packing.q6;
-    for (const Vec3& p : packing.position) world.add_sphere(p, r, 1.0, kBall);
+/// --restart: checks that options.output was written by this scenario (only punch.travel_mm may differ) with
+/// n spheres, reopens it for writing from its last restart state, and restores the World and RunState.
+void restore_restart(const Scenario& s, const SimulateOptions& options, const SimGeometry& g, std::size_t n,
+                     World& world, RunState& rs) {
+  const double r = g.r, half_w = g.half_w, punch_h = g.punch_h, punch_t = g.punch_t;
+  std::optional<SimWriter>& writer = rs.writer;
+  Stepper& stepper = rs.stepper;
+  {
+    const SimReader reader(options.output);
+    if (!same_run_but_travel(reader.info().scenario_yaml, s.yaml))
+      throw InputError("cannot restart '" + options.output.string() + "': it was written with a different "
+                       "scenario (only punch.travel_mm may change on a restart); restart with the scenario "
+                       "stored in its /parameters/scenario attribute");
+    if (reader.info().particle_count != n)
+      throw InputError("cannot restart '" + options.output.string() + "': it holds " +
+                       std::to_string(reader.info().particle_count) + " spheres, the scenario " + std::to_string(n));
   }
-  summary.particles = n;
+  // Validated (sizes, finiteness) before the file is opened for writing, which cuts it back.
+  const RestartState checked = read_restart_state(options.output);
+  if (checked.position.size() != 3 * n)
+    throw InputError("cannot restart '" + options.output.string() + "': its /restart state holds " +
+                     std::to_string(checked.position.size() / 3) + " spheres, the scenario " + std::to_string(n) +
+                     "; run without --restart");
+  RestartState st;
+  writer.emplace(SimWriter::open_for_restart(options.output, st));
+  writer->replace_scenario_yaml(s.yaml);  // a longer or shorter travel from here on
+  for (const Vec3& p : unflatten(st.position)) world.add_sphere(p, r, 1.0, kBall);
+  world.velocity = unflatten(st.velocity);
+  world.angular_velocity = unflatten(st.angular_velocity);
+  for (std::size_t i = 0; i < n; ++i)
+    world.orientation[i] = {st.orientation[4 * i], st.orientation[4 * i + 1], st.orientation[4 * i + 2],
+                            st.orientation[4 * i + 3]};
+  world.time = st.time;
+  world.punch = Punch{{st.punch_centre.at(0), st.punch_centre.at(1), st.punch_centre.at(2)},
+                      {half_w, 0.5 * punch_h, 0.5 * punch_t},
+                      {st.punch_velocity.at(0), st.punch_velocity.at(1), st.punch_velocity.at(2)},
+                      kPunch};
+  set_materials(world, s.materials);  // frames, and so restarts, exist only from the indentation on
+  stepper.set_cache(ContactCache{st.cache_key, unflatten(st.cache_impulse), {}});
+  std::istringstream in(st.rng_state);
+  in >> rs.rng;
+  rs.step = st.step;
+  rs.surface_y = st.surface_y;
+}
 
+/// A fresh bed: n spheres packed at packing.target_fraction under the box (seeded from the run's generator),
+/// the packing's statistics into summary.
+void pack_bed(const Scenario& s, const UnitSystem& u, const SimGeometry& g, std::size_t n, const RunOptions& run,
+              std::mt19937_64& rng, World& world, SimulateSummary& summary) {
+  const double d = g.d, r = g.r;
+  PackingParams pp;
+  const double half_l = 0.5 * u.length(s.box.length_mm);
+  pp.lower = {-half_l, 0, 0};
+  pp.upper = {half_l, u.length(s.bed_height_mm(s.packing.target_fraction)), u.length(s.box.thickness_mm)};
+  pp.count = n;
+  pp.diameter = d;
+  pp.seed = rng();
+  pp.max_sweeps = s.packing.max_sweeps;
+  const Packing packing = make_packing(pp, run);
+  summary.packing_fraction = packing.packing_fraction;
+  summary.coordination = packing.coordination;
+  summary.q6 = packing.q6;
+  for (const Vec3& p : packing.position) world.add_sphere(p, r, 1.0, kBall);
+}
+
+/// The stepper's parameters from the scenario's `time` and `solver` blocks.
+StepParams step_params(const Scenario& s) {
   StepParams sp;
   sp.dt = s.time.step;
   sp.tolerance = s.solver.tolerance;
@@ -224,21 +240,108 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   sp.parallel_solver = s.solver.partitioned;
   sp.solver_domains = s.solver.domains;
 
-  auto frame_of = [&](long long at_step) {
-    SimFrame f;
-    f.step = at_step;
-    f.time_s = u.time_s(world.time);
-    f.punch_bottom_y_mm = u.length_mm(world.punch->centre.y - 0.5 * punch_h - surface_y);
-    f.position_mm.reserve(3 * n);
-    f.velocity_mm_s.reserve(3 * n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3& p = world.position[i];
-      const Vec3& v = world.velocity[i];
-      f.position_mm.insert(f.position_mm.end(), {u.length_mm(p.x), u.length_mm(p.y - surface_y), u.length_mm(p.z)});
-      f.velocity_mm_s.insert(f.velocity_mm_s.end(), {u.speed_mm_s(v.x), u.speed_mm_s(v.y), u.speed_mm_s(v.z)});
-    }
-    return f;
-  };
+  return sp;
+}
+
+/// The output frame of the World at `at_step`: mm and mm/s, y from the free surface.
+SimFrame frame_of(const World& world, const UnitSystem& u, double punch_h, double surface_y, long long at_step) {
+  const std::size_t n = world.size();
+  SimFrame f;
+  f.step = at_step;
+  f.time_s = u.time_s(world.time);
+  f.punch_bottom_y_mm = u.length_mm(world.punch->centre.y - 0.5 * punch_h - surface_y);
+  f.position_mm.reserve(3 * n);
+  f.velocity_mm_s.reserve(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& p = world.position[i];
+    const Vec3& v = world.velocity[i];
+    f.position_mm.insert(f.position_mm.end(), {u.length_mm(p.x), u.length_mm(p.y - surface_y), u.length_mm(p.z)});
+    f.velocity_mm_s.insert(f.velocity_mm_s.end(), {u.speed_mm_s(v.x), u.speed_mm_s(v.y), u.speed_mm_s(v.z)});
+  }
+  return f;
+}
+
+/// sim.h5's description of the run (scenario, units, the floor below the surface) for SimWriter::create.
+std::pair<SimInfo, SimParameters> sim_description(const Scenario& s, const UnitSystem& u, const StepParams& sp,
+                                                  double surface_y) {
+  const std::size_t n = static_cast<std::size_t>(s.sphere_count());
+  const long long settle = s.settle_steps();
+  SimInfo info;
+  info.particle_count = n;
+  info.radius_mm.assign(n, 0.5 * s.particles.diameter_mm);
+  info.box_length_mm = s.box.length_mm;
+  info.box_height_mm = s.box.height_mm;
+  info.box_thickness_mm = s.box.thickness_mm;
+  info.punch_width_mm = s.punch.width_mm;
+  info.punch_height_mm = s.punch.height_mm;
+  info.punch_thickness_mm = s.punch.thickness_mm;
+  info.punch_speed_mm_s = s.punch.speed_mm_s;
+  info.friction = s.materials.ball_ball;
+  info.scenario_yaml = s.yaml;
+  SimParameters params;
+  params.rescale = unit_rescale_name(s.units.rescale);
+  params.length_per_mm = u.length_per_mm;
+  params.time_per_s = u.time_per_s;
+  params.gravity_sim = u.gravity;
+  params.dt_sim = sp.dt;
+  params.floor_y_mm = -u.length_mm(surface_y);
+  params.output_every_steps = s.output.every_steps;
+  params.settle_steps = settle;
+  params.seed = s.run.seed;
+  params.author = s.output.author;
+  params.periodic_z = s.box.periodic_z;
+  return {info, params};
+}
+
+
+/// The solver's log line of one step (sim.h5 /solver), after `step` steps; wall and CPU seconds of the step.
+SolverRecord solver_record(long long step, const UnitSystem& u, const World& world, const StepStats& st, double wall,
+                           double cpu) {
+  return {step, u.time_s(world.time), st.iterations, st.residual, st.converged,
+          static_cast<long long>(st.contacts), static_cast<long long>(st.active_contacts),
+          u.length_mm(st.max_overlap), st.normal_impulse_sum, wall, cpu};
+}
+
+/// InputError when the step left spheres interpenetrating beyond kOverlapStopFraction of a diameter d (the time
+/// step is too large); the frames written so far are flushed first and kept.
+void stop_on_overlap(const StepStats& st, double d, long long step, double dt, std::optional<SimWriter>& writer) {
+  if (st.max_overlap <= kOverlapStopFraction * d) return;
+  if (writer) writer->flush();
+  throw InputError("simulate: spheres interpenetrate by " + std::to_string(st.max_overlap / d) + " d at step " +
+                   std::to_string(step) + " (bound " + std::to_string(kOverlapStopFraction) +
+                   " d): the time step is too large; lower time.step (now " + std::to_string(dt) + ")" +
+                   (writer ? "; the frames written so far are kept" : ""));
+}
+
+}  // namespace
+
+SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, const RunOptions& run) {
+  const auto start = std::chrono::steady_clock::now();
+  const UnitSystem u = s.unit_system();
+  const SimGeometry g = sim_geometry(s, u);
+  const double d = g.d, half_w = g.half_w, punch_h = g.punch_h, punch_t = g.punch_t, v_punch = g.v_punch;
+  const long long settle = s.settle_steps(), total = settle + s.indentation_steps();
+  // Masses: the World runs with density 1 (impulses of order 1 for the solver); forces are converted with the
+  // scenario's density: 1 simulation mass unit = ρ · (1 simulation length)³.
+  const double mass_kg = s.particles.density_kg_m3 * std::pow(1e-3 / u.length_per_mm, 3);
+  const double force_to_n = mass_kg * (1e-3 / u.length_per_mm) * u.time_per_s * u.time_per_s;
+
+  SimulateSummary summary;
+  World world = make_empty_world(s, u);
+  RunState rs{Stepper{}, std::mt19937_64(static_cast<std::uint64_t>(s.run.seed)), 0, 0, std::nullopt};
+  Stepper& stepper = rs.stepper;
+  std::mt19937_64& rng = rs.rng;
+  long long& step = rs.step;
+  double& surface_y = rs.surface_y;
+  std::optional<SimWriter>& writer = rs.writer;
+
+  const auto n = static_cast<std::size_t>(s.sphere_count());
+  check_output(options);
+  if (options.restart) restore_restart(s, options, g, n, world, rs);
+  else pack_bed(s, u, g, n, run, rng, world, summary);
+  summary.particles = n;
+  const StepParams sp = step_params(s);
+
   auto rng_text = [&] {
     std::ostringstream out;
     out << rng;
@@ -246,7 +349,7 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   };
   Vec3 last_punch_impulse{};
   auto write_frame = [&](long long at_step) {
-    const SimFrame f = frame_of(at_step);
+    const SimFrame f = frame_of(world, u, punch_h, surface_y, at_step);
     const double force[3] = {force_to_n * last_punch_impulse.x / sp.dt, force_to_n * last_punch_impulse.y / sp.dt,
                              force_to_n * last_punch_impulse.z / sp.dt};
     writer->write_frame(f, force, capture(world, stepper, at_step, surface_y, rng_text()));
@@ -261,30 +364,7 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
     surface_y = free_surface_y(world, half_w, punch_t) + v_punch * sp.dt;
     world.punch = Punch{{0, surface_y + 0.5 * punch_h, 0.5 * punch_t}, {half_w, 0.5 * punch_h, 0.5 * punch_t},
                         {0, -v_punch, 0}, kPunch};
-    SimInfo info;
-    info.particle_count = n;
-    info.radius_mm.assign(n, 0.5 * s.particles.diameter_mm);
-    info.box_length_mm = s.box.length_mm;
-    info.box_height_mm = s.box.height_mm;
-    info.box_thickness_mm = s.box.thickness_mm;
-    info.punch_width_mm = s.punch.width_mm;
-    info.punch_height_mm = s.punch.height_mm;
-    info.punch_thickness_mm = s.punch.thickness_mm;
-    info.punch_speed_mm_s = s.punch.speed_mm_s;
-    info.friction = s.materials.ball_ball;
-    info.scenario_yaml = s.yaml;
-    SimParameters params;
-    params.rescale = unit_rescale_name(s.units.rescale);
-    params.length_per_mm = u.length_per_mm;
-    params.time_per_s = u.time_per_s;
-    params.gravity_sim = u.gravity;
-    params.dt_sim = sp.dt;
-    params.floor_y_mm = -u.length_mm(surface_y);
-    params.output_every_steps = s.output.every_steps;
-    params.settle_steps = settle;
-    params.seed = s.run.seed;
-    params.author = s.output.author;
-    params.periodic_z = s.box.periodic_z;
+    const auto [info, params] = sim_description(s, u, sp, surface_y);
     writer.emplace(SimWriter::create(options.output, info, params));
   };
 
@@ -312,21 +392,13 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
     ++steps_done;
     max_overlap = std::max(max_overlap, st.max_overlap);
     last_punch_impulse = world.punch ? obstacle_impulse(stepper.problem(), ContactKind::sphere_punch, 0) : Vec3{};
-    const SolverRecord rec{step + 1, u.time_s(world.time), st.iterations, st.residual, st.converged,
-                           static_cast<long long>(st.contacts), static_cast<long long>(st.active_contacts),
-                           u.length_mm(st.max_overlap), st.normal_impulse_sum, wall, cpu};
+    const SolverRecord rec = solver_record(step + 1, u, world, st, wall, cpu);
     if (writer) writer->add_solver_record(rec);
     else settle_records.push_back(rec);
     if (step + 1 == settle && n > 0)
       summary.settled_coordination = 2.0 * static_cast<double>(st.active_contacts) / static_cast<double>(n);
     bar.set(static_cast<std::size_t>(step + 1));
-    if (!(st.max_overlap <= kOverlapStopFraction * d)) {
-      if (writer) writer->flush();
-      throw InputError("simulate: spheres interpenetrate by " + std::to_string(st.max_overlap / d) +
-                       " d at step " + std::to_string(step + 1) + " (bound " + std::to_string(kOverlapStopFraction) +
-                       " d): the time step is too large; lower time.step (now " + std::to_string(sp.dt) + ")" +
-                       (writer ? "; the frames written so far are kept" : ""));
-    }
+    stop_on_overlap(st, d, step + 1, sp.dt, writer);
     const long long done_indent = step + 1 - settle;
     if (writer && done_indent > 0 && (done_indent % s.output.every_steps == 0 || step + 1 == total))
       write_frame(step + 1);
