@@ -313,13 +313,48 @@ void stop_on_overlap(const StepStats& st, double d, long long step, double dt, s
                    (writer ? "; the frames written so far are kept" : ""));
 }
 
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// One step of the stepper, timed: its stats, and its solver log line (after `step` steps) into rec with the
+/// step's wall seconds and process CPU seconds (every thread of the step).
+StepStats timed_step(Stepper& stepper, World& world, const StepParams& sp, const RunOptions& run, const UnitSystem& u,
+                     long long step, SolverRecord& rec) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
+  const StepStats st = stepper.step(world, sp, run);
+  const double wall = seconds_since(t0);
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  rec = solver_record(step, u, world, st, wall, cpu);
+  return st;
+}
+
+
+/// Start of indentation: the materials of the run, the free surface (y = 0 of the output) with the punch's
+/// bottom face placed on it, and sim.h5 created.
+void begin_indentation(const Scenario& s, const UnitSystem& u, const SimGeometry& g, const StepParams& sp,
+                       const SimulateOptions& options, World& world, RunState& rs) {
+  const double half_w = g.half_w, punch_h = g.punch_h, punch_t = g.punch_t, v_punch = g.v_punch;
+  set_materials(world, s.materials);
+  // The bottom face starts one step's travel above the highest sphere: a punch placed exactly on it would
+  // overlap that sphere by v_p h/2 at the first mid-point, and overlaps are never pushed apart. The gap then
+  // closes through the velocity condition. y = 0 is this starting face (v_p h ≈ 1e-3 d above the bed).
+  rs.surface_y = free_surface_y(world, half_w, punch_t) + v_punch * sp.dt;
+  world.punch = Punch{{0, rs.surface_y + 0.5 * punch_h, 0.5 * punch_t}, {half_w, 0.5 * punch_h, 0.5 * punch_t},
+                      {0, -v_punch, 0}, kPunch};
+  const auto [info, params] = sim_description(s, u, sp, rs.surface_y);
+  rs.writer.emplace(SimWriter::create(options.output, info, params));
+}
+
 }  // namespace
 
 SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, const RunOptions& run) {
   const auto start = std::chrono::steady_clock::now();
   const UnitSystem u = s.unit_system();
   const SimGeometry g = sim_geometry(s, u);
-  const double d = g.d, half_w = g.half_w, punch_h = g.punch_h, punch_t = g.punch_t, v_punch = g.v_punch;
+  const double d = g.d, punch_h = g.punch_h, v_punch = g.v_punch;
   const long long settle = s.settle_steps(), total = settle + s.indentation_steps();
   // Masses: the World runs with density 1 (impulses of order 1 for the solver); forces are converted with the
   // scenario's density: 1 simulation mass unit = ρ · (1 simulation length)³.
@@ -329,11 +364,7 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   SimulateSummary summary;
   World world = make_empty_world(s, u);
   RunState rs{Stepper{}, std::mt19937_64(static_cast<std::uint64_t>(s.run.seed)), 0, 0, std::nullopt};
-  Stepper& stepper = rs.stepper;
-  std::mt19937_64& rng = rs.rng;
-  long long& step = rs.step;
-  double& surface_y = rs.surface_y;
-  std::optional<SimWriter>& writer = rs.writer;
+  auto& [stepper, rng, step, surface_y, writer] = rs;
 
   const auto n = static_cast<std::size_t>(s.sphere_count());
   check_output(options);
@@ -351,22 +382,11 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   auto write_frame = [&](long long at_step) {
     const SimFrame f = frame_of(world, u, punch_h, surface_y, at_step);
     const double force[3] = {force_to_n * last_punch_impulse.x / sp.dt, force_to_n * last_punch_impulse.y / sp.dt,
-                             force_to_n * last_punch_impulse.z / sp.dt};
+                             force_to_n * last_punch_impulse.z / sp.dt};  // N
     writer->write_frame(f, force, capture(world, stepper, at_step, surface_y, rng_text()));
     if (options.on_frame) options.on_frame(writer->frame_count());
   };
-  // Start of indentation: the surface defines y = 0; the punch's bottom face is placed on it.
-  auto start_indentation = [&] {
-    set_materials(world, s.materials);
-    // The bottom face starts one step's travel above the highest sphere: a punch placed exactly on it would
-    // overlap that sphere by v_p h/2 at the first mid-point, and overlaps are never pushed apart. The gap then
-    // closes through the velocity condition. y = 0 is this starting face (v_p h ≈ 1e-3 d above the bed).
-    surface_y = free_surface_y(world, half_w, punch_t) + v_punch * sp.dt;
-    world.punch = Punch{{0, surface_y + 0.5 * punch_h, 0.5 * punch_t}, {half_w, 0.5 * punch_h, 0.5 * punch_t},
-                        {0, -v_punch, 0}, kPunch};
-    const auto [info, params] = sim_description(s, u, sp, surface_y);
-    writer.emplace(SimWriter::create(options.output, info, params));
-  };
+  auto start_indentation = [&] { begin_indentation(s, u, g, sp, options, world, rs); };
 
   ProgressBar bar("simulate", static_cast<std::size_t>(total), !run.quiet);
   bar.set(static_cast<std::size_t>(step));
@@ -383,16 +403,12 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
     }
     // The punch is kinematic: its velocity is the prescribed one at every step, whatever happened before.
     if (world.punch) world.punch->velocity = {0, -v_punch, 0};
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::clock_t c0 = std::clock();  // process CPU time: every thread of the step
-    const StepStats st = stepper.step(world, sp, run);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    SolverRecord rec;
+    const StepStats st = timed_step(stepper, world, sp, run, u, step + 1, rec);
     iterations += st.iterations;
     ++steps_done;
     max_overlap = std::max(max_overlap, st.max_overlap);
     last_punch_impulse = world.punch ? obstacle_impulse(stepper.problem(), ContactKind::sphere_punch, 0) : Vec3{};
-    const SolverRecord rec = solver_record(step + 1, u, world, st, wall, cpu);
     if (writer) writer->add_solver_record(rec);
     else settle_records.push_back(rec);
     if (step + 1 == settle && n > 0)
@@ -414,7 +430,7 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   summary.frames = writer->frame_count();
   summary.mean_iterations = steps_done ? static_cast<double>(iterations) / static_cast<double>(steps_done) : 0;
   summary.max_overlap_mm = u.length_mm(max_overlap);
-  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.wall_s = seconds_since(start);
   return summary;
 }
 
