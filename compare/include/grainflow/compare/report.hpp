@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include "grainflow/core/paper.hpp"
 // Experiment vs simulation: the side-by-side report (report/index.html, figures, metrics.json).
 #include <filesystem>
 #include <string>
@@ -64,7 +65,7 @@ struct Side {
 Side load_side(const std::filesystem::path& run, const std::string& default_label);
 
 /// Pixel size of the view side_from_simulation makes (the paper camera's), mm.
-inline constexpr double kSimulationViewPixelMm = 0.06;
+inline constexpr double kSimulationViewPixelMm = paper::kPixelSizeMm;
 
 /// The side of a simulation read without rendering (a foreign one has no images): the spheres within one
 /// diameter of the glass (z < d) as tracks in a punch-frame view of kSimulationViewPixelMm per pixel, with the

@@ -4,13 +4,14 @@
 #include <vector>
 
 #include "grainflow/core/config.hpp"
+#include "grainflow/core/paper.hpp"
 
 namespace grainflow {
 
 /// YAML block `camera`.
 struct CameraParams {
-  double pixel_size_mm = 0.06;  ///< object-space size of one pixel (paper: 60 µm/px)
-  double fps = 50.0;            ///< frames per second of the recording
+  double pixel_size_mm = paper::kPixelSizeMm;  ///< object-space size of one pixel (paper: 60 µm/px)
+  double fps = paper::kFps;                    ///< frames per second of the recording
 };
 
 /// `punch.align`: how frames are brought into the punch's frame of reference (tracking/align.hpp).
@@ -24,10 +25,11 @@ enum class PunchAlign {
 /// with the scenario in sim.h5, where `grainflow render` reads it (render/camera.hpp builds the model from it).
 /// Paper: 60 µm/px over 120 × 50 mm. In core because nscd (the scenario) and render (the images) both read it.
 struct CameraSpec {
-  double pixel_size_mm = 0.06;                        ///< object-space pixel size
-  double fps = 50.0;                                  ///< frames per second of the recording; render also takes
-                                                      ///< 0 = one image per sim.h5 frame (the file's own rate)
-  std::vector<double> field_of_view_mm = {120, 50};   ///< width (x) and height (y) of the image
+  double pixel_size_mm = paper::kPixelSizeMm;  ///< object-space pixel size
+  double fps = paper::kFps;                    ///< frames per second of the recording; render also takes
+                                               ///< 0 = one image per sim.h5 frame (the file's own rate)
+  /// width (x) and height (y) of the image
+  std::vector<double> field_of_view_mm = {paper::kFieldWidthMm, paper::kFieldHeightMm};
   std::vector<double> center_mm = {0, -20};           ///< physical (x, y) at the image centre
   std::string frame = "lab";                          ///< lab | punch (punch stationary in the image)
   std::string view = "glass";                         ///< glass (spheres touching the front face) | slab
@@ -46,8 +48,8 @@ void read_camera_spec(const ConfigDocument& doc, CameraSpec& spec, CameraRate ra
 
 /// YAML block `punch`.
 struct PunchParams {
-  double speed_mm_s = 0.2;              ///< punch speed v_p (paper: 0.02, 0.2, 2.0 mm/s)
-  double width_mm = 35.0;               ///< punch width 2D (paper: 35 mm); plots use x/D with D = width_mm / 2
+  double speed_mm_s = paper::kPunchSpeedMmS;  ///< punch speed v_p (paper: 0.02, 0.2, 2.0 mm/s)
+  double width_mm = paper::kPunchWidthMm;     ///< punch width 2D (paper: 35 mm); plots use x/D with D = width_mm / 2
   PunchAlign align = PunchAlign::none;  ///< how frames are brought into the punch frame
 };
 

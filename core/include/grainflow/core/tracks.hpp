@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <string>
 #include <vector>
+#include "grainflow/core/paper.hpp"
 
 namespace grainflow {
 
@@ -17,8 +18,8 @@ struct TrackTable {
   std::vector<double> mass, size, ecc, signal, raw_mass, ep;
   std::vector<double> u, v;         ///< px/frame
 
-  double pixel_size_mm = 0.06;
-  double fps = 50.0;
+  double pixel_size_mm = paper::kPixelSizeMm;
+  double fps = paper::kFps;
   double punch_speed_mm_s = 0.0;
   std::string config;  ///< YAML actually used
 

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include "grainflow/core/paper.hpp"
 // fields.h5 and fields.csv: the kinematics stage's output (design.md file contract).
 #include <cstdint>
 #include <filesystem>
@@ -35,7 +36,8 @@ struct FieldsMeta {
   std::string velocity_unit = "px/frame"; ///< px/frame (camera) or mm/s (simulation)
   bool y_down = true;                     ///< image coordinates (camera) or y up (simulation)
   double diameter = 15.0;                 ///< particle diameter d in position_unit
-  double pixel_size_mm = 0.06, fps = 50.0, punch_speed_mm_s = 0.2, punch_width_mm = 35.0;
+  double pixel_size_mm = paper::kPixelSizeMm, fps = paper::kFps, punch_speed_mm_s = paper::kPunchSpeedMmS,
+         punch_width_mm = paper::kPunchWidthMm;
   std::string config;                     ///< YAML actually used
 };
 

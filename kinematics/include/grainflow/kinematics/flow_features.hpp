@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include "grainflow/core/paper.hpp"
 // Flow features of the punch problem: the stagnation zone and its angle θ, the two vortex centres beside the
 // punch's bottom edges, and layer profiles of ω and ε̇S under the punch (paper Sec. 3).
 #include <string>
@@ -37,7 +38,7 @@ struct PunchFrame {
   double half_width = 1;               ///< D = punch width / 2, data units (> 0)
   bool y_down = true;                  ///< image coordinates (true) or physical y up (false)
   double frame_interval_s = 0.02;      ///< time between frames
-  double punch_speed_mm_s = 0.2;       ///< for the penetration Y in mm
+  double punch_speed_mm_s = paper::kPunchSpeedMmS;  ///< for the penetration Y in mm
   double data_per_mm = 1;              ///< data units per mm (1 / pixel size for camera data, 1 for mm)
   double X(double x) const { return (x - centre_x) / half_width; }
   double Y(double y, long long frame) const {

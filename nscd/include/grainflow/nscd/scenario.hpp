@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "grainflow/core/config.hpp"
+#include "grainflow/core/paper.hpp"
 #include "grainflow/core/params.hpp"  // CameraSpec, the scenario's block `camera`
 #include "grainflow/nscd/stepper.hpp"  // SweepOrder
 
@@ -26,10 +27,10 @@ struct BoxParams {
 
 /// Block `punch`: the flat punch, centred on x = 0, its bottom face starting at the free surface y = 0.
 struct PunchSpec {
-  double width_mm = 35.0;      ///< 2D along x (paper: 35)
+  double width_mm = paper::kPunchWidthMm;  ///< 2D along x (paper: 35)
   double height_mm = 53.0;     ///< Lp along y (paper: 53)
   double thickness_mm = 25.0;  ///< Tp along z, from the glass (paper: 25 = the box thickness)
-  double speed_mm_s = 0.2;     ///< v_p, enforced every step (paper: 0.02, 0.2, 0.5, 2.0)
+  double speed_mm_s = paper::kPunchSpeedMmS;  ///< v_p, enforced every step (paper: 0.02, 0.2, 0.5, 2.0)
   double travel_mm = 15.0;     ///< penetration depth at which the run ends (paper: 15)
 };
 

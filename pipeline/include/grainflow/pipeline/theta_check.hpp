@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include "grainflow/core/paper.hpp"
 // The closed loop that validates θ: the library's analytic punch flow with a wedge of known base angle, drawn into
 // camera frames, tracked, and analysed by the kinematics stage — the whole path a user's recording takes.
 #include <cstdint>
@@ -20,7 +21,7 @@ struct ThetaLoopParams {
   int windows = 3;                 ///< windows of stagnation.window_mm in the run
   double noise = 0.015;            ///< sensor noise, fraction of full scale
   double pixel_size_mm = 0.08;     ///< 1 mm balls are 12.5 px
-  double punch_width_mm = 35.0;   ///< the paper's
+  double punch_width_mm = paper::kPunchWidthMm;  ///< the paper's
   double area_fraction = 0.8;      ///< of the ball packing (touching balls)
   std::uint64_t seed = 1;
   /// false: the ground-truth tracks go straight to kinematics (no camera, no tracking).

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include "grainflow/core/paper.hpp"
 // The camera model: which simulated spheres a camera sees and where they project in its image. Pure geometry;
 // `grainflow render` draws the result with tracking's synthetic-image generator.
 //
@@ -26,7 +27,7 @@ enum class CameraView {
 };
 
 struct CameraModel {
-  double pixel_size_mm = 0.06;    ///< object-space size of one pixel (paper: 60 µm/px)
+  double pixel_size_mm = paper::kPixelSizeMm;  ///< object-space size of one pixel (paper: 60 µm/px)
   int width_px = 2000;            ///< image width (paper: 120 mm / 0.06 = 2000)
   int height_px = 833;            ///< image height (paper: 50 mm / 0.06 ≈ 833)
   double centre_x_mm = 0;         ///< physical x at the image centre

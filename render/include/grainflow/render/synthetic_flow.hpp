@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include "grainflow/core/paper.hpp"
 // An analytic punch-like flow and an experiment-like image sequence drawn from it: the known ground truth for
 // the comparison's tests and the source of data_samples/experiment/.
 #include <cstdint>
@@ -20,10 +21,10 @@ namespace grainflow::render {
 /// transition length: the material streams upwards at v_p far away and is at rest on the punch and in the wedge,
 /// whose flanks make `wedge_angle_deg` with the punch face (the paper's θ).
 struct PunchFlowParams {
-  double punch_width_mm = 35.0;    ///< 2D
+  double punch_width_mm = paper::kPunchWidthMm;  ///< 2D
   double wedge_angle_deg = 21.8;   ///< θ of the stagnation zone (21.8° = tan⁻¹ 0.4)
   double transition_mm = 8.0;      ///< ℓ: distance over which the flow goes from rest to the far-field speed
-  double punch_speed_mm_s = 0.2;   ///< v_p
+  double punch_speed_mm_s = paper::kPunchSpeedMmS;  ///< v_p
 };
 
 /// Punch-frame velocity (mm/s, y upwards) at (x_mm, y_mm); zero inside the punch and the wedge.
