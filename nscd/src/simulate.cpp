@@ -364,7 +364,12 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   SimulateSummary summary;
   World world = make_empty_world(s, u);
   RunState rs{Stepper{}, std::mt19937_64(static_cast<std::uint64_t>(s.run.seed)), 0, 0, std::nullopt};
-  auto& [stepper, rng, step, surface_y, writer] = rs;
+  // Named references, not a structured binding: clang 14 (the sanitizer build) cannot capture bindings in lambdas.
+  Stepper& stepper = rs.stepper;
+  std::mt19937_64& rng = rs.rng;
+  long long& step = rs.step;
+  double& surface_y = rs.surface_y;
+  std::optional<SimWriter>& writer = rs.writer;
 
   const auto n = static_cast<std::size_t>(s.sphere_count());
   check_output(options);
