@@ -32,8 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     options.last = 0;
     FrameSource source(tiff ? file : file.parent_path(), options);
     Frame frame;
-    if (source.next(frame))
-      (void)locate(frame.image, params);  // dispatches on params.shape
+    if (source.next(frame)) (void)locate(frame.image, params);  // dispatches on params.shape
   } catch (const grainflow::InputError&) {
   }
   return 0;

@@ -54,7 +54,9 @@ void gradients_and_rates(benchmark::State& state, GradientMethod method) {
 }
 
 void BM_GradientsRatesDelaunay(benchmark::State& state) { gradients_and_rates(state, GradientMethod::delaunay); }
-void BM_GradientsRatesLeastSquares(benchmark::State& state) { gradients_and_rates(state, GradientMethod::least_squares); }
+void BM_GradientsRatesLeastSquares(benchmark::State& state) {
+  gradients_and_rates(state, GradientMethod::least_squares);
+}
 
 void BM_TriangulationOnly(benchmark::State& state) {
   const Frame& f = frame_1e5();
@@ -82,7 +84,8 @@ void BM_Strain3D(benchmark::State& state) {
   }();
   StrainParams params;
   const int threads = static_cast<int>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(compute_strain(3, data.first, data.second, params, 1.0, threads).size());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(compute_strain(3, data.first, data.second, params, 1.0, threads).size());
   state.counters["particles"] = static_cast<double>(data.first.size() / 3);
   state.counters["particles_per_s"] =
       benchmark::Counter(static_cast<double>(data.first.size() / 3), benchmark::Counter::kIsIterationInvariantRate);

@@ -32,9 +32,9 @@ struct BedSize {
 };
 
 BedSize bed_size(std::size_t count) {
-  if (count <= 5000) return {count, 20, 20};     // 20×20 per layer, 12.5 layers
-  if (count <= 20000) return {count, 40, 25};    // 40×25 per layer, 20 layers
-  return {count, 140, 25};                       // the paper's box footprint, 67 layers
+  if (count <= 5000) return {count, 20, 20};   // 20×20 per layer, 12.5 layers
+  if (count <= 20000) return {count, 40, 25};  // 40×25 per layer, 20 layers
+  return {count, 140, 25};                     // the paper's box footprint, 67 layers
 }
 
 struct SettledBed {
@@ -140,7 +140,8 @@ void settling_bed(benchmark::State& state) {
     capped += st.converged ? 0 : 1;
   }
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu1);
-  const double cpu_s = static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) + 1e-9 * static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec);
+  const double cpu_s =
+      static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) + 1e-9 * static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec);
   const double steps = static_cast<double>(state.iterations());
   // CPU seconds (all threads) per step: on a shared machine wall time includes other users' load.
   state.counters["cpu_s_per_step"] = cpu_s / steps;

@@ -9,8 +9,8 @@
 //                                            settle the bed of the data file for T time units (d = 1, ρ = 1,
 //                                            g = 10, μ = 0.4 everywhere); keys: h (1e-2), tolerance (1e-4),
 //                                            max_iterations (1000), order (height|key), symmetric (0|1),
-//                                            relaxation (1), recovery (0), local_margin (1), sink (0), threads (1), trace (0: 1 prints
-//                                            one line per step on stderr)
+//                                            relaxation (1), recovery (0), local_margin (1), sink (0), threads (1),
+//                                            trace (0: 1 prints one line per step on stderr)
 //
 // `run` prints one `key value` line per figure: CPU seconds (process CPU time, all threads), steps, sweeps per
 // step, capped steps, CPU ns per contact-iteration of the solve, the largest interpenetration over the run,
@@ -121,19 +121,32 @@ int run(const std::string& path, double duration, const std::vector<std::string>
     const auto eq = o.find('=');
     if (eq == std::string::npos) throw std::runtime_error("option '" + o + "' is not key=value");
     const std::string key = o.substr(0, eq), value = o.substr(eq + 1);
-    if (key == "h") params.dt = std::stod(value);
-    else if (key == "tolerance") params.tolerance = std::stod(value);
-    else if (key == "max_iterations") params.max_iterations = std::stoi(value);
-    else if (key == "order") params.sweep_order = value == "key" ? SweepOrder::key : SweepOrder::height;
-    else if (key == "symmetric") params.symmetric_sweeps = value != "0";
-    else if (key == "relaxation") params.relaxation = std::stod(value);
-    else if (key == "recovery") params.overlap_recovery = std::stod(value);
-    else if (key == "threads") threads = std::stoi(value);
-    else if (key == "trace") trace = value != "0";
-    else if (key == "mu") mu = std::stod(value);
-    else if (key == "sink") params.sink_tolerance = std::stod(value);
-    else if (key == "local_margin") params.local_margin = value != "0";
-    else throw std::runtime_error("unknown option '" + key + "'");
+    if (key == "h")
+      params.dt = std::stod(value);
+    else if (key == "tolerance")
+      params.tolerance = std::stod(value);
+    else if (key == "max_iterations")
+      params.max_iterations = std::stoi(value);
+    else if (key == "order")
+      params.sweep_order = value == "key" ? SweepOrder::key : SweepOrder::height;
+    else if (key == "symmetric")
+      params.symmetric_sweeps = value != "0";
+    else if (key == "relaxation")
+      params.relaxation = std::stod(value);
+    else if (key == "recovery")
+      params.overlap_recovery = std::stod(value);
+    else if (key == "threads")
+      threads = std::stoi(value);
+    else if (key == "trace")
+      trace = value != "0";
+    else if (key == "mu")
+      mu = std::stod(value);
+    else if (key == "sink")
+      params.sink_tolerance = std::stod(value);
+    else if (key == "local_margin")
+      params.local_margin = value != "0";
+    else
+      throw std::runtime_error("unknown option '" + key + "'");
   }
   params.parallel_solver = threads > 1;
   Box box{};
@@ -152,7 +165,8 @@ int run(const std::string& path, double duration, const std::vector<std::string>
   const auto steps = static_cast<long>(std::llround(duration / params.dt));
   Stepper stepper;
   const grainflow::RunOptions run_options{true, threads};
-  double sweeps = 0, contact_iterations = 0, solve_wall_s = 0, step_wall_s = 0, max_overlap = 0, capped = 0, contacts = 0;
+  double sweeps = 0, contact_iterations = 0, solve_wall_s = 0, step_wall_s = 0, max_overlap = 0, capped = 0,
+         contacts = 0;
   const double cpu0 = cpu_seconds();
   for (long k = 0; k < steps; ++k) {
     const StepStats st = stepper.step(world, params, run_options);
@@ -193,16 +207,16 @@ int run(const std::string& path, double duration, const std::vector<std::string>
   std::nth_element(speed.begin(), speed.begin() + static_cast<std::ptrdiff_t>(p99), speed.end());
   const double speed_p99 = speed[p99];
 
-  std::cout << "spheres " << world.size() << "\nsimulated_time " << static_cast<double>(steps) * params.dt
-            << "\nh " << params.dt << "\nsteps " << steps << "\ncpu_s " << cpu_s << "\nsolve_share " << (step_wall_s > 0 ? solve_wall_s / step_wall_s : 0.0)
-            << "\nsweeps_per_step " << sweeps / static_cast<double>(steps) << "\ncapped_steps " << capped
-            << "\ncontacts_last_step " << contacts << "\nns_per_contact_iteration "
-            << (contact_iterations > 0 ? 1e9 * solve_cpu_s / contact_iterations : 0.0) << "\nmax_overlap_d "
-            << max_overlap << "\nweight " << weight << "\nfloor_force " << floor_force << "\nwall_force_y "
-            << wall_force << "\nfloor_plus_walls_over_weight " << (floor_force + wall_force) / weight
-            << "\nrms_speed_sqrt_gd " << rms / v_ref << "\nmax_speed_sqrt_gd " << v_max / v_ref
-            << "\np99_speed_sqrt_gd " << speed_p99 / v_ref << "\ntop_y " << top << "\nmean_y " << mean_y
-            << '\n';
+  std::cout << "spheres " << world.size() << "\nsimulated_time " << static_cast<double>(steps) * params.dt << "\nh "
+            << params.dt << "\nsteps " << steps << "\ncpu_s " << cpu_s << "\nsolve_share "
+            << (step_wall_s > 0 ? solve_wall_s / step_wall_s : 0.0) << "\nsweeps_per_step "
+            << sweeps / static_cast<double>(steps) << "\ncapped_steps " << capped << "\ncontacts_last_step " << contacts
+            << "\nns_per_contact_iteration " << (contact_iterations > 0 ? 1e9 * solve_cpu_s / contact_iterations : 0.0)
+            << "\nmax_overlap_d " << max_overlap << "\nweight " << weight << "\nfloor_force " << floor_force
+            << "\nwall_force_y " << wall_force << "\nfloor_plus_walls_over_weight "
+            << (floor_force + wall_force) / weight << "\nrms_speed_sqrt_gd " << rms / v_ref << "\nmax_speed_sqrt_gd "
+            << v_max / v_ref << "\np99_speed_sqrt_gd " << speed_p99 / v_ref << "\ntop_y " << top << "\nmean_y "
+            << mean_y << '\n';
   return 0;
 }
 

@@ -70,8 +70,7 @@ int make(const fs::path& dir) {
   if (!yaml) return 1;
   std::fputs(kJobYaml, yaml);
   std::fclose(yaml);
-  std::printf("wrote %d frames of %dx%d px (%zu balls) into %s\n", kFrames, kWidth, kHeight, discs.size(),
-              dir.c_str());
+  std::printf("wrote %d frames of %dx%d px (%zu balls) into %s\n", kFrames, kWidth, kHeight, discs.size(), dir.c_str());
   return 0;
 }
 

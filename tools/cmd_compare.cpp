@@ -4,11 +4,11 @@
 
 #include "cli_common.hpp"
 #include "grainflow/compare/report.hpp"
-#include "grainflow/pipeline/run_side.hpp"
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/sim_frames.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
+#include "grainflow/pipeline/run_side.hpp"
 
 namespace grainflow::cli {
 
@@ -63,12 +63,13 @@ void register_compare(CLI::App& app) {
     }
     std::optional<compare::Side> s2;
     if (!seed2->empty()) s2 = compare::load_side(*seed2, "simulation, second seed");
-    const compare::Metrics m = compare::compare_runs(e, s, params, options->output_path, options->run_options(),
-                                                     s2 ? &*s2 : nullptr);
-    std::printf("report: %s/index.html\nmean θ difference (sim − exp): %.2f deg; RMS velocity difference: %.4f v_p; "
-                "ω correlation: %.4f; ε̇S correlation: %.4f\n",
-                options->output_path.c_str(), m.mean_theta_difference_deg, m.rms_velocity_difference,
-                m.vorticity_correlation, m.strain_rate_correlation);
+    const compare::Metrics m =
+        compare::compare_runs(e, s, params, options->output_path, options->run_options(), s2 ? &*s2 : nullptr);
+    std::printf(
+        "report: %s/index.html\nmean θ difference (sim − exp): %.2f deg; RMS velocity difference: %.4f v_p; "
+        "ω correlation: %.4f; ε̇S correlation: %.4f\n",
+        options->output_path.c_str(), m.mean_theta_difference_deg, m.rms_velocity_difference, m.vorticity_correlation,
+        m.strain_rate_correlation);
   });
 }
 

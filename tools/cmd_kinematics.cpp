@@ -16,13 +16,16 @@ void register_kinematics(CLI::App& app) {
   auto options = std::make_shared<CommonOptions>();
   auto input = std::make_shared<std::string>();
   auto csv = std::make_shared<std::string>();
-  cmd->add_option("TRACKS", *input, "tracks.h5, a trackpy CSV (columns frame, particle, x, y), or a simulation's sim.h5")
+  cmd->add_option("TRACKS", *input,
+                  "tracks.h5, a trackpy CSV (columns frame, particle, x, y), or a simulation's sim.h5")
       ->required();
   add_common_options(*cmd, *options, true, "fields.h5 to write");
   cmd->add_option("--csv", *csv, "also write the per-particle table as CSV");
   cmd->callback([options, input, csv] {
     { AtomicOutput probe(options->output_path); }  // fail on an unwritable output before the work
-    if (!csv->empty()) { AtomicOutput probe(*csv); }
+    if (!csv->empty()) {
+      AtomicOutput probe(*csv);
+    }
     const ConfigDocument doc = options->load_config();
     const kinematics::KinematicsParams params = kinematics::read_kinematics_params(doc);
     const kinematics::Fields fields = kinematics::compute_fields_file(*input, params, options->run_options());

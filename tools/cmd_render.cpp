@@ -26,10 +26,11 @@ void register_render(CLI::App& app) {
     doc.allow_blocks({"camera", "render"});
     const render::RenderParams params = render::read_render_params(doc, render::sim_camera(*sim));
     const render::RenderSummary s = render::render_frames(*sim, params, options->output_path, options->run_options());
-    std::printf("rendered %zu frames at %.4g fps, %.1f visible spheres per frame, into %s\n"
-                "next: grainflow track %s/frames -c %s/track.yaml -o %s/tracks.h5\n",
-                s.frames, s.fps, s.mean_visible_spheres, options->output_path.c_str(), options->output_path.c_str(),
-                options->output_path.c_str(), options->output_path.c_str());
+    std::printf(
+        "rendered %zu frames at %.4g fps, %.1f visible spheres per frame, into %s\n"
+        "next: grainflow track %s/frames -c %s/track.yaml -o %s/tracks.h5\n",
+        s.frames, s.fps, s.mean_visible_spheres, options->output_path.c_str(), options->output_path.c_str(),
+        options->output_path.c_str(), options->output_path.c_str());
   });
 }
 

@@ -23,8 +23,9 @@ void register_reproduce(CLI::App& app) {
   auto travel = std::make_shared<double>(0);
   auto samples = std::make_shared<std::string>(std::string(GRAINFLOW_SOURCE_DIR) + "/data_samples");
   add_common_options(*cmd, *options, true, "study directory DIR (cases/<case>/, metrics.json, index.html)");
-  cmd->add_option("--scale", *scale, "quick (3 mm walled slice, 2 mm travel, μ 0.4, one seed) | standard (periodic "
-                                     "5 mm slab, 6 mm travel, μ 0.2/0.4/0.8, 3 seeds, speed check) | paper (233,069 spheres)")
+  cmd->add_option("--scale", *scale,
+                  "quick (3 mm walled slice, 2 mm travel, μ 0.4, one seed) | standard (periodic "
+                  "5 mm slab, 6 mm travel, μ 0.2/0.4/0.8, 3 seeds, speed check) | paper (233,069 spheres)")
       ->required();
   cmd->add_option("--mu", *mu, "ball–ball μ of the cases, comma separated (default: the scale's)")->delimiter(',');
   cmd->add_option("--seeds", *seeds, "seeds 1..N at μ = 0.4, seed 1 at the other μ (default: the scale's)");
@@ -57,10 +58,11 @@ void register_reproduce(CLI::App& app) {
     if (*no_speed_check) p.command_line += " --no-speed-check";
     if (cmd->count("--travel-mm")) p.command_line += " --travel-mm " + CLI::detail::to_string(*travel);
     const pipeline::ReproduceResult r = pipeline::run_reproduce(p, options->run_options());
-    std::printf("\nreport: %s  metrics: %s\n%d cases (%d simulations run or continued, %d stages reused); "
-                "%d of %d judged results pass (%.0f s)\n",
-                r.index_html.c_str(), r.metrics_json.c_str(), r.cases, r.simulations_run, r.stages_skipped,
-                r.results_passed, r.results_total, r.seconds);
+    std::printf(
+        "\nreport: %s  metrics: %s\n%d cases (%d simulations run or continued, %d stages reused); "
+        "%d of %d judged results pass (%.0f s)\n",
+        r.index_html.c_str(), r.metrics_json.c_str(), r.cases, r.simulations_run, r.stages_skipped, r.results_passed,
+        r.results_total, r.seconds);
   });
 }
 

@@ -48,7 +48,9 @@ void register_simulate(CLI::App& app) {
     sim.overwrite = args->overwrite;
     if (sim.restart && sim.overwrite) throw InputError("--restart and --overwrite exclude each other; give one");
     // The probes of the outputs come before packing and settling, which can take minutes.
-    if (!args->xyz.empty()) { AtomicOutput probe(args->xyz); }
+    if (!args->xyz.empty()) {
+      AtomicOutput probe(args->xyz);
+    }
     if (args->xdmf) {
       std::filesystem::path x = sim.output;
       x.replace_extension(".xdmf");
@@ -67,8 +69,10 @@ void register_simulate(CLI::App& app) {
         std::fprintf(stderr, "grainflow: interrupted before a new frame; '%s' is as it was, continue with --restart\n",
                      sim.output.c_str());
       else
-        std::fprintf(stderr, "grainflow: interrupted before the first frame (packing or settling); nothing was "
-                     "written to '%s'\n", sim.output.c_str());
+        std::fprintf(stderr,
+                     "grainflow: interrupted before the first frame (packing or settling); nothing was "
+                     "written to '%s'\n",
+                     sim.output.c_str());
       std::fflush(stderr);
       std::_Exit(130);
     }

@@ -48,7 +48,8 @@ void register_track(CLI::App& app) {
     const ConfigDocument doc = options->load_config();
     tracking::TrackConfig config = tracking::read_track_config(doc);
     std::string overrides;
-    if (track->first >= 0) config.input.first = track->first, overrides += " input.first=" + std::to_string(track->first);
+    if (track->first >= 0)
+      config.input.first = track->first, overrides += " input.first=" + std::to_string(track->first);
     if (track->last >= -1) config.input.last = track->last, overrides += " input.last=" + std::to_string(track->last);
     if (track->step > 0) config.input.step = track->step, overrides += " input.step=" + std::to_string(track->step);
     if (!track->roi.empty()) {
@@ -65,7 +66,9 @@ void register_track(CLI::App& app) {
     if (!overrides.empty()) config.yaml += "# command-line overrides:" + overrides + "\n";
     // Fail on an unwritable output before the long run, not after it.
     { AtomicOutput probe(options->output_path); }
-    if (!track->csv.empty()) { AtomicOutput probe(track->csv); }
+    if (!track->csv.empty()) {
+      AtomicOutput probe(track->csv);
+    }
 
     tracking::TrackSummary summary;
     tracking::AnnotateOptions annotate{track->annotate, track->annotate_frames};

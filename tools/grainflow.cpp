@@ -47,7 +47,8 @@ int run(int argc, char** argv) {
     return 2;
   } catch (const std::bad_alloc&) {
     // Sizes come from the input (frames, particles, files): too large an input is the user's to fix.
-    std::fprintf(stderr, "grainflow: error: not enough memory for this input; use a smaller input (fewer frames "
+    std::fprintf(stderr,
+                 "grainflow: error: not enough memory for this input; use a smaller input (fewer frames "
                  "with --first/--last, a --roi) or a machine with more memory\n");
     return 2;
   } catch (const std::length_error& e) {

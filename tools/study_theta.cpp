@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "grainflow/pipeline/theta_check.hpp"
 #include "grainflow/core/errors.hpp"
+#include "grainflow/pipeline/theta_check.hpp"
 
 using namespace grainflow;
 
@@ -35,22 +35,32 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
       return argv[++i];
     };
-    if (a == "--truth") camera = false;
-    else if (a == "--fractions") fractions = list(next());
-    else if (a == "--transitions") transitions = list(next());
-    else if (a == "--windows-mm") windows = list(next());
-    else if (a == "--angles") angles = list(next());
-    else if (a == "--seeds") seeds = list(next());
-    else if (a == "--tracking") tracking = next() + "\n";
-    else if (a == "--punch-mm") punch_mm = std::stod(next());
-    else if (a == "--pixel-mm") pixel_mm = std::stod(next());
+    if (a == "--truth")
+      camera = false;
+    else if (a == "--fractions")
+      fractions = list(next());
+    else if (a == "--transitions")
+      transitions = list(next());
+    else if (a == "--windows-mm")
+      windows = list(next());
+    else if (a == "--angles")
+      angles = list(next());
+    else if (a == "--seeds")
+      seeds = list(next());
+    else if (a == "--tracking")
+      tracking = next() + "\n";
+    else if (a == "--punch-mm")
+      punch_mm = std::stod(next());
+    else if (a == "--pixel-mm")
+      pixel_mm = std::stod(next());
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
     }
   }
-  std::printf("path,angle_deg,transition_d,window_mm,fraction,seed,window,penetration_mm,stationary,candidates,"
-              "theta_flank,theta_area,theta_corners,theta_sd,features_per_frame,balls_per_frame\n");
+  std::printf(
+      "path,angle_deg,transition_d,window_mm,fraction,seed,window,penetration_mm,stationary,candidates,"
+      "theta_flank,theta_area,theta_corners,theta_sd,features_per_frame,balls_per_frame\n");
   const std::string work = "/tmp/gf_study_theta_" + std::to_string(getpid());
   for (double seed : seeds)
     for (double angle : angles)
@@ -67,10 +77,10 @@ int main(int argc, char** argv) {
             const auto& ws = q == 0 ? r.windows : r.other_windows[q - 1];
             for (std::size_t k = 0; k < ws.size(); ++k) {
               const auto& w = ws[k];
-              std::printf("%s,%.1f,%g,%g,%g,%g,%zu,%.3f,%zu,%zu,%.3f,%.3f,%.3f,%.3f,%.1f,%.1f\n", camera ? "camera" : "truth",
-                          angle, ell, win, fractions[q], seed, k, w.penetration_mm, w.stationary, w.candidates,
-                          w.theta_flank_deg, w.theta_area_deg, w.theta_corners_deg, w.theta_sd_deg,
-                          r.features_per_frame, r.balls_per_frame);
+              std::printf("%s,%.1f,%g,%g,%g,%g,%zu,%.3f,%zu,%zu,%.3f,%.3f,%.3f,%.3f,%.1f,%.1f\n",
+                          camera ? "camera" : "truth", angle, ell, win, fractions[q], seed, k, w.penetration_mm,
+                          w.stationary, w.candidates, w.theta_flank_deg, w.theta_area_deg, w.theta_corners_deg,
+                          w.theta_sd_deg, r.features_per_frame, r.balls_per_frame);
             }
           }
           std::fflush(stdout);

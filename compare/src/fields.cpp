@@ -9,8 +9,7 @@
 #include "grainflow/core/numeric.hpp"
 
 namespace grainflow::compare {
-namespace {
-}
+namespace {}
 
 GridField grid_fields(const TrackTable& tracks, const ViewGeometry& view, const GridSpec& grid, long long first_frame,
                       long long last_frame, double min_particles_per_frame, int parity) {
@@ -44,8 +43,7 @@ GridField grid_fields(const TrackTable& tracks, const ViewGeometry& view, const 
   }
   f.u_mm_s.assign(cells, kNaN);
   f.v_mm_s.assign(cells, kNaN);
-  const int min_samples =
-      std::max(1, int(std::ceil(min_particles_per_frame * double(frames.size()) - 1e-9)));
+  const int min_samples = std::max(1, int(std::ceil(min_particles_per_frame * double(frames.size()) - 1e-9)));
   for (std::size_t k = 0; k < cells; ++k) {
     if (f.samples[k] >= min_samples) {
       f.u_mm_s[k] = su[k] / f.samples[k];

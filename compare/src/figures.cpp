@@ -9,8 +9,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -18,9 +18,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "opencv_io.hpp"  // imwrite of the composed figure
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/text.hpp"
+#include "opencv_io.hpp"  // imwrite of the composed figure
 
 namespace grainflow::compare::detail {
 namespace fs = std::filesystem;
@@ -81,11 +81,12 @@ void write_field_data(const fs::path& dir, const std::string& stem, const SideFi
   const GridField& f = s.field;
   const std::vector<double>& q = quantity_of(f, quantity);
   const double k = rate_scale(s), D = half_width_mm, vp = std::abs(s.punch_speed_mm_s);
-  std::ofstream map(dir / (stem + ".map.dat")), arrows(dir / (stem + ".arrows.dat")),
-      zone(dir / (stem + ".zone.dat")), vort(dir / (stem + ".vortex.dat"));
+  std::ofstream map(dir / (stem + ".map.dat")), arrows(dir / (stem + ".arrows.dat")), zone(dir / (stem + ".zone.dat")),
+      vort(dir / (stem + ".vortex.dat"));
   map << "# x/D y/D value(" << quantity << " × d/v_p)\n";
   for (int j = 0; j < f.ny; ++j) {
-    for (int i = 0; i < f.nx; ++i) map << num(f.x_mm(i) / D) << ' ' << num(f.y_mm(j) / D) << ' ' << num(q[f.index(i, j)] * k) << '\n';
+    for (int i = 0; i < f.nx; ++i)
+      map << num(f.x_mm(i) / D) << ' ' << num(f.y_mm(j) / D) << ' ' << num(q[f.index(i, j)] * k) << '\n';
     map << '\n';
   }
   // Lab-frame arrows (the punch moves down at v_p), every other cell, one v_p drawn 1.6 cells long.
@@ -99,7 +100,8 @@ void write_field_data(const fs::path& dir, const std::string& stem, const SideFi
              << num((f.v_mm_s[c] - vp) / vp * len) << '\n';
     }
   zone << "# stagnation-zone outline x/D y/D (kinematics: punch corner, apex, punch corner)\n";
-  for (std::size_t i = 0; i < s.zone_x_mm.size(); ++i) zone << num(s.zone_x_mm[i] / D) << ' ' << num(s.zone_y_mm[i] / D) << '\n';
+  for (std::size_t i = 0; i < s.zone_x_mm.size(); ++i)
+    zone << num(s.zone_x_mm[i] / D) << ' ' << num(s.zone_y_mm[i] / D) << '\n';
   zone << "NaN NaN\n";  // never empty, so that gnuplot draws nothing rather than failing
   // The reference arrow, one v_p long, downwards in the lower right corner (the punch's own lab-frame velocity).
   std::ofstream ref(dir / (stem + ".ref.dat"));
@@ -164,8 +166,10 @@ bool write_streak_figure(const fs::path& dir, const std::string& id, const Side&
   cv::vconcat(panels, all);
   if (!opencv_io::table().imwrite((dir / (id + ".png")).string(), all))
     throw std::runtime_error("cannot write " + (dir / (id + ".png")).string());
-  caption = "Per-pixel maximum of consecutive punch-frame frames (bright balls trace their pathlines; the "
-            "stagnation zone under the punch stays sharp). Punch outlined in red; scale bar lower left. " + cap.str();
+  caption =
+      "Per-pixel maximum of consecutive punch-frame frames (bright balls trace their pathlines; the "
+      "stagnation zone under the punch stays sharp). Punch outlined in red; scale bar lower left. " +
+      cap.str();
   return true;
 }
 
@@ -183,14 +187,15 @@ void plot_theta(const fs::path& dir, const std::string& id, const std::vector<Th
   }
   std::ostringstream b;
   b << "set xlabel 'punch penetration Y (mm)'\nset ylabel 'stagnation-zone base angle θ (deg)'\n"
-    << "set key outside bottom center horizontal\nset grid\n" << (any ? "set yrange [0:*]\n" : "set yrange [0:90]\nset xrange [0:1]\n")
+    << "set key outside bottom center horizontal\nset grid\n"
+    << (any ? "set yrange [0:*]\n" : "set yrange [0:90]\nset xrange [0:1]\n")
     << "set offsets graph 0.02, graph 0.02, 0, 0\n";
-  b << "plot '" << id << ".exp.dat' using 1:2:3 with yerrorlines pt 7 lc rgb '#1f77b4' title '" << label_exp << "', \\\n"
+  b << "plot '" << id << ".exp.dat' using 1:2:3 with yerrorlines pt 7 lc rgb '#1f77b4' title '" << label_exp
+    << "', \\\n"
     << "     '" << id << ".sim.dat' using 1:2:3 with yerrorlines pt 5 lc rgb '#d62728' title '" << label_sim << "'";
   if (friction > 0.0)
     // θ is the zone's base angle (kinematics), set beside tan⁻¹ μ as in the paper.
-    b << ", \\\n     " << num(std::atan(friction) * 180.0 / M_PI)
-      << " with lines dt 2 lw 2 lc rgb 'black' title "
+    b << ", \\\n     " << num(std::atan(friction) * 180.0 / M_PI) << " with lines dt 2 lw 2 lc rgb 'black' title "
       << "'tan^{-1} μ, μ = " << num(friction) << "'";
   b << "\n";
   plot_png_svg(dir, id, 800, 500, b.str());
@@ -216,10 +221,12 @@ void plot_field_pair(const fs::path& dir, const std::string& id, const std::stri
   b << "set yrange [" << num(f.y0_mm / D) << ":" << num((f.y0_mm + f.ny * f.cell_mm) / D) << "]\n";
   b << "set xlabel 'x/D'\nset ylabel 'y/D'\n";
   if (vort) {
-    b << "set cbrange [" << num(-m) << ":" << num(m) << "]\nset palette defined (0 '#2166ac', 0.5 'white', 1 '#b2182b')\n"
+    b << "set cbrange [" << num(-m) << ":" << num(m)
+      << "]\nset palette defined (0 '#2166ac', 0.5 'white', 1 '#b2182b')\n"
       << "set cblabel 'ω d/v_p'\n";
   } else {
-    b << "set cbrange [0:" << num(m) << "]\nset palette defined (0 'white', 0.3 '#fdae61', 0.7 '#d7191c', 1 '#67001f')\n"
+    b << "set cbrange [0:" << num(m)
+      << "]\nset palette defined (0 'white', 0.3 '#fdae61', 0.7 '#d7191c', 1 '#67001f')\n"
       << "set cblabel 'ε̇_S d/v_p'\n";
   }
   b << "set object 1 rectangle from -1,0 to 1," << num((f.y0_mm + f.ny * f.cell_mm) / D)
@@ -231,7 +238,8 @@ void plot_field_pair(const fs::path& dir, const std::string& id, const std::stri
       << "lw 1.2 lc rgb '#222222' notitle, \\\n"
       << "     '" << id << "." << tag << ".ref.dat' using 1:2:3:4 with vectors head filled size screen 0.008,20 lw 2.5 "
       << "lc rgb 'black' title 'v_p (lab frame)', \\\n"
-      << "     '" << id << "." << tag << ".zone.dat' using 1:2 with linespoints pt 7 ps 0.8 lw 2 lc rgb '#00a000' title "
+      << "     '" << id << "." << tag
+      << ".zone.dat' using 1:2 with linespoints pt 7 ps 0.8 lw 2 lc rgb '#00a000' title "
       << "'stagnation zone', \\\n"
       << "     '" << id << "." << tag << ".vortex.dat' using 1:2 with points pt 6 ps 2.5 lw 3 lc rgb 'black' title "
       << "'vortex centre'\n";
@@ -288,8 +296,8 @@ void plot_layers(const fs::path& dir, const std::string& id, const SideFields& e
       for (int i = 0; i < f.nx; ++i) {
         const std::size_t c = f.index(i, j);
         if (std::abs(f.x_mm(i)) > 1.5 * D || std::isnan(f.vorticity[c])) continue;
-        out << layer << ' ' << num(f.x_mm(i) / D) << ' ' << num(f.vorticity[c] * k) << ' '
-            << num(f.strain_rate[c] * k) << '\n';
+        out << layer << ' ' << num(f.x_mm(i) / D) << ' ' << num(f.vorticity[c] * k) << ' ' << num(f.strain_rate[c] * k)
+            << '\n';
         any[layer][0] = any[layer][0] || std::isfinite(f.vorticity[c]);
         any[layer][1] = any[layer][1] || std::isfinite(f.strain_rate[c]);
       }
@@ -297,7 +305,8 @@ void plot_layers(const fs::path& dir, const std::string& id, const SideFields& e
     out << "0 NaN NaN NaN\n";
   }
   std::ostringstream b;
-  b << "set multiplot layout 3,2\nset grid\nset xrange [-1.5:1.5]\nset key outside bottom center horizontal font ',8'\n";
+  b << "set multiplot layout 3,2\nset grid\nset xrange [-1.5:1.5]\nset key outside bottom center horizontal font "
+       "',8'\n";
   for (int layer = 1; layer <= 3; ++layer) {
     for (int col = 0; col < 2; ++col) {
       const int c = col == 0 ? 3 : 4;
@@ -469,7 +478,6 @@ void run_gnuplot(const fs::path& dir, const std::string& name, const std::string
                                   : std::string()) +
                              ": " + messages);
 }
-
 
 // The same plot body once for pngcairo and once for svg, so that both files show the same figure.
 void plot_png_svg(const fs::path& dir, const std::string& id, int width, int height, const std::string& body) {

@@ -13,7 +13,7 @@ namespace grainflow::compare::detail {
 
 /// One figure of the report.
 struct Figure {
-  std::string id;       ///< file stem in the report directory
+  std::string id;  ///< file stem in the report directory
   std::string title;
   std::string caption;
   bool has_svg = false;  ///< plots: <id>.svg beside <id>.png

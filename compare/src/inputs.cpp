@@ -49,33 +49,37 @@ Side load_side(const fs::path& run, const std::string& default_label) {
     tracks = run;
     yaml = run.parent_path() / "run.yaml";
   } else {
-    throw InputError("'" + run.string() + "' does not exist; pass a run directory (tracks.h5, run.yaml, frames/) "
+    throw InputError("'" + run.string() +
+                     "' does not exist; pass a run directory (tracks.h5, run.yaml, frames/) "
                      "or a tracks.h5 file");
   }
   if (!fs::exists(yaml, ec))
-    throw InputError("'" + yaml.string() + "' is missing: it says where the punch is in the images (block `run` "
+    throw InputError("'" + yaml.string() +
+                     "' is missing: it says where the punch is in the images (block `run` "
                      "with origin_x_px, origin_y_px); see docs/compare.md");
   side.tracks = read_tracks_h5(tracks);
   if (side.tracks.rows() == 0)
-    throw InputError("'" + tracks.string() + "' has no tracked particles (empty /tracks); check the tracking "
+    throw InputError("'" + tracks.string() +
+                     "' has no tracked particles (empty /tracks); check the tracking "
                      "parameters (minmass, diameter_px) of that run");
   std::size_t with_velocity = 0;
   for (std::size_t r = 0; r < side.tracks.rows(); ++r)
     if (!std::isnan(side.tracks.u[r]) && !std::isnan(side.tracks.v[r])) ++with_velocity;
   if (with_velocity == 0)
-    throw InputError("'" + tracks.string() + "' has no velocities (u, v are NaN in every row); link the tracks "
+    throw InputError("'" + tracks.string() +
+                     "' has no velocities (u, v are NaN in every row); link the tracks "
                      "with a frame_span shorter than the sequence");
   if (!(side.tracks.fps > 0.0) || !(side.tracks.pixel_size_mm > 0.0))
     throw InputError("'" + tracks.string() + "' has no valid fps or pixel_size_mm attribute");
   if (!(std::abs(side.tracks.punch_speed_mm_s) > 0.0))
-    throw InputError("'" + tracks.string() + "' has punch_speed_mm_s = 0; the comparison works in the punch frame "
+    throw InputError("'" + tracks.string() +
+                     "' has punch_speed_mm_s = 0; the comparison works in the punch frame "
                      "and in units of v_p: set punch.speed_mm_s when tracking");
 
   ConfigDocument doc = ConfigDocument::load_file(yaml);
   doc.allow_blocks({"run"});
   ConfigBlock b = doc.block("run");
-  double pixel_size_mm = side.tracks.pixel_size_mm, fps = side.tracks.fps,
-         speed = side.tracks.punch_speed_mm_s;
+  double pixel_size_mm = side.tracks.pixel_size_mm, fps = side.tracks.fps, speed = side.tracks.punch_speed_mm_s;
   double origin_x = std::nan(""), origin_y = std::nan("");
   std::string frames, sim_h5;
   b.get("label", side.label)
@@ -90,8 +94,9 @@ Side load_side(const fs::path& run, const std::string& default_label) {
       .get("frames", frames)
       .get("sim_h5", sim_h5);
   if (std::isnan(origin_x) || std::isnan(origin_y))
-    b.fail("origin_x_px", "origin_x_px and origin_y_px are required: the image pixel of the midpoint of the punch's "
-                          "bottom face in the punch-frame images");
+    b.fail("origin_x_px",
+           "origin_x_px and origin_y_px are required: the image pixel of the midpoint of the punch's "
+           "bottom face in the punch-frame images");
   b.finish();
   // run.yaml restates the scale for the reader; a disagreement with the tracks means the two were mixed up.
   if (std::abs(pixel_size_mm - side.tracks.pixel_size_mm) > 1e-9 * pixel_size_mm)
@@ -116,7 +121,8 @@ Side load_side(const fs::path& run, const std::string& default_label) {
 Side side_from_simulation(const SimFrames& sim, const fs::path& source, const std::string& label) {
   const SimInfo& info = sim.info();
   const std::size_t nf = sim.frame_count();
-  if (nf < 2) throw InputError("'" + source.string() + "' has " + std::to_string(nf) + " frames; a comparison needs two");
+  if (nf < 2)
+    throw InputError("'" + source.string() + "' has " + std::to_string(nf) + " frames; a comparison needs two");
   double d = 0;
   for (double r : info.radius_mm) d += 2 * r / static_cast<double>(info.radius_mm.size());
   const SimFrame first = sim.frame(0), last = sim.frame(nf - 1);
@@ -147,7 +153,8 @@ Side side_from_simulation(const SimFrames& sim, const fs::path& source, const st
     }
   }
   if (t.rows() == 0)
-    throw InputError("'" + source.string() + "' has no sphere within one diameter of the glass (z < d); check "
+    throw InputError("'" + source.string() +
+                     "' has no sphere within one diameter of the glass (z < d); check "
                      "foreign.origin_mm (z = 0 must be a face of the box)");
   side.view.origin_x_px = x0_px;
   side.view.origin_y_px = y0_px;

@@ -63,13 +63,13 @@ std::string plot_label(std::string s) {
   return s;
 }
 
-
 // θ(Y) of one side from kinematics' averaged windows (average_theta), Y shifted by run.yaml's
 // start_penetration_mm; NaN where no window of the group had a zone.
 std::vector<ThetaPoint> theta_series(const Side& s, const kinematics::Fields& k) {
   std::vector<ThetaPoint> out;
   for (const kinematics::ThetaAverage& t : k.theta)
-    out.push_back({t.penetration_mm + s.view.start_penetration_mm, t.windows > 0 ? t.theta_deg : kNaN, t.theta_std_deg});
+    out.push_back(
+        {t.penetration_mm + s.view.start_penetration_mm, t.windows > 0 ? t.theta_deg : kNaN, t.theta_std_deg});
   return out;
 }
 
@@ -191,7 +191,6 @@ nlohmann::ordered_json json_fields(const FieldMetrics& f) {
           {"strain_rate_correlation", f.strain_rate_correlation}};
 }
 
-
 std::string read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream ss;
@@ -217,8 +216,10 @@ std::string metrics_json(const Metrics& m, const Side& e, const Side& s, const C
   json j;
   j["schema_version"] = 2;
   j["grainflow"] = "compare";
-  j["experiment"] = {{"label", e.label}, {"source", e.source.string()}, {"punch_speed_mm_s", m.punch_speed_experiment_mm_s}};
-  j["simulation"] = {{"label", s.label}, {"source", s.source.string()}, {"punch_speed_mm_s", m.punch_speed_simulation_mm_s}};
+  j["experiment"] = {
+      {"label", e.label}, {"source", e.source.string()}, {"punch_speed_mm_s", m.punch_speed_experiment_mm_s}};
+  j["simulation"] = {
+      {"label", s.label}, {"source", s.source.string()}, {"punch_speed_mm_s", m.punch_speed_simulation_mm_s}};
   j["friction"] = m.friction > 0 ? json(m.friction) : json(nullptr);
   j["common_penetration_mm"] = {m.common_penetration_from_mm, m.common_penetration_to_mm};
   j["stagnation"] = {{"method", kinematics::theta_method_name(p.stagnation.method)},
@@ -236,8 +237,10 @@ std::string metrics_json(const Metrics& m, const Side& e, const Side& s, const C
                 {"difference_deg", m.theta_difference_deg},
                 {"mean_difference_deg", m.mean_theta_difference_deg}};
   j["vortex_centres"] = {
-      {"experiment", {{"left", json_vortex(m.vortex_experiment.left)}, {"right", json_vortex(m.vortex_experiment.right)}}},
-      {"simulation", {{"left", json_vortex(m.vortex_simulation.left)}, {"right", json_vortex(m.vortex_simulation.right)}}},
+      {"experiment",
+       {{"left", json_vortex(m.vortex_experiment.left)}, {"right", json_vortex(m.vortex_experiment.right)}}},
+      {"simulation",
+       {{"left", json_vortex(m.vortex_simulation.left)}, {"right", json_vortex(m.vortex_simulation.right)}}},
       {"offset_left_d", m.vortex_offset_left_d},
       {"offset_right_d", m.vortex_offset_right_d}};
   j["rms_velocity_difference_over_vp"] = m.rms_velocity_difference;
@@ -292,9 +295,9 @@ std::string html_page(const Metrics& m, const Side& e, const Side& s, const std:
     << "</head><body>\n";
   h << "<h1>Experiment vs simulation</h1>\n<p><b>Experiment:</b> " << html_escape(e.label) << " ("
     << html_escape(e.source.string()) << ")<br><b>Simulation:</b> " << html_escape(s.label) << " ("
-    << html_escape(s.source.string()) << ")<br>Common punch penetration range: "
-    << fmt(m.common_penetration_from_mm, 2) << "–" << fmt(m.common_penetration_to_mm, 2)
-    << " mm. Coordinates in units of D (punch half-width, " << fmt(D, 2) << " mm), rates in units of v_p/d.</p>\n";
+    << html_escape(s.source.string()) << ")<br>Common punch penetration range: " << fmt(m.common_penetration_from_mm, 2)
+    << "–" << fmt(m.common_penetration_to_mm, 2) << " mm. Coordinates in units of D (punch half-width, " << fmt(D, 2)
+    << " mm), rates in units of v_p/d.</p>\n";
   h << "<h2>Metrics</h2>\n<table id=\"metrics\">\n<tr><th>quantity</th><th>experiment</th><th>simulation</th>"
     << "<th>difference</th></tr>\n";
   for (std::size_t i = 0; i < m.theta_difference_deg.size(); ++i) {
@@ -374,7 +377,8 @@ detail::EtaSnapshot eta_snapshot(const Side& side, const kinematics::Fields& k, 
 }
 
 std::size_t material_cells(const SideFields& f) {
-  return std::size_t(std::count_if(f.field.u_mm_s.begin(), f.field.u_mm_s.end(), [](double u) { return !std::isnan(u); }));
+  return std::size_t(
+      std::count_if(f.field.u_mm_s.begin(), f.field.u_mm_s.end(), [](double u) { return !std::isnan(u); }));
 }
 
 // The field metrics of b against a on the cells where both have material; velocities in units of each side's v_p,
@@ -443,7 +447,7 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   if (e.punch_width_mm > 0 && s.punch_width_mm > 0 && std::abs(e.punch_width_mm - s.punch_width_mm) > 1e-6)
     throw InputError("different punch widths: experiment " + fmt(e.punch_width_mm, 2) + " mm, simulation " +
                      fmt(s.punch_width_mm, 2) + " mm (run.yaml punch_width_mm); compare runs of one geometry");
-  const double width = p.punch_width_mm > 0 ? p.punch_width_mm
+  const double width = p.punch_width_mm > 0   ? p.punch_width_mm
                        : e.punch_width_mm > 0 ? e.punch_width_mm
                        : s.punch_width_mm > 0 ? s.punch_width_mm
                                               : 35.0;
@@ -513,10 +517,11 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   m.vortex_offset_right_d = offset_d(fe.vortices.right, fs_.vortices.right, p.ball_diameter_mm);
   const FieldMetrics common = field_metrics(fe, fs_);
   if (common.cells == 0)
-    throw InputError("the experiment and the simulation have no grid cell with material in common over Y = " +
-                     fmt(lo, 2) + "–" + fmt(hi, 2) + " mm (" + std::to_string(material_cells(fe)) + " and " +
-                     std::to_string(material_cells(fs_)) + " cells with material); lower compare.min_particles_per_frame "
-                     "or raise compare.grid_mm, or check the view geometry in run.yaml");
+    throw InputError(
+        "the experiment and the simulation have no grid cell with material in common over Y = " + fmt(lo, 2) + "–" +
+        fmt(hi, 2) + " mm (" + std::to_string(material_cells(fe)) + " and " + std::to_string(material_cells(fs_)) +
+        " cells with material); lower compare.min_particles_per_frame "
+        "or raise compare.grid_mm, or check the view geometry in run.yaml");
   m.common_cells = common.cells;
   m.cells_experiment = material_cells(fe);
   m.cells_simulation = material_cells(fs_);
@@ -559,16 +564,20 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
                      std::string("θ by the kinematics stage (stagnation.method: ") +
                          kinematics::theta_method_name(p.stagnation.method) +
                          "): the base angle of the stagnation zone, the particles that moved less than " +
-                         fmt(p.stagnation.stationary_fraction, 2) + " of the punch travel relative to the punch in "
-                         "windows of " + fmt(p.stagnation.window_mm, 2) +
+                         fmt(p.stagnation.stationary_fraction, 2) +
+                         " of the punch travel relative to the punch in "
+                         "windows of " +
+                         fmt(p.stagnation.window_mm, 2) +
                          " mm of travel; error bars: 1 σ of each window; dashed: tan⁻¹ μ.",
                      true});
   bar.tick();
   detail::plot_field_pair(dir, "vorticity", "vorticity", fe, fs_, D);
-  figures.push_back({"vorticity", "Velocity over the vorticity field",
-                     "ω = ∂u/∂y − ∂v/∂x on a " + fmt(c, 2) + " mm grid, one colour scale for both; arrows: "
-                     "lab-frame velocity; green: stagnation zone and circles: vortex centres (both from the kinematics stage).",
-                     true});
+  figures.push_back(
+      {"vorticity", "Velocity over the vorticity field",
+       "ω = ∂u/∂y − ∂v/∂x on a " + fmt(c, 2) +
+           " mm grid, one colour scale for both; arrows: "
+           "lab-frame velocity; green: stagnation zone and circles: vortex centres (both from the kinematics stage).",
+       true});
   detail::plot_field_pair(dir, "strain_rate", "strain_rate", fe, fs_, D);
   figures.push_back({"strain_rate", "Velocity over the strain-rate invariant ε̇S",
                      "ε̇S (paper Sec. 2.3) on the same grid and shared scale.", true});
@@ -588,7 +597,8 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
     // Simulation-only 3D analyses: the kinematics stage on the simulation's sim.h5 (slab3d defaults).
     check_interrupted();
     if (!kinematics::is_simulation(s.sim_h5))
-      throw InputError("'" + s.sim_h5.string() + "' is not a simulation (sim.h5, H5MD or a LAMMPS dump; run.yaml "
+      throw InputError("'" + s.sim_h5.string() +
+                       "' is not a simulation (sim.h5, H5MD or a LAMMPS dump; run.yaml "
                        "sim_h5 / --sim-h5)");
     kinematics::KinematicsParams kp;
     kp.punch.width_mm = width;
@@ -600,9 +610,10 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
         kinematics::compute_fields_frames(*sim, s.sim_h5.string(), kp, RunOptions{true, options.threads});
     detail::plot_simulation_3d(dir, k3, figures, m.simulation_3d);
   } else {
-    notes = "Simulation-only 3D analyses (η map, mean |v_z|/v_p against z, free-surface layer, column under the "
-            "punch, v∥ on the tilted plane) need the simulation's sim.h5: give --sim-h5 or a run directory made "
-            "by grainflow render (run.yaml sim_h5).";
+    notes =
+        "Simulation-only 3D analyses (η map, mean |v_z|/v_p against z, free-surface layer, column under the "
+        "punch, v∥ on the tilted plane) need the simulation's sim.h5: give --sim-h5 or a run directory made "
+        "by grainflow render (run.yaml sim_h5).";
   }
   {
     std::ofstream json(dir / "metrics.json");

@@ -147,8 +147,10 @@ void AtomicOutput::check_final_path() const {
   if (!ec) {
     const auto [t_end, c_end] = std::mismatch(target.begin(), target.end(), cwd.begin(), cwd.end());
     if (t_end == target.end())
-      throw InputError(what + " '" + s + "' is the current directory or one of its parents; give a new name "
-                       "such as -o " + (kind_.empty() ? "out.h5" : "out_" + kind_));
+      throw InputError(what + " '" + s +
+                       "' is the current directory or one of its parents; give a new name "
+                       "such as -o " +
+                       (kind_.empty() ? "out.h5" : "out_" + kind_));
   }
   const auto st = fs::status(final_, ec);
   if (!fs::exists(st)) return;
@@ -165,7 +167,8 @@ void AtomicOutput::check_final_path() const {
     throw InputError(what + " '" + s + "' already exists and " +
                      (found.empty() ? std::string("was not written by grainflow")
                                     : "holds a grainflow " + found + " output, not a " + kind_ + " output") +
-                     " (no '" + kMarker + "' of kind " + kind_ + " in it); grainflow replaces only its own "
+                     " (no '" + kMarker + "' of kind " + kind_ +
+                     " in it); grainflow replaces only its own "
                      "previous output: choose a new -o/--output, or remove the directory yourself");
 }
 
@@ -192,8 +195,7 @@ void AtomicOutput::commit() {
       // Swap the new directory with the old one atomically, then remove the old (now at temp_).
       if (::renameat2(AT_FDCWD, temp_.c_str(), AT_FDCWD, final_.c_str(), RENAME_EXCHANGE) != 0) {
         if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
-          throw InputError("cannot move finished output into place at " + quoted(final_) + ": " +
-                           std::strerror(errno));
+          throw InputError("cannot move finished output into place at " + quoted(final_) + ": " + std::strerror(errno));
         // No atomic exchange on this filesystem: move the old aside, the new in, then drop the old.
         const fs::path old = temp_.string() + "-old";
         if (std::rename(final_.c_str(), old.c_str()) != 0)
@@ -201,8 +203,7 @@ void AtomicOutput::commit() {
         if (std::rename(temp_.c_str(), final_.c_str()) != 0) {
           const int err = errno;
           std::rename(old.c_str(), final_.c_str());
-          throw InputError("cannot move finished output into place at " + quoted(final_) + ": " +
-                           std::strerror(err));
+          throw InputError("cannot move finished output into place at " + quoted(final_) + ": " + std::strerror(err));
         }
         fs::remove_all(old, ec);
       }

@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <type_traits>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include "grainflow/core/errors.hpp"
 
@@ -68,10 +68,13 @@ void check_keys(const YAML::Node& node, const std::string& source, int depth = 0
     for (const auto& kv : node) {
       if (!kv.first.IsScalar())
         throw ConfigError(source + line_of(kv.first) + ": a key must be a plain name, not a " +
-                          (kv.first.IsMap() ? "mapping" : kv.first.IsSequence() ? "list" : "null"));
+                          (kv.first.IsMap()        ? "mapping"
+                           : kv.first.IsSequence() ? "list"
+                                                   : "null"));
       const std::string key = kv.first.Scalar();
       if (!seen.insert(key).second)
-        throw ConfigError(source + line_of(kv.first) + ": '" + key + "' is given twice; keep one (the values "
+        throw ConfigError(source + line_of(kv.first) + ": '" + key +
+                          "' is given twice; keep one (the values "
                           "would not be merged)");
       check_keys(kv.second, source, depth + 1);
     }
@@ -132,8 +135,8 @@ void ConfigDocument::allow_blocks(const std::vector<std::string>& valid) const {
   for (const auto& kv : impl_->root) {
     const auto key = kv.first.as<std::string>();
     if (std::find(valid.begin(), valid.end(), key) == valid.end())
-      throw ConfigError(impl_->source + line_of(kv.first) + ": unknown block '" + key + "'; valid blocks: " +
-                        join(valid));
+      throw ConfigError(impl_->source + line_of(kv.first) + ": unknown block '" + key +
+                        "'; valid blocks: " + join(valid));
   }
 }
 
@@ -182,7 +185,8 @@ bool read_scalar(ConfigBlock::Impl& b, const char* key, T& value, const char* ty
   b.asked.insert(key);
   if (b.node && b.node.IsMap() && b.node[key]) {
     YAML::Node n = b.node[key];
-    if (!n.IsScalar()) self.fail(key, std::string("expected ") + type_name + ", got a " + (n.IsMap() ? "mapping" : "list"));
+    if (!n.IsScalar())
+      self.fail(key, std::string("expected ") + type_name + ", got a " + (n.IsMap() ? "mapping" : "list"));
     try {
       value = n.as<T>();
     } catch (const YAML::Exception&) {
@@ -315,9 +319,9 @@ void ConfigBlock::finish() {
 namespace grainflow {
 
 const std::vector<std::string>& pipeline_config_blocks() {
-  static const std::vector<std::string> blocks = {
-      "camera", "punch",    "input",      "tracking", "linking", "velocity", "gradients",
-      "strain", "geometry", "stagnation", "vortices", "layers",  "grid",     "slab3d", "foreign"};
+  static const std::vector<std::string> blocks = {"camera",   "punch",     "input",  "tracking", "linking",
+                                                  "velocity", "gradients", "strain", "geometry", "stagnation",
+                                                  "vortices", "layers",    "grid",   "slab3d",   "foreign"};
   return blocks;
 }
 
@@ -359,7 +363,10 @@ void read_camera_spec(const ConfigDocument& doc, CameraSpec& c, CameraRate rate)
 PunchParams read_punch(const ConfigDocument& doc) {
   PunchParams p;
   auto b = doc.block("punch");
-  b.get("speed_mm_s", p.speed_mm_s, 0, 1e4).get("width_mm", p.width_mm, 1e-3, 1e5).get_enum("align", p.align, {{"none", PunchAlign::none}, {"shift", PunchAlign::shift}, {"template", PunchAlign::template_match}});
+  b.get("speed_mm_s", p.speed_mm_s, 0, 1e4)
+      .get("width_mm", p.width_mm, 1e-3, 1e5)
+      .get_enum("align", p.align,
+                {{"none", PunchAlign::none}, {"shift", PunchAlign::shift}, {"template", PunchAlign::template_match}});
   if (!(p.speed_mm_s >= 0)) b.fail("speed_mm_s", "must be >= 0 (mm/s)");
   if (!(p.width_mm > 0)) b.fail("width_mm", "must be > 0 (mm)");
   b.finish();

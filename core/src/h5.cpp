@@ -23,7 +23,7 @@ namespace {
 
 constexpr std::size_t kMaxStringBytes = 64u << 20;
 constexpr std::size_t kMaxDirectBytes = 64u << 20;  // always allowed, whatever the file's size
-constexpr double kAlwaysReadBytes = 64 << 10;        // read whatever the dataset's own storage claims
+constexpr double kAlwaysReadBytes = 64 << 10;       // read whatever the dataset's own storage claims
 constexpr double kMaxExpansion = 1100.0;            // deflate cannot expand more than ~1032×
 // The CPU time of one probe: it reads about what its reader reads, at most the file (a sim.h5's frames beyond
 // a budget are skipped). The fuzz seeds (30-60 kB) take 2-8 ms of CPU under ASan, 21-49 ms as a fresh
@@ -98,8 +98,9 @@ namespace {
 std::chrono::milliseconds probe_limit(const std::filesystem::path& path) {
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
-  const double s = g_probe_cpu_s > 0 ? g_probe_cpu_s.load()
-                                     : kProbeBaseSeconds + (ec ? 0.0 : static_cast<double>(size) / kProbeBytesPerSecond);
+  const double s = g_probe_cpu_s > 0
+                       ? g_probe_cpu_s.load()
+                       : kProbeBaseSeconds + (ec ? 0.0 : static_cast<double>(size) / kProbeBytesPerSecond);
   return std::chrono::milliseconds(static_cast<long long>(1000 * std::min(s, kProbeMaxSeconds)));
 }
 
@@ -142,8 +143,8 @@ void validate_in_worker(const std::filesystem::path& path, Probe probe, const st
     case detail::ProbeOutcome::kInputError:
       throw InputError(out.detail);
     case detail::ProbeOutcome::kTimedOut:
-      throw InputError(file + ": libhdf5 loops on it (" + out.detail + "; it may use " + seconds_text(limit) +
-                       " s)" + rewrite);
+      throw InputError(file + ": libhdf5 loops on it (" + out.detail + "; it may use " + seconds_text(limit) + " s)" +
+                       rewrite);
     case detail::ProbeOutcome::kDied:
     case detail::ProbeOutcome::kOtherError:
       break;
@@ -173,8 +174,7 @@ H5::H5File open_read(const std::filesystem::path& path) {
   if (std::filesystem::is_directory(path))
     throw InputError("'" + path.string() + "' is a directory; give an HDF5 file");
   try {
-    if (!H5::H5File::isHdf5(path.string()))
-      throw InputError("file '" + path.string() + "' is not an HDF5 file");
+    if (!H5::H5File::isHdf5(path.string())) throw InputError("file '" + path.string() + "' is not an HDF5 file");
     return open_file_for_reading(path);
   } catch (const H5::Exception& e) {
     throw InputError("cannot open HDF5 file '" + path.string() + "': " + e.getDetailMsg());
@@ -316,14 +316,28 @@ void check_numeric_dataset(const H5::DataSet& ds, const std::string& what) {
                      std::to_string(static_cast<long long>(stored)) + " bytes: the file is corrupt or truncated");
 }
 
-void write_vector(H5::Group& g, const std::string& n, const std::vector<double>& d) { write_impl(g, n, d, H5::PredType::NATIVE_DOUBLE); }
-void write_vector(H5::Group& g, const std::string& n, const std::vector<float>& d) { write_impl(g, n, d, H5::PredType::NATIVE_FLOAT); }
-void write_vector(H5::Group& g, const std::string& n, const std::vector<long long>& d) { write_impl(g, n, d, H5::PredType::NATIVE_LLONG); }
-void write_vector(H5::Group& g, const std::string& n, const std::vector<int>& d) { write_impl(g, n, d, H5::PredType::NATIVE_INT); }
+void write_vector(H5::Group& g, const std::string& n, const std::vector<double>& d) {
+  write_impl(g, n, d, H5::PredType::NATIVE_DOUBLE);
+}
+void write_vector(H5::Group& g, const std::string& n, const std::vector<float>& d) {
+  write_impl(g, n, d, H5::PredType::NATIVE_FLOAT);
+}
+void write_vector(H5::Group& g, const std::string& n, const std::vector<long long>& d) {
+  write_impl(g, n, d, H5::PredType::NATIVE_LLONG);
+}
+void write_vector(H5::Group& g, const std::string& n, const std::vector<int>& d) {
+  write_impl(g, n, d, H5::PredType::NATIVE_INT);
+}
 
-std::vector<double> read_vector_double(const H5::Group& g, const std::string& n) { return read_impl<double>(g, n, H5::PredType::NATIVE_DOUBLE); }
-std::vector<long long> read_vector_int64(const H5::Group& g, const std::string& n) { return read_impl<long long>(g, n, H5::PredType::NATIVE_LLONG); }
-std::vector<std::uint64_t> read_vector_uint64(const H5::Group& g, const std::string& n) { return read_impl<std::uint64_t>(g, n, H5::PredType::NATIVE_UINT64); }
+std::vector<double> read_vector_double(const H5::Group& g, const std::string& n) {
+  return read_impl<double>(g, n, H5::PredType::NATIVE_DOUBLE);
+}
+std::vector<long long> read_vector_int64(const H5::Group& g, const std::string& n) {
+  return read_impl<long long>(g, n, H5::PredType::NATIVE_LLONG);
+}
+std::vector<std::uint64_t> read_vector_uint64(const H5::Group& g, const std::string& n) {
+  return read_impl<std::uint64_t>(g, n, H5::PredType::NATIVE_UINT64);
+}
 
 void write_string_attribute(H5::H5Object& object, const std::string& name, const std::string& value) {
   H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
@@ -347,7 +361,8 @@ void write_fixed_string_array_attribute(H5::H5Object& object, const std::string&
   std::size_t width = 1;
   for (const std::string& v : values) width = std::max(width, v.size() + 1);
   std::vector<char> packed(width * values.size(), '\0');
-  for (std::size_t i = 0; i < values.size(); ++i) std::copy(values[i].begin(), values[i].end(), packed.begin() + i * width);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    std::copy(values[i].begin(), values[i].end(), packed.begin() + i * width);
   H5::StrType type(H5::PredType::C_S1, width);
   type.setStrpad(H5T_STR_NULLTERM);
   // ASCII as H5MD says; a text with other bytes (a YAML comment in UTF-8) is marked UTF-8 instead of mangled.

@@ -135,8 +135,8 @@ void write_scalar_int_attribute(H5::H5Object& obj, const std::string& name, int 
 }
 
 void set_scalar_attribute(H5::H5Object& obj, const std::string& name, const H5::PredType& type, const void* value) {
-  H5::Attribute a = obj.attrExists(name) ? obj.openAttribute(name)
-                                         : obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  H5::Attribute a =
+      obj.attrExists(name) ? obj.openAttribute(name) : obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
   a.write(type, value);
   a.close();
 }

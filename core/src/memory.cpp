@@ -43,8 +43,8 @@ void advise_huge_pages_on_heap() {
   mallopt(M_TOP_PAD, static_cast<int>(kHeapReserveBytes));
   // Beyond the top of the start-up heap, so sbrk grows it by the pad; volatile, or the compiler drops the pair.
   void* volatile grow = std::malloc(1 << 20);
-  std::free(grow);  // kept: trimming is off (M_TRIM_THRESHOLD above)
-  mallopt(M_TOP_PAD, 0);              // later growth as usual
+  std::free(grow);        // kept: trimming is off (M_TRIM_THRESHOLD above)
+  mallopt(M_TOP_PAD, 0);  // later growth as usual
   std::uintptr_t lo = 0, hi = 0;
   if (!heap_range(lo, hi)) return;
   lo = (lo + kHugePageBytes - 1) & ~(kHugePageBytes - 1);

@@ -86,7 +86,8 @@ void parallel_for(std::size_t count, int threads, const std::function<void(std::
       done.fetch_add(1);
     }
   };
-  const int workers = clamp_threads(static_cast<int>(std::min<std::size_t>(std::max(1, threads), std::max<std::size_t>(count, 1))));
+  const int workers =
+      clamp_threads(static_cast<int>(std::min<std::size_t>(std::max(1, threads), std::max<std::size_t>(count, 1))));
   if (hooks.progress) {
     // The calling thread only watches: worker 0 of the group is the monitor.
     run_workers(workers + 1, [&](int w) {

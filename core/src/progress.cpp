@@ -52,8 +52,8 @@ void ProgressBar::draw(bool force) {
   std::string bar(filled, '#');
   bar.resize(width, '.');
   double eta = (fraction > 0 && fraction < 1) ? elapsed * (1 - fraction) / fraction : 0.0;
-  std::fprintf(stderr, "\r%s [%s] %zu/%zu  %.0fs elapsed, %.0fs left ", label_.c_str(), bar.c_str(), done_,
-               total_, elapsed, eta);
+  std::fprintf(stderr, "\r%s [%s] %zu/%zu  %.0fs elapsed, %.0fs left ", label_.c_str(), bar.c_str(), done_, total_,
+               elapsed, eta);
   std::fflush(stderr);
 }
 

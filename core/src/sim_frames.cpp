@@ -19,15 +19,15 @@ namespace fs = std::filesystem;
 namespace {
 
 double length_factor(const std::string& unit) {
-  static const std::map<std::string, double> mm_per = {{"m", 1e3}, {"cm", 10}, {"mm", 1}, {"um", 1e-3},
+  static const std::map<std::string, double> mm_per = {{"m", 1e3},   {"cm", 10},  {"mm", 1},         {"um", 1e-3},
                                                        {"nm", 1e-6}, {"A", 1e-7}, {"Angstrom", 1e-7}};
   const auto it = mm_per.find(unit);
   return it == mm_per.end() ? 0.0 : it->second;
 }
 
 double time_factor(const std::string& unit) {
-  static const std::map<std::string, double> s_per = {{"s", 1}, {"ms", 1e-3}, {"us", 1e-6}, {"ns", 1e-9},
-                                                      {"ps", 1e-12}, {"fs", 1e-15}};
+  static const std::map<std::string, double> s_per = {{"s", 1},     {"ms", 1e-3},  {"us", 1e-6},
+                                                      {"ns", 1e-9}, {"ps", 1e-12}, {"fs", 1e-15}};
   const auto it = s_per.find(unit);
   return it == s_per.end() ? 0.0 : it->second;
 }
@@ -81,7 +81,8 @@ SimFileKind detect_sim_file(const fs::path& path) {
     return SimFileKind::none;
   }
   // Looking up groups runs libhdf5's metadata code on the file: the validation worker probes it first.
-  h5::validate_in_worker(path, [](const std::string& p) { (void)detect_sim_file(p); }, "the simulation that wrote it");
+  h5::validate_in_worker(
+      path, [](const std::string& p) { (void)detect_sim_file(p); }, "the simulation that wrote it");
   try {
     const H5::H5File file = h5::open_file_for_reading(path);
     if (!file.nameExists("particles")) return SimFileKind::none;
@@ -99,7 +100,7 @@ namespace {
 /// One frame as read, in the file's units, before the mapping.
 struct RawFrame {
   long long step = 0;
-  double time = 0;  ///< file time unit (a dump: step × timestep)
+  double time = 0;                         ///< file time unit (a dump: step × timestep)
   std::vector<double> position, velocity;  ///< 3N, file units (velocity: length / time)
   std::vector<double> radius;              ///< N (empty: none in the file)
   std::vector<long long> type;             ///< N (empty: none in the file)
@@ -280,20 +281,30 @@ DumpColumns parse_atoms_header(DumpText& in, std::string_view line, const Foreig
   for (std::size_t k = 0; k < words.size(); ++k) {
     const std::string w(words[k].first);
     const int i = static_cast<int>(k);
-    if (w == "id") c.id = i;
-    else if (w == "type") c.type = i;
-    else if (w == "x" || w == "xu") c.x = i;
-    else if (w == "y" || w == "yu") c.y = i;
-    else if (w == "z" || w == "zu") c.z = i;
-    else if (w == "vx") c.vx = i;
-    else if (w == "vy") c.vy = i;
-    else if (w == "vz") c.vz = i;
-    else if (w == "radius") c.radius = i;
-    else if (w == "diameter") c.diameter = i;
+    if (w == "id")
+      c.id = i;
+    else if (w == "type")
+      c.type = i;
+    else if (w == "x" || w == "xu")
+      c.x = i;
+    else if (w == "y" || w == "yu")
+      c.y = i;
+    else if (w == "z" || w == "zu")
+      c.z = i;
+    else if (w == "vx")
+      c.vx = i;
+    else if (w == "vy")
+      c.vy = i;
+    else if (w == "vz")
+      c.vz = i;
+    else if (w == "radius")
+      c.radius = i;
+    else if (w == "diameter")
+      c.diameter = i;
     if (p.punch == PunchSource::column && w == p.punch_column) c.punch = i;
   }
-  for (auto [col, name] : {std::pair{c.id, "id"}, {c.x, "x"}, {c.y, "y"}, {c.z, "z"}, {c.vx, "vx"}, {c.vy, "vy"},
-                           {c.vz, "vz"}})
+  for (auto [col, name] :
+       {std::pair{c.id, "id"}, {c.x, "x"}, {c.y, "y"}, {c.z, "z"}, {c.vx, "vx"}, {c.vy, "vy"}, {c.vz, "vz"}})
     if (col < 0)
       in.fail(12, std::string("the ITEM: ATOMS header has no column '") + name +
                       "'; write the dump with `dump ... custom ... id type x y z vx vy vz radius`");
@@ -321,8 +332,10 @@ void parse_atoms(DumpText& in, const DumpColumns& c, std::size_t n, RawFrame& f,
       f.position[3 * r + k] = real(pc[k], "position");
       f.velocity[3 * r + k] = real(vc[k], "velocity");
     }
-    if (c.radius >= 0) f.radius[r] = real(c.radius, "radius");
-    else if (c.diameter >= 0) f.radius[r] = 0.5 * real(c.diameter, "diameter");
+    if (c.radius >= 0)
+      f.radius[r] = real(c.radius, "radius");
+    else if (c.diameter >= 0)
+      f.radius[r] = 0.5 * real(c.diameter, "diameter");
     if (c.type >= 0) f.type[r] = number<long long>(in, w[c.type].first, w[c.type].second, "type");
     if (c.punch >= 0) {
       const double y = real(c.punch, "punch column");
@@ -342,7 +355,8 @@ void sort_by_id(DumpText& in, long item_line, RawFrame& f, const std::vector<lon
   for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = ids[order[i]];
   for (std::size_t i = 1; i < sorted.size(); ++i)
     if (sorted[i] == sorted[i - 1]) in.fail(1, "id " + std::to_string(sorted[i]) + " appears twice in this frame");
-  if (first_ids.empty()) first_ids = sorted;
+  if (first_ids.empty())
+    first_ids = sorted;
   else if (sorted != first_ids)
     throw InputError("'" + in.file() + "':" + std::to_string(item_line) +
                      ": this frame has other particle ids than the first: grainflow needs a fixed set of particles "
@@ -401,10 +415,12 @@ RawFrame parse_dump_frame(DumpText& in, const ForeignSimParams& p, double box[3]
 std::unique_ptr<SimFrames> open_dump(const fs::path& path, const ForeignSimParams& p) {
   const std::string file = path.string();
   if (!p.length_unit_given)
-    throw InputError("'" + file + "' is a dump, which states no units: set foreign.length_unit (m for LIGGGHTS "
+    throw InputError("'" + file +
+                     "' is a dump, which states no units: set foreign.length_unit (m for LIGGGHTS "
                      "`units si`) in the config");
   if (!(p.timestep > 0))
-    throw InputError("'" + file + "' is a dump, which has steps and no times: set foreign.timestep (the `timestep` "
+    throw InputError("'" + file +
+                     "' is a dump, which has steps and no times: set foreign.timestep (the `timestep` "
                      "of the input script, in foreign.time_unit)");
   std::ifstream is(path, std::ios::binary);
   std::ostringstream all;
@@ -432,7 +448,9 @@ std::unique_ptr<SimFrames> open_dump(const fs::path& path, const ForeignSimParam
 namespace {
 
 /// The fixed- or variable-length string attribute `unit` of `ds`, "" if absent.
-std::string unit_of(const H5::DataSet& ds) { return h5::has_attribute(ds, "unit") ? h5::read_string_attribute(ds, "unit") : ""; }
+std::string unit_of(const H5::DataSet& ds) {
+  return h5::has_attribute(ds, "unit") ? h5::read_string_attribute(ds, "unit") : "";
+}
 
 /// A whole numeric dataset of rank `rank` (first dimension free), its dims in `dims`.
 std::vector<double> read_whole(const H5::Group& g, const std::string& name, int rank, std::vector<hsize_t>& dims) {
@@ -460,7 +478,8 @@ double element_length_factor(const H5::DataSet& value, const ForeignSimParams& p
     return p.length_mm_per_unit;
   }
   const double f = length_factor(unit);
-  if (!(f > 0)) throw InputError(what + " has unit '" + unit + "', which grainflow does not know (m, cm, mm, um, nm, A)");
+  if (!(f > 0))
+    throw InputError(what + " has unit '" + unit + "', which grainflow does not know (m, cm, mm, um, nm, A)");
   return f;
 }
 
@@ -469,7 +488,8 @@ double element_time_factor(const H5::DataSet& time, const ForeignSimParams& p, c
   const std::string unit = unit_of(time);
   if (unit.empty()) return p.time_s_per_unit;
   const double f = time_factor(unit);
-  if (!(f > 0)) throw InputError(what + " has unit '" + unit + "', which grainflow does not know (s, ms, us, ns, ps, fs)");
+  if (!(f > 0))
+    throw InputError(what + " has unit '" + unit + "', which grainflow does not know (s, ms, us, ns, ps, fs)");
   return f;
 }
 
@@ -531,7 +551,8 @@ std::vector<RawFrame> read_h5md_frames(const H5::Group& g, const ForeignSimParam
   std::vector<double> radius, species;
   std::vector<hsize_t> rd;
   if (g.nameExists("radius") && g.childObjType("radius") == H5O_TYPE_DATASET) radius = read_whole(g, "radius", 1, rd);
-  if (g.nameExists("species") && g.childObjType("species") == H5O_TYPE_DATASET) species = read_whole(g, "species", 1, rd);
+  if (g.nameExists("species") && g.childObjType("species") == H5O_TYPE_DATASET)
+    species = read_whole(g, "species", 1, rd);
   const std::size_t n = pd[1];
   if ((!radius.empty() && radius.size() != n) || (!species.empty() && species.size() != n))
     throw InputError(base + ": radius and species must have one value per particle (" + std::to_string(n) + ")");
@@ -541,8 +562,10 @@ std::vector<RawFrame> read_h5md_frames(const H5::Group& g, const ForeignSimParam
     RawFrame& f = frames[k];
     f.step = static_cast<long long>(step[k]);
     f.time = time.empty() ? static_cast<double>(f.step) * p.timestep : time[k];
-    f.position.assign(position.begin() + static_cast<long>(3 * n * k), position.begin() + static_cast<long>(3 * n * (k + 1)));
-    f.velocity.assign(velocity.begin() + static_cast<long>(3 * n * k), velocity.begin() + static_cast<long>(3 * n * (k + 1)));
+    f.position.assign(position.begin() + static_cast<long>(3 * n * k),
+                      position.begin() + static_cast<long>(3 * n * (k + 1)));
+    f.velocity.assign(velocity.begin() + static_cast<long>(3 * n * k),
+                      velocity.begin() + static_cast<long>(3 * n * (k + 1)));
     f.radius = radius;
     for (double t : species) f.type.push_back(static_cast<long long>(t));
   }
@@ -575,10 +598,13 @@ std::unique_ptr<SimFrames> open_foreign_h5md(const fs::path& path, const Foreign
 
 std::unique_ptr<SimFrames> open_foreign_sim(const fs::path& path, const ForeignSimParams& params) {
   switch (detect_sim_file(path)) {
-    case SimFileKind::lammps_dump: return open_dump(path, params);
-    case SimFileKind::foreign_h5md: return open_foreign_h5md(path, params);
+    case SimFileKind::lammps_dump:
+      return open_dump(path, params);
+    case SimFileKind::foreign_h5md:
+      return open_foreign_h5md(path, params);
     default:
-      throw InputError("'" + path.string() + "' is neither a LAMMPS/LIGGGHTS dump (ITEM: TIMESTEP first) nor an "
+      throw InputError("'" + path.string() +
+                       "' is neither a LAMMPS/LIGGGHTS dump (ITEM: TIMESTEP first) nor an "
                        "H5MD file with /particles");
   }
 }

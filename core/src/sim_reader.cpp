@@ -75,7 +75,8 @@ SimReader::SimReader(const fs::path& sim_h5) : impl_(std::make_unique<Impl>()) {
   try {
     if (!impl_->file.nameExists("h5md") || !impl_->file.nameExists("parameters") ||
         !impl_->file.nameExists("particles"))
-      throw InputError(where + " is not a grainflow sim.h5 (needs /h5md, /particles and /parameters); write one "
+      throw InputError(where +
+                       " is not a grainflow sim.h5 (needs /h5md, /particles and /parameters); write one "
                        "with 'grainflow simulate'");
     H5::Group params = impl_->file.openGroup("parameters");
     SimInfo& info = impl_->info;
@@ -153,8 +154,8 @@ SimFrame SimReader::frame(std::size_t index) const {
         throw InputError("'" + file + "': /particles/grains/position/value" + at + " holds " + std::to_string(p) +
                          " mm, beyond any box; the file is corrupt");
   } catch (const H5::Exception& e) {
-    throw InputError("cannot read frame " + std::to_string(index) + " of '" + impl_->path.string() + "': " +
-                     describe(e));
+    throw InputError("cannot read frame " + std::to_string(index) + " of '" + impl_->path.string() +
+                     "': " + describe(e));
   }
   return f;
 }
@@ -187,7 +188,8 @@ RestartState read_restart_state(const fs::path& path) {
     // The writer creates /restart with step = -1 and writes the first real record with the first frame.
     if (!f.nameExists("restart") || !f.openGroup("restart").attrExists("step") ||
         h5::read_int64_attribute(f.openGroup("restart"), "step") == -1)
-      throw InputError("'" + path.string() + "' has no restart state; it was not written by 'grainflow simulate' "
+      throw InputError("'" + path.string() +
+                       "' has no restart state; it was not written by 'grainflow simulate' "
                        "or stopped before its first frame; run without --restart");
     H5::Group g = f.openGroup("restart");
     const std::string file = path.string();
@@ -245,8 +247,7 @@ std::vector<SolverRecord> read_solver_records(const fs::path& path) {
   H5::H5File f = h5::open_read(path);
   std::vector<SolverRecord> out;
   try {
-    if (!f.nameExists("solver"))
-      throw InputError("'" + path.string() + "' has no /solver; is it a grainflow sim.h5?");
+    if (!f.nameExists("solver")) throw InputError("'" + path.string() + "' has no /solver; is it a grainflow sim.h5?");
     H5::Group g = f.openGroup("solver");
     auto step = h5::read_vector_int64(g, "step");
     auto iters = h5::read_vector_int64(g, "iterations");
@@ -261,18 +262,18 @@ std::vector<SolverRecord> read_solver_records(const fs::path& path) {
     // Files written before the CPU column existed have wall times only.
     auto cpu = g.nameExists("cpu_s") ? h5::read_vector_double(g, "cpu_s")
                                      : std::vector<double>(step.size(), std::numeric_limits<double>::quiet_NaN());
-    const std::size_t n = std::min({step.size(), iters.size(), conv.size(), contacts.size(), active.size(),
-                                    time.size(), res.size(), ov.size(), rn.size(), wall.size(), cpu.size()});
+    const std::size_t n = std::min({step.size(), iters.size(), conv.size(), contacts.size(), active.size(), time.size(),
+                                    res.size(), ov.size(), rn.size(), wall.size(), cpu.size()});
     out.resize(n);
     for (std::size_t i = 0; i < n; ++i)
-      out[i] = {step[i], time[i], static_cast<int>(iters[i]), res[i], conv[i] != 0, contacts[i], active[i], ov[i],
-                rn[i], wall[i], cpu[i]};
+      out[i] = {
+          step[i], time[i], static_cast<int>(iters[i]), res[i], conv[i] != 0, contacts[i], active[i], ov[i], rn[i],
+          wall[i], cpu[i]};
   } catch (const H5::Exception& e) {
     throw InputError("cannot read solver statistics of '" + path.string() + "': " + describe(e));
   }
   return out;
 }
-
 
 namespace {
 void probe_floor_y_mm(const std::string& path) { (void)read_floor_y_mm(path); }

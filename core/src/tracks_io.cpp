@@ -19,9 +19,15 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The double columns in file order, with the member they live in.
 std::vector<std::pair<std::string, std::vector<double> TrackTable::*>> double_columns() {
-  return {{"x", &TrackTable::x},         {"y", &TrackTable::y},           {"mass", &TrackTable::mass},
-          {"size", &TrackTable::size},   {"ecc", &TrackTable::ecc},       {"signal", &TrackTable::signal},
-          {"raw_mass", &TrackTable::raw_mass}, {"ep", &TrackTable::ep},   {"u", &TrackTable::u},
+  return {{"x", &TrackTable::x},
+          {"y", &TrackTable::y},
+          {"mass", &TrackTable::mass},
+          {"size", &TrackTable::size},
+          {"ecc", &TrackTable::ecc},
+          {"signal", &TrackTable::signal},
+          {"raw_mass", &TrackTable::raw_mass},
+          {"ep", &TrackTable::ep},
+          {"u", &TrackTable::u},
           {"v", &TrackTable::v}};
 }
 // Sane bounds of what a tracks file may hold (a camera has < 1e7 px a side; frame indices fit a year at 30 fps).
@@ -33,16 +39,17 @@ constexpr const char* kFileAdvice = "the file is corrupt or not a tracks file";
 
 void validate(const TrackTable& t, const std::string& source, const std::string& advice = kFileAdvice) {
   auto bad = [&](const std::string& col, std::size_t row, const std::string& why) {
-    throw InputError("'" + source + "': column '" + col + "', row " + std::to_string(row) + ": " + why + "; " +
-                     advice);
+    throw InputError("'" + source + "': column '" + col + "', row " + std::to_string(row) + ": " + why + "; " + advice);
   };
   for (std::size_t i = 0; i < t.rows(); ++i) {
     if (t.frame[i] < 0 || t.frame[i] > kMaxFrame) bad("frame", i, std::to_string(t.frame[i]) + " is outside [0, 1e9]");
     if (t.particle[i] < -1 || t.particle[i] > kMaxParticle)
       bad("particle", i, std::to_string(t.particle[i]) + " is outside [-1, 1e12]");
     // isfinite first: an ordered comparison with NaN raises FE_INVALID (trapped in the tests).
-    if (!std::isfinite(t.x[i]) || std::abs(t.x[i]) > kMaxPosition) bad("x", i, "must be a finite position within ±1e7 px");
-    if (!std::isfinite(t.y[i]) || std::abs(t.y[i]) > kMaxPosition) bad("y", i, "must be a finite position within ±1e7 px");
+    if (!std::isfinite(t.x[i]) || std::abs(t.x[i]) > kMaxPosition)
+      bad("x", i, "must be a finite position within ±1e7 px");
+    if (!std::isfinite(t.y[i]) || std::abs(t.y[i]) > kMaxPosition)
+      bad("y", i, "must be a finite position within ±1e7 px");
   }
   for (const auto& [name, member] : double_columns()) {
     const auto& col = t.*member;
@@ -85,8 +92,8 @@ void validate_tracks(const TrackTable& table, const std::string& source, const s
 }
 
 const std::vector<std::string>& track_columns() {
-  static const std::vector<std::string> cols = {"frame", "particle", "x", "y", "mass", "size", "ecc",
-                                                "signal", "raw_mass", "ep", "u", "v"};
+  static const std::vector<std::string> cols = {"frame", "particle", "x",        "y",  "mass", "size",
+                                                "ecc",   "signal",   "raw_mass", "ep", "u",    "v"};
   return cols;
 }
 

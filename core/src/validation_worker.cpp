@@ -5,20 +5,20 @@
 #include <malloc.h>
 #include <poll.h>
 #include <signal.h>
-#include <time.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
-#include <atomic>
 #include <mutex>
 #include <optional>
 
@@ -52,7 +52,9 @@ std::atomic<unsigned long> g_hdf5_errors{0};
 constexpr int kSanitizerExit = 99;
 
 std::size_t coverage_size() {
-  return __start___sancov_cntrs && __stop___sancov_cntrs ? static_cast<std::size_t>(__stop___sancov_cntrs - __start___sancov_cntrs) : 0;
+  return __start___sancov_cntrs && __stop___sancov_cntrs
+             ? static_cast<std::size_t>(__stop___sancov_cntrs - __start___sancov_cntrs)
+             : 0;
 }
 
 /// Adds the worker's counters to ours (saturating, as libFuzzer's own counters do).
@@ -181,8 +183,7 @@ bool send_answer(int fd, ProbeOutcome& out, bool retire, bool dirty) {
   const std::uint8_t flags = (retire ? kRetire : 0) | (dirty ? kDirty : 0);
   if (out.detail.size() > kMaxMessageBytes) out.detail.resize(kMaxMessageBytes);
   const std::string coverage(reinterpret_cast<const char*>(__start___sancov_cntrs), coverage_size());
-  return send_all(fd, &kind, 1) && send_all(fd, &flags, 1) && send_string(fd, out.detail) &&
-         send_string(fd, coverage);
+  return send_all(fd, &kind, 1) && send_all(fd, &flags, 1) && send_string(fd, out.detail) && send_string(fd, coverage);
 }
 
 /// The worker's loop: a request is (probe address, path), an answer (kind, message). _exit, never exit: the
@@ -509,7 +510,8 @@ std::string describe_death(int status) {
   if (WIFSIGNALED(status) && WTERMSIG(status) == SIGXCPU) return "the reading process used up its CPU time";
   if (WIFSIGNALED(status)) {
     const char* name = ::strsignal(WTERMSIG(status));
-    return "the reading process died of signal " + std::to_string(WTERMSIG(status)) + (name ? std::string(" (") + name + ")" : "");
+    return "the reading process died of signal " + std::to_string(WTERMSIG(status)) +
+           (name ? std::string(" (") + name + ")" : "");
   }
   if (WIFEXITED(status))
     return WEXITSTATUS(status) == kSanitizerExit
@@ -536,7 +538,8 @@ bool send_request(Worker& w, Probe probe, const std::string& path, std::chrono::
 /// error path since it was forked.
 ProbeOutcome ask(Worker& w, Probe probe, const std::string& path, std::chrono::milliseconds cpu_limit, bool& dirty) {
   if (!send_request(w, probe, path, cpu_limit))
-    return {ProbeOutcome::kOtherError, std::string("the validation process cannot be started: ") + std::strerror(errno)};
+    return {ProbeOutcome::kOtherError,
+            std::string("the validation process cannot be started: ") + std::strerror(errno)};
   const auto wall = kWallFactor * cpu_limit + kWallMargin;
   const auto deadline = Clock::now() + wall;
   std::uint8_t kind = 0, flags = 0;

@@ -71,16 +71,21 @@ std::vector<S> read_structs(const H5::Group& group, std::initializer_list<Member
     if (m.d) {
       const auto col = h5::read_vector_double(group, m.name);
       if (!sized) rows.resize(col.size()), sized = true;
-      if (col.size() != rows.size()) throw InputError("dataset '" + group.getObjName() + "/" + m.name + "' has a different length");
+      if (col.size() != rows.size())
+        throw InputError("dataset '" + group.getObjName() + "/" + m.name + "' has a different length");
       for (std::size_t k = 0; k < col.size(); ++k) rows[k].*m.d = col[k];
     } else {
       const auto col = h5::read_vector_int64(group, m.name);
       if (!sized) rows.resize(col.size()), sized = true;
-      if (col.size() != rows.size()) throw InputError("dataset '" + group.getObjName() + "/" + m.name + "' has a different length");
+      if (col.size() != rows.size())
+        throw InputError("dataset '" + group.getObjName() + "/" + m.name + "' has a different length");
       for (std::size_t k = 0; k < col.size(); ++k) {
-        if (m.i) rows[k].*m.i = col[k];
-        else if (m.b) rows[k].*m.b = col[k] != 0;
-        else rows[k].*m.z = static_cast<std::size_t>(col[k]);
+        if (m.i)
+          rows[k].*m.i = col[k];
+        else if (m.b)
+          rows[k].*m.b = col[k] != 0;
+        else
+          rows[k].*m.z = static_cast<std::size_t>(col[k]);
       }
     }
   }
@@ -89,19 +94,30 @@ std::vector<S> read_structs(const H5::Group& group, std::initializer_list<Member
 
 using SW = StagnationWindow;
 const std::initializer_list<Member<SW>>& stagnation_members() {
-  static const std::initializer_list<Member<SW>> m = {
-      {"start_frame", nullptr, &SW::start_frame}, {"end_frame", nullptr, &SW::end_frame},
-      {"penetration_mm", &SW::penetration_mm},   {"stationary", nullptr, nullptr, nullptr, &SW::stationary},
-      {"candidates", nullptr, nullptr, nullptr, &SW::candidates},
-      {"left_x", &SW::left_x},   {"left_y", &SW::left_y},   {"right_x", &SW::right_x},
-      {"right_y", &SW::right_y}, {"bottom_x", &SW::bottom_x}, {"bottom_y", &SW::bottom_y},
-      {"area_D2", &SW::area_D2}, {"theta_area_deg", &SW::theta_area_deg},
-      {"theta_corners_deg", &SW::theta_corners_deg},
-      {"theta_left_deg", &SW::theta_left_deg}, {"theta_right_deg", &SW::theta_right_deg},
-      {"theta_flank_deg", &SW::theta_flank_deg}, {"theta_deg", &SW::theta_deg},
-      {"theta_sd_deg", &SW::theta_sd_deg}, {"apex_x", &SW::apex_x}, {"apex_y", &SW::apex_y},
-      {"travel_mm", &SW::travel_mm}, {"threshold", &SW::threshold},
-      {"valid", nullptr, nullptr, &SW::valid}};
+  static const std::initializer_list<Member<SW>> m = {{"start_frame", nullptr, &SW::start_frame},
+                                                      {"end_frame", nullptr, &SW::end_frame},
+                                                      {"penetration_mm", &SW::penetration_mm},
+                                                      {"stationary", nullptr, nullptr, nullptr, &SW::stationary},
+                                                      {"candidates", nullptr, nullptr, nullptr, &SW::candidates},
+                                                      {"left_x", &SW::left_x},
+                                                      {"left_y", &SW::left_y},
+                                                      {"right_x", &SW::right_x},
+                                                      {"right_y", &SW::right_y},
+                                                      {"bottom_x", &SW::bottom_x},
+                                                      {"bottom_y", &SW::bottom_y},
+                                                      {"area_D2", &SW::area_D2},
+                                                      {"theta_area_deg", &SW::theta_area_deg},
+                                                      {"theta_corners_deg", &SW::theta_corners_deg},
+                                                      {"theta_left_deg", &SW::theta_left_deg},
+                                                      {"theta_right_deg", &SW::theta_right_deg},
+                                                      {"theta_flank_deg", &SW::theta_flank_deg},
+                                                      {"theta_deg", &SW::theta_deg},
+                                                      {"theta_sd_deg", &SW::theta_sd_deg},
+                                                      {"apex_x", &SW::apex_x},
+                                                      {"apex_y", &SW::apex_y},
+                                                      {"travel_mm", &SW::travel_mm},
+                                                      {"threshold", &SW::threshold},
+                                                      {"valid", nullptr, nullptr, &SW::valid}};
   return m;
 }
 using TA = ThetaAverage;
@@ -114,13 +130,17 @@ const std::initializer_list<Member<TA>>& theta_members() {
 }
 using VW = VortexWindow;
 const std::initializer_list<Member<VW>>& vortex_members() {
-  static const std::initializer_list<Member<VW>> m = {
-      {"start_frame", nullptr, &VW::start_frame}, {"end_frame", nullptr, &VW::end_frame},
-      {"penetration_mm", &VW::penetration_mm},   {"left_x_over_D", &VW::left_X},
-      {"left_y_over_D", &VW::left_Y},            {"left_vorticity", &VW::left_vorticity},
-      {"right_x_over_D", &VW::right_X},          {"right_y_over_D", &VW::right_Y},
-      {"right_vorticity", &VW::right_vorticity}, {"left_valid", nullptr, nullptr, &VW::left_valid},
-      {"right_valid", nullptr, nullptr, &VW::right_valid}};
+  static const std::initializer_list<Member<VW>> m = {{"start_frame", nullptr, &VW::start_frame},
+                                                      {"end_frame", nullptr, &VW::end_frame},
+                                                      {"penetration_mm", &VW::penetration_mm},
+                                                      {"left_x_over_D", &VW::left_X},
+                                                      {"left_y_over_D", &VW::left_Y},
+                                                      {"left_vorticity", &VW::left_vorticity},
+                                                      {"right_x_over_D", &VW::right_X},
+                                                      {"right_y_over_D", &VW::right_Y},
+                                                      {"right_vorticity", &VW::right_vorticity},
+                                                      {"left_valid", nullptr, nullptr, &VW::left_valid},
+                                                      {"right_valid", nullptr, nullptr, &VW::right_valid}};
   return m;
 }
 

@@ -2,18 +2,18 @@
 // Stagnation zone and θ, vortex centres and layer profiles (paper Sec. 3), all in the punch frame.
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <cstdio>
-#include <unordered_map>
+#include <limits>
 #include <string>
+#include <unordered_map>
 
+#include "frame_rows.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/numeric.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
 #include "grainflow/kinematics/flow_features.hpp"
 #include "grainflow/kinematics/gradients.hpp"
 #include "grainflow/kinematics/grid.hpp"
-#include "frame_rows.hpp"
 
 namespace grainflow::kinematics {
 namespace {
@@ -49,17 +49,21 @@ double PunchFrame::penetration_mm(double frame) const {
 long long PunchFrame::frames_per_travel(double window_mm) const {
   const double per_frame_mm = std::abs(punch_speed_mm_s) * frame_interval_s;
   if (!(per_frame_mm > 0))
-    throw InputError("stagnation windows are measured in punch travel (stagnation.window_mm), but the punch speed "
-                     "is 0: set punch.speed_mm_s (or the tracks' punch_speed_mm_s attribute) to the punch's speed");
+    throw InputError(
+        "stagnation windows are measured in punch travel (stagnation.window_mm), but the punch speed "
+        "is 0: set punch.speed_mm_s (or the tracks' punch_speed_mm_s attribute) to the punch's speed");
   // Bounded so that a window longer than any run still fits the int frame counts it is compared with.
   return std::clamp(std::llround(window_mm / per_frame_mm), 1LL, 1LL << 30);
 }
 
 const char* theta_method_name(ThetaMethod m) {
   switch (m) {
-    case ThetaMethod::flank: return "flank";
-    case ThetaMethod::area: return "area";
-    case ThetaMethod::corners: return "corners";
+    case ThetaMethod::flank:
+      return "flank";
+    case ThetaMethod::area:
+      return "area";
+    case ThetaMethod::corners:
+      return "corners";
   }
   return "?";
 }
@@ -99,8 +103,10 @@ double fit_flank(const std::vector<Candidate>& side, double t_max, double& half_
     while (k < events.size() && events[k].first == t) errors += events[k].second ? -1 : +1, ++k;
     lo = t;
     hi = k < events.size() ? events[k].first : t_max;
-    if (errors < best) best = errors, best_lo = lo, best_hi = hi;
-    else if (errors == best) best_hi = hi;  // equally good: the interval of optima spans them
+    if (errors < best)
+      best = errors, best_lo = lo, best_hi = hi;
+    else if (errors == best)
+      best_hi = hi;  // equally good: the interval of optima spans them
   }
   const double a = std::atan(best_lo) * kDeg, b = std::atan(best_hi) * kDeg;
   half_width_deg = 0.5 * (b - a);
@@ -164,7 +170,8 @@ void read_theta(StagnationWindow& w, const std::vector<Candidate>& cands, const 
     const double tan_theta = stationary == 0 ? 0.0 : 0.5 * (b + std::sqrt(std::max(0.0, b * b - 4 * s * s)));
     w.area_D2 = tan_theta;  // the triangle of base 2D and height t·D has area t·D²
     w.theta_area_deg = std::atan(tan_theta) * kDeg;
-    const double sd_t = region * std::sqrt(std::max(p * (1 - p), 1.0 / static_cast<double>(n)) / static_cast<double>(n));
+    const double sd_t =
+        region * std::sqrt(std::max(p * (1 - p), 1.0 / static_cast<double>(n)) / static_cast<double>(n));
     area_sd = sd_t / (1 + tan_theta * tan_theta) * kDeg;
   }
   // Flanks.
@@ -212,7 +219,8 @@ void read_theta(StagnationWindow& w, const std::vector<Candidate>& cands, const 
   } else if (w.valid) {
     const double X = tl + tr > 0 ? (tr - tl) / (tl + tr) : 0.0, depth = (1 + X) * tl;
     w.apex_x = punch.centre_x + X * punch.half_width;
-    const double yb = punch.bottom_y + punch.bottom_velocity_per_frame * static_cast<double>(w.start_frame - punch.start_frame);
+    const double yb =
+        punch.bottom_y + punch.bottom_velocity_per_frame * static_cast<double>(w.start_frame - punch.start_frame);
     w.apex_y = yb + (punch.y_down ? 1 : -1) * depth * punch.half_width;
   }
 }
@@ -299,7 +307,8 @@ std::vector<StagnationWindow> find_stagnation_zones(const FieldsTable& t, const 
          "): stationary particles are decided by noise; use stagnation.window_mm >= " + fixed(need, 2));
   }
   const bool any_zone = std::any_of(out.begin(), out.end(), [](const StagnationWindow& w) { return w.stationary > 0; });
-  const bool any_candidates = std::any_of(out.begin(), out.end(), [](const StagnationWindow& w) { return w.candidates > 0; });
+  const bool any_candidates =
+      std::any_of(out.begin(), out.end(), [](const StagnationWindow& w) { return w.candidates > 0; });
   if (!any_candidates)
     warn("stagnation: no tracked particle under the punch face in any of the " + std::to_string(out.size()) +
          " windows: check geometry.punch_bottom_px (the midpoint of the punch's bottom face, px) and punch.width_mm");
@@ -334,8 +343,8 @@ std::vector<ThetaAverage> average_theta(const std::vector<StagnationWindow>& win
 }
 
 std::vector<VortexWindow> find_vortex_centres(const FieldsTable& t, const VortexParams& params,
-                                              const StagnationParams& windows, const PunchFrame& punch,
-                                              double diameter, double max_edge_d, double max_circumradius_d) {
+                                              const StagnationParams& windows, const PunchFrame& punch, double diameter,
+                                              double max_edge_d, double max_circumradius_d) {
   const auto frames = frame_rows(t);
   const double d_D = diameter / punch.half_width;  // d in units of D
   const double r = params.search_radius_D;
@@ -416,15 +425,18 @@ std::vector<VortexWindow> find_vortex_centres(const FieldsTable& t, const Vortex
         sw += std::abs(m), sx += std::abs(m) * px, sy += std::abs(m) * py;
       }
       const double X0 = sw > 0 ? sx / sw : bx, Y0 = sw > 0 ? sy / sw : by;
-      if (side == 0) vw.left_X = X0, vw.left_Y = Y0, vw.left_vorticity = peak, vw.left_valid = true;
-      else vw.right_X = X0, vw.right_Y = Y0, vw.right_vorticity = peak, vw.right_valid = true;
+      if (side == 0)
+        vw.left_X = X0, vw.left_Y = Y0, vw.left_vorticity = peak, vw.left_valid = true;
+      else
+        vw.right_X = X0, vw.right_Y = Y0, vw.right_vorticity = peak, vw.right_valid = true;
     }
     out.push_back(vw);
   }
   return out;
 }
 
-LayerProfiles layer_profiles(const FieldsTable& t, const LayerParams& params, const PunchFrame& punch, double diameter) {
+LayerProfiles layer_profiles(const FieldsTable& t, const LayerParams& params, const PunchFrame& punch,
+                             double diameter) {
   const auto bins = static_cast<std::size_t>(std::ceil(2 * params.half_range_D / params.bin_D));
   const auto layers = static_cast<std::size_t>(params.count);
   std::vector<double> sw(bins * layers, 0.0), ss(bins * layers, 0.0);

@@ -119,8 +119,8 @@ FrameGradients compute_gradients(std::span<const double> x, std::span<const doub
     flag_all_usable(kFlagDegenerateFrame);
     return out;
   }
-  const auto kept = detail::material_triangles(mesh, x, y, params.max_edge_d * diameter,
-                                               params.max_circumradius_d * diameter);
+  const auto kept =
+      detail::material_triangles(mesh, x, y, params.max_edge_d * diameter, params.max_circumradius_d * diameter);
   out.triangles = mesh.tri.size();
 
   // Area-weighted heightfield normals, and the material boundary (edges with no material triangle beyond).

@@ -31,7 +31,8 @@ Grid grid_over(std::span<const double> x, std::span<const double> y, double spac
 void interpolate_to_grid(std::span<const double> x, std::span<const double> y, std::span<const double> values,
                          const GradientParams& filter, double diameter, Grid& grid) {
   const std::size_t n = x.size();
-  if (y.size() != n || values.size() != n) throw InputError("interpolate_to_grid: x, y, values must have equal lengths");
+  if (y.size() != n || values.size() != n)
+    throw InputError("interpolate_to_grid: x, y, values must have equal lengths");
   if (!(diameter > 0) || !(grid.spacing > 0)) throw InputError("interpolate_to_grid: diameter and spacing must be > 0");
   grid.values.assign(grid.nx * grid.ny, std::numeric_limits<double>::quiet_NaN());
   std::vector<std::uint8_t> use(n);
@@ -41,8 +42,8 @@ void interpolate_to_grid(std::span<const double> x, std::span<const double> y, s
   if (usable < 3 || grid.values.empty()) return;
   const detail::Mesh mesh = detail::triangulate(x, y, use);
   if (mesh.dimension < 2) return;
-  const auto kept = detail::material_triangles(mesh, x, y, filter.max_edge_d * diameter,
-                                               filter.max_circumradius_d * diameter);
+  const auto kept =
+      detail::material_triangles(mesh, x, y, filter.max_edge_d * diameter, filter.max_circumradius_d * diameter);
   const double h = grid.spacing;
   for (std::size_t t = 0; t < mesh.tri.size(); ++t) {
     if (!kept[t]) continue;

@@ -5,19 +5,19 @@
 #include <H5Cpp.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <numeric>
 #include <unordered_map>
 
+#include "frame_rows.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/internal/h5.hpp"
 #include "grainflow/core/parallel.hpp"
+#include "grainflow/core/sim_file.hpp"
 #include "grainflow/core/velocity.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
-#include "grainflow/core/sim_file.hpp"
-#include "frame_rows.hpp"
 
 namespace grainflow::kinematics {
 namespace {
@@ -108,7 +108,8 @@ Frame3d view(const SimFrame& f) { return {f.position_mm, f.velocity_mm_s}; }
 
 PunchFrame camera_punch_frame(const KinematicsParams& params, const TrackTable& tracks) {
   if (params.geometry.punch_bottom_px.size() != 2)
-    throw InputError("geometry.punch_bottom_px is not set: give [x, y], the pixel of the midpoint of the punch's bottom face");
+    throw InputError(
+        "geometry.punch_bottom_px is not set: give [x, y], the pixel of the midpoint of the punch's bottom face");
   PunchFrame punch;
   punch.centre_x = params.geometry.punch_bottom_px[0];
   punch.bottom_y = params.geometry.punch_bottom_px[1];
@@ -131,7 +132,9 @@ Fields compute_fields(const TrackTable& tracks_in, const KinematicsParams& param
     throw InputError("the tracks' pixel_size_mm and fps must be > 0 (set camera: {pixel_size_mm, fps})");
   TrackTable tracks = tracks_in;
   std::vector<std::string> warnings;
-  auto finite_u = [&] { return std::any_of(tracks.u.begin(), tracks.u.end(), [](double u) { return std::isfinite(u); }); };
+  auto finite_u = [&] {
+    return std::any_of(tracks.u.begin(), tracks.u.end(), [](double u) { return std::isfinite(u); });
+  };
   if (!finite_u()) {
     compute_track_velocities(tracks, params.velocity.frame_span);
     // The stagnation zone needs positions only, so this is not fatal; the rates are.
@@ -179,10 +182,12 @@ std::unique_ptr<SimFrames> open_simulation(const std::filesystem::path& path, co
   const SimFileKind kind = detect_sim_file(path);
   if (kind == SimFileKind::grainflow_sim) return std::make_unique<SimReader>(path);
   if (kind == SimFileKind::none)
-    throw InputError("'" + path.string() + "' is not a simulation (sim.h5, H5MD with /particles, or a LAMMPS/LIGGGHTS "
+    throw InputError("'" + path.string() +
+                     "' is not a simulation (sim.h5, H5MD with /particles, or a LAMMPS/LIGGGHTS "
                      "dump starting with ITEM: TIMESTEP)");
   if (!params.foreign_given)
-    throw InputError("'" + path.string() + "' is another code's simulation: give a `foreign` block in -c (length_unit, "
+    throw InputError("'" + path.string() +
+                     "' is another code's simulation: give a `foreign` block in -c (length_unit, "
                      "timestep, punch, ...; docs/kinematics.md \"Foreign simulations\")");
   return open_foreign_sim(path, params.foreign);
 }
@@ -248,8 +253,8 @@ Fields compute_fields_frames(const SimFrames& reader, const std::string& source,
   out.column = punch_column(f0, f1, slab0, params.slab3d.column_half_width_d * d);
   const double px = params.slab3d.plane_point_mm.size() == 2 ? params.slab3d.plane_point_mm[0] : punch.half_width;
   const double py = params.slab3d.plane_point_mm.size() == 2 ? params.slab3d.plane_point_mm[1] : 0.0;
-  out.plane = tilted_plane(f1, px, py, params.slab3d.plane_angle_deg * M_PI / 180.0,
-                           0.5 * params.slab3d.plane_width_d * d);
+  out.plane =
+      tilted_plane(f1, px, py, params.slab3d.plane_angle_deg * M_PI / 180.0, 0.5 * params.slab3d.plane_width_d * d);
   // 3D accumulated strain of every particle, last frame against the first.
   StrainParams strain3d = params.strain;
   strain3d.min_neighbours = std::max(strain3d.min_neighbours, 3);
@@ -317,7 +322,8 @@ TrackTable read_tracks_any(const std::filesystem::path& path, const KinematicsPa
   if (hdf5) return read_tracks_h5(path);
   TrackTable t = read_tracks_csv(path);
   if (warnings && !params.camera_given)
-    warnings->push_back("'" + path.string() + "' is a CSV without a pixel size or frame rate: using camera.pixel_size_mm = " +
+    warnings->push_back("'" + path.string() +
+                        "' is a CSV without a pixel size or frame rate: using camera.pixel_size_mm = " +
                         shortest(params.camera.pixel_size_mm) + " and camera.fps = " + shortest(params.camera.fps) +
                         " (the paper's); give a camera block in -c for your camera");
   t.pixel_size_mm = params.camera.pixel_size_mm;

@@ -11,7 +11,8 @@ namespace grainflow::kinematics {
 GradientParams read_gradient_params(const ConfigDocument& doc) {
   GradientParams p;
   auto b = doc.block("gradients");
-  b.get_enum("method", p.method, {{"delaunay", GradientMethod::delaunay}, {"least_squares", GradientMethod::least_squares}})
+  b.get_enum("method", p.method,
+             {{"delaunay", GradientMethod::delaunay}, {"least_squares", GradientMethod::least_squares}})
       .get("diameter_px", p.diameter_px, 1e-3, 1e4)
       .get("max_edge_d", p.max_edge_d, 1, 1000)
       .get("max_circumradius_d", p.max_circumradius_d, 0.6, 1000);
@@ -41,7 +42,9 @@ GeometryParams read_geometry_params(const ConfigDocument& doc) {
   GeometryParams p;
   auto b = doc.block("geometry");
   long start = static_cast<long>(p.start_frame);
-  b.get("punch_bottom_px", p.punch_bottom_px, -1e7, 1e7).get_enum("frame", p.frame, {{"punch", ReferenceFrame::punch}, {"lab", ReferenceFrame::lab}}).get("start_frame", start, 0, 1e9);
+  b.get("punch_bottom_px", p.punch_bottom_px, -1e7, 1e7)
+      .get_enum("frame", p.frame, {{"punch", ReferenceFrame::punch}, {"lab", ReferenceFrame::lab}})
+      .get("start_frame", start, 0, 1e9);
   p.start_frame = start;
   if (!p.punch_bottom_px.empty() && p.punch_bottom_px.size() != 2)
     b.fail("punch_bottom_px", "must be [x, y]: the midpoint of the punch's bottom face in the image, px");
@@ -58,7 +61,8 @@ StagnationParams read_stagnation_params(const ConfigDocument& doc) {
       .get("windows", p.windows, 1, 100000)
       .get("stationary_fraction", p.stationary_fraction, 1e-6, 0.5)
       .get("depth_D", p.depth_D, 1e-6, 100)
-      .get_enum("method", p.method, {{"flank", ThetaMethod::flank}, {"area", ThetaMethod::area}, {"corners", ThetaMethod::corners}});
+      .get_enum("method", p.method,
+                {{"flank", ThetaMethod::flank}, {"area", ThetaMethod::area}, {"corners", ThetaMethod::corners}});
   if (!(p.window_mm > 0 && p.window_mm <= 1e3))
     b.fail("window_mm", "must be in (0, 1000] mm of punch travel per window (paper: 0.4)");
   if (p.windows < 1 || p.windows > 100000) b.fail("windows", "must be in 1..100000 (paper: 10)");
@@ -66,7 +70,8 @@ StagnationParams read_stagnation_params(const ConfigDocument& doc) {
     b.fail("stationary_fraction",
            "must be in (0, 0.5]: the far field moves by the whole punch travel relative to the punch, so a larger "
            "fraction cannot tell the zone from it (default 0.05, docs/kinematics.md)");
-  if (!(p.depth_D > 0 && p.depth_D <= 100)) b.fail("depth_D", "must be in (0, 100] (search depth under the punch in D)");
+  if (!(p.depth_D > 0 && p.depth_D <= 100))
+    b.fail("depth_D", "must be in (0, 100] (search depth under the punch in D)");
   b.finish();
   return p;
 }
@@ -74,7 +79,9 @@ StagnationParams read_stagnation_params(const ConfigDocument& doc) {
 VortexParams read_vortex_params(const ConfigDocument& doc) {
   VortexParams p;
   auto b = doc.block("vortices");
-  b.get("search_radius_D", p.search_radius_D, 1e-6, 100).get("smoothing_d", p.smoothing_d, 0, 1000).get("grid_spacing_d", p.grid_spacing_d, 1e-3, 1000);
+  b.get("search_radius_D", p.search_radius_D, 1e-6, 100)
+      .get("smoothing_d", p.smoothing_d, 0, 1000)
+      .get("grid_spacing_d", p.grid_spacing_d, 1e-3, 1000);
   if (!(p.search_radius_D > 0)) b.fail("search_radius_D", "must be > 0 (in D)");
   if (!(p.smoothing_d >= 0)) b.fail("smoothing_d", "must be >= 0 (in d)");
   if (!(p.grid_spacing_d > 0)) b.fail("grid_spacing_d", "must be > 0 (in d)");
@@ -85,7 +92,10 @@ VortexParams read_vortex_params(const ConfigDocument& doc) {
 LayerParams read_layer_params(const ConfigDocument& doc) {
   LayerParams p;
   auto b = doc.block("layers");
-  b.get("count", p.count, 1, 100).get("width_d", p.width_d, 1e-3, 1000).get("bin_D", p.bin_D, 1e-4, 100).get("half_range_D", p.half_range_D, 1e-3, 1000);
+  b.get("count", p.count, 1, 100)
+      .get("width_d", p.width_d, 1e-3, 1000)
+      .get("bin_D", p.bin_D, 1e-4, 100)
+      .get("half_range_D", p.half_range_D, 1e-3, 1000);
   if (p.count < 1) b.fail("count", "must be >= 1 (paper: 3)");
   if (!(p.width_d > 0)) b.fail("width_d", "must be > 0 (layer thickness in d)");
   if (!(p.bin_D > 0)) b.fail("bin_D", "must be > 0 (bin width in x/D)");
@@ -113,8 +123,10 @@ Slab3dParams read_slab3d_params(const ConfigDocument& doc) {
       .get("plane_angle_deg", p.plane_angle_deg, -360, 360)
       .get("plane_point_mm", p.plane_point_mm, -1e6, 1e6)
       .get("plane_width_d", p.plane_width_d, 1e-3, 1000);
-  for (auto [key, val] : {std::pair{"slab_width_d", p.slab_width_d}, {"z_bin_d", p.z_bin_d},
-                          {"surface_layer_d", p.surface_layer_d}, {"column_half_width_d", p.column_half_width_d},
+  for (auto [key, val] : {std::pair{"slab_width_d", p.slab_width_d},
+                          {"z_bin_d", p.z_bin_d},
+                          {"surface_layer_d", p.surface_layer_d},
+                          {"column_half_width_d", p.column_half_width_d},
                           {"plane_width_d", p.plane_width_d}})
     if (!(val > 0)) b.fail(key, "must be > 0 (in d)");
   if (!p.plane_point_mm.empty() && p.plane_point_mm.size() != 2)

@@ -4,14 +4,14 @@
 // the von Mises shear strain η of design.md.
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
-#include <algorithm>
 
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/numeric.hpp"
 #include "grainflow/core/parallel.hpp"
 #include "grainflow/core/uniform_grid.hpp"
-#include "grainflow/core/numeric.hpp"
 #include "grainflow/kinematics/gradients.hpp"
 #include "grainflow/kinematics/strain.hpp"
 
@@ -44,7 +44,8 @@ bool finite_point(std::span<const double> p, std::size_t i) {
 
 /// f(j, l⁰) for every reference neighbour j ≠ i within the cutoff, l⁰ = x⁰_j − x⁰_i.
 template <int Dim, class F>
-void for_each_neighbour(const UniformGrid<Dim>& grid, std::span<const double> ref, double cutoff, std::size_t i, F&& f) {
+void for_each_neighbour(const UniformGrid<Dim>& grid, std::span<const double> ref, double cutoff, std::size_t i,
+                        F&& f) {
   const auto xi = point_at<Dim>(ref, i);
   grid.for_each_within(xi, cutoff, [&](std::size_t j, double) {
     if (j == i) return;
@@ -105,7 +106,8 @@ void strain_range(std::span<const double> ref, std::span<const double> cur, cons
     F3.topLeftCorner<Dim, Dim>() = F;
     const Eigen::Matrix3d E3 = 0.5 * (F3.transpose() * F3 - Eigen::Matrix3d::Identity());
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) s.F[static_cast<std::size_t>(r * 3 + c)] = F3(r, c), s.E[static_cast<std::size_t>(r * 3 + c)] = E3(r, c);
+      for (int c = 0; c < 3; ++c)
+        s.F[static_cast<std::size_t>(r * 3 + c)] = F3(r, c), s.E[static_cast<std::size_t>(r * 3 + c)] = E3(r, c);
     s.eta = von_mises_strain(s.E);
     s.d2min = d2 / (diameter * diameter);
     s.flags = 0;
@@ -127,7 +129,8 @@ std::vector<StrainValue> strain_dim(std::span<const double> ref, std::span<const
       cutoff, GridSizing{1.5, 4, 64});
   // One part per 2048 particles up to `threads`; each particle's value is written by exactly one part, so the
   // result does not depend on the partition.
-  const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), n / 2048 + 1));
+  const std::size_t workers =
+      std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), n / 2048 + 1));
   parallel_ranges(n, static_cast<int>(std::min<std::size_t>(workers, kMaxParallelThreads)),
                   [&](std::size_t begin, std::size_t end, int) {
                     strain_range<Dim>(ref, cur, grid, cutoff, params, diameter, begin, end, out);

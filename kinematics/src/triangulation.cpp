@@ -2,11 +2,11 @@
 // The only translation unit that includes CGAL: 2D Delaunay triangulation with vertex and face info.
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/property_map.h>
 #include <CGAL/spatial_sort.h>
-#include <CGAL/Spatial_sort_traits_adapter_2.h>
 
 #include "mesh.hpp"
 
@@ -29,7 +29,8 @@ Mesh triangulate(std::span<const double> x, std::span<const double> y, std::span
     if (use[i]) points.emplace_back(Kernel::Point_2(x[i], y[i]), static_cast<int>(i));
   // Insert along a Hilbert curve (the middle policy sorts faster than the median one CGAL's range insert uses),
   // each point located from the previous one's face, so that point location costs O(1).
-  using SortTraits = CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::First_of_pair_property_map<std::pair<Kernel::Point_2, int>>>;
+  using SortTraits =
+      CGAL::Spatial_sort_traits_adapter_2<Kernel, CGAL::First_of_pair_property_map<std::pair<Kernel::Point_2, int>>>;
   CGAL::spatial_sort(points.begin(), points.end(), SortTraits(), CGAL::Hilbert_sort_middle_policy());
   Delaunay dt;
   Delaunay::Face_handle hint;

@@ -31,7 +31,10 @@ void CellGrid::find_pairs(const std::vector<Vec3>& position, const std::vector<d
   // Periodic z: a whole number of cells over the period (the period exceeds twice that distance). The output
   // is sorted, so the grid's sizing does not reach the results.
   grid_.build(
-      n, [&](std::size_t i) { return std::array<double, 3>{position[i].x, position[i].y, position[i].z}; },
+      n,
+      [&](std::size_t i) {
+        return std::array<double, 3>{position[i].x, position[i].y, position[i].z};
+      },
       [](std::size_t) { return true; }, 2 * r_max + std::max(margin, 0.0), GridSizing{1.25, 4, 64},
       {0.0, 0.0, periodic ? period_z : 0.0});
 
@@ -71,9 +74,10 @@ void find_plane_contacts(const World& world, double margin, std::vector<Candidat
     for (std::size_t i = 0; i < world.size(); ++i) {
       const double gap = dot(world.position[i] - plane.point, plane.normal) - world.radius[i];
       if (gap < margin)
-        out.push_back({contact_key(ContactKind::sphere_plane, static_cast<std::int32_t>(k), static_cast<std::int32_t>(i)),
-                       ContactKind::sphere_plane, static_cast<std::int32_t>(k), static_cast<std::int32_t>(i),
-                       plane.normal, gap, 0.0, world.radius[i]});
+        out.push_back(
+            {contact_key(ContactKind::sphere_plane, static_cast<std::int32_t>(k), static_cast<std::int32_t>(i)),
+             ContactKind::sphere_plane, static_cast<std::int32_t>(k), static_cast<std::int32_t>(i), plane.normal, gap,
+             0.0, world.radius[i]});
     }
   }
 }
@@ -88,8 +92,8 @@ void find_punch_contacts(const World& world, double margin, std::vector<Candidat
     const double r = world.radius[i];
     // Quick reject by the box grown by r + margin.
     const double reach = r + margin;
-    if (p.x < lo.x - reach || p.x > hi.x + reach || p.y < lo.y - reach || p.y > hi.y + reach ||
-        p.z < lo.z - reach || p.z > hi.z + reach)
+    if (p.x < lo.x - reach || p.x > hi.x + reach || p.y < lo.y - reach || p.y > hi.y + reach || p.z < lo.z - reach ||
+        p.z > hi.z + reach)
       continue;
     // Closest point on the cuboid: a face, an edge or a corner depending on how many coordinates clamp.
     const Vec3 q{std::clamp(p.x, lo.x, hi.x), std::clamp(p.y, lo.y, hi.y), std::clamp(p.z, lo.z, hi.z)};

@@ -72,9 +72,9 @@ void create_frame_view(H5::H5File& file, const std::string& name, const std::str
   herr_t status = H5Sselect_hyperslab(source_space, H5S_SELECT_SET, start, nullptr, count, nullptr);
   if (status >= 0) status = H5Pset_virtual(dcpl, view_space, ".", source.c_str(), source_space);
   if (status >= 0) status = H5Pset_create_intermediate_group(lcpl, 1);
-  hid_t ds = status >= 0 ? H5Dcreate2(file.getId(), name.c_str(), H5T_NATIVE_DOUBLE, view_space, lcpl, dcpl,
-                                      H5P_DEFAULT)
-                         : H5I_INVALID_HID;
+  hid_t ds = status >= 0
+                 ? H5Dcreate2(file.getId(), name.c_str(), H5T_NATIVE_DOUBLE, view_space, lcpl, dcpl, H5P_DEFAULT)
+                 : H5I_INVALID_HID;
   if (ds >= 0) H5Dclose(ds);
   H5Pclose(lcpl);
   H5Pclose(dcpl);

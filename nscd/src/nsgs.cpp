@@ -18,8 +18,8 @@ namespace {
 
 bool is_isotropic(const std::array<double, 9>& W) {
   const double scale = std::abs(W[0]) + std::abs(W[4]) + std::abs(W[8]);
-  const double off = std::abs(W[1]) + std::abs(W[2]) + std::abs(W[3]) + std::abs(W[5]) + std::abs(W[6]) +
-                     std::abs(W[7]);
+  const double off =
+      std::abs(W[1]) + std::abs(W[2]) + std::abs(W[3]) + std::abs(W[5]) + std::abs(W[6]) + std::abs(W[7]);
   return off <= 1e-12 * scale && std::abs(W[4] - W[8]) <= 1e-12 * scale;
 }
 
@@ -59,7 +59,6 @@ struct alignas(64) Body {
   Vec3 v, w;
   double inv_mass, inv_inertia;
 };
-
 
 /// Rolling resistance of one packed contact: the rolling angular impulse M (global, ⊥ n), the cone's radius
 /// η R* and 1 / (1/I_a + 1/I_b).
@@ -391,7 +390,8 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
     const auto& f = problem.frame[c.index];
     problem.impulse[c.index] = {dot(c.impulse, f[0]), dot(c.impulse, f[1]), dot(c.impulse, f[2])};
   }
-  for (std::size_t s = 0; s < relax.rolls.size(); ++s) problem.rolling_impulse[relax.contacts[s].index] = relax.rolls[s].m;
+  for (std::size_t s = 0; s < relax.rolls.size(); ++s)
+    problem.rolling_impulse[relax.contacts[s].index] = relax.rolls[s].m;
   for (std::size_t i = 0; i < nb; ++i) {
     problem.velocity[i] = relax.bodies[i].v;
     problem.angular_velocity[i] = relax.bodies[i].w;

@@ -30,8 +30,7 @@ struct PairFinder {
   std::vector<double> radius;
   std::vector<detail::Candidate> pairs;
 
-  const std::vector<detail::Candidate>& find(const std::vector<Vec3>& position, double r, double margin,
-                                             int threads) {
+  const std::vector<detail::Candidate>& find(const std::vector<Vec3>& position, double r, double margin, int threads) {
     radius.assign(position.size(), r);
     grid.find_pairs(position, radius, margin, threads, pairs);
     return pairs;

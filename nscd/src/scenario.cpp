@@ -22,7 +22,9 @@ void positive(ConfigBlock& b, const char* key, double v, const char* what) {
 /// Block `box`: the container, mm.
 void read_box(const ConfigDocument& doc, Scenario& s) {
   auto b = doc.block("box");
-  b.get("length_mm", s.box.length_mm, 1e-3, 1e5).get("height_mm", s.box.height_mm, 1e-3, 1e5).get("thickness_mm", s.box.thickness_mm, 1e-3, 1e5);
+  b.get("length_mm", s.box.length_mm, 1e-3, 1e5)
+      .get("height_mm", s.box.height_mm, 1e-3, 1e5)
+      .get("thickness_mm", s.box.thickness_mm, 1e-3, 1e5);
   b.get("periodic_z", s.box.periodic_z);
   positive(b, "length_mm", s.box.length_mm, "box length along x, mm");
   positive(b, "height_mm", s.box.height_mm, "box height along y, mm");
@@ -48,8 +50,8 @@ void read_particles(const ConfigDocument& doc, Scenario& s) {
   if (d > s.box.thickness_mm || d > s.box.length_mm || d > s.box.height_mm)
     b.fail("diameter_mm", "a sphere of " + std::to_string(d) + " mm does not fit in the box; make the box larger");
   if (s.particles.count > 0) {
-    const double fraction = s.particles.count * sphere_volume_mm3(d) /
-                            (s.box.length_mm * s.box.height_mm * s.box.thickness_mm);
+    const double fraction =
+        s.particles.count * sphere_volume_mm3(d) / (s.box.length_mm * s.box.height_mm * s.box.thickness_mm);
     if (fraction > kMaxRandomFraction)
       b.fail("count", std::to_string(s.particles.count) + " spheres of d = " + std::to_string(d) +
                           " mm fill the box to a solid fraction of " + std::to_string(fraction) +
@@ -75,8 +77,10 @@ void read_punch(const ConfigDocument& doc, Scenario& s) {
     b.fail("width_mm", "the punch (" + std::to_string(s.punch.width_mm) + " mm) must be narrower than the box (" +
                            std::to_string(s.box.length_mm) + " mm)");
   if (s.box.periodic_z && s.punch.thickness_mm != s.box.thickness_mm)
-    b.fail("thickness_mm", "with box.periodic_z the punch must span the whole period: set it to the box "
-                           "thickness (" + std::to_string(s.box.thickness_mm) + " mm)");
+    b.fail("thickness_mm",
+           "with box.periodic_z the punch must span the whole period: set it to the box "
+           "thickness (" +
+               std::to_string(s.box.thickness_mm) + " mm)");
   if (s.punch.thickness_mm > s.box.thickness_mm)
     b.fail("thickness_mm", "the punch is thicker than the box (" + std::to_string(s.box.thickness_mm) +
                                " mm); it must fit between the glass and the back wall");
@@ -88,8 +92,9 @@ void read_punch(const ConfigDocument& doc, Scenario& s) {
 /// Block `materials`: friction μ and rolling resistance per pair.
 void read_materials(const ConfigDocument& doc, Scenario& s) {
   auto b = doc.block("materials");
-  b.get("ball_ball", s.materials.ball_ball, 0, 100).get("ball_punch", s.materials.ball_punch, 0, 100).get("ball_wall",
-                                                                                           s.materials.ball_wall, 0, 100);
+  b.get("ball_ball", s.materials.ball_ball, 0, 100)
+      .get("ball_punch", s.materials.ball_punch, 0, 100)
+      .get("ball_wall", s.materials.ball_wall, 0, 100);
   b.get("ball_glass", s.materials.ball_glass).get("rolling", s.materials.rolling, 0, 100);
   b.get("punch_rolling", s.materials.punch_rolling);
   if (std::isnan(s.materials.punch_rolling) || std::isinf(s.materials.punch_rolling))
@@ -209,8 +214,8 @@ const std::vector<std::string>& scenario_blocks() {
 }
 
 Scenario read_scenario(const ConfigDocument& doc) {
-  doc.allow_blocks({"box", "punch", "particles", "materials", "gravity", "units", "time", "solver", "packing",
-                    "output", "camera", "run"});
+  doc.allow_blocks({"box", "punch", "particles", "materials", "gravity", "units", "time", "solver", "packing", "output",
+                    "camera", "run"});
   Scenario s;
   s.source = doc.source_name();
   read_box(doc, s);
@@ -261,7 +266,8 @@ bool same_run_but_travel(const std::string& a, const std::string& b) {
     std::string line, out;
     while (std::getline(in, line)) {
       const std::size_t key = line.find_first_not_of(' ');
-      if (key != std::string::npos && (line.compare(key, 10, "travel_mm:") == 0 || line.compare(key, 7, "author:") == 0))
+      if (key != std::string::npos &&
+          (line.compare(key, 10, "travel_mm:") == 0 || line.compare(key, 7, "author:") == 0))
         continue;
       out += line + "\n";
     }

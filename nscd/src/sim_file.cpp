@@ -45,7 +45,8 @@ namespace {
 H5::DataSet open_solver_column(H5::Group& solver, const char* name) {
   if (solver.nameExists(name)) return solver.openDataSet(name);
   const bool integer = is_integer_column(name);
-  H5::DataSet ds = create_extendable(solver, name, integer ? H5::PredType::NATIVE_LLONG : H5::PredType::NATIVE_DOUBLE, {});
+  H5::DataSet ds =
+      create_extendable(solver, name, integer ? H5::PredType::NATIVE_LLONG : H5::PredType::NATIVE_DOUBLE, {});
   H5::DataSet step = solver.openDataSet("step");
   const hsize_t rows = rows_of(step);
   step.close();
@@ -71,8 +72,9 @@ std::string resolve_author(const std::string& configured) {
   for (const char* var : {"USER", "LOGNAME"})
     if (const char* v = std::getenv(var); name.empty() && v && *v) name = v;
   if (name.empty())
-    throw InputError("no author for sim.h5's /h5md/author/name: the user has no passwd entry and $USER is unset; "
-                     "set the scenario key output.author");
+    throw InputError(
+        "no author for sim.h5's /h5md/author/name: the user has no passwd entry and $USER is unset; "
+        "set the scenario key output.author");
   return name;
 }
 
@@ -170,7 +172,8 @@ struct SimWriter::Impl : WriterDatasets {
     if (swmr || !swmr_capable) return;
     file.flush(H5F_SCOPE_GLOBAL);
     if (H5Fstart_swmr_write(file.getId()) < 0)
-      throw InputError("cannot switch '" + path.string() + "' to SWMR writing (is it on a file system with POSIX "
+      throw InputError("cannot switch '" + path.string() +
+                       "' to SWMR writing (is it on a file system with POSIX "
                        "write semantics?)");
     swmr = true;
   }
@@ -210,17 +213,28 @@ struct SimWriter::Impl : WriterDatasets {
       const std::string col = kSolverColumns[c];
       for (std::size_t i = 0; i < n; ++i) {
         const SolverRecord& r = pending[i];
-        if (col == "step") ints[i] = r.step;
-        else if (col == "iterations") ints[i] = r.iterations;
-        else if (col == "converged") ints[i] = r.converged ? 1 : 0;
-        else if (col == "contacts") ints[i] = r.contacts;
-        else if (col == "active_contacts") ints[i] = r.active_contacts;
-        else if (col == "time") reals[i] = r.time_s;
-        else if (col == "residual") reals[i] = r.residual;
-        else if (col == "max_overlap_mm") reals[i] = r.max_overlap_mm;
-        else if (col == "normal_impulse_sum") reals[i] = r.normal_impulse_sum;
-        else if (col == "wall_s") reals[i] = r.wall_s;
-        else reals[i] = r.cpu_s;
+        if (col == "step")
+          ints[i] = r.step;
+        else if (col == "iterations")
+          ints[i] = r.iterations;
+        else if (col == "converged")
+          ints[i] = r.converged ? 1 : 0;
+        else if (col == "contacts")
+          ints[i] = r.contacts;
+        else if (col == "active_contacts")
+          ints[i] = r.active_contacts;
+        else if (col == "time")
+          reals[i] = r.time_s;
+        else if (col == "residual")
+          reals[i] = r.residual;
+        else if (col == "max_overlap_mm")
+          reals[i] = r.max_overlap_mm;
+        else if (col == "normal_impulse_sum")
+          reals[i] = r.normal_impulse_sum;
+        else if (col == "wall_s")
+          reals[i] = r.wall_s;
+        else
+          reals[i] = r.cpu_s;
       }
       if (is_integer_column(col))
         append_rows(solver[c], ints.data(), H5::PredType::NATIVE_LLONG, n);
@@ -365,7 +379,8 @@ SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const Sim
     impl->file = H5::H5File(path.string(), H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, swmr_format_access());
     impl->swmr_capable = true;
   } catch (const H5::Exception& e) {
-    throw InputError("cannot create '" + path.string() + "': " + describe(e) + "; check the directory exists and is "
+    throw InputError("cannot create '" + path.string() + "': " + describe(e) +
+                     "; check the directory exists and is "
                      "writable");
   }
   try {
@@ -381,16 +396,16 @@ SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const Sim
       std::vector<hsize_t> row;
       const char* unit;
     };
-    for (const ObservableSpec& o : {ObservableSpec{"punch_bottom_y", {}, "mm"}, {"punch_force", {3}, "N"},
-                                    {"dt", {}, "s"}}) {
+    for (const ObservableSpec& o :
+         {ObservableSpec{"punch_bottom_y", {}, "mm"}, {"punch_force", {3}, "N"}, {"dt", {}, "s"}}) {
       Element el = create_element(obs, o.name, o.row, o.unit);
       close_element(el);
     }
     obs.close();
     H5::Group solver = f.createGroup("solver");
     for (const char* c : kSolverColumns) {
-      H5::DataSet ds = create_extendable(solver, c, is_integer_column(c) ? H5::PredType::NATIVE_LLONG
-                                                                         : H5::PredType::NATIVE_DOUBLE, {});
+      H5::DataSet ds = create_extendable(
+          solver, c, is_integer_column(c) ? H5::PredType::NATIVE_LLONG : H5::PredType::NATIVE_DOUBLE, {});
       if (const std::string unit = solver_column_unit(c); !unit.empty()) set_unit(ds, unit);
       ds.close();
     }
@@ -400,12 +415,13 @@ SimWriter SimWriter::create(const fs::path& path, const SimInfo& info, const Sim
     for (const auto& a : kInfoAttrs) h5::write_double_attribute(params, a.name, info.*(a.member));
     h5::write_fixed_string_attribute(params, "scenario", info.scenario_yaml);
     h5::write_fixed_string_attribute(params, "units",
-                               "position: mm, velocity: mm/s, time: s, radius: mm, punch force: N (simulation "
-                               "density in kg/m³), lengths of /parameters: mm; /restart holds the solver's own "
-                               "units (see rescale)");
-    h5::write_fixed_string_attribute(params, "coordinates",
-                               "x along the punch width, 0 at its centre line; y up, 0 at the initial free surface; "
-                               "z from the glass (0) into the material");
+                                     "position: mm, velocity: mm/s, time: s, radius: mm, punch force: N (simulation "
+                                     "density in kg/m³), lengths of /parameters: mm; /restart holds the solver's own "
+                                     "units (see rescale)");
+    h5::write_fixed_string_attribute(
+        params, "coordinates",
+        "x along the punch width, 0 at its centre line; y up, 0 at the initial free surface; "
+        "z from the glass (0) into the material");
     h5::write_fixed_string_attribute(params, "rescale", p.rescale);
     h5::write_double_attribute(params, "length_per_mm", p.length_per_mm);
     h5::write_double_attribute(params, "time_per_s", p.time_per_s);
@@ -455,7 +471,8 @@ SimWriter SimWriter::open_for_restart(const fs::path& path, RestartState& state_
     impl->file = H5::H5File(path.string(), H5F_ACC_RDWR, H5::FileCreatPropList::DEFAULT, restart_access());
   } catch (const H5::Exception& e) {
     // Readers hold a shared lock on the file (h5py, grainflow's reader, even of a SWMR file): a writer cannot open it.
-    throw InputError("cannot reopen '" + path.string() + "' to continue the run: " + describe(e) + "; is a reader "
+    throw InputError("cannot reopen '" + path.string() + "' to continue the run: " + describe(e) +
+                     "; is a reader "
                      "(h5py, grainflow kinematics, ...) still holding it open? Close it, then restart");
   }
   try {

@@ -54,8 +54,8 @@ World make_empty_world(const Scenario& s, const UnitSystem& u) {
   if (s.box.periodic_z) {
     w.period_z = t;  // no glass, no back wall
   } else {
-    w.add_plane({0, 0, 0}, {0, 0, 1}, kGlass);     // the glass
-    w.add_plane({0, 0, t}, {0, 0, -1}, kGlass);    // back wall
+    w.add_plane({0, 0, 0}, {0, 0, 1}, kGlass);   // the glass
+    w.add_plane({0, 0, t}, {0, 0, -1}, kGlass);  // back wall
   }
   return w;
 }
@@ -126,14 +126,13 @@ void check_output(const SimulateOptions& o) {
   if (o.restart) {
     if (!fs::exists(out, ec))
       throw InputError("cannot restart: '" + out.string() + "' does not exist; run without --restart to start one");
-    if (access(out.c_str(), W_OK) != 0)
-      throw InputError("cannot restart: '" + out.string() + "' is not writable");
+    if (access(out.c_str(), W_OK) != 0) throw InputError("cannot restart: '" + out.string() + "' is not writable");
   } else if (fs::exists(out, ec) && !o.overwrite) {
-    throw InputError("simulate: '" + out.string() + "' already exists; a new run would replace it. Continue it "
+    throw InputError("simulate: '" + out.string() +
+                     "' already exists; a new run would replace it. Continue it "
                      "with --restart, replace it with --overwrite, or choose another -o/--output");
   }
 }
-
 
 /// Lengths and speeds of one scenario in simulation units.
 struct SimGeometry {
@@ -172,7 +171,8 @@ void restore_restart(const Scenario& s, const SimulateOptions& options, const Si
   {
     const SimReader reader(options.output);
     if (!same_run_but_travel(reader.info().scenario_yaml, s.yaml))
-      throw InputError("cannot restart '" + options.output.string() + "': it was written with a different "
+      throw InputError("cannot restart '" + options.output.string() +
+                       "': it was written with a different "
                        "scenario (only punch.travel_mm may change on a restart); restart with the scenario "
                        "stored in its /parameters/scenario attribute");
     if (reader.info().particle_count != n)
@@ -293,13 +293,20 @@ std::pair<SimInfo, SimParameters> sim_description(const Scenario& s, const UnitS
   return {info, params};
 }
 
-
 /// The solver's log line of one step (sim.h5 /solver), after `step` steps; wall and CPU seconds of the step.
 SolverRecord solver_record(long long step, const UnitSystem& u, const World& world, const StepStats& st, double wall,
                            double cpu) {
-  return {step, u.time_s(world.time), st.iterations, st.residual, st.converged,
-          static_cast<long long>(st.contacts), static_cast<long long>(st.active_contacts),
-          u.length_mm(st.max_overlap), st.normal_impulse_sum, wall, cpu};
+  return {step,
+          u.time_s(world.time),
+          st.iterations,
+          st.residual,
+          st.converged,
+          static_cast<long long>(st.contacts),
+          static_cast<long long>(st.active_contacts),
+          u.length_mm(st.max_overlap),
+          st.normal_impulse_sum,
+          wall,
+          cpu};
 }
 
 /// InputError when the step left spheres interpenetrating beyond kOverlapStopFraction of a diameter d (the time
@@ -312,7 +319,6 @@ void stop_on_overlap(const StepStats& st, double d, long long step, double dt, s
                    " d): the time step is too large; lower time.step (now " + std::to_string(dt) + ")" +
                    (writer ? "; the frames written so far are kept" : ""));
 }
-
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -331,7 +337,6 @@ StepStats timed_step(Stepper& stepper, World& world, const StepParams& sp, const
   return st;
 }
 
-
 /// Start of indentation: the materials of the run, the free surface (y = 0 of the output) with the punch's
 /// bottom face placed on it, and sim.h5 created.
 void begin_indentation(const Scenario& s, const UnitSystem& u, const SimGeometry& g, const StepParams& sp,
@@ -342,8 +347,10 @@ void begin_indentation(const Scenario& s, const UnitSystem& u, const SimGeometry
   // overlap that sphere by v_p h/2 at the first mid-point, and overlaps are never pushed apart. The gap then
   // closes through the velocity condition. y = 0 is this starting face (v_p h ≈ 1e-3 d above the bed).
   rs.surface_y = free_surface_y(world, half_w, punch_t) + v_punch * sp.dt;
-  world.punch = Punch{{0, rs.surface_y + 0.5 * punch_h, 0.5 * punch_t}, {half_w, 0.5 * punch_h, 0.5 * punch_t},
-                      {0, -v_punch, 0}, kPunch};
+  world.punch = Punch{{0, rs.surface_y + 0.5 * punch_h, 0.5 * punch_t},
+                      {half_w, 0.5 * punch_h, 0.5 * punch_t},
+                      {0, -v_punch, 0},
+                      kPunch};
   const auto [info, params] = sim_description(s, u, sp, rs.surface_y);
   rs.writer.emplace(SimWriter::create(options.output, info, params));
 }
@@ -373,8 +380,10 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
 
   const auto n = static_cast<std::size_t>(s.sphere_count());
   check_output(options);
-  if (options.restart) restore_restart(s, options, g, n, world, rs);
-  else pack_bed(s, u, g, n, run, rng, world, summary);
+  if (options.restart)
+    restore_restart(s, options, g, n, world, rs);
+  else
+    pack_bed(s, u, g, n, run, rng, world, summary);
   summary.particles = n;
   const StepParams sp = step_params(s);
 
@@ -414,8 +423,10 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
     ++steps_done;
     max_overlap = std::max(max_overlap, st.max_overlap);
     last_punch_impulse = world.punch ? obstacle_impulse(stepper.problem(), ContactKind::sphere_punch, 0) : Vec3{};
-    if (writer) writer->add_solver_record(rec);
-    else settle_records.push_back(rec);
+    if (writer)
+      writer->add_solver_record(rec);
+    else
+      settle_records.push_back(rec);
     if (step + 1 == settle && n > 0)
       summary.settled_coordination = 2.0 * static_cast<double>(st.active_contacts) / static_cast<double>(n);
     bar.set(static_cast<std::size_t>(step + 1));

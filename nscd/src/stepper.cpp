@@ -179,8 +179,10 @@ void detect_contacts(const World& world, const StepParams& params, const Contact
     std::size_t kept = 0;
     for (const detail::Candidate& c : all) {
       double speed = norm(P.velocity[static_cast<std::size_t>(c.b)]);
-      if (c.kind == ContactKind::sphere_sphere) speed = std::max(speed, norm(P.velocity[static_cast<std::size_t>(c.a)]));
-      else if (c.kind == ContactKind::sphere_punch) speed += 0.5 * punch_speed;
+      if (c.kind == ContactKind::sphere_sphere)
+        speed = std::max(speed, norm(P.velocity[static_cast<std::size_t>(c.a)]));
+      else if (c.kind == ContactKind::sphere_punch)
+        speed += 0.5 * punch_speed;
       if (c.gap < std::max(floor_margin, 2.2 * h * speed)) all[kept++] = c;
     }
     all.resize(kept);
@@ -226,9 +228,8 @@ void fill_contact_row(const World& world, const StepParams& params, const detail
   P.impulse[i] = {};
   if (rolling) {
     // Reduced radius R*: r_a r_b / (r_a + r_b) for two spheres, the sphere's own radius on an obstacle.
-    const double r_star = c.kind == ContactKind::sphere_sphere
-                              ? c.lever_a * c.lever_b / (c.lever_a + c.lever_b)
-                              : c.lever_b;
+    const double r_star =
+        c.kind == ContactKind::sphere_sphere ? c.lever_a * c.lever_b / (c.lever_a + c.lever_b) : c.lever_b;
     P.rolling[i] = world.rolling(mat_a, world.material[b]) * r_star;
     P.rolling_impulse[i] = {};
   }
@@ -266,10 +267,10 @@ void assemble_contact_problem(const World& world, const StepParams& params,
   const bool rolling_cache = rolling && cache.rolling.size() == cache.key.size();
   parallel_ranges(m, parts_for(m, threads), [&](std::size_t begin, std::size_t end, int) {
     // Warm start: the cache is sorted by key like the contacts, so a moving cursor finds each match.
-    std::size_t cursor = begin < m ? static_cast<std::size_t>(
-                                         std::lower_bound(cache.key.begin(), cache.key.end(), contacts[begin].key) -
-                                         cache.key.begin())
-                                   : 0;
+    std::size_t cursor =
+        begin < m ? static_cast<std::size_t>(std::lower_bound(cache.key.begin(), cache.key.end(), contacts[begin].key) -
+                                             cache.key.begin())
+                  : 0;
     for (std::size_t i = begin; i < end; ++i) {
       fill_contact_row(world, params, contacts[i], i, rolling, P);
       if (params.warm_start) warm_start_row(cache, contacts[i].key, i, rolling_cache, cursor, P);
@@ -318,8 +319,10 @@ void remember_impulses(const ContactProblem& P, const std::vector<detail::Candid
   const std::size_t m = contacts.size();
   cache.key.resize(m);
   cache.impulse.resize(m);
-  if (rolling) cache.rolling = P.rolling_impulse;
-  else cache.rolling.clear();
+  if (rolling)
+    cache.rolling = P.rolling_impulse;
+  else
+    cache.rolling.clear();
   for (std::size_t i = 0; i < m; ++i) {
     cache.key[i] = contacts[i].key;
     cache.impulse[i] = global_impulse(P, i);

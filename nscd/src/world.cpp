@@ -82,8 +82,7 @@ void World::set_rolling(int a, int b, double eta) {
 
 double World::kinetic_energy() const {
   double e = 0;
-  for (std::size_t i = 0; i < size(); ++i)
-    e += mass[i] * norm2(velocity[i]) + inertia[i] * norm2(angular_velocity[i]);
+  for (std::size_t i = 0; i < size(); ++i) e += mass[i] * norm2(velocity[i]) + inertia[i] * norm2(angular_velocity[i]);
   return 0.5 * e;
 }
 

@@ -55,7 +55,7 @@ CaseCost case_cost(const std::filesystem::path& sim_h5, const nscd::Scenario& s,
   c.full_travel_mm = full_travel_mm;
   c.full_indentation_steps = static_cast<long long>(std::ceil(full_travel_mm / travel_per_step_mm - 1e-9));
   // A scenario without settling contributes none; one whose settling rows are missing cannot be projected.
-  const double settle_scale = settle_steps == 0     ? 0.0
+  const double settle_scale = settle_steps == 0    ? 0.0
                               : c.settle.steps > 0 ? double(settle_steps) / double(c.settle.steps)
                                                    : kNaN;
   c.projected_cpu_s = c.settle.cpu_s * settle_scale + double(c.full_indentation_steps) * c.first_mm.cpu_s_per_step;

@@ -14,7 +14,7 @@ struct StepCost {
   double cpu_s = 0, wall_s = 0;  ///< totals
   double cpu_s_per_step = 0, wall_s_per_step = 0;
   double sweeps_per_step = 0;
-  double capped_fraction = 0;    ///< steps whose solve stopped at solver.max_iterations
+  double capped_fraction = 0;  ///< steps whose solve stopped at solver.max_iterations
   double contacts_per_step = 0, active_contacts_per_step = 0;
 };
 
@@ -25,9 +25,9 @@ struct CaseCost {
   /// The first kCostWindowMm of travel (the paper scale's measurement: the bed's landing is over by then, it
   /// happens while settling), or all of the travel done when it is shorter.
   StepCost first_mm;
-  double first_mm_travel_mm = 0;      ///< the travel that `first_mm` covers
+  double first_mm_travel_mm = 0;  ///< the travel that `first_mm` covers
   double travel_done_mm = 0;
-  double full_travel_mm = 0;          ///< the scale's scenario's travel, the projection's target
+  double full_travel_mm = 0;  ///< the scale's scenario's travel, the projection's target
   long long full_indentation_steps = 0;
   /// settle's measured CPU (projected to all its steps when the file holds only some) + the full travel's steps ×
   /// first_mm's CPU per step. Wall the same with wall times.

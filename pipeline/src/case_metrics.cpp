@@ -47,7 +47,8 @@ void theta_numbers(CaseMetrics& m, const kinematics::Fields& f, double start_mm)
     m.windows.push_back(t);
     if (!w.valid) continue;
     if (t.penetration_mm + 0.5 * t.travel_mm <= kInitialMm + 1e-9) initial.push_back(t.theta_deg);
-    if (t.penetration_mm >= kSteadyFrom * m.travel_mm) steady.push_back(t.theta_deg), stationary.push_back(double(w.stationary));
+    if (t.penetration_mm >= kSteadyFrom * m.travel_mm)
+      steady.push_back(t.theta_deg), stationary.push_back(double(w.stationary));
   }
   m.theta_initial_deg = mean_of(initial), m.theta_steady_deg = mean_of(steady);
   m.stationary_steady = mean_of(stationary);
@@ -172,8 +173,12 @@ double eta_in(const CaseMetrics& c, double x_lo, double x_hi, double y_lo, doubl
 std::vector<ResultRow> judge_theta(const std::vector<MuSummary>& summary, const std::optional<double>& speed) {
   std::vector<ResultRow> rows;
   const MuSummary* m4 = at_mu(summary, 0.4);
-  ResultRow r1{"R1", "θ(Y): a large initial value, then a limiting value",
-               "θ ≈ 50° at first (40–60°); θ steady → tan⁻¹ 0.4 = 21.8° (±3°)", "", std::nullopt, ""};
+  ResultRow r1{"R1",
+               "θ(Y): a large initial value, then a limiting value",
+               "θ ≈ 50° at first (40–60°); θ steady → tan⁻¹ 0.4 = 21.8° (±3°)",
+               "",
+               std::nullopt,
+               ""};
   if (!m4) {
     r1.reason = "no μ = 0.4 case in this study";
     rows.push_back(r1);
@@ -185,8 +190,8 @@ std::vector<ResultRow> judge_theta(const std::vector<MuSummary>& summary, const 
                            std::string(init_ok ? "" : "θ initial outside 40–60°; ") +
                                (steady_ok ? "" : "θ steady more than 3° from 21.8°")));
   }
-  ResultRow r2{"R2", "the limit does not depend on the punch speed", "same θ at two speeds (within 3°)", "",
-               std::nullopt, ""};
+  ResultRow r2{
+      "R2", "the limit does not depend on the punch speed", "same θ at two speeds (within 3°)", "", std::nullopt, ""};
   if (!speed) {
     r2.reason = "no speed-check case in this study (reproduce --speed-check)";
     rows.push_back(r2);
@@ -194,8 +199,8 @@ std::vector<ResultRow> judge_theta(const std::vector<MuSummary>& summary, const 
     r2.ours = "θ steady at 4× the speed minus at the base speed: " + fmt("%+.1f°", *speed);
     rows.push_back(verdict(r2, within(*speed, -3, 3), "θ steady differs by more than 3° between the speeds"));
   }
-  ResultRow r3{"R3", "θ grows with μ", "θ steady within 4° of tan⁻¹ μ at μ = 0.2 and 0.8, 0.2 < 0.4 < 0.8", "",
-               std::nullopt, ""};
+  ResultRow r3{"R3", "θ grows with μ", "θ steady within 4° of tan⁻¹ μ at μ = 0.2 and 0.8, 0.2 < 0.4 < 0.8",
+               "",   std::nullopt,     ""};
   if (summary.size() < 2) {
     r3.reason = "one μ only";
     rows.push_back(r3);
@@ -206,8 +211,7 @@ std::vector<ResultRow> judge_theta(const std::vector<MuSummary>& summary, const 
     r3.ours += (i ? ", " : "") + fmt("μ %.2g: ", summary[i].mu) + fmt("%.1f°", summary[i].theta_steady.mean);
     if (i > 0 && !std::isgreater(summary[i].theta_steady.mean, summary[i - 1].theta_steady.mean)) ordered = false;
     const double t = deg_atan(summary[i].mu);
-    if (std::abs(summary[i].mu - 0.4) > 1e-12 && !within(summary[i].theta_steady.mean, t - 4, t + 4))
-      near = false;
+    if (std::abs(summary[i].mu - 0.4) > 1e-12 && !within(summary[i].theta_steady.mean, t - 4, t + 4)) near = false;
   }
   rows.push_back(verdict(r3, ordered && near,
                          std::string(ordered ? "" : "θ steady does not grow with μ; ") +
@@ -218,27 +222,43 @@ std::vector<ResultRow> judge_theta(const std::vector<MuSummary>& summary, const 
 std::vector<ResultRow> judge_flow(const CaseMetrics& ref, const std::vector<MuSummary>& summary) {
   std::vector<ResultRow> rows;
   const MuSummary* m4 = at_mu(summary, ref.spec.mu);
-  ResultRow r4{"R4", "two counter-rotating vortices beside the zone, just below the punch face",
-               "layer-1 ω peaks at |x/D| ≈ 1.25 (±0.2), within 0.6 D below the face", "", std::nullopt, ""};
+  ResultRow r4{"R4",
+               "two counter-rotating vortices beside the zone, just below the punch face",
+               "layer-1 ω peaks at |x/D| ≈ 1.25 (±0.2), within 0.6 D below the face",
+               "",
+               std::nullopt,
+               ""};
   const double vx = m4 ? m4->vortex_abs_x.mean : kNaN, vy = m4 ? m4->vortex_y.mean : kNaN;
   r4.ours = "|x/D| " + fmt("%.2f", vx) + ", y/D " + fmt("%.2f", vy);
   rows.push_back(verdict(r4, within(vx, 1.05, 1.45) && within(vy, -0.6, 0),
                          std::isfinite(vx) ? "the centres lie outside 1.25 ± 0.2 D or not just below the face"
                                            : "no vortex centre found"));
-  ResultRow r5{"R5", "ω decays fast with depth; velocities differ from v_p only near the punch",
-               "Fig. 6: layer-3 peak |ω| well below layer 1's (here: < ½)", "", std::nullopt, ""};
+  ResultRow r5{"R5",
+               "ω decays fast with depth; velocities differ from v_p only near the punch",
+               "Fig. 6: layer-3 peak |ω| well below layer 1's (here: < ½)",
+               "",
+               std::nullopt,
+               ""};
   const double p1 = layer_peak(ref.layers, 0), p3 = layer_peak(ref.layers, 2);
   r5.ours = "peak |ω| layer 1 " + fmt("%.3g", p1) + " 1/s, layer 3 " + fmt("%.3g", p3) + " 1/s";
   rows.push_back(verdict(r5, std::isless(p3, 0.5 * p1), "layer 3's peak |ω| is not below half of layer 1's"));
-  ResultRow r6{"R6", "shear bands from the punch edges bound the zone; η accumulates there",
+  ResultRow r6{"R6",
+               "shear bands from the punch edges bound the zone; η accumulates there",
                "Fig. 7: η high along the bands (here: mean η at 0.8 ≤ |X| ≤ 1.2, −1 ≤ Y ≤ 0 over twice that at "
-               "|X| ≤ 0.3, −0.5 ≤ Y ≤ 0)", "", std::nullopt, ""};
+               "|X| ≤ 0.3, −0.5 ≤ Y ≤ 0)",
+               "",
+               std::nullopt,
+               ""};
   const double band = eta_in(ref, 0.8, 1.2, -1, 0), core = eta_in(ref, 0, 0.3, -0.5, 0);
   r6.ours = "mean η bands " + fmt("%.3f", band) + ", zone core " + fmt("%.3f", core);
   rows.push_back(verdict(r6, std::isgreater(band, 2 * core), "η along the bands is not twice that of the zone's core"));
   const SimAnalyses& a = ref.sim;
-  ResultRow r7{"R7", "v⊥ = ⟨|v_z|⟩ per z-plane peaks just inside the front and back faces",
-               "≈ 3.5 % of v_p (here: 2–5 %), within 3 d of a face", "", std::nullopt, ""};
+  ResultRow r7{"R7",
+               "v⊥ = ⟨|v_z|⟩ per z-plane peaks just inside the front and back faces",
+               "≈ 3.5 % of v_p (here: 2–5 %), within 3 d of a face",
+               "",
+               std::nullopt,
+               ""};
   const double peak = m4 ? m4->v_perp_peak.mean : a.v_perp.peak_over_vp;
   const double to_face = std::min(a.v_perp.peak_z_mm, a.thickness_mm - a.v_perp.peak_z_mm);
   r7.ours = "peak " + fmt("%.2f %%", 100 * peak) + " of v_p at z = " + fmt("%.1f mm", a.v_perp.peak_z_mm) +
@@ -246,20 +266,28 @@ std::vector<ResultRow> judge_flow(const CaseMetrics& ref, const std::vector<MuSu
             fmt("%.2f %%", 100 * a.v_perp.frame_peak_over_vp) + " at z = " + fmt("%.1f mm", a.v_perp.frame_peak_z_mm);
   const bool face_ok = a.periodic_z || std::islessequal(to_face, 3 * a.diameter_mm);
   const bool peak_ok = within(peak, 0.02, 0.05);
-  rows.push_back(verdict(r7, peak_ok && face_ok,
-                         std::string(peak_ok ? "" : "peak outside 2–5 % of v_p; ") +
-                             (face_ok ? "" : "the peak is not beside a face")));
-  ResultRow r8{"R8", "the free surface piles up beside the punch; a vertical column under it buckles",
-               "Figs. 9–10 (here: pile-up > ½ d and a column sphere displaced sideways by > ½ d)", "", std::nullopt, ""};
+  rows.push_back(verdict(
+      r7, peak_ok && face_ok,
+      std::string(peak_ok ? "" : "peak outside 2–5 % of v_p; ") + (face_ok ? "" : "the peak is not beside a face")));
+  ResultRow r8{"R8",
+               "the free surface piles up beside the punch; a vertical column under it buckles",
+               "Figs. 9–10 (here: pile-up > ½ d and a column sphere displaced sideways by > ½ d)",
+               "",
+               std::nullopt,
+               ""};
   r8.ours = "pile-up " + fmt("%.2f mm", a.surface.pileup_mm) + " at x = " + fmt("%.1f mm", a.surface.pileup_x_mm) +
             ", column max sideways " + fmt("%.2f mm", a.column.max_lateral_mm) + ", end tilt " +
             fmt("%.1f°", a.column.end_tilt_deg);
-  rows.push_back(verdict(r8, std::isgreater(a.surface.pileup_mm, 0.5 * a.diameter_mm) &&
-                                 std::isgreater(a.column.max_lateral_mm, 0.5 * a.diameter_mm),
+  rows.push_back(verdict(r8,
+                         std::isgreater(a.surface.pileup_mm, 0.5 * a.diameter_mm) &&
+                             std::isgreater(a.column.max_lateral_mm, 0.5 * a.diameter_mm),
                          "no pile-up above ½ d or no column sphere moved sideways by ½ d"));
-  ResultRow r9{"R9", "no flow along the container floor",
-               "Sec. 3.2 (here: net flow of the spheres within 2 d of the floor, steady part, < 5 % of v_p)", "",
-               std::nullopt, ""};
+  ResultRow r9{"R9",
+               "no flow along the container floor",
+               "Sec. 3.2 (here: net flow of the spheres within 2 d of the floor, steady part, < 5 % of v_p)",
+               "",
+               std::nullopt,
+               ""};
   r9.ours = "floor net flow " + fmt("%.2f %%", 100 * a.floor.net_speed_over_vp) + " of v_p (instantaneous |v| " +
             fmt("%.2f %%", 100 * a.floor.mean_speed_over_vp) + ")";
   rows.push_back(verdict(r9, std::isless(a.floor.net_speed_over_vp, 0.05), "the spheres along the floor flow"));

@@ -34,8 +34,8 @@ struct CaseMetrics {
   kinematics::LayerProfiles layers;
   std::vector<double> eta_X, eta_Y, eta;  ///< accumulated strain at the last frame, punch-frame X/D, Y/D
   SimAnalyses sim;
-  CaseCost cost;                          ///< of the simulation, from sim.h5's solver records
-  std::vector<std::string> warnings;      ///< empty or missing results, said once each
+  CaseCost cost;                      ///< of the simulation, from sim.h5's solver records
+  std::vector<std::string> warnings;  ///< empty or missing results, said once each
 };
 
 /// Read a case's outputs (InputError naming the file if one is missing or unreadable).

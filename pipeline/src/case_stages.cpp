@@ -7,8 +7,8 @@
 
 #include "grainflow/compare/report.hpp"
 #include "grainflow/core/errors.hpp"
-#include "grainflow/kinematics/kinematics.hpp"
 #include "grainflow/core/sim_file.hpp"
+#include "grainflow/kinematics/kinematics.hpp"
 #include "grainflow/nscd/simulate.hpp"
 #include "grainflow/pipeline/sim_analyses.hpp"
 #include "grainflow/render/render.hpp"
@@ -123,7 +123,7 @@ void camera_stages(const CasePaths& p, const nscd::Scenario& s, const std::strin
   } else {
     const StageClock clock(label, "track");
     const auto summary = track_frames_into(p.rendered() / "frames", p.rendered() / "track.yaml", p.tracks(),
-                                            count_frames(p.rendered() / "frames"), o);
+                                           count_frames(p.rendered() / "frames"), o);
     clock.done(summary.line());
   }
   if (fs::exists(p.fields(), ec)) {

@@ -31,7 +31,7 @@ SyntheticRunParams experiment_sample_params() {
   p.flow.punch_speed_mm_s = 0.2;  // a paper speed; 1 px of travel per frame at 2 fps
   p.pixel_size_mm = 0.1;
   p.fps = 2.0;
-  p.width_px = 540;   // 54 × 24 mm, the small scenario's field of view
+  p.width_px = 540;  // 54 × 24 mm, the small scenario's field of view
   p.height_px = 240;
   p.frames = 30;
   // Camera centre at (0, −10) mm in the punch frame, as the small scenario's camera.
@@ -65,15 +65,15 @@ void stage(int k, const char* what) {
 // Track `frames` with `track_yaml` into run_dir/tracks.h5, then kinematics into run_dir/fields.h5.
 void track_and_analyse(const fs::path& frames, const fs::path& track_yaml, const fs::path& run_dir,
                        std::size_t frame_count, const RunOptions& options) {
-  const tracking::TrackSummary summary = detail::track_frames_into(frames, track_yaml, run_dir / "tracks.h5", frame_count,
-                                                           options);
+  const tracking::TrackSummary summary =
+      detail::track_frames_into(frames, track_yaml, run_dir / "tracks.h5", frame_count, options);
   std::printf("      tracked: %s\n", summary.line().c_str());
   const TrackTable tracks = read_tracks_h5(run_dir / "tracks.h5");
   const tracking::TrackConfig tc = tracking::read_track_config(ConfigDocument::load_file(track_yaml));
-  ConfigDocument kdoc = ConfigDocument::from_string(
-      "punch: { speed_mm_s: " + std::to_string(tc.punch.speed_mm_s) + ", width_mm: " +
-          std::to_string(tc.punch.width_mm) + " }\n" + kDemoStagnation,
-      "demo kinematics");
+  ConfigDocument kdoc =
+      ConfigDocument::from_string("punch: { speed_mm_s: " + std::to_string(tc.punch.speed_mm_s) +
+                                      ", width_mm: " + std::to_string(tc.punch.width_mm) + " }\n" + kDemoStagnation,
+                                  "demo kinematics");
   kinematics::Fields fields = kinematics::compute_fields(tracks, kinematics::read_kinematics_params(kdoc), options);
   kinematics::write_fields_h5(fields, run_dir / "fields.h5");
 }
@@ -86,8 +86,10 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
   const fs::path exp_sample = samples / "experiment", scenario_file = samples / "scenarios" / "quick.yaml";
   std::error_code ec;
   if (!fs::is_directory(exp_sample / "frames", ec) || !fs::exists(exp_sample / "run.yaml", ec))
-    throw InputError("'" + exp_sample.string() + "' has no frames/ and run.yaml; regenerate it with "
-                     "`grainflow demo --write-sample " + exp_sample.string() + "`");
+    throw InputError("'" + exp_sample.string() +
+                     "' has no frames/ and run.yaml; regenerate it with "
+                     "`grainflow demo --write-sample " +
+                     exp_sample.string() + "`");
   if (!fs::exists(scenario_file, ec)) throw InputError("scenario '" + scenario_file.string() + "' is missing");
   const fs::path out = params.output_dir;
   claim_output_directory(out, "demo");  // never a directory the demo did not make: it replaces its parts
@@ -106,7 +108,8 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
     std::fprintf(f, "  frames: \"%s\"\n", fs::absolute(exp_sample / "frames").c_str());
     std::fclose(f);
   }
-  track_and_analyse(exp_sample / "frames", exp_sample / "track.yaml", exp_dir, std::size_t(experiment_sample_params().frames), options);
+  track_and_analyse(exp_sample / "frames", exp_sample / "track.yaml", exp_dir,
+                    std::size_t(experiment_sample_params().frames), options);
 
   // 2. The simulation.
   stage(2, params.short_run ? "simulating the quick scenario (short: 1.5 mm of punch travel)"
@@ -127,13 +130,13 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
   const SyntheticRunParams sample = experiment_sample_params();
   // The demo's camera: the scenario's block with the experiment sample's view over it (its pixel size, field
   // and centre, the punch frame), one image per sim.h5 frame.
-  ConfigDocument rdoc = ConfigDocument::from_string(
-      "camera: { pixel_size_mm: " + std::to_string(sample.pixel_size_mm) + ", field_of_view_mm: [" +
-          std::to_string(sample.width_px * sample.pixel_size_mm) + ", " +
-          std::to_string(sample.height_px * sample.pixel_size_mm) +
-          "], center_mm: [0, -10], frame: punch, view: glass, fps: 0 }\n"
-          "render: { look: { noise: 0.015, vignetting: 0.15 } }\n",
-      "demo render");
+  ConfigDocument rdoc =
+      ConfigDocument::from_string("camera: { pixel_size_mm: " + std::to_string(sample.pixel_size_mm) +
+                                      ", field_of_view_mm: [" + std::to_string(sample.width_px * sample.pixel_size_mm) +
+                                      ", " + std::to_string(sample.height_px * sample.pixel_size_mm) +
+                                      "], center_mm: [0, -10], frame: punch, view: glass, fps: 0 }\n"
+                                      "render: { look: { noise: 0.015, vignetting: 0.15 } }\n",
+                                  "demo render");
   const fs::path rendered = sim_dir / "rendered";
   const render::RenderSummary rs =
       render::render_frames(so.output, render::read_render_params(rdoc, scenario.camera), rendered, options);
@@ -147,9 +150,9 @@ DemoResult run_demo(const DemoParams& params, const RunOptions& options) {
   result.report_dir = out / "report";
   compare::CompareParams cp;
   cp.stagnation = kinematics::read_stagnation_params(ConfigDocument::from_string(kDemoStagnation, "demo"));
-  result.metrics = compare::compare_runs(load_run_side(exp_dir, "experiment", cp.streak_frames),
-                                         load_run_side(rendered, "simulation", cp.streak_frames), cp,
-                                         result.report_dir, options);
+  result.metrics =
+      compare::compare_runs(load_run_side(exp_dir, "experiment", cp.streak_frames),
+                            load_run_side(rendered, "simulation", cp.streak_frames), cp, result.report_dir, options);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

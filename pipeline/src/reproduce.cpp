@@ -65,8 +65,8 @@ ReproduceResult run_reproduce(const ReproduceParams& p, const RunOptions& option
   result.cases = int(cases.size());
   std::printf("reproduce --scale %s: %zu cases in %s\n", scale_name(spec.scale), cases.size(), p.output_dir.c_str());
   for (std::size_t k = 0; k < cases.size(); ++k) {
-    const std::string label = "[" + std::to_string(k + 1) + "/" + std::to_string(cases.size()) + " " +
-                              cases[k].spec.name() + "]";
+    const std::string label =
+        "[" + std::to_string(k + 1) + "/" + std::to_string(cases.size()) + " " + cases[k].spec.name() + "]";
     const detail::CaseRun run = detail::run_case_stages(cases[k].paths, cases[k].scenario, label, options);
     result.simulations_run += run.simulated;
     result.stages_skipped += run.skipped;
@@ -81,8 +81,9 @@ ReproduceResult run_reproduce(const ReproduceParams& p, const RunOptions& option
     report.cases.push_back(detail::case_metrics(c.paths, c.spec, c.scenario.punch.travel_mm));
     report.cases.back().cost = detail::case_cost(c.paths.sim_h5(), c.scenario, c.full_travel_mm);
     if (!std::isfinite(report.cases.back().cost.first_mm.cpu_s_per_step))
-      report.cases.back().warnings.push_back("sim.h5 records no CPU time per step (written by an earlier version, "
-                                             "or no indentation step): the cost is projected from nothing");
+      report.cases.back().warnings.push_back(
+          "sim.h5 records no CPU time per step (written by an earlier version, "
+          "or no indentation step): the cost is projected from nothing");
   }
   report.summary = detail::summarise(report.cases);
   report.speed_difference = detail::speed_check_difference(report.cases);
@@ -98,7 +99,10 @@ ReproduceResult run_reproduce(const ReproduceParams& p, const RunOptions& option
   for (const detail::ResultRow& r : report.results) {
     result.results_total += r.pass.has_value();
     result.results_passed += r.pass.value_or(false);
-    std::printf("  %s %s: %s — %s%s\n", r.id.c_str(), !r.pass ? "not judged" : *r.pass ? "pass" : "FAIL",
+    std::printf("  %s %s: %s — %s%s\n", r.id.c_str(),
+                !r.pass   ? "not judged"
+                : *r.pass ? "pass"
+                          : "FAIL",
                 r.ours.c_str(), r.paper.c_str(), r.reason.empty() ? "" : (" (" + r.reason + ")").c_str());
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -41,8 +41,8 @@ struct VPerpSum {
 struct VPerpFrameSum {
   std::vector<double> sum;
   std::vector<long long> n;
-  void add(const SimFrame& before, const SimFrame& f, double bin_mm, double half_width_mm,
-           double depth_mm, double period_mm) {
+  void add(const SimFrame& before, const SimFrame& f, double bin_mm, double half_width_mm, double depth_mm,
+           double period_mm) {
     const double dt = f.time_s - before.time_s;
     if (!(dt > 0)) return;
     const double y_min = f.punch_bottom_y_mm - depth_mm;
@@ -59,8 +59,8 @@ struct VPerpFrameSum {
 };
 
 /// Highest sphere top per x bin.
-std::vector<double> surface_heights(const SimFrame& f, const std::vector<double>& radius, double x0_mm,
-                                    double bin_mm, std::size_t bins) {
+std::vector<double> surface_heights(const SimFrame& f, const std::vector<double>& radius, double x0_mm, double bin_mm,
+                                    std::size_t bins) {
   std::vector<double> top(bins, -std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < radius.size(); ++i) {
     const long k = long(std::floor((f.position_mm[3 * i] - x0_mm) / bin_mm));
@@ -81,8 +81,8 @@ double slope_x_on_y(const std::vector<double>& x, const std::vector<double>& y) 
   return syy > 0 ? sxy / syy : 0.0;
 }
 
-ColumnTrace trace_column(const SimFrame& first, const SimFrame& last, const SimAnalyses& a,
-                         const SimAnalysisParams& p, const fs::path& sim_h5) {
+ColumnTrace trace_column(const SimFrame& first, const SimFrame& last, const SimAnalyses& a, const SimAnalysisParams& p,
+                         const fs::path& sim_h5) {
   const double d = a.diameter_mm, xc = p.column_x_D * 0.5 * a.punch_width_mm, zc = 0.5 * a.thickness_mm;
   std::vector<std::size_t> ids;
   for (std::size_t i = 0; 3 * i + 2 < first.position_mm.size(); ++i)
@@ -90,8 +90,9 @@ ColumnTrace trace_column(const SimFrame& first, const SimFrame& last, const SimA
         std::abs(first.position_mm[3 * i + 2] - zc) < 0.5 * p.column_slab_d * d && first.position_mm[3 * i + 1] < 0)
       ids.push_back(i);
   if (ids.size() < 3)
-    throw InputError("'" + sim_h5.string() + "': only " + std::to_string(ids.size()) + " spheres in the column at x = " +
-                     std::to_string(xc) + " mm, z = " + std::to_string(zc) + " mm; the column analysis needs 3");
+    throw InputError("'" + sim_h5.string() + "': only " + std::to_string(ids.size()) +
+                     " spheres in the column at x = " + std::to_string(xc) + " mm, z = " + std::to_string(zc) +
+                     " mm; the column analysis needs 3");
   std::sort(ids.begin(), ids.end(),
             [&](std::size_t i, std::size_t j) { return first.position_mm[3 * i + 1] > first.position_mm[3 * j + 1]; });
   ColumnTrace c;
@@ -106,8 +107,8 @@ ColumnTrace trace_column(const SimFrame& first, const SimFrame& last, const SimA
   return c;
 }
 
-SurfaceProfile surface_profile(const SimFrame& first, const SimFrame& last, const SimInfo& info,
-                               const SimAnalyses& a, const SimAnalysisParams& p) {
+SurfaceProfile surface_profile(const SimFrame& first, const SimFrame& last, const SimInfo& info, const SimAnalyses& a,
+                               const SimAnalysisParams& p) {
   const double bin = p.surface_bin_d * a.diameter_mm, x0 = -0.5 * info.box_length_mm;
   const auto bins = std::size_t(std::max(1.0, std::ceil(info.box_length_mm / bin)));
   SurfaceProfile s;
@@ -128,8 +129,7 @@ SurfaceProfile surface_profile(const SimFrame& first, const SimFrame& last, cons
 }
 /// Mean |r(last) − r(first)| / (t_last − t_first) of the spheres in the floor band at `first`: the net flow,
 /// which the rattling of a static bed does not give. NaN when the steady part is a single frame.
-double net_floor_speed(const SimFrame& first, const SimFrame& last, const SimAnalyses& a,
-                       const SimAnalysisParams& p) {
+double net_floor_speed(const SimFrame& first, const SimFrame& last, const SimAnalyses& a, const SimAnalysisParams& p) {
   const double dt = last.time_s - first.time_s;
   if (!(dt > 0)) return kNaN;
   double sum = 0;
@@ -149,13 +149,15 @@ SimAnalyses analyse_sim(const fs::path& sim_h5, const SimAnalysisParams& p) {
   const SimReader reader(sim_h5);
   const SimInfo& info = reader.info();
   const std::size_t nf = reader.frame_count();
-  if (nf < 2) throw InputError("'" + sim_h5.string() + "' has " + std::to_string(nf) + " frames; the 3D analyses need 2");
+  if (nf < 2)
+    throw InputError("'" + sim_h5.string() + "' has " + std::to_string(nf) + " frames; the 3D analyses need 2");
   SimAnalyses a;
   a.punch_speed_mm_s = std::abs(info.punch_speed_mm_s);
   a.punch_width_mm = info.punch_width_mm;
   a.thickness_mm = info.box_thickness_mm;
   a.diameter_mm = 2 * std::accumulate(info.radius_mm.begin(), info.radius_mm.end(), 0.0) / double(info.particle_count);
-  a.periodic_z = nscd::scenario_from_string(info.scenario_yaml, sim_h5.string() + " /parameters/scenario").box.periodic_z;
+  a.periodic_z =
+      nscd::scenario_from_string(info.scenario_yaml, sim_h5.string() + " /parameters/scenario").box.periodic_z;
   if (!(a.punch_speed_mm_s > 0)) throw InputError("'" + sim_h5.string() + "' has no punch speed");
   const SimFrame first = reader.frame(0), last = reader.frame(nf - 1);
   a.final_penetration_mm = -last.punch_bottom_y_mm;
@@ -206,7 +208,8 @@ SimAnalyses analyse_sim(const fs::path& sim_h5, const SimAnalysisParams& p) {
     a.v_perp.samples.push_back(vp.n[k]);
     const double v = vp.n[k] > 0 ? vp.sum[k] / double(vp.n[k]) / a.punch_speed_mm_s : kNaN;
     a.v_perp.mean_abs_vz_over_vp.push_back(v);
-    if (std::isfinite(v) && v > a.v_perp.peak_over_vp) a.v_perp.peak_over_vp = v, a.v_perp.peak_z_mm = a.v_perp.z_mm.back();
+    if (std::isfinite(v) && v > a.v_perp.peak_over_vp)
+      a.v_perp.peak_over_vp = v, a.v_perp.peak_z_mm = a.v_perp.z_mm.back();
     const double vf = vpf.n[k] > 0 ? vpf.sum[k] / double(vpf.n[k]) / a.punch_speed_mm_s : kNaN;
     a.v_perp.frame_abs_dz_dt_over_vp.push_back(vf);
     if (std::isfinite(vf) && !(vf <= a.v_perp.frame_peak_over_vp))
@@ -226,19 +229,32 @@ void write_sim_analyses(const SimAnalyses& a, const fs::path& json_path) {
   j["punch_speed_mm_s"] = a.punch_speed_mm_s, j["punch_width_mm"] = a.punch_width_mm;
   j["diameter_mm"] = a.diameter_mm, j["final_penetration_mm"] = a.final_penetration_mm;
   j["periodic_z"] = a.periodic_z, j["thickness_mm"] = a.thickness_mm;
-  j["v_perp"] = {{"z_mm", a.v_perp.z_mm}, {"mean_abs_vz_over_vp", a.v_perp.mean_abs_vz_over_vp},
-                 {"samples", a.v_perp.samples}, {"peak_over_vp", a.v_perp.peak_over_vp},
-                 {"peak_z_mm", a.v_perp.peak_z_mm}, {"frames", a.v_perp.frames},
+  j["v_perp"] = {{"z_mm", a.v_perp.z_mm},
+                 {"mean_abs_vz_over_vp", a.v_perp.mean_abs_vz_over_vp},
+                 {"samples", a.v_perp.samples},
+                 {"peak_over_vp", a.v_perp.peak_over_vp},
+                 {"peak_z_mm", a.v_perp.peak_z_mm},
+                 {"frames", a.v_perp.frames},
                  {"frame_abs_dz_dt_over_vp", a.v_perp.frame_abs_dz_dt_over_vp},
-                 {"frame_peak_over_vp", a.v_perp.frame_peak_over_vp}, {"frame_peak_z_mm", a.v_perp.frame_peak_z_mm}};
-  j["surface"] = {{"x_mm", a.surface.x_mm}, {"start_y_mm", a.surface.start_y_mm}, {"end_y_mm", a.surface.end_y_mm},
-                  {"pileup_mm", a.surface.pileup_mm}, {"pileup_x_mm", a.surface.pileup_x_mm}};
-  j["column"] = {{"start_x_mm", a.column.start_x_mm}, {"start_y_mm", a.column.start_y_mm},
-                 {"end_x_mm", a.column.end_x_mm},     {"end_y_mm", a.column.end_y_mm},
-                 {"start_tilt_deg", a.column.start_tilt_deg}, {"end_tilt_deg", a.column.end_tilt_deg},
-                 {"max_lateral_mm", a.column.max_lateral_mm}, {"max_lateral_y_mm", a.column.max_lateral_y_mm}};
-  j["floor"] = {{"floor_y_mm", a.floor.floor_y_mm}, {"mean_speed_over_vp", a.floor.mean_speed_over_vp},
-                {"net_speed_over_vp", a.floor.net_speed_over_vp}, {"samples", a.floor.samples}};
+                 {"frame_peak_over_vp", a.v_perp.frame_peak_over_vp},
+                 {"frame_peak_z_mm", a.v_perp.frame_peak_z_mm}};
+  j["surface"] = {{"x_mm", a.surface.x_mm},
+                  {"start_y_mm", a.surface.start_y_mm},
+                  {"end_y_mm", a.surface.end_y_mm},
+                  {"pileup_mm", a.surface.pileup_mm},
+                  {"pileup_x_mm", a.surface.pileup_x_mm}};
+  j["column"] = {{"start_x_mm", a.column.start_x_mm},
+                 {"start_y_mm", a.column.start_y_mm},
+                 {"end_x_mm", a.column.end_x_mm},
+                 {"end_y_mm", a.column.end_y_mm},
+                 {"start_tilt_deg", a.column.start_tilt_deg},
+                 {"end_tilt_deg", a.column.end_tilt_deg},
+                 {"max_lateral_mm", a.column.max_lateral_mm},
+                 {"max_lateral_y_mm", a.column.max_lateral_y_mm}};
+  j["floor"] = {{"floor_y_mm", a.floor.floor_y_mm},
+                {"mean_speed_over_vp", a.floor.mean_speed_over_vp},
+                {"net_speed_over_vp", a.floor.net_speed_over_vp},
+                {"samples", a.floor.samples}};
   AtomicOutput out(json_path);
   {
     std::ofstream f(out.temp_path());

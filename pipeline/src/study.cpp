@@ -4,8 +4,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -39,9 +39,12 @@ Scale parse_scale(const std::string& text) {
 
 const char* scale_name(Scale scale) {
   switch (scale) {
-    case Scale::quick: return "quick";
-    case Scale::standard: return "standard";
-    case Scale::paper: return "paper";
+    case Scale::quick:
+      return "quick";
+    case Scale::standard:
+      return "standard";
+    case Scale::paper:
+      return "paper";
   }
   return "?";
 }
@@ -85,7 +88,8 @@ std::vector<CaseSpec> study_cases(const StudyOptions& o, double base_speed_mm_s,
   }
   if (mus.empty()) throw InputError("--mu is empty; give at least one μ, e.g. --mu 0.4");
   if (o.travel_mm != 0 && !(o.travel_mm > 0 && o.travel_mm <= 1000))
-    throw InputError("--travel-mm " + shortest(o.travel_mm) + ": the punch travel must be in (0, 1000] mm, e.g. "
+    throw InputError("--travel-mm " + shortest(o.travel_mm) +
+                     ": the punch travel must be in (0, 1000] mm, e.g. "
                      "--travel-mm 1");
   // The seed study is at the paper's μ = 0.4 when it is asked for, else at the first μ given.
   double seed_mu = mus.front();
@@ -146,8 +150,10 @@ std::string first_difference(const std::string& have, const std::string& want) {
 /// already long enough), and the stages computed from it for the old travel are redone.
 void retravel_case(const fs::path& case_dir, double from_mm, double to_mm) {
   const detail::CasePaths p{case_dir};
-  std::printf("case folder %s: punch.travel_mm %s → %s mm; sim.h5 is kept and the camera path and 3D analyses "
-              "are redone\n", case_dir.c_str(), shortest(from_mm).c_str(), shortest(to_mm).c_str());
+  std::printf(
+      "case folder %s: punch.travel_mm %s → %s mm; sim.h5 is kept and the camera path and 3D analyses "
+      "are redone\n",
+      case_dir.c_str(), shortest(from_mm).c_str(), shortest(to_mm).c_str());
   std::error_code ec;
   fs::remove_all(p.rendered(), ec);
   if (!ec) fs::remove(p.sim_analyses(), ec);

@@ -48,7 +48,10 @@ json cost_json(const CaseCost& c) {
 }
 
 json case_json(const CaseMetrics& c) {
-  json theta = {{"Y_mm", json::array()}, {"deg", json::array()}, {"sd_deg", json::array()}, {"stationary", json::array()},
+  json theta = {{"Y_mm", json::array()},
+                {"deg", json::array()},
+                {"sd_deg", json::array()},
+                {"stationary", json::array()},
                 {"candidates", json::array()}};
   for (const ThetaWindow& w : c.windows) {
     theta["Y_mm"].push_back(w.penetration_mm), theta["deg"].push_back(w.theta_deg);
@@ -165,12 +168,14 @@ void plot_layers(const fs::path& dir, const CaseMetrics& c) {
 
 void plot_vperp(const fs::path& dir, const StudyReport& r, double mu) {
   std::ostringstream b;
-  b << "set xlabel 'z (mm)'\nset ylabel 'v⊥ / v_p = ⟨|v_z|⟩ / v_p'\nset grid\nset key outside bottom center horizontal\n"
+  b << "set xlabel 'z (mm)'\nset ylabel 'v⊥ / v_p = ⟨|v_z|⟩ / v_p'\nset grid\nset key outside bottom center "
+       "horizontal\n"
     << "set yrange [0:*]\nplot ";
   std::size_t k = 0;
   for (const CaseMetrics& c : r.cases) {
     if (c.spec.mu != mu) continue;
-    write_dat(dir / ("vperp_" + c.name + ".dat"), "z_mm v_perp_over_vp", {c.sim.v_perp.z_mm, c.sim.v_perp.mean_abs_vz_over_vp});
+    write_dat(dir / ("vperp_" + c.name + ".dat"), "z_mm v_perp_over_vp",
+              {c.sim.v_perp.z_mm, c.sim.v_perp.mean_abs_vz_over_vp});
     b << (k ? ", " : "") << "'vperp_" << c.name << ".dat' using 1:2 with linespoints pt 7 lc rgb '" << kColours[k % 6]
       << "' title '" << plain_label(c.name) << "'";
     ++k;
@@ -189,14 +194,16 @@ void plot_eta(const fs::path& dir, const CaseMetrics& c) {
 
 void plot_surface_and_column(const fs::path& dir, const CaseMetrics& c) {
   const SimAnalyses& a = c.sim;
-  write_dat(dir / "surface.dat", "x_mm start_y_mm end_y_mm", {a.surface.x_mm, a.surface.start_y_mm, a.surface.end_y_mm});
+  write_dat(dir / "surface.dat", "x_mm start_y_mm end_y_mm",
+            {a.surface.x_mm, a.surface.start_y_mm, a.surface.end_y_mm});
   const double D = 0.5 * a.punch_width_mm;
   std::ostringstream s;
   s << "set xlabel 'x (mm)'\nset ylabel 'free surface: highest sphere top (mm)'\nset grid\n"
     << "set key outside bottom center horizontal\nset arrow from " << -D << ", graph 0 to " << -D
     << ", graph 1 nohead dt 3\nset arrow from " << D << ", graph 0 to " << D << ", graph 1 nohead dt 3\n"
     << "plot 'surface.dat' using 1:2 with steps lc rgb '#1f77b4' title 'start', "
-    << "'surface.dat' using 1:3 with steps lc rgb '#d62728' title 'end (Y = " << num(a.final_penetration_mm) << " mm)'\n";
+    << "'surface.dat' using 1:3 with steps lc rgb '#d62728' title 'end (Y = " << num(a.final_penetration_mm)
+    << " mm)'\n";
   compare::plot_png_svg(dir, "surface", 850, 450, s.str());
   write_dat(dir / "column.dat", "start_x_mm start_y_mm end_x_mm end_y_mm",
             {a.column.start_x_mm, a.column.start_y_mm, a.column.end_x_mm, a.column.end_y_mm});
@@ -219,21 +226,32 @@ struct FigureText {
   const char* caption;
 };
 const FigureText kFigures[] = {
-    {"theta", "R1–R3: θ(Y) per μ", "Mean ± sd over the seeds at the base speed, per 0.4 mm window of the camera path (render → track → kinematics, `flank`); dashed: tan⁻¹ μ."},
-    {"layers", "R4–R5: ω in the layers under the punch", "Mean ω per 2 d layer under the face against x/D (layer 1 adjoins the face), the reference case."},
-    {"vperp", "R7: out-of-plane velocity", "⟨|v_z|⟩ / v_p per 1 d plane in z, steady part (last third), from sim.h5, the reference μ's cases."},
-    {"eta", "R6: accumulated strain η", "η at the last frame through the camera path, punch frame (punch face grey), the reference case."},
-    {"surface", "R8: the free surface", "Highest sphere top per 1 d bin of x, first and last frame (punch edges dotted), from sim.h5."},
-    {"column", "R8: a vertical column", "Spheres of the mid-plane under the punch's centre line marked at the start (open) and the same spheres at the end (x drawn larger than y, to show the buckling)."},
+    {"theta", "R1–R3: θ(Y) per μ",
+     "Mean ± sd over the seeds at the base speed, per 0.4 mm window of the camera path (render → track → kinematics, "
+     "`flank`); dashed: tan⁻¹ μ."},
+    {"layers", "R4–R5: ω in the layers under the punch",
+     "Mean ω per 2 d layer under the face against x/D (layer 1 adjoins the face), the reference case."},
+    {"vperp", "R7: out-of-plane velocity",
+     "⟨|v_z|⟩ / v_p per 1 d plane in z, steady part (last third), from sim.h5, the reference μ's cases."},
+    {"eta", "R6: accumulated strain η",
+     "η at the last frame through the camera path, punch frame (punch face grey), the reference case."},
+    {"surface", "R8: the free surface",
+     "Highest sphere top per 1 d bin of x, first and last frame (punch edges dotted), from sim.h5."},
+    {"column", "R8: a vertical column",
+     "Spheres of the mid-plane under the punch's centre line marked at the start (open) and the same spheres at the "
+     "end (x drawn larger than y, to show the buckling)."},
 };
 
 void write_results_table(std::ostringstream& h, const StudyReport& r) {
   h << "<table>\n<tr><th>#</th><th>result</th><th>paper</th><th>ours</th><th>verdict</th></tr>\n";
   for (const ResultRow& row : r.results) {
     const char* verdict = !row.pass ? "not judged" : *row.pass ? "pass" : "FAIL";
-    h << "<tr class=\"" << (!row.pass ? "na" : *row.pass ? "pass" : "fail") << "\"><td>" << row.id << "</td><td>"
-      << compare::html_escape(row.claim) << "</td><td>" << compare::html_escape(row.paper) << "</td><td>"
-      << compare::html_escape(row.ours) << "</td><td>" << verdict
+    h << "<tr class=\""
+      << (!row.pass   ? "na"
+          : *row.pass ? "pass"
+                      : "fail")
+      << "\"><td>" << row.id << "</td><td>" << compare::html_escape(row.claim) << "</td><td>"
+      << compare::html_escape(row.paper) << "</td><td>" << compare::html_escape(row.ours) << "</td><td>" << verdict
       << (row.reason.empty() ? "" : ": " + compare::html_escape(row.reason)) << "</td></tr>\n";
   }
   h << "</table>\n";
@@ -241,7 +259,8 @@ void write_results_table(std::ostringstream& h, const StudyReport& r) {
 
 void write_cases_table(std::ostringstream& h, const StudyReport& r) {
   h << "<h2>Cases</h2>\n<table>\n<tr><th>case</th><th>θ initial (°)</th><th>θ steady (°)</th><th>stationary "
-       "(steady)</th><th>vortex |x|/D, y/D</th><th>v⊥ peak / v_p</th><th>floor net flow / v_p</th><th>notes</th></tr>\n";
+       "(steady)</th><th>vortex |x|/D, y/D</th><th>v⊥ peak / v_p</th><th>floor net flow / "
+       "v_p</th><th>notes</th></tr>\n";
   for (const CaseMetrics& c : r.cases) {
     std::string notes;
     for (const std::string& w : c.warnings) notes += (notes.empty() ? "" : "; ") + w;
@@ -293,7 +312,10 @@ void write_metrics_json(const StudyReport& r, const fs::path& dir) {
   }
   j["results"] = json::array();
   for (const ResultRow& row : r.results)
-    j["results"].push_back({{"id", row.id}, {"claim", row.claim}, {"paper", row.paper}, {"ours", row.ours},
+    j["results"].push_back({{"id", row.id},
+                            {"claim", row.claim},
+                            {"paper", row.paper},
+                            {"ours", row.ours},
                             {"pass", row.pass ? json(*row.pass) : json(nullptr)},
                             {"reason", row.reason.empty() ? json(nullptr) : json(row.reason)}});
   write_text_atomic(dir / "metrics.json", j.dump(1) + "\n");

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "grainflow/render/synthetic_flow.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
+#include "grainflow/render/synthetic_flow.hpp"
 #include "grainflow/tracking/track.hpp"
 
 namespace grainflow::pipeline {
@@ -59,10 +59,10 @@ ThetaLoopResult run_theta_loop(const ThetaLoopParams& p, const fs::path& work_di
   if (p.camera) {
     fs::remove_all(work_dir);
     write_run_directory(run, r, "theta loop", work_dir);
-    const std::string yaml = "camera: { pixel_size_mm: " + std::to_string(r.pixel_size_mm) +
-                             ", fps: " + std::to_string(r.fps) + " }\npunch: { speed_mm_s: " + std::to_string(kSpeedMmS) +
-                             ", width_mm: " + std::to_string(p.punch_width_mm) + " }\nvelocity: { frame_span: 2 }\n" +
-                             p.tracking_yaml;
+    const std::string yaml =
+        "camera: { pixel_size_mm: " + std::to_string(r.pixel_size_mm) + ", fps: " + std::to_string(r.fps) +
+        " }\npunch: { speed_mm_s: " + std::to_string(kSpeedMmS) + ", width_mm: " + std::to_string(p.punch_width_mm) +
+        " }\nvelocity: { frame_span: 2 }\n" + p.tracking_yaml;
     const tracking::TrackConfig tc = tracking::read_track_config(ConfigDocument::from_string(yaml, "theta loop"));
     tracking::TrackSummary summary;
     tracks = tracking::track_frames(work_dir / "frames", tc, quiet, &summary);

@@ -42,9 +42,20 @@ py::dict particles_dict(FieldsTable&& t) {
   d["frame"] = to_numpy(std::move(t.frame));
   d["particle"] = to_numpy(std::move(t.particle));
   for (auto [name, col] : std::initializer_list<std::pair<const char*, std::vector<double>*>>{
-           {"x", &t.x}, {"y", &t.y}, {"u", &t.u}, {"v", &t.v}, {"dudx", &t.dudx}, {"dudy", &t.dudy},
-           {"dvdx", &t.dvdx}, {"dvdy", &t.dvdy}, {"vorticity", &t.vorticity}, {"exx", &t.exx}, {"eyy", &t.eyy},
-           {"exy", &t.exy}, {"strain_rate_invariant", &t.strain_rate_invariant}, {"eta", &t.eta},
+           {"x", &t.x},
+           {"y", &t.y},
+           {"u", &t.u},
+           {"v", &t.v},
+           {"dudx", &t.dudx},
+           {"dudy", &t.dudy},
+           {"dvdx", &t.dvdx},
+           {"dvdy", &t.dvdy},
+           {"vorticity", &t.vorticity},
+           {"exx", &t.exx},
+           {"eyy", &t.eyy},
+           {"exy", &t.exy},
+           {"strain_rate_invariant", &t.strain_rate_invariant},
+           {"eta", &t.eta},
            {"d2min", &t.d2min}})
     d[name] = to_numpy(std::move(*col));
   d["gradient_valid"] = to_numpy(std::move(gradient_valid)).attr("astype")("bool");
@@ -168,9 +179,11 @@ TrackTable tracks_from_columns(const py::dict& columns, const py::dict& attrs, c
   t.punch_speed_mm_s =
       attrs.contains("punch_speed_mm_s") ? attrs["punch_speed_mm_s"].cast<double>() : params.punch.speed_mm_s;
   if (!has_camera && !params.camera_given)
-    warnings.push_back("the tracks carry no pixel size or frame rate (DataFrame.attrs pixel_size_mm, fps): using "
-                       "camera.pixel_size_mm = " + number_text(params.camera.pixel_size_mm) + " and camera.fps = " +
-                       number_text(params.camera.fps) + " (the paper's); give a camera block in config for your camera");
+    warnings.push_back(
+        "the tracks carry no pixel size or frame rate (DataFrame.attrs pixel_size_mm, fps): using "
+        "camera.pixel_size_mm = " +
+        number_text(params.camera.pixel_size_mm) + " and camera.fps = " + number_text(params.camera.fps) +
+        " (the paper's); give a camera block in config for your camera");
   validate_tracks(t, "kinematics: tracks", "fix the DataFrame");
   t.sort();  // compute_fields wants rows by (frame, particle), as the files hold them
   return t;

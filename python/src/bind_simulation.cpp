@@ -141,8 +141,10 @@ py::dict render(const py::handle& sim, const py::handle& config, const py::handl
   // else a set of indices checked against it afterwards.
   std::vector<long long> wanted_list;
   if (!frames.is_none()) {
-    if (py::isinstance<py::int_>(frames)) wanted_list.push_back(frames.cast<long long>());
-    else for (const py::handle k : frames) wanted_list.push_back(k.cast<long long>());
+    if (py::isinstance<py::int_>(frames))
+      wanted_list.push_back(frames.cast<long long>());
+    else
+      for (const py::handle k : frames) wanted_list.push_back(k.cast<long long>());
   }
   std::vector<float> pixels;
   std::vector<long long> index;

@@ -24,9 +24,14 @@ struct FeatureColumns {
   void append(long long frame_index, const tracking::FeatureTable& ft) {
     frame.insert(frame.end(), ft.size_rows(), frame_index);
     using Pair = std::pair<std::vector<double>*, const std::vector<double>*>;
-    for (auto [to, from] : std::initializer_list<Pair>{{&x, &ft.x}, {&y, &ft.y}, {&mass, &ft.mass}, {&size, &ft.size},
-                                                        {&ecc, &ft.ecc}, {&signal, &ft.signal},
-                                                        {&raw_mass, &ft.raw_mass}, {&ep, &ft.ep}})
+    for (auto [to, from] : std::initializer_list<Pair>{{&x, &ft.x},
+                                                       {&y, &ft.y},
+                                                       {&mass, &ft.mass},
+                                                       {&size, &ft.size},
+                                                       {&ecc, &ft.ecc},
+                                                       {&signal, &ft.signal},
+                                                       {&raw_mass, &ft.raw_mass},
+                                                       {&ep, &ft.ep}})
       to->insert(to->end(), from->begin(), from->end());
     frames.push_back(frame_index);
     noise_sigma.push_back(ft.noise_sigma);

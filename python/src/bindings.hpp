@@ -5,7 +5,7 @@
 
 namespace grainflow::python {
 
-void bind_tracking(pybind11::module_& m);    ///< bind_tracking.cpp: read_frames, locate, batch, link, track, read_tracks
+void bind_tracking(pybind11::module_& m);  ///< bind_tracking.cpp: read_frames, locate, batch, link, track, read_tracks
 void bind_kinematics(pybind11::module_& m);  ///< bind_kinematics.cpp: kinematics, read_fields
 void bind_simulation(pybind11::module_& m);  ///< bind_simulation.cpp: simulate, read_sim, render
 

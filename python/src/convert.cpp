@@ -19,9 +19,15 @@ extern "C" void on_sigint(int) { set_interrupt_requested(true); }
 
 // The double columns of a TrackTable with their names (track_columns() order, after frame and particle).
 std::vector<std::pair<const char*, std::vector<double> TrackTable::*>> double_columns() {
-  return {{"x", &TrackTable::x},       {"y", &TrackTable::y},           {"mass", &TrackTable::mass},
-          {"size", &TrackTable::size}, {"ecc", &TrackTable::ecc},       {"signal", &TrackTable::signal},
-          {"raw_mass", &TrackTable::raw_mass}, {"ep", &TrackTable::ep}, {"u", &TrackTable::u},
+  return {{"x", &TrackTable::x},
+          {"y", &TrackTable::y},
+          {"mass", &TrackTable::mass},
+          {"size", &TrackTable::size},
+          {"ecc", &TrackTable::ecc},
+          {"signal", &TrackTable::signal},
+          {"raw_mass", &TrackTable::raw_mass},
+          {"ep", &TrackTable::ep},
+          {"u", &TrackTable::u},
           {"v", &TrackTable::v}};
 }
 
@@ -86,8 +92,7 @@ tracking::Image image_from_numpy(const py::handle& image, int bit_depth, const s
     type = tracking::GreyType::u8;
   } else if (py::isinstance<py::array_t<std::uint16_t>>(a)) {
     type = tracking::GreyType::u16;
-  } else if (a.dtype().kind() == 'f' || a.dtype().kind() == 'i' || a.dtype().kind() == 'u' ||
-             a.dtype().kind() == 'b') {
+  } else if (a.dtype().kind() == 'f' || a.dtype().kind() == 'i' || a.dtype().kind() == 'u' || a.dtype().kind() == 'b') {
     type = tracking::GreyType::f32;
     a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
   } else {
@@ -96,9 +101,12 @@ tracking::Image image_from_numpy(const py::handle& image, int bit_depth, const s
   }
   // Rows must be contiguous within themselves; a C-contiguous copy only when they are not (a transposed view).
   if (a.strides(1) != a.itemsize()) {
-    if (type == tracking::GreyType::u8) a = py::array_t<std::uint8_t, py::array::c_style>::ensure(a);
-    else if (type == tracking::GreyType::u16) a = py::array_t<std::uint16_t, py::array::c_style>::ensure(a);
-    else a = py::array_t<float, py::array::c_style>::ensure(a);
+    if (type == tracking::GreyType::u8)
+      a = py::array_t<std::uint8_t, py::array::c_style>::ensure(a);
+    else if (type == tracking::GreyType::u16)
+      a = py::array_t<std::uint16_t, py::array::c_style>::ensure(a);
+    else
+      a = py::array_t<float, py::array::c_style>::ensure(a);
   }
   if (a.strides(0) < 0) throw InputError(what + ": rows in reverse order (a negative stride); pass a copy");
   return tracking::image_from_grey(a.data(), int(a.shape(1)), int(a.shape(0)), std::size_t(a.strides(0)), type, what,
@@ -123,14 +131,15 @@ py::dict track_columns_dict(TrackTable&& table) {
 TrackTable track_table_from_columns(const py::dict& columns, const std::string& what) {
   for (const char* required : {"frame", "x", "y"})
     if (!columns.contains(required))
-      throw InputError(what + ": no column '" + required + "'; tracks need columns frame, x, y (particle to be "
+      throw InputError(what + ": no column '" + required +
+                       "'; tracks need columns frame, x, y (particle to be "
                        "linked)");
   TrackTable t;
   t.x = column<double>(columns, "x", py::len(columns["x"]), what);
   const std::size_t rows = t.x.size();
   t.frame = id_column(columns, "frame", rows, what);
-  t.particle = columns.contains("particle") ? id_column(columns, "particle", rows, what)
-                                            : std::vector<long long>(rows, -1);
+  t.particle =
+      columns.contains("particle") ? id_column(columns, "particle", rows, what) : std::vector<long long>(rows, -1);
   for (const auto& [name, member] : double_columns()) {
     if (std::string(name) == "x") continue;
     t.*member = columns.contains(name) ? column<double>(columns, name, rows, what) : std::vector<double>(rows, kNaN);

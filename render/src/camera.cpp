@@ -39,8 +39,8 @@ std::vector<VisibleSphere> project_visible(const CameraModel& cam, const std::ve
   std::vector<VisibleSphere> out;
   for (std::size_t i = 0; i < n; ++i) {
     const double x = position_mm[3 * i], y = position_mm[3 * i + 1], z = position_mm[3 * i + 2];
-    const bool seen = cam.view == CameraView::glass ? z <= cam.glass_depth_mm
-                                                    : std::abs(z - cam.slab_centre_mm) <= half_slab;
+    const bool seen =
+        cam.view == CameraView::glass ? z <= cam.glass_depth_mm : std::abs(z - cam.slab_centre_mm) <= half_slab;
     if (!seen) continue;
     VisibleSphere s;
     s.id = i;

@@ -26,7 +26,8 @@ CameraSpec sim_camera(const fs::path& sim_h5) {
         ConfigDocument::from_string(reader.info().scenario_yaml, sim_h5.string() + " (its scenario)");
     read_camera_spec(scenario, camera, CameraRate::recording_only);
   } catch (const ConfigError& e) {
-    throw InputError(std::string(e.what()) + "; the scenario stored in the file has a bad camera block: pass the "
+    throw InputError(std::string(e.what()) +
+                     "; the scenario stored in the file has a bad camera block: pass the "
                      "camera in the render config's `camera` block");
   }
   return camera;
@@ -118,7 +119,8 @@ struct Timeline {
 
 Timeline read_timeline(const SimReader& reader, const fs::path& sim_h5) {
   const std::size_t n = reader.frame_count();
-  if (n < 2) throw InputError("'" + sim_h5.string() + "' has " + std::to_string(n) + " frame(s); rendering needs 2 or more");
+  if (n < 2)
+    throw InputError("'" + sim_h5.string() + "' has " + std::to_string(n) + " frame(s); rendering needs 2 or more");
   Timeline t;
   t.times.resize(n), t.punch_y.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -176,15 +178,17 @@ double draw_frames(const SimReader& reader, const Timeline& t, const std::vector
     const double span = times[k + 1] - times[k];
     const double w = span > 0.0 ? std::clamp((time - times[k]) / span, 0.0, 1.0) : 0.0;
     const SimFrame f = w <= 0.0 ? a : w >= 1.0 ? b : blend(a, b, w);
-    const std::vector<VisibleSphere> spheres = project_visible(cam, f.position_mm, f.punch_bottom_y_mm, radius_mm, f.step);
+    const std::vector<VisibleSphere> spheres =
+        project_visible(cam, f.position_mm, f.punch_bottom_y_mm, radius_mm, f.step);
     std::vector<tracking::Disc> discs;
     discs.reserve(spheres.size());
     for (const VisibleSphere& s : spheres) discs.push_back({s.x_px, s.y_px, s.radius_px});
     visible += double(discs.size());
     ++drawn;
     // The noise seed follows the frame's index in the sequence, so that a frame renders the same alone.
-    sink.take(i, time, tracking::render_balls(discs, cam.width_px, cam.height_px, p.look, p.sensor,
-                                              std::uint64_t(p.seed) * 1000003ULL + i));
+    sink.take(i, time,
+              tracking::render_balls(discs, cam.width_px, cam.height_px, p.look, p.sensor,
+                                     std::uint64_t(p.seed) * 1000003ULL + i));
     bar.tick();
   }
   bar.finish();

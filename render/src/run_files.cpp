@@ -4,8 +4,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "grainflow/render/render.hpp"  // tracking_diameter_px
 #include "grainflow/core/errors.hpp"
+#include "grainflow/render/render.hpp"  // tracking_diameter_px
 
 namespace grainflow::render::detail {
 
@@ -14,9 +14,12 @@ namespace {
 std::string quoted(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (c == '\n') out += "\\n";
-    else out += c;
+    if (c == '"' || c == '\\')
+      out += '\\', out += c;
+    else if (c == '\n')
+      out += "\\n";
+    else
+      out += c;
   }
   return out + "\"";
 }
@@ -44,7 +47,8 @@ void write_run_files(const std::filesystem::path& dir, const RunFileInfo& r) {
   track.precision(10);
   track << "# Tracking config matching these frames: grainflow track frames -c track.yaml -o tracks.h5\n"
         << "camera: { pixel_size_mm: " << r.pixel_size_mm << ", fps: " << r.fps << " }\n"
-        << "punch: { speed_mm_s: " << r.punch_speed_mm_s << ", width_mm: " << r.punch_width_mm << ", align: none }\n"
+        << "punch: { speed_mm_s: " << r.punch_speed_mm_s << ", width_mm: " << r.punch_width_mm
+        << ", align: none }\n"
         // The ball size is all the tracker needs (its defaults handle touching balls and reject noise peaks).
         << "tracking: { diameter_px: " << tracking_diameter_px(r.ball_diameter_px) << " }\n";
   run.close();

@@ -10,15 +10,15 @@
 #include <regex>
 #include <sstream>
 
+#include "../support/cli_run.hpp"
+#include "../support/scratch.hpp"
+#include "../support/sim_files.hpp"
 #include "grainflow/compare/report.hpp"
-#include "grainflow/render/streaks.hpp"
-#include "grainflow/render/synthetic_flow.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
 #include "grainflow/nscd/sim_file.hpp"
-#include "../support/cli_run.hpp"
-#include "../support/sim_files.hpp"
-#include "../support/scratch.hpp"
+#include "grainflow/render/streaks.hpp"
+#include "grainflow/render/synthetic_flow.hpp"
 
 using namespace grainflow;
 using namespace grainflow::compare;
@@ -110,9 +110,9 @@ TEST_CASE("a report of one run against itself shows zero differences", "[compare
   REQUIRE(m.vortex_offset_left_d == 0.0);
   REQUIRE(m.vortex_offset_right_d == 0.0);
   REQUIRE(m.friction == Approx(0.4).epsilon(1e-3));  // tan 21.8°
-  for (const char* f : {"index.html", "metrics.json", "streaks.png", "theta.png", "theta.svg", "vorticity.png",
-                        "vorticity.svg", "strain_rate.png", "strain_rate.svg", "layers.png", "layers.svg", "eta.png",
-                        "eta.svg"})
+  for (const char* f :
+       {"index.html", "metrics.json", "streaks.png", "theta.png", "theta.svg", "vorticity.png", "vorticity.svg",
+        "strain_rate.png", "strain_rate.svg", "layers.png", "layers.svg", "eta.png", "eta.svg"})
     REQUIRE(fs::file_size(report / f) > 100);
   const auto json = nlohmann::json::parse(slurp(report / "metrics.json"));
   REQUIRE(json["schema_version"] == 2);
@@ -153,8 +153,9 @@ TEST_CASE("a second seed of the simulation gives the seed-to-seed noise floor", 
   const fs::path report = scratch("seeds_report");
   const Metrics m = compare_runs(e, s, CompareParams{}, report, RunOptions{true, 1}, &s2);
   REQUIRE(m.seed_to_seed_present);
-  INFO("seed to seed: RMS " << m.seed_to_seed.rms_velocity_difference << " v_p, ω r " << m.seed_to_seed.vorticity_correlation
-                            << ", θ " << m.seed_to_seed_theta_difference_deg << " deg over " << m.seed_to_seed.cells);
+  INFO("seed to seed: RMS " << m.seed_to_seed.rms_velocity_difference << " v_p, ω r "
+                            << m.seed_to_seed.vorticity_correlation << ", θ " << m.seed_to_seed_theta_difference_deg
+                            << " deg over " << m.seed_to_seed.cells);
   // Another packing of the same analytic flow: the fields agree closely but not exactly, θ within its resolution.
   REQUIRE(m.seed_to_seed.cells > 500);
   CHECK(m.seed_to_seed.rms_velocity_difference > 0.0);
@@ -182,7 +183,8 @@ TEST_CASE("labels with quotes, tabs and markup give valid JSON, escaped HTML and
   REQUIRE(fs::file_size(odd / "theta.svg") > 100);
 }
 
-TEST_CASE("a steeper stagnation zone on the simulation side gives a larger base angle θ", "[compare][report][slow_under_asan]") {
+TEST_CASE("a steeper stagnation zone on the simulation side gives a larger base angle θ",
+          "[compare][report][slow_under_asan]") {
   // Stand-in for μ: the analytic flow's wedge (flanks at 18° and 26° to the punch face, ground-truth tracks).
   // Each side's θ must be the built angle within 1.5° in every window, and so their difference +8°.
   const fs::path low = analytic_run("theta_low", 18.0, false), high = analytic_run("theta_high", 26.0, false);
@@ -199,7 +201,8 @@ TEST_CASE("a steeper stagnation zone on the simulation side gives a larger base 
   REQUIRE(m.vorticity_correlation < 1.0);
 }
 
-TEST_CASE("the report's θ(Y) and vortex centres are what kinematics computes on the same tracks", "[compare][report][slow_under_asan]") {
+TEST_CASE("the report's θ(Y) and vortex centres are what kinematics computes on the same tracks",
+          "[compare][report][slow_under_asan]") {
   const fs::path run = analytic_run("theta_low", 18.0, false);
   const Side side = load_side(run, "exp");
   CompareParams params;
@@ -245,13 +248,14 @@ TEST_CASE("the report's θ(Y) and vortex centres are what kinematics computes on
   kinematics::Fields k2 = k;
   for (kinematics::ThetaAverage& t : k2.theta) t.theta_deg += 1.0;
   kinematics::write_fields_h5(k2, with_fields / "fields.h5");
-  const kinematics::Fields read = side_kinematics(load_side(with_fields, "exp"), params, kp.punch.width_mm,
-                                                  RunOptions{true, 1});
+  const kinematics::Fields read =
+      side_kinematics(load_side(with_fields, "exp"), params, kp.punch.width_mm, RunOptions{true, 1});
   REQUIRE(read.theta.size() == k.theta.size());
   REQUIRE(read.theta.front().theta_deg == k.theta.front().theta_deg);
 }
 
-TEST_CASE("with the simulation's sim.h5 the report shows kinematics' 3D analyses", "[compare][report][slow_under_asan]") {
+TEST_CASE("with the simulation's sim.h5 the report shows kinematics' 3D analyses",
+          "[compare][report][slow_under_asan]") {
   const fs::path run = analytic_run("good", 21.8, false);
   Side sim = load_side(run, "simulation");
   sim.sim_h5 = small_sim();
@@ -274,8 +278,8 @@ TEST_CASE("with the simulation's sim.h5 the report shows kinematics' 3D analyses
   REQUIRE(d.plane_particles == k.plane.particle.size());
   REQUIRE(d.eta_particles > 0);
   REQUIRE(d.eta_max > 0.0);
-  for (const char* f : {"sim_vz.svg", "sim_surface.svg", "sim_column.svg", "sim_plane.svg", "sim_eta.svg",
-                        "sim_eta.png"})
+  for (const char* f :
+       {"sim_vz.svg", "sim_surface.svg", "sim_column.svg", "sim_plane.svg", "sim_eta.svg", "sim_eta.png"})
     REQUIRE(fs::file_size(report / f) > 100);
   const std::string json = slurp(report / "metrics.json");
   REQUIRE(nlohmann::json::parse(json)["simulation_3d"]["vz_mean_abs_over_vp"].size() == 3);
@@ -335,10 +339,11 @@ TEST_CASE("every figure of the report loads in headless Chromium", "[compare][re
   compare_runs(exp, sim, CompareParams{}, report, RunOptions{true, 1});
   const fs::path profile = scratch("chromium_profile");
   fs::create_directories(profile);
-  const std::string cmd = "timeout 180 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
-                          "--disable-background-networking --disable-component-update --disable-sync "
-                          "--virtual-time-budget=10000 --user-data-dir='" + profile.string() +
-                          "' --dump-dom 'file://" + (report / "index.html").string() + "' 2>/dev/null";
+  const std::string cmd =
+      "timeout 180 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking --disable-component-update --disable-sync "
+      "--virtual-time-budget=10000 --user-data-dir='" +
+      profile.string() + "' --dump-dom 'file://" + (report / "index.html").string() + "' 2>/dev/null";
   FILE* pipe = popen(cmd.c_str(), "r");
   REQUIRE(pipe);
   std::string dom;

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <mutex>
-#include <algorithm>
 #include <numeric>
 #include <set>
 #include <stdexcept>
@@ -84,7 +84,9 @@ TEST_CASE("parallel_ranges: the static partition n*k/p, each index once, results
     }
     // A per-part reduction, combined in part order, equals the same reduction done part by part on one thread.
     std::vector<double> partial(p, 0);
-    parallel_ranges(n, parts, [&](std::size_t b, std::size_t e, int part) { partial[static_cast<std::size_t>(part)] = ordered_sum(b, e); });
+    parallel_ranges(n, parts, [&](std::size_t b, std::size_t e, int part) {
+      partial[static_cast<std::size_t>(part)] = ordered_sum(b, e);
+    });
     double serial = 0, combined = 0;
     for (std::size_t k = 0; k < p; ++k) serial += ordered_sum(n * k / p, n * (k + 1) / p);
     for (const double v : partial) combined += v;
@@ -97,10 +99,13 @@ TEST_CASE("parallel_ranges: the static partition n*k/p, each index once, results
     CHECK(b == e);
   });
   CHECK(calls == 1);
-  REQUIRE_THROWS_WITH(parallel_ranges(100, 3, [](std::size_t b, std::size_t, int part) {
-                        if (part >= 1) throw std::runtime_error("part " + std::to_string(part) + " at " + std::to_string(b));
+  REQUIRE_THROWS_WITH(
+      parallel_ranges(100, 3,
+                      [](std::size_t b, std::size_t, int part) {
+                        if (part >= 1)
+                          throw std::runtime_error("part " + std::to_string(part) + " at " + std::to_string(b));
                       }),
-                      "part 1 at 33");
+      "part 1 at 33");
 }
 
 TEST_CASE("parts_for: one part below the grain, at most threads, one per half grain", "[parallel]") {
@@ -122,7 +127,8 @@ TEST_CASE("parallel_for: every item once at 1 and N threads, with and without pr
       std::vector<std::size_t> seen;
       ParallelHooks hooks;
       if (with_progress) hooks.progress = [&](std::size_t done) { seen.push_back(done); };
-      parallel_for(count, threads, [&](std::size_t k) { ++visits[k]; }, hooks);
+      parallel_for(
+          count, threads, [&](std::size_t k) { ++visits[k]; }, hooks);
       for (std::size_t k = 0; k < count; ++k) REQUIRE(visits[k].load() == 1);
       if (with_progress) {
         REQUIRE(!seen.empty());
@@ -152,7 +158,7 @@ TEST_CASE("parallel_for: an exception stops further items and is rethrown after 
                                        --running;
                                      }),
                         "item 10");
-    CHECK(running.load() == 0);         // nothing still in flight when the caller sees the exception
+    CHECK(running.load() == 0);                // nothing still in flight when the caller sees the exception
     CHECK(started.load() < 10 + 2 * threads);  // stopped right after the failure, not after 100000 items
   }
 }
@@ -163,12 +169,13 @@ TEST_CASE("parallel_for: stop_on_interrupt throws Interrupted and starts nothing
   hooks.stop_on_interrupt = true;
   hooks.progress = [](std::size_t) {};
   set_interrupt_requested(false);
-  REQUIRE_THROWS_AS(parallel_for(100000, 2,
-                                 [&](std::size_t k) {
-                                   ++started;
-                                   if (k == 5) set_interrupt_requested(true);
-                                 },
-                                 hooks),
+  REQUIRE_THROWS_AS(parallel_for(
+                        100000, 2,
+                        [&](std::size_t k) {
+                          ++started;
+                          if (k == 5) set_interrupt_requested(true);
+                        },
+                        hooks),
                     Interrupted);
   set_interrupt_requested(false);
   CHECK(started.load() < 100);

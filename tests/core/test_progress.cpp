@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-#include <catch2/catch.hpp>
 #include <fcntl.h>
 #include <pty.h>
 #include <unistd.h>
+#include <catch2/catch.hpp>
 
 #include <string>
 
@@ -51,8 +51,8 @@ TEST_CASE("the progress bar draws on a terminal and is silent when quiet or redi
   const std::string on_tty = capture_stderr(true, [&] { run(true); });
   CHECK(on_tty.find("frames [") != std::string::npos);
   CHECK(on_tty.find("10/10") != std::string::npos);
-  CHECK(capture_stderr(true, [&] { run(false); }).empty());   // --quiet
-  CHECK(capture_stderr(false, [&] { run(true); }).empty());   // stderr is a file or pipe
+  CHECK(capture_stderr(true, [&] { run(false); }).empty());  // --quiet
+  CHECK(capture_stderr(false, [&] { run(true); }).empty());  // stderr is a file or pipe
 }
 
 TEST_CASE("an interrupt request surfaces as Interrupted at the next check", "[progress]") {

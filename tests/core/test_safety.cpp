@@ -12,11 +12,11 @@
 #include <fstream>
 #include <random>
 
+#include "../support/cli_run.hpp"
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/internal/h5.hpp"
 #include "grainflow/core/tracks.hpp"
-#include "../support/cli_run.hpp"
 
 using namespace grainflow;
 namespace fs = std::filesystem;
@@ -34,7 +34,8 @@ TrackTable table_of(std::size_t rows, unsigned seed) {
   TrackTable t;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1000.0);
-  for (std::size_t i = 0; i < rows; ++i) t.push_back(static_cast<long long>(i / 100), static_cast<long long>(i % 100), u(rng), u(rng));
+  for (std::size_t i = 0; i < rows; ++i)
+    t.push_back(static_cast<long long>(i / 100), static_cast<long long>(i % 100), u(rng), u(rng));
   for (auto& m : t.mass) m = u(rng);
   t.pixel_size_mm = 0.06;
   t.fps = 50;
@@ -186,7 +187,8 @@ TEST_CASE("a full disk fails the write, keeps the previous file and leaves no te
   CHECK(temporaries(tiny.dir).empty());
 }
 
-TEST_CASE("grainflow kinematics and track on a full disk exit 2 and keep the previous output", "[safety][fullfs][cli]") {
+TEST_CASE("grainflow kinematics and track on a full disk exit 2 and keep the previous output",
+          "[safety][fullfs][cli]") {
   const fs::path base = fresh_dir("fullfs_cli");
   TinyFilesystem tiny(base / "mnt", 200);
   if (!tiny.ok) {
@@ -298,8 +300,8 @@ TEST_CASE("crafted tracks.h5 files are rejected with the dataset's name, before 
   CHECK_THROWS_WITH(read_tracks_h5(p), Contains("attribute 'config'") && Contains("must be a string"));
 
   // The CLI maps all of these to exit 2, never a crash or 1.
-  const auto r = test::run_cli("kinematics '" + (dir / "huge.h5").string() + "' -o '" + (dir / "f.h5").string() +
-                               "' --quiet");
+  const auto r =
+      test::run_cli("kinematics '" + (dir / "huge.h5").string() + "' -o '" + (dir / "f.h5").string() + "' --quiet");
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.output, Contains("/tracks/y"));
 }
@@ -329,8 +331,7 @@ TEST_CASE("fuzz finding: a corrupt global heap behind a variable-length string a
   const fs::path input = fs::path(GRAINFLOW_SOURCE_DIR) / "tests/data/fuzz/tracks_h5/vlstring_hhg_read_hang.h5";
   const fs::path dir = fresh_dir("fuzz_hhg");
   const auto start = std::chrono::steady_clock::now();
-  const auto r = test::run_cli("kinematics '" + input.string() + "' -o '" + (dir / "f.h5").string() + "' --quiet",
-                               60);
+  const auto r = test::run_cli("kinematics '" + input.string() + "' -o '" + (dir / "f.h5").string() + "' --quiet", 60);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   INFO(r.output);
   CHECK(r.exit_code == 2);  // 137: killed by the test's bound, the reader hung
@@ -349,8 +350,7 @@ TEST_CASE("fuzz finding: a dataset whose element type claims 4 GB per value is r
   CHECK_THROWS_WITH(read_tracks_h5(input), Contains("/tracks/particle") && Contains("4294967295 bytes") &&
                                                Contains("integers of 1 to 8 bytes"));
   const fs::path dir = fresh_dir("fuzz_oom");
-  const auto r = test::run_cli("kinematics '" + input.string() + "' -o '" + (dir / "f.h5").string() + "' --quiet",
-                               60);
+  const auto r = test::run_cli("kinematics '" + input.string() + "' -o '" + (dir / "f.h5").string() + "' --quiet", 60);
   INFO(r.output);
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.output, Contains("/tracks/particle"));
@@ -366,9 +366,7 @@ TEST_CASE("a dataset that claims more values than it stores is refused before it
   CHECK_THROWS_WITH(read_tracks_h5(p), Contains("/tracks/u") && Contains("stores only 0 bytes"));
 }
 
-
-TEST_CASE("variable-length string attributes of earlier files still read, after the probe",
-          "[safety][fuzz]") {
+TEST_CASE("variable-length string attributes of earlier files still read, after the probe", "[safety][fuzz]") {
   // Every writer of grainflow ≤ 0.1 wrote variable-length strings; the fuzz seed is such a file.
   const TrackTable t = read_tracks_h5(fs::path(GRAINFLOW_SOURCE_DIR) / "fuzz/corpus/tracks_h5/small.h5");
   CHECK_THAT(t.config, Contains("pixel_size_mm"));

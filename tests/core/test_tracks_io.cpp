@@ -6,11 +6,11 @@
 #include <H5Ppublic.h>
 #include <H5Zpublic.h>
 
-#include <cstring>
-#include <random>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
@@ -130,9 +130,11 @@ TEST_CASE("large tracks.h5 columns are shuffled and deflated chunk by chunk and 
   TrackTable t;
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> pos(0, 2000);
-  for (std::size_t i = 0; i < rows; ++i) t.push_back(static_cast<long long>(i / 5800), static_cast<long long>(i % 5800), pos(rng), pos(rng));
+  for (std::size_t i = 0; i < rows; ++i)
+    t.push_back(static_cast<long long>(i / 5800), static_cast<long long>(i % 5800), pos(rng), pos(rng));
   t.mass.resize(rows);
-  for (std::size_t i = 0; i < rows; ++i) t.mass[i] = i % 97 == 0 ? std::nan("") : 4 + 1e-3 * static_cast<double>(i % 1000);
+  for (std::size_t i = 0; i < rows; ++i)
+    t.mass[i] = i % 97 == 0 ? std::nan("") : 4 + 1e-3 * static_cast<double>(i % 1000);
   t.u.assign(rows, 0.0);
   t.u[rows - 1] = -1.5;
   t.pixel_size_mm = 0.06;

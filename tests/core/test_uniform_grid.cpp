@@ -20,8 +20,8 @@ UniformGrid<Dim> grid_of(const Points<Dim>& p, double cell, const GridSizing& si
                          const std::array<double, Dim>& period = {}) {
   UniformGrid<Dim> g;
   g.build(
-      p.size(), [&](std::size_t i) { return p[i]; }, [&](std::size_t i) { return std::isfinite(p[i][0]); }, cell, sizing,
-      period);
+      p.size(), [&](std::size_t i) { return p[i]; }, [&](std::size_t i) { return std::isfinite(p[i][0]); }, cell,
+      sizing, period);
   return g;
 }
 
@@ -148,7 +148,8 @@ TEST_CASE("uniform grid: a far-flung point grows the cells instead of the memory
   g.for_each_within({1e7, 1e7}, 0.5, [&](std::size_t j, double) { got.push_back(j); });
   CHECK(got == std::vector<std::size_t>{3});
   UniformGrid<2> empty;
-  empty.build(0, [](std::size_t) { return std::array<double, 2>{}; }, [](std::size_t) { return true; }, 1.0);
+  empty.build(
+      0, [](std::size_t) { return std::array<double, 2>{}; }, [](std::size_t) { return true; }, 1.0);
   CHECK(empty.empty());
   empty.for_each_within({0, 0}, 1.0, [](std::size_t, double) { FAIL("no point"); });
 }

@@ -13,10 +13,10 @@
 #include <sstream>
 #include <thread>
 
+#include "../support/cli_run.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/internal/h5.hpp"
 #include "grainflow/core/tracks.hpp"
-#include "../support/cli_run.hpp"
 
 using namespace grainflow;
 namespace fs = std::filesystem;
@@ -109,8 +109,7 @@ TEST_CASE("a probe that loops is stopped by its CPU-time bound and is an InputEr
   CHECK_THROWS_AS(h5::set_validation_policy({.probe_cpu_s = -1}), std::invalid_argument);
 }
 
-TEST_CASE("a validation worker killed from outside is forked again and the next good file reads",
-          "[safety][worker]") {
+TEST_CASE("a validation worker killed from outside is forked again and the next good file reads", "[safety][worker]") {
   (void)read_tracks_h5(kGoodTracks);
   const int pid = h5::validation_worker_pid();
   REQUIRE(pid > 0);
@@ -141,7 +140,6 @@ TEST_CASE("the worker stays after our own refusal; after libhdf5's error paths i
   CHECK(h5::validation_worker_pid() == confirmed);
   fs::remove(text);
 }
-
 
 TEST_CASE("workers are forked by one zygote, not by this process; a zygote killed from outside is replaced",
           "[safety][worker]") {

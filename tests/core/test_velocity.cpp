@@ -13,7 +13,7 @@ TEST_CASE("velocity: displacement over frame_span frames, centred, sliding at tr
   // For a quadratic, the difference quotient over [a, b] is the velocity at the window's midpoint exactly.
   TrackTable t;
   for (long long f = 0; f < 30; ++f) t.push_back(f, 0, 2 + 0.5 * f + 0.01 * f * f, 7 - 0.25 * f);
-  t.push_back(3, -1, 1.0, 1.0);          // unlinked row
+  t.push_back(3, -1, 1.0, 1.0);                                         // unlinked row
   for (long long f = 0; f < 5; ++f) t.push_back(f, 1, double(f), 0.0);  // too short a track
   compute_track_velocities(t, 15);
   for (std::size_t r = 0; r < 30; ++r) {

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 // fields.h5 I/O and the `grainflow kinematics` command on real files: tracks.h5, trackpy CSV and sim.h5.
+#include <unistd.h>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <unistd.h>
 
 #include "../support/cli_run.hpp"
 #include "../support/packing.hpp"
@@ -123,8 +123,8 @@ TEST_CASE("bad input: clear errors with exit code 2, or flagged rows; no output 
   }
   SECTION("tiny, collinear, duplicate and NaN frames are flagged, the run succeeds") {
     TrackTable t;
-    t.push_back(0, 0, 0, 0), t.push_back(0, 1, 15, 0);                                // < 3 particles
-    t.push_back(1, 0, 0, 0), t.push_back(1, 1, 15, 15), t.push_back(1, 2, 30, 30);   // collinear
+    t.push_back(0, 0, 0, 0), t.push_back(0, 1, 15, 0);                              // < 3 particles
+    t.push_back(1, 0, 0, 0), t.push_back(1, 1, 15, 15), t.push_back(1, 2, 30, 30);  // collinear
     t.push_back(2, 0, 0, 0), t.push_back(2, 1, 15, 0), t.push_back(2, 2, 7, 13), t.push_back(2, 3, 7, 13);  // dup
     t.push_back(2, 4, 30, 5);
     for (auto& u : t.u) u = 0.1;
@@ -140,14 +140,15 @@ TEST_CASE("bad input: clear errors with exit code 2, or flagged rows; no output 
     CHECK((f.particles.flags[9] & kFlagBadInput) != 0);
     CHECK(((f.particles.flags[7] | f.particles.flags[8]) & kFlagDuplicate) != 0);
     for (std::size_t i = 0; i < f.particles.rows(); ++i) {
-      if (f.particles.flags[i] & kGradientInvalidMask) CHECK(std::isnan(f.particles.dudx[i]));
-      else CHECK(f.particles.dudx[i] == Approx(0.0).margin(1e-12));  // the triangle left in frame 2 is valid
+      if (f.particles.flags[i] & kGradientInvalidMask)
+        CHECK(std::isnan(f.particles.dudx[i]));
+      else
+        CHECK(f.particles.dudx[i] == Approx(0.0).margin(1e-12));  // the triangle left in frame 2 is valid
     }
   }
   SECTION("empty tracks") {
     TrackTable t;
-    CHECK_THROWS_WITH(compute_fields(t, read_kinematics_params(ConfigDocument()), {true, 1}),
-                      Contains("no rows"));
+    CHECK_THROWS_WITH(compute_fields(t, read_kinematics_params(ConfigDocument()), {true, 1}), Contains("no rows"));
   }
 }
 
@@ -210,7 +211,7 @@ TEST_CASE("sim.h5: mid-plane slab, |v_z| profile, followed layers and the tilted
   CHECK(f.vz.mean_abs_vz_over_vp[0] == Approx(0.02 * 0.5 / 0.2));
   CHECK(f.vz.mean_abs_vz_over_vp[2] == Approx(0.02 * 2.5 / 0.2));
   CHECK(f.surface_layer.particle.size() == 3 * 31 * 2);  // y = 0 and y = −1 rows
-  CHECK(f.column.particle.size() >= 11);  // |x| < 1 d in the slab: at least the x = 0 column of 11
+  CHECK(f.column.particle.size() >= 11);                 // |x| < 1 d in the slab: at least the x = 0 column of 11
   for (std::size_t k = 0; k < f.column.particle.size(); ++k) {
     CHECK(std::abs(f.column.first_position_mm[3 * k]) < 1.0);
     CHECK(f.column.first_position_mm[3 * k + 2] == Approx(1.5).margin(0.1));
@@ -245,7 +246,8 @@ TEST_CASE("grainflow kinematics never returns an empty result silently: a warnin
   const auto dir = temp_dir("warnings");
   write_tracks_h5(sheared_tracks(true), dir / "tracks.h5");
   SECTION("no geometry.punch_bottom_px: no stagnation, vortices or layers, and a warning saying so") {
-    const auto r = test::run_cli("kinematics --quiet " + (dir / "tracks.h5").string() + " -o " + (dir / "f.h5").string());
+    const auto r =
+        test::run_cli("kinematics --quiet " + (dir / "tracks.h5").string() + " -o " + (dir / "f.h5").string());
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     CHECK_THAT(r.output, Contains("warning: geometry.punch_bottom_px is not set"));
@@ -267,15 +269,17 @@ TEST_CASE("grainflow kinematics never returns an empty result silently: a warnin
     const TrackTable t = sheared_tracks(false);
     std::ofstream csv(dir / "t.csv");
     csv << "frame,particle,x,y\n";
-    for (std::size_t i = 0; i < t.rows(); ++i) csv << t.frame[i] << ',' << t.particle[i] << ',' << t.x[i] << ',' << t.y[i] << '\n';
+    for (std::size_t i = 0; i < t.rows(); ++i)
+      csv << t.frame[i] << ',' << t.particle[i] << ',' << t.x[i] << ',' << t.y[i] << '\n';
     csv.close();
     std::ofstream(dir / "v.yaml") << "velocity: { frame_span: 1 }\n";
     const auto r = test::run_cli("kinematics --quiet " + (dir / "t.csv").string() + " -c " + (dir / "v.yaml").string() +
                                  " -o " + (dir / "f3.h5").string());
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
-    CHECK_THAT(r.output, Contains("warning: '" + (dir / "t.csv").string() + "' is a CSV without a pixel size or frame rate") &&
-                             Contains("camera.pixel_size_mm = 0.06") && Contains("camera.fps = 50"));
+    CHECK_THAT(r.output,
+               Contains("warning: '" + (dir / "t.csv").string() + "' is a CSV without a pixel size or frame rate") &&
+                   Contains("camera.pixel_size_mm = 0.06") && Contains("camera.fps = 50"));
     std::ofstream(dir / "c.yaml") << "velocity: { frame_span: 1 }\ncamera: { pixel_size_mm: 0.08, fps: 25 }\n";
     const auto quiet = test::run_cli("kinematics --quiet " + (dir / "t.csv").string() + " -c " +
                                      (dir / "c.yaml").string() + " -o " + (dir / "f4.h5").string());

@@ -49,7 +49,8 @@ Wedge wedge_scene(double theta0, double d, double D, double travel, std::vector<
 }
 }  // namespace
 
-TEST_CASE("theta of a stationary triangle inside a uniformly moving packing, by each method", "[features][validation]") {
+TEST_CASE("theta of a stationary triangle inside a uniformly moving packing, by each method",
+          "[features][validation]") {
   const double d = 10, D = 100 * d;
   for (double theta0 : {20.0, 32.5, 45.0}) {  // base angles (flank against the punch face)
     const Wedge s = wedge_scene(theta0, d, D, 3 * d);
@@ -58,8 +59,8 @@ TEST_CASE("theta of a stationary triangle inside a uniformly moving packing, by 
     const auto w = find_stagnation_zones(s.t, params, s.punch, d, &warnings);
     REQUIRE(w.size() == 1);
     REQUIRE(w[0].valid);
-    INFO("constructed " << theta0 << " flank " << w[0].theta_flank_deg << " (left " << w[0].theta_left_deg
-                        << ", right " << w[0].theta_right_deg << ") area " << w[0].theta_area_deg << " corners "
+    INFO("constructed " << theta0 << " flank " << w[0].theta_flank_deg << " (left " << w[0].theta_left_deg << ", right "
+                        << w[0].theta_right_deg << ") area " << w[0].theta_area_deg << " corners "
                         << w[0].theta_corners_deg);
     CHECK(warnings.empty());
     CHECK(std::abs(w[0].theta_flank_deg - theta0) < 0.5);
@@ -129,8 +130,9 @@ TEST_CASE("theta is 0 when nothing under the punch moves with it, with a warning
   CHECK_FALSE(find_stagnation_zones(t, params, punch, d)[0].valid);
 }
 
-TEST_CASE("stationarity scales with the punch travel: the same flow at another speed or frame rate gives the same theta",
-          "[features][validation]") {
+TEST_CASE(
+    "stationarity scales with the punch travel: the same flow at another speed or frame rate gives the same theta",
+    "[features][validation]") {
   const double d = 10, D = 50 * d;
   const Wedge s = wedge_scene(30.0, d, D, 3 * d);
   const StagnationParams params;
@@ -170,22 +172,27 @@ TEST_CASE("a threshold under the position noise is a warning that names window_m
 
 TEST_CASE("stagnation keys: method is parsed once into an enum, ranges are enforced, old keys are unknown",
           "[features][config]") {
-  auto read = [](const std::string& yaml) { return read_stagnation_params(ConfigDocument::from_string(yaml, "k.yaml")); };
+  auto read = [](const std::string& yaml) {
+    return read_stagnation_params(ConfigDocument::from_string(yaml, "k.yaml"));
+  };
   CHECK(read("stagnation: { method: corners }\n").method == ThetaMethod::corners);
   CHECK(read("stagnation: { method: area }\n").method == ThetaMethod::area);
   CHECK(read("stagnation: {}\n").method == ThetaMethod::flank);
   CHECK_THROWS_WITH(read("stagnation: { method: apex }\n"), Catch::Matchers::Contains("method"));
   CHECK_THROWS_WITH(read("stagnation: { stationary_fraction: 0.7 }\n"),
                     Catch::Matchers::Contains("stagnation.stationary_fraction") && Catch::Matchers::Contains("0.5"));
-  CHECK_THROWS_WITH(read("stagnation: { stationary_fraction: .inf }\n"), Catch::Matchers::Contains("stationary_fraction"));
+  CHECK_THROWS_WITH(read("stagnation: { stationary_fraction: .inf }\n"),
+                    Catch::Matchers::Contains("stationary_fraction"));
   CHECK_THROWS_WITH(read("stagnation: { window_mm: 0 }\n"), Catch::Matchers::Contains("stagnation.window_mm"));
-  CHECK_THROWS_WITH(read("stagnation: { threshold_d: 0.5 }\n"), Catch::Matchers::Contains("unknown key 'stagnation.threshold_d'"));
+  CHECK_THROWS_WITH(read("stagnation: { threshold_d: 0.5 }\n"),
+                    Catch::Matchers::Contains("unknown key 'stagnation.threshold_d'"));
   CHECK_THROWS_WITH(read("stagnation: { window_frames: 100 }\n"), Catch::Matchers::Contains("unknown key"));
 }
 
 TEST_CASE("theta is averaged over groups of windows and reported against penetration", "[features]") {
   std::vector<StagnationWindow> w(5);
-  for (std::size_t i = 0; i < w.size(); ++i) w[i].valid = true, w[i].theta_deg = 80 + static_cast<double>(i), w[i].penetration_mm = static_cast<double>(i);
+  for (std::size_t i = 0; i < w.size(); ++i)
+    w[i].valid = true, w[i].theta_deg = 80 + static_cast<double>(i), w[i].penetration_mm = static_cast<double>(i);
   w[4].valid = false;
   StagnationParams params;
   params.windows = 2;

@@ -14,12 +14,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/cli_run.hpp"
 #include "grainflow/core/config.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/sim_frames.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
-#include "../support/cli_run.hpp"
 
 using namespace grainflow;
 namespace fs = std::filesystem;
@@ -29,7 +29,7 @@ namespace {
 // The flow, SI units as LIGGGHTS writes them: u = U0 + γ̇ y, v = V0, w = 0 (m, m/s).
 constexpr double kShearRate = 2.0;  // γ̇, 1/s
 constexpr double kU0 = 0.01, kV0 = -0.003;
-constexpr double kStep_s = 1e-4;    // the dump's timestep
+constexpr double kStep_s = 1e-4;  // the dump's timestep
 constexpr int kNx = 20, kNy = 10;
 
 fs::path scratch(const std::string& name) {
@@ -111,8 +111,8 @@ TEST_CASE("a dump is mapped to mm, s and the punch of a constant speed, whatever
   }
   // origin_mm moves the file's point to (0, 0, 0), the punch's y_p with it.
   const auto shifted = open_foreign_sim(
-      dump, params_from("foreign: {length_unit: m, timestep: 1.0e-4, punch_speed_mm_s: 5, origin_mm: [1, 2, 0.5]}")
-                .foreign);
+      dump,
+      params_from("foreign: {length_unit: m, timestep: 1.0e-4, punch_speed_mm_s: 5, origin_mm: [1, 2, 0.5]}").foreign);
   double p[3], v[3];
   particle(57, 0, p, v);
   CHECK(shifted->frame(0).position_mm[3 * 57 + 0] == Approx(p[0] * 1e3 - 1).margin(1e-12));
@@ -152,7 +152,8 @@ TEST_CASE("an H5MD file of another code (/particles/all, with units) reads like 
     for (hsize_t k = 0; k < frames; ++k) {
       time[k] = 1e-2 * static_cast<double>(k);
       step[k] = 100.0 * static_cast<double>(k);
-      for (hsize_t i = 0; i < n; ++i) particle(static_cast<int>(i), time[k], &pos[3 * (k * n + i)], &vel[3 * (k * n + i)]);
+      for (hsize_t i = 0; i < n; ++i)
+        particle(static_cast<int>(i), time[k], &pos[3 * (k * n + i)], &vel[3 * (k * n + i)]);
     }
     auto element = [&](const char* name, const std::vector<double>& value, const char* unit) {
       H5::Group g = all.createGroup(name);
@@ -177,7 +178,8 @@ TEST_CASE("an H5MD file of another code (/particles/all, with units) reads like 
   }
   REQUIRE(detect_sim_file(path) == SimFileKind::foreign_h5md);
   // No length_unit: the file's `unit` attribute (m) is used.
-  const auto params = params_from("foreign: {punch_speed_mm_s: 5, punch_start_y_mm: 1, punch_width_mm: 4, radius_mm: 0.5}");
+  const auto params =
+      params_from("foreign: {punch_speed_mm_s: 5, punch_start_y_mm: 1, punch_width_mm: 4, radius_mm: 0.5}");
   const auto sim = open_foreign_sim(path, params.foreign);
   REQUIRE(sim->frame_count() == 3);
   CHECK(sim->info().box_length_mm == Approx(20).margin(1e-12));
@@ -235,8 +237,7 @@ const fs::path kLiggghts = fs::path(GRAINFLOW_SOURCE_DIR) / "data_samples" / "li
 }
 
 TEST_CASE("the committed LIGGGHTS run maps to its punch by construction", "[foreign][liggghts]") {
-  const auto params =
-      kinematics::read_kinematics_params(ConfigDocument::load_file(kLiggghts / "foreign.yaml"));
+  const auto params = kinematics::read_kinematics_params(ConfigDocument::load_file(kLiggghts / "foreign.yaml"));
   const auto sim = open_foreign_sim(kLiggghts / "punch.dump", params.foreign);
   // in.punch: 363 bed spheres (the 60 of the punch leave the grains), a dump every 1000 steps of 10 µs.
   REQUIRE(sim->info().particle_count == 363);

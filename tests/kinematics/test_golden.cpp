@@ -70,8 +70,10 @@ TEST_CASE("the kinematics of the golden tracks reproduce data_samples/golden/fie
   std::getline(summary, golden_summary);
   CHECK(kinematics::summary_line(fields) == golden_summary);
   const std::pair<const char*, const std::vector<double>*> columns[] = {
-      {"x", &t.x}, {"y", &t.y}, {"u", &t.u}, {"v", &t.v}, {"dudx", &t.dudx}, {"dudy", &t.dudy},
-      {"dvdx", &t.dvdx}, {"dvdy", &t.dvdy}, {"vorticity", &t.vorticity}, {"eta", &t.eta}, {"d2min", &t.d2min}};
+      {"x", &t.x},       {"y", &t.y},        {"u", &t.u},
+      {"v", &t.v},       {"dudx", &t.dudx},  {"dudy", &t.dudy},
+      {"dvdx", &t.dvdx}, {"dvdy", &t.dvdy},  {"vorticity", &t.vorticity},
+      {"eta", &t.eta},   {"d2min", &t.d2min}};
   for (const auto& [name, values] : columns) {
     const std::size_t c = golden.column(name);
     std::size_t mismatches = 0, first = 0;

@@ -60,15 +60,19 @@ Field linear_field() {
   // u = 0.013 x − 0.007 y + 1.5, v = 0.004 x + 0.021 y − 3 (px/frame over px).
   return {[](double x, double y) { return 0.013 * x - 0.007 * y + 1.5; },
           [](double x, double y) { return 0.004 * x + 0.021 * y - 3.0; },
-          [](double, double) { return 0.013; }, [](double, double) { return -0.007; },
-          [](double, double) { return 0.004; }, [](double, double) { return 0.021; }};
+          [](double, double) { return 0.013; },
+          [](double, double) { return -0.007; },
+          [](double, double) { return 0.004; },
+          [](double, double) { return 0.021; }};
 }
 
 Field quadratic_field(double L) {
   return {[L](double x, double y) { return (x * x - 0.5 * x * y) / L; },
           [L](double x, double y) { return (0.3 * y * y + x * y) / L; },
-          [L](double x, double y) { return (2 * x - 0.5 * y) / L; }, [L](double x, double) { return -0.5 * x / L; },
-          [L](double, double y) { return y / L; }, [L](double x, double y) { return (0.6 * y + x) / L; }};
+          [L](double x, double y) { return (2 * x - 0.5 * y) / L; },
+          [L](double x, double) { return -0.5 * x / L; },
+          [L](double, double y) { return y / L; },
+          [L](double x, double y) { return (0.6 * y + x) / L; }};
 }
 
 Field sinusoidal_field(double wavelength) {
@@ -105,7 +109,8 @@ TEST_CASE("linear fields give exact gradients at interior and boundary particles
       for (std::size_t i = 0; i < p.x.size(); ++i) {
         if (g.flags[i] & kGradientInvalidMask) continue;
         (g.flags[i] & kFlagBoundary) ? ++boundary : ++interior;
-        const double rel = gradient_error(g, p, f, i) / std::sqrt(0.013 * 0.013 + 0.007 * 0.007 + 0.004 * 0.004 + 0.021 * 0.021);
+        const double rel =
+            gradient_error(g, p, f, i) / std::sqrt(0.013 * 0.013 + 0.007 * 0.007 + 0.004 * 0.004 + 0.021 * 0.021);
         worst = std::max(worst, rel);
       }
       INFO(name(method) << " layout " << layout << ": interior " << interior << " boundary " << boundary);
@@ -123,9 +128,12 @@ TEST_CASE("rigid rotation: |vorticity| = 2 Omega, counter-clockwise on the image
   const double omega = 0.01, xc = 400, yc = 300;
   // Image coordinates (y down): a rotation counter-clockwise as seen on the screen moves a point right of the
   // centre upwards (v < 0) and a point below the centre to the right (u > 0): u = Ω (y − yc), v = −Ω (x − xc).
-  Field ccw{[=](double, double y) { return omega * (y - yc); }, [=](double x, double) { return -omega * (x - xc); },
-            [](double, double) { return 0.0; }, [=](double, double) { return omega; },
-            [=](double, double) { return -omega; }, [](double, double) { return 0.0; }};
+  Field ccw{[=](double, double y) { return omega * (y - yc); },
+            [=](double x, double) { return -omega * (x - xc); },
+            [](double, double) { return 0.0; },
+            [=](double, double) { return omega; },
+            [=](double, double) { return -omega; },
+            [](double, double) { return 0.0; }};
   for (const GradientMethod method : {GradientMethod::delaunay, GradientMethod::least_squares}) {
     GradientParams params;
     params.method = method;
@@ -185,8 +193,8 @@ TEST_CASE("accuracy on a jittered dense packing: boundary error at most 3 times 
       const auto f = which == 0 ? quadratic_field(60 * d) : sinusoidal_field(20 * d);
       const auto e = split_errors(p, f, params);
       WARN(name(method) << (which == 0 ? " quadratic" : " sinusoidal") << ": interior " << e.interior_rms << " ("
-                  << e.interior << "), boundary " << e.boundary_rms << " (" << e.boundary << "), invalid "
-                  << e.invalid << ", ratio " << e.boundary_rms / e.interior_rms);
+                        << e.interior << "), boundary " << e.boundary_rms << " (" << e.boundary << "), invalid "
+                        << e.invalid << ", ratio " << e.boundary_rms / e.interior_rms);
       CHECK(e.boundary_rms <= 3 * e.interior_rms);
       CHECK(e.invalid == 0);
       CHECK(e.interior_rms < (which == 0 ? 0.01 : 0.05));
@@ -197,7 +205,7 @@ TEST_CASE("accuracy on a jittered dense packing: boundary error at most 3 times 
   unfiltered.max_edge_d = 1e9, unfiltered.max_circumradius_d = 1e9;
   const auto e = split_errors(p, sinusoidal_field(20 * d), unfiltered);
   WARN("delaunay sinusoidal without the triangle filter: interior " << e.interior_rms << ", boundary "
-                                                                     << e.boundary_rms);
+                                                                    << e.boundary_rms);
   CHECK(e.boundary_rms > 3 * e.interior_rms);
 }
 

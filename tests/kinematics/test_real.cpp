@@ -2,11 +2,11 @@
 // Real recorded frames (data_samples/real/foam, a dense 2D foam) tracked by `grainflow track`, then analysed:
 // no ground truth, so the checks are what can be known — most rows valid, finite values where valid, NaN where
 // flagged, and the same result for 1 and 2 threads.
+#include <unistd.h>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "../support/cli_run.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
@@ -20,7 +20,8 @@ TEST_CASE("real foam frames: tracked, then kinematics; deterministic across thre
   const fs::path dir = fs::temp_directory_path() / ("grainflow_kin_real_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  std::ofstream(dir / "track.yaml") << "tracking: {diameter_px: 23, separation_px: 17, max_rim_ratio: 0}\ninput: {roi: [50, 0, 685, 430]}\n";
+  std::ofstream(dir / "track.yaml")
+      << "tracking: {diameter_px: 23, separation_px: 17, max_rim_ratio: 0}\ninput: {roi: [50, 0, 685, 430]}\n";
   std::ofstream(dir / "kin.yaml") << "velocity: {frame_span: 2}\ngradients: {diameter_px: 23}\n";
   const std::string frames = std::string(GRAINFLOW_SOURCE_DIR) + "/data_samples/real/foam";
   auto r = test::run_cli("track --quiet " + frames + " -c " + (dir / "track.yaml").string() + " -o " +
@@ -29,7 +30,8 @@ TEST_CASE("real foam frames: tracked, then kinematics; deterministic across thre
   REQUIRE(r.exit_code == 0);
   for (int threads : {1, 2}) {
     r = test::run_cli("kinematics --quiet --threads " + std::to_string(threads) + " " + (dir / "tracks.h5").string() +
-                      " -c " + (dir / "kin.yaml").string() + " -o " + (dir / ("f" + std::to_string(threads) + ".h5")).string());
+                      " -c " + (dir / "kin.yaml").string() + " -o " +
+                      (dir / ("f" + std::to_string(threads) + ".h5")).string());
     REQUIRE(r.exit_code == 0);
   }
   const auto a = read_fields_h5(dir / "f1.h5"), b = read_fields_h5(dir / "f2.h5");

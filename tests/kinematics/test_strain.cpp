@@ -18,7 +18,8 @@ TEST_CASE("von Mises strain follows design.md's formula", "[strain]") {
   CHECK(von_mises_strain(E) == Approx(std::sqrt(g * g / 4 + g * g * g * g / 12)));
   std::array<double, 9> E3{0.1, 0.02, -0.03, 0.02, -0.05, 0.04, -0.03, 0.04, 0.2};
   const double a = -0.05 - 0.2, b = 0.1 - 0.2, c = -0.05 - 0.1;
-  CHECK(von_mises_strain(E3) == Approx(std::sqrt(0.04 * 0.04 + 0.03 * 0.03 + 0.02 * 0.02 + (a * a + b * b + c * c) / 6)));
+  CHECK(von_mises_strain(E3) ==
+        Approx(std::sqrt(0.04 * 0.04 + 0.03 * 0.03 + 0.02 * 0.02 + (a * a + b * b + c * c) / 6)));
 }
 
 TEST_CASE("affine deformation in 2D: exact F, E and eta, D2min = 0", "[strain][validation]") {
@@ -64,15 +65,15 @@ TEST_CASE("affine deformation in 3D and a non-affine displacement", "[strain][va
     for (int j = 0; j < 12; ++j)
       for (int k = 0; k < 12; ++k) {
         const double p[3] = {i + jit(rng), j + jit(rng), k + jit(rng)};
-        for (int r = 0; r < 3; ++r) ref.push_back(p[r]), cur.push_back(F[r][0] * p[0] + F[r][1] * p[1] + F[r][2] * p[2]);
+        for (int r = 0; r < 3; ++r)
+          ref.push_back(p[r]), cur.push_back(F[r][0] * p[0] + F[r][1] * p[1] + F[r][2] * p[2]);
       }
   StrainParams params;
   params.min_neighbours = 3;
   auto s = compute_strain(3, ref, cur, params, 1.0, 1);
   double E[3][3];
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      E[r][c] = 0.5 * (F[0][r] * F[0][c] + F[1][r] * F[1][c] + F[2][r] * F[2][c] - (r == c));
+    for (int c = 0; c < 3; ++c) E[r][c] = 0.5 * (F[0][r] * F[0][c] + F[1][r] * F[1][c] + F[2][r] * F[2][c] - (r == c));
   std::array<double, 9> Ea{};
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) Ea[static_cast<std::size_t>(r * 3 + c)] = E[r][c];

@@ -36,7 +36,8 @@ TEST_CASE("Cell-grid detection finds exactly the brute-force pairs, for any thre
       REQUIRE(p.kind[c] == ContactKind::sphere_sphere);
       found.emplace_back(p.body_a[c], p.body_b[c]);
       // The gap and normal are those of the pair.
-      const Vec3 dx = w.position[static_cast<std::size_t>(p.body_b[c])] - w.position[static_cast<std::size_t>(p.body_a[c])];
+      const Vec3 dx =
+          w.position[static_cast<std::size_t>(p.body_b[c])] - w.position[static_cast<std::size_t>(p.body_a[c])];
       CHECK(norm(p.frame[c][0] - dx * (1.0 / norm(dx))) < 1e-9);
     }
     CHECK(found == brute);  // same pairs, sorted by (a, b)
@@ -54,11 +55,11 @@ TEST_CASE("Sphere–punch contacts on faces, edges and corners", "[contact]") {
   };
   const double s = 1 / std::sqrt(2.0), t = 1 / std::sqrt(3.0);
   const Case cases[] = {
-      {{0.5, 1.6, 0.2}, {0, 1, 0}, 0.1},                 // bottom/top face
-      {{-2.52, 0.3, -1}, {-1, 0, 0}, 0.02},              // side face
-      {{2 + 0.5 * s, 1 + 0.5 * s, 0}, {s, s, 0}, 0.0},    // edge, touching
+      {{0.5, 1.6, 0.2}, {0, 1, 0}, 0.1},                             // bottom/top face
+      {{-2.52, 0.3, -1}, {-1, 0, 0}, 0.02},                          // side face
+      {{2 + 0.5 * s, 1 + 0.5 * s, 0}, {s, s, 0}, 0.0},               // edge, touching
       {{2 + 0.4 * t, -1 - 0.4 * t, 3 + 0.4 * t}, {t, -t, t}, -0.1},  // corner, overlapping
-      {{0.1, 0.9, 0}, {0, 1, 0}, -0.6},                  // centre inside: out through the nearest face
+      {{0.1, 0.9, 0}, {0, 1, 0}, -0.6},                              // centre inside: out through the nearest face
   };
   for (const Case& c : cases) w.add_sphere(c.centre, r, 1.0);
   w.add_sphere({0, 5, 0}, r, 1.0);  // far away: no contact

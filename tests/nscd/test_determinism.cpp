@@ -69,7 +69,7 @@ TEST_CASE("The state after N steps is identical for 1 and 2 threads", "[determin
   INFO("variant: " << variant);
   const RunResult one = run_bed(1, variant, 120);
   const RunResult two = run_bed(2, variant, 120);
-  REQUIRE(one.contacts > 3000);     // the bed is in contact, the solver has work to do
+  REQUIRE(one.contacts > 3000);  // the bed is in contact, the solver has work to do
   REQUIRE(one.iterations > 40);
   CHECK(one.hash == two.hash);
   CHECK(one.iterations == two.iterations);

@@ -5,6 +5,8 @@
 // files written by the real `grainflow simulate`; what it prints is compared with grainflow's own SimReader.
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -12,13 +14,11 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <vector>
 
-#include "grainflow/nscd/sim_file.hpp"
 #include "../support/cli_run.hpp"
 #include "../support/nscd_scenarios.hpp"
+#include "grainflow/nscd/sim_file.hpp"
 
 using namespace grainflow;
 using namespace grainflow::nscd;
@@ -70,8 +70,8 @@ struct ReaderOutput {
 ReaderOutput run_reader(const std::string& script, const fs::path& file) {
   // Debian's interpreter: python3-mdanalysis & co. install there (a pyenv python3 on PATH would not see them).
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  std::string cmd = python + " '" + std::string(GRAINFLOW_SOURCE_DIR) + "/tests/nscd/interop/" + script + "' '" +
-                    file.string() + "'";
+  std::string cmd =
+      python + " '" + std::string(GRAINFLOW_SOURCE_DIR) + "/tests/nscd/interop/" + script + "' '" + file.string() + "'";
   for (std::size_t i : kSample) cmd += " " + std::to_string(i);
   cmd += " 2>&1";
   ReaderOutput out;

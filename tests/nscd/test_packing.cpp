@@ -85,7 +85,6 @@ TEST_CASE("packing rejects more spheres than fit", "[packing]") {
   REQUIRE_THROWS_WITH(make_packing(p, RunOptions{true, 1}), Contains("lower packing.target_fraction"));
 }
 
-
 TEST_CASE("sort_into_layers numbers the centres bottom up, row by row", "[packing]") {
   // Hand-made: two layers (y in [0, 1) and [1, 2)), rows along z, x ascending within a row.
   std::vector<Vec3> p{{2.0, 1.5, 0.2}, {0.5, 0.1, 0.3}, {0.1, 0.2, 1.4}, {0.3, 0.9, 0.1}, {1.0, 1.2, 0.0}};

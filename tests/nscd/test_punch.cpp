@@ -3,10 +3,10 @@
 // the punch that moves with it, and material rising beside it.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <unistd.h>
 
 #include "grainflow/nscd/scenario.hpp"
 #include "grainflow/nscd/sim_file.hpp"
@@ -30,7 +30,8 @@ output:    { every_steps: 100 }
 )";
 }  // namespace
 
-TEST_CASE("the punch makes a stagnation zone and lifts the material beside it", "[punch][validation][slow_under_asan]") {
+TEST_CASE("the punch makes a stagnation zone and lifts the material beside it",
+          "[punch][validation][slow_under_asan]") {
   const fs::path dir = fs::temp_directory_path() / ("grainflow_punch_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const Scenario s = scenario_from_string(kTinySlice, "tiny_slice.yaml");
@@ -78,8 +79,8 @@ TEST_CASE("the punch makes a stagnation zone and lifts the material beside it", 
   REQUIRE(beside >= 10);
   const double stagnation = rel_sum / under / std::abs(punch_dy);
   const double rising = beside_vy / beside;
-  INFO("under the punch: " << under << " grains, mean |Δy − Δy_p| / |Δy_p| = " << stagnation
-                           << "; beside: " << beside << " grains, mean v_y = " << rising << " mm/s");
+  INFO("under the punch: " << under << " grains, mean |Δy − Δy_p| / |Δy_p| = " << stagnation << "; beside: " << beside
+                           << " grains, mean v_y = " << rising << " mm/s");
   CHECK(stagnation < 0.2);  // nearly stationary relative to the punch
   CHECK(rising > 0.0);      // material rises beside the punch (lab frame)
 }

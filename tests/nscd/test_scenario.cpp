@@ -28,9 +28,9 @@ TEST_CASE("the bundled paper scenario reads the paper's numbers", "[scenario]") 
   CHECK(s.materials.ball_ball == 0.4);
   CHECK(s.materials.ball_punch == 0.4);
   CHECK(s.materials.ball_wall == 0.4);
-  CHECK(s.materials.ball_glass < 0);      // = ball_wall
-  CHECK(s.materials.rolling == 0);        // free rolling
-  CHECK(s.materials.punch_rolling < 0);   // = rolling
+  CHECK(s.materials.ball_glass < 0);     // = ball_wall
+  CHECK(s.materials.rolling == 0);       // free rolling
+  CHECK(s.materials.punch_rolling < 0);  // = rolling
   CHECK_FALSE(s.box.periodic_z);
   CHECK(s.camera.pixel_size_mm == 0.06);
   CHECK(s.camera.field_of_view_mm == std::vector<double>{120, 50});
@@ -80,7 +80,8 @@ TEST_CASE("the paper's rescaling maps physical numbers to g = 10 units", "[scena
   s.time.step = 1e-3;
   CHECK(s.indentation_steps() == 2373375);
 
-  Scenario none = scenario_from_string("units: {rescale: none}\ngravity: {g_m_s2: 9.81}\nparticles: {count: 100}\n", "n.yaml");
+  Scenario none =
+      scenario_from_string("units: {rescale: none}\ngravity: {g_m_s2: 9.81}\nparticles: {count: 100}\n", "n.yaml");
   // Parsed once into the enum; sim.h5 gets the name back.
   CHECK(none.units.rescale == UnitRescale::none);
   CHECK(std::string(unit_rescale_name(none.units.rescale)) == "none");
@@ -105,16 +106,17 @@ TEST_CASE("unknown blocks and keys are rejected naming file and line", "[scenari
 TEST_CASE("bad scenario values are rejected with advice", "[scenario]") {
   const std::string ok = "particles: {count: 100}\n";
   REQUIRE_THROWS_AS(scenario_from_string("box: {length_mm: -1}\n" + ok, "b.yaml"), ConfigError);
-  REQUIRE_THROWS_WITH(scenario_from_string("box: {length_mm: 0}\n" + ok, "b.yaml"), Contains("box.length_mm: must be > 0"));
+  REQUIRE_THROWS_WITH(scenario_from_string("box: {length_mm: 0}\n" + ok, "b.yaml"),
+                      Contains("box.length_mm: must be > 0"));
   REQUIRE_THROWS_WITH(scenario_from_string("particles: {diameter_mm: -1, count: 10}\n", "b.yaml"),
                       Contains("particles.diameter_mm: must be > 0"));
   REQUIRE_THROWS_WITH(scenario_from_string("materials: {ball_wall: -0.1}\n" + ok, "m.yaml"),
                       Contains("materials.ball_wall: friction coefficient μ must be >= 0"));
   REQUIRE_THROWS_WITH(scenario_from_string("materials: {rolling: -0.1}\n" + ok, "m.yaml"),
                       Contains("materials.rolling: rolling-resistance coefficient must be >= 0"));
-  REQUIRE_THROWS_WITH(scenario_from_string("box: {thickness_mm: 5, periodic_z: true}\npunch: {thickness_mm: 3}\n" + ok,
-                                           "p.yaml"),
-                      Contains("punch.thickness_mm: with box.periodic_z the punch must span the whole period"));
+  REQUIRE_THROWS_WITH(
+      scenario_from_string("box: {thickness_mm: 5, periodic_z: true}\npunch: {thickness_mm: 3}\n" + ok, "p.yaml"),
+      Contains("punch.thickness_mm: with box.periodic_z the punch must span the whole period"));
   REQUIRE_THROWS_WITH(scenario_from_string("box: {length_mm: 30}\npunch: {width_mm: 35}\n" + ok, "p.yaml"),
                       Contains("punch.width_mm: the punch (35"));
   REQUIRE_THROWS_WITH(scenario_from_string("box: {thickness_mm: 10}\npunch: {thickness_mm: 25}\n" + ok, "p.yaml"),
@@ -134,7 +136,8 @@ TEST_CASE("bad scenario values are rejected with advice", "[scenario]") {
   REQUIRE_THROWS_WITH(scenario_from_string("solver: {relaxation: 2}\n" + ok, "r.yaml"),
                       Contains("solver.relaxation: must be in (0, 2)"));
   REQUIRE_THROWS_WITH(scenario_from_string("solver: {sweep_order: random}\n" + ok, "r.yaml"), Contains("sweep_order"));
-  const Scenario tuned = scenario_from_string("solver: {sweep_order: height, symmetric: true, relaxation: 1.3}\n" + ok, "r.yaml");
+  const Scenario tuned =
+      scenario_from_string("solver: {sweep_order: height, symmetric: true, relaxation: 1.3}\n" + ok, "r.yaml");
   CHECK(tuned.solver.sweep_order == SweepOrder::height);
   CHECK(tuned.solver.symmetric);
   CHECK(tuned.solver.relaxation == 1.3);

@@ -3,9 +3,9 @@
 
 #include <H5Cpp.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
-#include <unistd.h>
 
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/internal/h5.hpp"
@@ -80,8 +80,9 @@ void write_run(const fs::path& path, std::size_t n, int frames) {
   auto w = SimWriter::create(path, make_info(n), p);
   const double force[3] = {0, 1.5, 0};
   for (int k = 0; k < frames; ++k) {
-    for (int s = 0; s < 10; ++s) w.add_solver_record({k * 10LL + s, 0.001 * (k * 10 + s), 5 + s, 1e-5, true, 40, 30,
-                                                       1e-4, 2.5, 0.01, 0.02 + 0.001 * s});
+    for (int s = 0; s < 10; ++s)
+      w.add_solver_record(
+          {k * 10LL + s, 0.001 * (k * 10 + s), 5 + s, 1e-5, true, 40, 30, 1e-4, 2.5, 0.01, 0.02 + 0.001 * s});
     w.write_frame(make_frame(n, 10LL * (k + 1)), force, make_restart(n, 10LL * (k + 1)));
   }
 }
@@ -162,13 +163,17 @@ TEST_CASE("sim.h5 follows the H5MD layout MDAnalysis reads", "[sim_file]") {
   CHECK(dims[1] == 5);
   CHECK(dims[2] == 3);
   CHECK(maxdims[0] == H5S_UNLIMITED);  // extendable
-  CHECK(maxdims[1] == 5);             // fixed particle count
+  CHECK(maxdims[1] == 5);              // fixed particle count
   CHECK(value.getCreatePlist().getLayout() == H5D_CHUNKED);
   // H5MD units module: every element's value and time state their unit, as fixed-length strings (H5MD 1.1).
-  for (auto [ds, unit] : {std::pair{"particles/grains/position/value", "mm"}, {"particles/grains/position/time", "s"},
-                          {"particles/grains/velocity/value", "mm s-1"}, {"observables/punch_bottom_y/value", "mm"},
-                          {"observables/punch_force/value", "N"}, {"particles/grains/radius", "mm"},
-                          {"particles/grains/box/edges/value", "mm"}, {"observables/dt/value", "s"}}) {
+  for (auto [ds, unit] : {std::pair{"particles/grains/position/value", "mm"},
+                          {"particles/grains/position/time", "s"},
+                          {"particles/grains/velocity/value", "mm s-1"},
+                          {"observables/punch_bottom_y/value", "mm"},
+                          {"observables/punch_force/value", "N"},
+                          {"particles/grains/radius", "mm"},
+                          {"particles/grains/box/edges/value", "mm"},
+                          {"observables/dt/value", "s"}}) {
     INFO(ds);
     H5::DataSet d = f.openDataSet(ds);
     CHECK(h5::read_string_attribute(d, "unit") == unit);
@@ -245,11 +250,18 @@ TEST_CASE("per-step CPU times round trip; a file from before the CPU column read
 TEST_CASE("bad sim.h5 input is reported naming the file", "[sim_file]") {
   REQUIRE_THROWS_WITH(SimReader("/nonexistent/sim.h5"), Contains("/nonexistent/sim.h5") && Contains("does not exist"));
   const fs::path text = temp_file("not_h5.h5");
-  { std::FILE* f = std::fopen(text.c_str(), "w"); std::fputs("hello", f); std::fclose(f); }
+  {
+    std::FILE* f = std::fopen(text.c_str(), "w");
+    std::fputs("hello", f);
+    std::fclose(f);
+  }
   REQUIRE_THROWS_AS(SimReader(text), InputError);
   REQUIRE_THROWS_WITH(SimReader(text), Contains("not an HDF5 file"));
   const fs::path other = temp_file("other.h5");
-  { H5::H5File f(other.string(), H5F_ACC_TRUNC); f.createGroup("tracks"); }
+  {
+    H5::H5File f(other.string(), H5F_ACC_TRUNC);
+    f.createGroup("tracks");
+  }
   REQUIRE_THROWS_WITH(SimReader(other), Contains("is not a grainflow sim.h5"));
   RestartState s;
   REQUIRE_THROWS_WITH(SimWriter::open_for_restart(other, s), Contains("has no restart state"));

@@ -15,13 +15,13 @@
 #include <fstream>
 #include <thread>
 
+#include "../support/cli_run.hpp"
+#include "../support/nscd_scenarios.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/internal/h5.hpp"
 #include "grainflow/nscd/scenario.hpp"
 #include "grainflow/nscd/sim_file.hpp"
 #include "grainflow/nscd/simulate.hpp"
-#include "../support/cli_run.hpp"
-#include "../support/nscd_scenarios.hpp"
 
 using namespace grainflow;
 using namespace grainflow::nscd;
@@ -195,7 +195,8 @@ TEST_CASE("the SIGINT message of simulate says what is on disk", "[simulate][saf
   }
 }
 
-TEST_CASE("simulate on a full disk exits 2 with the reason, without crashing at exit", "[simulate][safety][fullfs][cli]") {
+TEST_CASE("simulate on a full disk exits 2 with the reason, without crashing at exit",
+          "[simulate][safety][fullfs][cli]") {
   const fs::path dir = temp_dir("fullfs");
   const fs::path mnt = dir / "mnt";
   fs::create_directories(mnt);
@@ -206,10 +207,11 @@ TEST_CASE("simulate on a full disk exits 2 with the reason, without crashing at 
   std::ofstream(dir / "micro.yaml") << test::micro_scenario_yaml(5);
   const auto r = test::run_cli("simulate '" + (dir / "micro.yaml").string() + "' -o '" + (mnt / "sim.h5").string() +
                                "' --quiet --threads 1");
-  const auto render = test::run_cli("render '" + (mnt / "sim.h5").string() + "' -o '" + (mnt / "r").string() +
-                                    "' --quiet");
+  const auto render =
+      test::run_cli("render '" + (mnt / "sim.h5").string() + "' -o '" + (mnt / "r").string() + "' --quiet");
   std::size_t leftovers = 0;
-  for (const auto& e : fs::directory_iterator(mnt)) leftovers += e.path().filename().string().find(".tmp-") != std::string::npos;
+  for (const auto& e : fs::directory_iterator(mnt))
+    leftovers += e.path().filename().string().find(".tmp-") != std::string::npos;
   umount2(mnt.c_str(), MNT_DETACH);
   INFO(r.output);
   CHECK(r.exit_code == 2);  // was a segfault in libhdf5's exit handler

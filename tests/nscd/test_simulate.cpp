@@ -1,21 +1,21 @@
 // SPDX-License-Identifier: MIT
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 
+#include "../support/cli_run.hpp"
+#include "../support/nscd_scenarios.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/nscd/export.hpp"
 #include "grainflow/nscd/scenario.hpp"
 #include "grainflow/nscd/sim_file.hpp"
 #include "grainflow/nscd/simulate.hpp"
-#include "../support/cli_run.hpp"
-#include "../support/nscd_scenarios.hpp"
 
 using namespace grainflow;
 using namespace grainflow::nscd;
@@ -47,7 +47,8 @@ void require_same_frames(const fs::path& a, const fs::path& b, std::size_t frame
 }
 }  // namespace
 
-TEST_CASE("a stopped run keeps its complete frames and a restart equals the uninterrupted run", "[simulate][slow_under_asan]") {
+TEST_CASE("a stopped run keeps its complete frames and a restart equals the uninterrupted run",
+          "[simulate][slow_under_asan]") {
   const fs::path dir = temp_dir();
   const Scenario s = scenario_from_string(kMicro, "micro.yaml");
   SimulateOptions full;
@@ -236,7 +237,8 @@ TEST_CASE("packing.settle_friction settles the bed with its own friction; the ma
     yaml.replace(yaml.find("settle_time: 0.1"), 16, "settle_time: 0.5");
     // A compacted frictional bed resists the punch far more: the solver needs more sweeps to keep overlaps small.
     yaml.replace(yaml.find("max_iterations: 100"), 19, "max_iterations: 300, overlap_recovery: 0.1");
-    yaml.replace(yaml.find("packing:   { target_fraction: 0.45 }"), 36, "packing:   { target_fraction: 0.45" + packing + " }");
+    yaml.replace(yaml.find("packing:   { target_fraction: 0.45 }"), 36,
+                 "packing:   { target_fraction: 0.45" + packing + " }");
     yaml += "materials: " + materials + "\n";
     SimulateOptions opt;
     opt.output = dir / (name + ".h5");
@@ -245,7 +247,8 @@ TEST_CASE("packing.settle_friction settles the bed with its own friction; the ma
   };
   auto bed_height = [](const SimFrame& f) {  // lowest to highest centre, mm
     double lo = INFINITY, hi = -INFINITY;
-    for (std::size_t i = 1; i < f.position_mm.size(); i += 3) lo = std::min(lo, f.position_mm[i]), hi = std::max(hi, f.position_mm[i]);
+    for (std::size_t i = 1; i < f.position_mm.size(); i += 3)
+      lo = std::min(lo, f.position_mm[i]), hi = std::max(hi, f.position_mm[i]);
     return hi - lo;
   };
   const std::string rough = "{ ball_ball: 0.8, ball_punch: 0.8, ball_wall: 0.8 }";
@@ -304,8 +307,8 @@ TEST_CASE("a finished run continued with a longer punch.travel_mm ends as the lo
   const Scenario shorter = scenario_from_string(kMicro, "micro.yaml");
   const Scenario longer = scenario_from_string(longer_yaml, "longer.yaml");
   CHECK(same_run_but_travel(shorter.yaml, longer.yaml));
-  CHECK_FALSE(same_run_but_travel(shorter.yaml, scenario_from_string(kMicro + "materials: { ball_ball: 0.2 }\n",
-                                                                     "mu.yaml").yaml));
+  CHECK_FALSE(same_run_but_travel(shorter.yaml,
+                                  scenario_from_string(kMicro + "materials: { ball_ball: 0.2 }\n", "mu.yaml").yaml));
   SimulateOptions whole, continued;
   whole.output = dir / "whole.h5";
   continued.output = dir / "continued.h5";

@@ -114,7 +114,8 @@ TEST_CASE("NSGS on a two-sphere stack gives the static impulses", "[solver]") {
   p.lever_a = {0.5, 0};
   p.lever_b = {0.5, 0.5};
   p.obstacle_velocity = {{}, {}};
-  p.delassus = {std::array<double, 9>{2, 0, 0, 0, 2 + 5, 0, 0, 0, 2 + 5}, std::array<double, 9>{1, 0, 0, 0, 3.5, 0, 0, 0, 3.5}};
+  p.delassus = {std::array<double, 9>{2, 0, 0, 0, 2 + 5, 0, 0, 0, 2 + 5},
+                std::array<double, 9>{1, 0, 0, 0, 3.5, 0, 0, 0, 3.5}};
   p.mu = {0.4, 0.4};
   p.gap = {0, 0};
   p.bias = {0, 0};

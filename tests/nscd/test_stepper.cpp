@@ -148,8 +148,7 @@ TEST_CASE("Overlaps are not pushed apart unless overlap_recovery asks for a frac
   REQUIRE_THROWS_WITH(stepper.step(w, params), "NSCD step: overlap_recovery must be in [0, 1]");
 }
 
-TEST_CASE("Periodic z: spheres touch across the seam through the nearest image and wrap into the period",
-          "[stepper]") {
+TEST_CASE("Periodic z: spheres touch across the seam through the nearest image and wrap into the period", "[stepper]") {
   // Two spheres on a frictionless floor, touching across the seam of a period of 4 (centres at z = 0.5 and
   // 3.5: 1 d apart through the seam, 3 d inside the period): only the nearest image is a contact.
   World w;

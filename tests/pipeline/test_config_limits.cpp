@@ -10,6 +10,8 @@
 #include <fstream>
 #include <functional>
 
+#include "../support/cli_run.hpp"
+#include "../support/nscd_scenarios.hpp"
 #include "grainflow/compare/report.hpp"
 #include "grainflow/core/config.hpp"
 #include "grainflow/core/errors.hpp"
@@ -17,8 +19,6 @@
 #include "grainflow/nscd/scenario.hpp"
 #include "grainflow/render/render.hpp"
 #include "grainflow/tracking/track.hpp"
-#include "../support/cli_run.hpp"
-#include "../support/nscd_scenarios.hpp"
 
 using namespace grainflow;
 namespace fs = std::filesystem;
@@ -48,39 +48,104 @@ std::vector<Reader> readers() {
   const auto comp = [](const ConfigDocument& d) { compare::read_compare_params(d); };
   // Scenario keys are tested on a scenario without their block (the micro scenario defines some blocks).
   return {
-      {"track", "", tracking,
-       {{"camera", "pixel_size_mm"}, {"camera", "fps"}, {"punch", "speed_mm_s"}, {"punch", "width_mm"},
-        {"tracking", "diameter_px"}, {"tracking", "minmass"}, {"tracking", "separation_px"},
-        {"tracking", "refine_radius_px"}, {"tracking", "noise_size_px"}, {"linking", "search_range_px"},
-        {"linking", "memory"}, {"linking", "max_subnet_size"}, {"linking", "adaptive_stop_px"},
-        {"linking", "predictor_radius_px"}, {"velocity", "frame_span"}, {"input", "first"}, {"input", "last"},
+      {"track",
+       "",
+       tracking,
+       {{"camera", "pixel_size_mm"},
+        {"camera", "fps"},
+        {"punch", "speed_mm_s"},
+        {"punch", "width_mm"},
+        {"tracking", "diameter_px"},
+        {"tracking", "minmass"},
+        {"tracking", "separation_px"},
+        {"tracking", "refine_radius_px"},
+        {"tracking", "noise_size_px"},
+        {"linking", "search_range_px"},
+        {"linking", "memory"},
+        {"linking", "max_subnet_size"},
+        {"linking", "adaptive_stop_px"},
+        {"linking", "predictor_radius_px"},
+        {"velocity", "frame_span"},
+        {"input", "first"},
+        {"input", "last"},
         {"input", "step"}}},
-      {"kinematics", "", kin,
-       {{"gradients", "diameter_px"}, {"gradients", "max_edge_d"}, {"gradients", "max_circumradius_d"},
-        {"strain", "cutoff_d"}, {"strain", "lag_frames"}, {"strain", "min_neighbours"}, {"geometry", "start_frame"},
-        {"stagnation", "threshold_d"}, {"stagnation", "depth_D"}, {"vortices", "search_radius_D"},
-        {"vortices", "smoothing_d"}, {"vortices", "grid_spacing_d"}, {"layers", "count"}, {"layers", "width_d"},
-        {"layers", "bin_D"}, {"layers", "half_range_D"}, {"grid", "spacing_d"}, {"slab3d", "slab_width_d"},
-        {"slab3d", "z_bin_d"}, {"slab3d", "surface_layer_d"}, {"slab3d", "column_half_width_d"},
-        {"slab3d", "plane_angle_deg"}, {"slab3d", "plane_width_d"}}},
-      {"scenario", "box: { length_mm: 20, height_mm: 20, thickness_mm: 4 }\nparticles: { count: 20 }\n"
-                   "punch: { width_mm: 5, height_mm: 5, thickness_mm: 4, travel_mm: 1 }\n",
+      {"kinematics",
+       "",
+       kin,
+       {{"gradients", "diameter_px"},
+        {"gradients", "max_edge_d"},
+        {"gradients", "max_circumradius_d"},
+        {"strain", "cutoff_d"},
+        {"strain", "lag_frames"},
+        {"strain", "min_neighbours"},
+        {"geometry", "start_frame"},
+        {"stagnation", "threshold_d"},
+        {"stagnation", "depth_D"},
+        {"vortices", "search_radius_D"},
+        {"vortices", "smoothing_d"},
+        {"vortices", "grid_spacing_d"},
+        {"layers", "count"},
+        {"layers", "width_d"},
+        {"layers", "bin_D"},
+        {"layers", "half_range_D"},
+        {"grid", "spacing_d"},
+        {"slab3d", "slab_width_d"},
+        {"slab3d", "z_bin_d"},
+        {"slab3d", "surface_layer_d"},
+        {"slab3d", "column_half_width_d"},
+        {"slab3d", "plane_angle_deg"},
+        {"slab3d", "plane_width_d"}}},
+      {"scenario",
+       "box: { length_mm: 20, height_mm: 20, thickness_mm: 4 }\nparticles: { count: 20 }\n"
+       "punch: { width_mm: 5, height_mm: 5, thickness_mm: 4, travel_mm: 1 }\n",
        scenario,
-       {{"materials", "ball_ball"}, {"materials", "ball_punch"}, {"materials", "ball_wall"}, {"gravity", "g_m_s2"},
-        {"time", "step"}, {"time", "settle_time"}, {"solver", "tolerance"}, {"solver", "max_iterations"},
-        {"solver", "overlap_recovery"}, {"solver", "relaxation"}, {"packing", "target_fraction"},
-        {"packing", "max_sweeps"}, {"packing", "settle_friction"}, {"output", "every_steps"},
-        {"camera", "pixel_size_mm"}, {"camera", "fps"}, {"camera", "slab_center_mm"},
-        {"camera", "slab_thickness_mm"}, {"run", "seed"}, {"run", "threads"}}},
-      {"render", "", rend,
-       {{"camera", "slab_thickness_mm"}, {"camera", "pixel_size_mm"}, {"camera", "fps"}, {"camera", "slab_center_mm"},
+       {{"materials", "ball_ball"},
+        {"materials", "ball_punch"},
+        {"materials", "ball_wall"},
+        {"gravity", "g_m_s2"},
+        {"time", "step"},
+        {"time", "settle_time"},
+        {"solver", "tolerance"},
+        {"solver", "max_iterations"},
+        {"solver", "overlap_recovery"},
+        {"solver", "relaxation"},
+        {"packing", "target_fraction"},
+        {"packing", "max_sweeps"},
+        {"packing", "settle_friction"},
+        {"output", "every_steps"},
+        {"camera", "pixel_size_mm"},
+        {"camera", "fps"},
+        {"camera", "slab_center_mm"},
+        {"camera", "slab_thickness_mm"},
+        {"run", "seed"},
+        {"run", "threads"}}},
+      {"render",
+       "",
+       rend,
+       {{"camera", "slab_thickness_mm"},
+        {"camera", "pixel_size_mm"},
+        {"camera", "fps"},
+        {"camera", "slab_center_mm"},
         {"render", "seed"},
-        {"render.look", "highlight"}, {"render.look", "highlight_sigma"}, {"render.look", "ball"},
-        {"render.look", "rim_darkening"}, {"render.look", "background"}, {"render.look", "vignetting"},
-        {"render.look", "noise"}, {"render.look", "bit_depth"}, {"render.look", "blur_px"}}},
-      {"compare", "", comp,
-       {{"compare", "grid_mm"}, {"compare", "min_samples"}, {"compare", "window_mm"}, {"compare", "stationary_d"},
-        {"compare", "streak_frames"}, {"compare", "ball_diameter_mm"}, {"compare", "punch_width_mm"},
+        {"render.look", "highlight"},
+        {"render.look", "highlight_sigma"},
+        {"render.look", "ball"},
+        {"render.look", "rim_darkening"},
+        {"render.look", "background"},
+        {"render.look", "vignetting"},
+        {"render.look", "noise"},
+        {"render.look", "bit_depth"},
+        {"render.look", "blur_px"}}},
+      {"compare",
+       "",
+       comp,
+       {{"compare", "grid_mm"},
+        {"compare", "min_samples"},
+        {"compare", "window_mm"},
+        {"compare", "stationary_d"},
+        {"compare", "streak_frames"},
+        {"compare", "ball_diameter_mm"},
+        {"compare", "punch_width_mm"},
         {"compare", "friction"}}},
   };
 }
@@ -102,15 +167,16 @@ TEST_CASE("infinite, NaN and huge values of every numeric key are refused, namin
 }
 
 TEST_CASE("list-valued keys hold finite numbers in range", "[config][limits]") {
-  CHECK_THROWS_WITH(render::read_render_params(ConfigDocument::from_string(
-                        "camera: { field_of_view_mm: [1e300, 5] }\n", "r.yaml"), CameraSpec{}),
-                    Contains("camera.field_of_view_mm"));
-  CHECK_THROWS_WITH(render::read_render_params(ConfigDocument::from_string(
-                        "camera: { center_mm: [.inf, 0] }\n", "r.yaml"), CameraSpec{}),
+  CHECK_THROWS_WITH(
+      render::read_render_params(ConfigDocument::from_string("camera: { field_of_view_mm: [1e300, 5] }\n", "r.yaml"),
+                                 CameraSpec{}),
+      Contains("camera.field_of_view_mm"));
+  CHECK_THROWS_WITH(render::read_render_params(
+                        ConfigDocument::from_string("camera: { center_mm: [.inf, 0] }\n", "r.yaml"), CameraSpec{}),
                     Contains("camera.center_mm"));
-  CHECK_THROWS_WITH(tracking::read_track_config(ConfigDocument::from_string("input: { roi: [2147483647, 0, 1, 1] }\n",
-                                                                            "t.yaml")),
-                    Contains("input.roi"));
+  CHECK_THROWS_WITH(
+      tracking::read_track_config(ConfigDocument::from_string("input: { roi: [2147483647, 0, 1, 1] }\n", "t.yaml")),
+      Contains("input.roi"));
 }
 
 TEST_CASE("a speed or step that makes more than 1e9 steps is refused before anything runs", "[config][limits]") {
@@ -137,7 +203,8 @@ TEST_CASE("config files: size cap, directories, non-scalar keys and duplicate bl
   CHECK_THROWS_WITH(ConfigDocument::load_file(dir / "big.yaml"), Contains("larger than"));
   CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 5.0);
   CHECK_THROWS_WITH(ConfigDocument::load_file(dir), Contains("is a directory"));
-  CHECK_THROWS_WITH(ConfigDocument::from_string("{a: 1}: 2\n", "m.yaml"), Contains("m.yaml:1") && Contains("plain name"));
+  CHECK_THROWS_WITH(ConfigDocument::from_string("{a: 1}: 2\n", "m.yaml"),
+                    Contains("m.yaml:1") && Contains("plain name"));
   CHECK_THROWS_WITH(ConfigDocument::from_string("tracking: { diameter_px: 15 }\ntracking: { minmass: 3 }\n", "d.yaml"),
                     Contains("d.yaml:2") && Contains("'tracking' is given twice"));
   CHECK_THROWS_WITH(ConfigDocument::from_string("tracking: { minmass: 1, minmass: 2 }\n", "k.yaml"),

@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "../support/cli_run.hpp"
-#include "grainflow/core/config.hpp"
 #include "../support/scratch.hpp"
+#include "grainflow/core/config.hpp"
 
 using namespace grainflow;
 namespace fs = std::filesystem;
@@ -25,8 +25,8 @@ TEST_CASE("grainflow demo --short runs the whole chain and writes a sane report"
                         "simulation/rendered/tracks.h5", "simulation/rendered/fields.h5", "report/index.html",
                         "report/metrics.json", "report/streaks.png", "report/theta.svg",
                         // render's run.yaml names the sim.h5: the simulation-only 3D figures are there
-                        "report/sim_vz.svg", "report/sim_surface.svg", "report/sim_column.svg",
-                        "report/sim_plane.svg", "report/sim_eta.svg"})
+                        "report/sim_vz.svg", "report/sim_surface.svg", "report/sim_column.svg", "report/sim_plane.svg",
+                        "report/sim_eta.svg"})
     REQUIRE(fs::exists(out / f));
   std::ifstream in(out / "report" / "metrics.json");
   const auto m = nlohmann::json::parse(in);

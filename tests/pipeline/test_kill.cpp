@@ -15,14 +15,14 @@
 #include <random>
 #include <thread>
 
-#include "grainflow/render/synthetic_flow.hpp"
-#include "grainflow/core/atomic_file.hpp"
-#include "grainflow/core/errors.hpp"
-#include "grainflow/core/tracks.hpp"
-#include "grainflow/kinematics/fields_io.hpp"
-#include "grainflow/core/sim_file.hpp"
 #include "../support/nscd_scenarios.hpp"
 #include "../support/scratch.hpp"
+#include "grainflow/core/atomic_file.hpp"
+#include "grainflow/core/errors.hpp"
+#include "grainflow/core/sim_file.hpp"
+#include "grainflow/core/tracks.hpp"
+#include "grainflow/kinematics/fields_io.hpp"
+#include "grainflow/render/synthetic_flow.hpp"
 
 using namespace grainflow;
 namespace fs = std::filesystem;
@@ -102,7 +102,8 @@ void kill_test(const char* what, const std::vector<std::string>& args, const fs:
 
 }  // namespace
 
-TEST_CASE("SIGKILL at random moments never leaves a corrupt output in place of a good one", "[kill][safety][cli][slow_under_asan]") {
+TEST_CASE("SIGKILL at random moments never leaves a corrupt output in place of a good one",
+          "[kill][safety][cli][slow_under_asan]") {
   const fs::path dir = test::scratch("kill");
   fs::create_directories(dir);
   // An experiment-like run directory (frames, run.yaml, track.yaml) from the analytic flow.
@@ -118,8 +119,9 @@ TEST_CASE("SIGKILL at random moments never leaves a corrupt output in place of a
 
   const fs::path tracks = run / "tracks.h5";
   std::size_t rows = 0;
-  kill_test("track", {"track", (run / "frames").string(), "-c", (run / "track.yaml").string(), "-o", tracks.string(),
-                      "--quiet", "--threads", "1"},
+  kill_test("track",
+            {"track", (run / "frames").string(), "-c", (run / "track.yaml").string(), "-o", tracks.string(), "--quiet",
+             "--threads", "1"},
             run, [&] {
               const TrackTable t = read_tracks_h5(tracks);
               if (rows == 0) rows = t.rows();
@@ -137,26 +139,27 @@ TEST_CASE("SIGKILL at random moments never leaves a corrupt output in place of a
 
   const fs::path report = dir / "report";
   std::string good_metrics;
-  kill_test("compare",
-            {"compare", "--experiment", run.string(), "--simulation", run.string(), "-o", report.string(), "--quiet",
-             "--threads", "1"},
-            dir,
-            [&] {
-              REQUIRE(fs::exists(report / "index.html"));
-              REQUIRE(fs::exists(report / AtomicOutput::kMarker));
-              const std::string m = bytes_of(report / "metrics.json");
-              if (good_metrics.empty()) good_metrics = m;
-              REQUIRE(m == good_metrics);
-            },
-            4);
+  kill_test(
+      "compare",
+      {"compare", "--experiment", run.string(), "--simulation", run.string(), "-o", report.string(), "--quiet",
+       "--threads", "1"},
+      dir,
+      [&] {
+        REQUIRE(fs::exists(report / "index.html"));
+        REQUIRE(fs::exists(report / AtomicOutput::kMarker));
+        const std::string m = bytes_of(report / "metrics.json");
+        if (good_metrics.empty()) good_metrics = m;
+        REQUIRE(m == good_metrics);
+      },
+      4);
 
   // simulate writes sim.h5 in place by design: after a kill, every frame it holds is complete, and --restart
   // finishes the run.
   const fs::path yaml = dir / "micro.yaml", sim = dir / "sim.h5";
   std::ofstream(yaml) << test::micro_scenario_yaml(5);
   bool killed = false;
-  const double sim_ms = run_maybe_kill({"simulate", yaml.string(), "-o", sim.string(), "--quiet", "--threads", "1"},
-                                       1e9, killed);
+  const double sim_ms =
+      run_maybe_kill({"simulate", yaml.string(), "-o", sim.string(), "--quiet", "--threads", "1"}, 1e9, killed);
   const std::size_t all_frames = SimReader(sim).frame_count();
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> when(0.3 * sim_ms, 1.1 * sim_ms);
@@ -179,8 +182,8 @@ TEST_CASE("SIGKILL at random moments never leaves a corrupt output in place of a
       restartable = true;
     } catch (const InputError&) {
     }
-    run_maybe_kill({"simulate", yaml.string(), "-o", sim.string(), restartable ? "--restart" : "--overwrite",
-                    "--quiet", "--threads", "1"},
+    run_maybe_kill({"simulate", yaml.string(), "-o", sim.string(), restartable ? "--restart" : "--overwrite", "--quiet",
+                    "--threads", "1"},
                    1e9, killed);
     CHECK(SimReader(sim).frame_count() == all_frames);
   }

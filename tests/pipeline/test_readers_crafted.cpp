@@ -10,10 +10,10 @@
 
 #include "../support/cli_run.hpp"
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/sim_file.hpp"
 #include "grainflow/core/tracks.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
-#include "grainflow/core/sim_file.hpp"
 
 using namespace grainflow;
 namespace fs = std::filesystem;
@@ -82,8 +82,8 @@ TEST_CASE("fuzz finding: the file on which libhdf5 used freed memory is an Input
   fs::remove_all(dir);
   fs::create_directories(dir);
   for (const std::string cmd : {"kinematics", "render"}) {
-    const auto r = test::run_cli(cmd + " '" + kUseAfterFree.string() + "' -o '" + (dir / "out").string() + "' --quiet",
-                                 120);
+    const auto r =
+        test::run_cli(cmd + " '" + kUseAfterFree.string() + "' -o '" + (dir / "out").string() + "' --quiet", 120);
     INFO(cmd << ": " << r.output);
     CHECK(r.exit_code == 2);
     CHECK_THAT(r.output, Contains(name));

@@ -12,8 +12,8 @@
 
 #include "../support/cli_run.hpp"
 #include "grainflow/core/errors.hpp"
-#include "grainflow/nscd/scenario.hpp"
 #include "grainflow/core/sim_file.hpp"
+#include "grainflow/nscd/scenario.hpp"
 #include "grainflow/nscd/simulate.hpp"
 #include "grainflow/pipeline/reproduce.hpp"
 #include "synthetic_sim.hpp"
@@ -135,9 +135,13 @@ TEST_CASE("a case folder is adopted when its scenario is the study's, whatever i
 TEST_CASE("reproduce refuses bad options with exit 2 and a message naming the option", "[pipeline][cli]") {
   const fs::path out = test::pipeline_scratch("bad_options");
   const std::pair<const char*, const char*> cases[] = {
-      {"--scale huge", "--scale"}, {"--scale quick --mu 0.4,abc", "--mu"}, {"--scale quick --mu 0,0.4", "--mu"},
-      {"--scale quick --seeds 0", "--seeds"}, {"--scale quick --speed-check --no-speed-check", "--speed-check"},
-      {"--scale quick --travel-mm 0", "--travel-mm"}, {"--scale quick --travel-mm -1", "--travel-mm"},
+      {"--scale huge", "--scale"},
+      {"--scale quick --mu 0.4,abc", "--mu"},
+      {"--scale quick --mu 0,0.4", "--mu"},
+      {"--scale quick --seeds 0", "--seeds"},
+      {"--scale quick --speed-check --no-speed-check", "--speed-check"},
+      {"--scale quick --travel-mm 0", "--travel-mm"},
+      {"--scale quick --travel-mm -1", "--travel-mm"},
       {"--scale quick --travel-mm 1e9", "--travel-mm"}};
   for (const auto& [args, option] : cases) {
     const auto r = test::run_cli("reproduce " + std::string(args) + " -o '" + out.string() + "'");
@@ -157,7 +161,8 @@ TEST_CASE("reproduce refuses a case folder holding another scenario before any w
   std::string yaml = read_file(samples / "scenarios" / "quick.yaml");
   yaml.replace(yaml.find("count: 600"), 10, "count: 601");
   std::ofstream(out / "cases" / "mu0.4_seed1_v15" / "scenario.yaml") << yaml;
-  const auto r = test::run_cli("reproduce --scale quick --samples '" + samples.string() + "' -o '" + out.string() + "'");
+  const auto r =
+      test::run_cli("reproduce --scale quick --samples '" + samples.string() + "' -o '" + out.string() + "'");
   INFO(r.output);
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.output, Contains("mu0.4_seed1_v15") && Contains("count: 601") && Contains("another scenario"));
@@ -213,9 +218,9 @@ TEST_CASE("reproduce --scale quick forms the stagnation zone through the camera 
   for (const char* stage : {"] simulate", "] render", "] track", "] kinematics", "] 3D analyses", "[report]"})
     CHECK_THAT(r.output, Contains(stage));
   for (const char* f : {"index.html", "metrics.json", "figures/theta.png", "figures/layers.png", "figures/vperp.png",
-                        "figures/eta.png", "figures/surface.png", "figures/column.png",
-                        "cases/mu0.4_seed1_v15/sim.h5", "cases/mu0.4_seed1_v15/rendered/tracks.h5",
-                        "cases/mu0.4_seed1_v15/rendered/fields.h5", "cases/mu0.4_seed1_v15/sim_analyses.json"})
+                        "figures/eta.png", "figures/surface.png", "figures/column.png", "cases/mu0.4_seed1_v15/sim.h5",
+                        "cases/mu0.4_seed1_v15/rendered/tracks.h5", "cases/mu0.4_seed1_v15/rendered/fields.h5",
+                        "cases/mu0.4_seed1_v15/sim_analyses.json"})
     CHECK(fs::exists(out / f));
 
   const std::string metrics_text = read_file(out / "metrics.json");
@@ -223,16 +228,16 @@ TEST_CASE("reproduce --scale quick forms the stagnation zone through the camera 
   REQUIRE(m.at("scale") == "quick");
   REQUIRE(m.at("cases").size() == 1);
   const auto& c = m["cases"][0];
-  for (const char* key : {"name", "mu", "seed", "speed_mm_s", "travel_mm", "theta_initial_deg", "theta_steady_deg",
-                          "stationary_steady", "vortex_abs_x_over_D", "vortex_y_over_D", "v_perp_peak_over_vp",
-                          "floor_speed_over_vp", "theta_windows"})
+  for (const char* key :
+       {"name", "mu", "seed", "speed_mm_s", "travel_mm", "theta_initial_deg", "theta_steady_deg", "stationary_steady",
+        "vortex_abs_x_over_D", "vortex_y_over_D", "v_perp_peak_over_vp", "floor_speed_over_vp", "theta_windows"})
     CHECK(c.contains(key));
   CHECK(c["name"] == "mu0.4_seed1_v15");
   CHECK(c["mu"] == 0.4);
   CHECK(c["seed"] == 1);
   const auto& s = m.at("summary").at("0.4");
-  for (const char* key : {"theta_initial_deg", "theta_steady_deg", "vortex_abs_x_over_D", "vortex_y_over_D",
-                          "v_perp_peak_over_vp"}) {
+  for (const char* key :
+       {"theta_initial_deg", "theta_steady_deg", "vortex_abs_x_over_D", "vortex_y_over_D", "v_perp_peak_over_vp"}) {
     INFO(key);
     REQUIRE(s.at(key).at("mean").is_number());
     REQUIRE(s.at(key).contains("sd"));  // null with one seed
@@ -259,9 +264,10 @@ TEST_CASE("reproduce --scale quick forms the stagnation zone through the camera 
   CHECK(read_file(out / "metrics.json") == metrics_text);
 }
 
-TEST_CASE("--travel-mm runs a shorter travel; metrics.json has the cost per step over it and its projection to the "
-          "scale's travel, summed from sim.h5's own solver records",
-          "[pipeline][cost]") {
+TEST_CASE(
+    "--travel-mm runs a shorter travel; metrics.json has the cost per step over it and its projection to the "
+    "scale's travel, summed from sim.h5's own solver records",
+    "[pipeline][cost]") {
   // tiny quick.yaml, in the paper's rescaled time (31.645 units per second): settle 0.5 / 1.25e-3 = 400 steps;
   // a step moves the punch 15 mm/s × 1.25e-3 / 31.645 s = 5.925e-4 mm, so --travel-mm 0.4 is ceil(675.1) = 676
   // steps and the scale's 0.8 mm ceil(1350.2) = 1351.

@@ -77,9 +77,10 @@ TEST_CASE("v_perp: a prescribed |v_z| per plane is returned exactly, steady fram
   for (double v : a.v_perp.frame_abs_dz_dt_over_vp) CHECK(v == 0.0);
 }
 
-TEST_CASE("v_perp from frame-to-frame displacements: a prescribed drift per plane is returned exactly, across "
-          "the period of a periodic slab too",
-          "[pipeline][analyses]") {
+TEST_CASE(
+    "v_perp from frame-to-frame displacements: a prescribed drift per plane is returned exactly, across "
+    "the period of a periodic slab too",
+    "[pipeline][analyses]") {
   const double vp = 10.0;  // mm/s; the synthetic frames are 0.1 s apart (1 mm of travel at v_p)
   for (const bool periodic : {false, true}) {
     INFO("periodic " << periodic);
@@ -206,7 +207,8 @@ TEST_CASE("sim_analyses.json round trip keeps every number", "[pipeline][analyse
   pipeline::write_sim_analyses(a, json);
   const pipeline::SimAnalyses b = pipeline::read_sim_analyses(json);
   CHECK(same(b.v_perp.mean_abs_vz_over_vp, a.v_perp.mean_abs_vz_over_vp));
-  CHECK(std::count_if(a.surface.end_y_mm.begin(), a.surface.end_y_mm.end(), [](double v) { return std::isnan(v); }) == 10);
+  CHECK(std::count_if(a.surface.end_y_mm.begin(), a.surface.end_y_mm.end(), [](double v) { return std::isnan(v); }) ==
+        10);
   CHECK(same(b.surface.end_y_mm, a.surface.end_y_mm));
   CHECK(same(b.surface.start_y_mm, a.surface.start_y_mm));
   CHECK(b.column.end_x_mm == a.column.end_x_mm);

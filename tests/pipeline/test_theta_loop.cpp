@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "grainflow/pipeline/theta_check.hpp"
 #include "../support/scratch.hpp"
+#include "grainflow/pipeline/theta_check.hpp"
 
 using namespace grainflow;
 
@@ -18,9 +18,10 @@ struct Case {
 };
 }  // namespace
 
-TEST_CASE("theta through the camera path is the built wedge angle within 1.5 deg in every window (flank), 3 deg on "
-          "average (corners)",
-          "[compare][theta][validation][slow_under_asan]") {
+TEST_CASE(
+    "theta through the camera path is the built wedge angle within 1.5 deg in every window (flank), 3 deg on "
+    "average (corners)",
+    "[compare][theta][validation][slow_under_asan]") {
   // Every built angle, transitions from 1 to 8 d and windows from 0.5 to 5 mm of travel, each at least once.
   double corners_error = 0;
   int corners_windows = 0;

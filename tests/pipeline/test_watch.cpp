@@ -17,10 +17,10 @@
 #include <thread>
 #include <vector>
 
-#include "grainflow/core/errors.hpp"
-#include "grainflow/core/sim_file.hpp"
 #include "../support/cli_run.hpp"
 #include "../support/scratch.hpp"
+#include "grainflow/core/errors.hpp"
+#include "grainflow/core/sim_file.hpp"
 
 using namespace grainflow;
 namespace fs = std::filesystem;
@@ -48,7 +48,9 @@ const fs::path kYaml = fs::path(GRAINFLOW_SOURCE_DIR) / "data_samples" / "scenar
 SimReader reference_run(const fs::path& dir) {
   fs::create_directories(dir);
   const fs::path reference = dir / "reference.h5";
-  REQUIRE(test::run_cli("simulate " + kYaml.string() + " -o " + reference.string() + " --quiet --threads 1").exit_code == 0);
+  REQUIRE(
+      test::run_cli("simulate " + kYaml.string() + " -o " + reference.string() + " --quiet --threads 1").exit_code ==
+      0);
   SimReader full(reference);
   REQUIRE(full.frame_count() > 100);
   return full;
@@ -164,7 +166,8 @@ TEST_CASE("kill -9 in the middle of simulate: every flushed frame reads back, --
 
   // The killed file is still marked "open for writing" (SWMR): --restart reopens it all the same and finishes
   // the run with the frames a run that was never stopped writes.
-  REQUIRE(test::run_cli("simulate " + kYaml.string() + " -o " + sim.string() + " --restart --quiet --threads 1").exit_code == 0);
+  REQUIRE(test::run_cli("simulate " + kYaml.string() + " -o " + sim.string() + " --restart --quiet --threads 1")
+              .exit_code == 0);
   const SimReader finished(sim);
   REQUIRE(finished.frame_count() == full.frame_count());
   for (std::size_t k = 0; k < full.frame_count(); ++k) require_same_frame(finished, full, k);

@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "../support/cli_run.hpp"
-#include "../support/sim_files.hpp"
 #include "../support/scratch.hpp"
+#include "../support/sim_files.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/nscd/sim_file.hpp"  // the input sim.h5, written through nscd's real writer
 #include "grainflow/render/camera.hpp"
@@ -24,8 +24,8 @@ namespace {
 
 using test::scratch;
 
-constexpr double kSpeed = 20.0;    // mm/s, as data_samples/scenarios/small_slice.yaml
-constexpr double kDt = 0.003;      // s between frames: 0.06 mm = 1 px of punch travel per frame at 60 µm/px
+constexpr double kSpeed = 20.0;  // mm/s, as data_samples/scenarios/small_slice.yaml
+constexpr double kDt = 0.003;    // s between frames: 0.06 mm = 1 px of punch travel per frame at 60 µm/px
 constexpr int kFrames = 40;
 
 // A sim.h5 whose spheres follow the analytic punch flow (punch frame) in the first layer at the glass, with a
@@ -39,17 +39,15 @@ fs::path analytic_sim(const PunchFlowParams& flow) {
     pack.seed = 7 + layer;
     for (const tracking::Disc& d : tracking::dense_packing(pack)) {
       const double x = -22.0 + 0.1 * d.x_px, y = -19.0 + 0.1 * d.y_px;
-      if (inside_punch(flow, x, y + 0.5) || inside_punch(flow, x - 0.5, y) || inside_punch(flow, x + 0.5, y))
-        continue;
+      if (inside_punch(flow, x, y + 0.5) || inside_punch(flow, x - 0.5, y) || inside_punch(flow, x + 0.5, y)) continue;
       x0.push_back(x), y0.push_back(y), z0.push_back(0.5 + layer);
     }
   }
   const std::size_t n = x0.size();
-  nscd::SimWriter writer = nscd::SimWriter::create(
-      path,
-      test::sim_info(n, {60, 30, 3, flow.punch_width_mm, 20, 3}, kSpeed,
-                     "# analytic motion for the render round-trip test\n"),
-      nscd::SimParameters{});
+  nscd::SimWriter writer = nscd::SimWriter::create(path,
+                                                   test::sim_info(n, {60, 30, 3, flow.punch_width_mm, 20, 3}, kSpeed,
+                                                                  "# analytic motion for the render round-trip test\n"),
+                                                   nscd::SimParameters{});
   std::vector<double> x = x0, y = y0;
   for (int k = 0; k < kFrames; ++k) {
     SimFrame f;
@@ -62,7 +60,8 @@ fs::path analytic_sim(const PunchFlowParams& flow) {
       double u, v;
       punch_flow_velocity(flow, x[i], y[i], u, v);
       // Lab frame: the punch-frame position shifted by y_p, the velocity by the punch's −v_p.
-      f.position_mm[3 * i] = x[i], f.position_mm[3 * i + 1] = y[i] + f.punch_bottom_y_mm, f.position_mm[3 * i + 2] = z0[i];
+      f.position_mm[3 * i] = x[i], f.position_mm[3 * i + 1] = y[i] + f.punch_bottom_y_mm,
+                        f.position_mm[3 * i + 2] = z0[i];
       f.velocity_mm_s[3 * i] = u, f.velocity_mm_s[3 * i + 1] = v - kSpeed, f.velocity_mm_s[3 * i + 2] = 0;
     }
     test::write_frame(writer, f, kSpeed);
@@ -133,7 +132,8 @@ TEST_CASE("render → track gives back the projected positions and velocities", 
   const int span = tc.velocity.frame_span, back = span / 2, ahead = span - span / 2;
   for (int k = 0; k < kFrames; ++k) {
     const SimFrame f = reader.frame(std::size_t(k));
-    std::vector<VisibleSphere> truth = project_visible(cam, f.position_mm, f.punch_bottom_y_mm, reader.info().radius_mm);
+    std::vector<VisibleSphere> truth =
+        project_visible(cam, f.position_mm, f.punch_bottom_y_mm, reader.info().radius_mm);
     std::vector<std::size_t> rows;
     for (std::size_t r = 0; r < tracks.rows(); ++r)
       if (tracks.frame[r] == k) rows.push_back(r);
@@ -172,8 +172,8 @@ TEST_CASE("render → track gives back the projected positions and velocities", 
   }
   const double rms_pos = std::sqrt(sq_pos / double(n_pos)), rms_vel = std::sqrt(sq_vel / double(n_vel)) / vp_px;
   INFO("mean offset " << mean_dx / n_pos << ", " << mean_dy / n_pos << "; errors > 0.15 px: " << big);
-  INFO("matched " << n_pos << " of " << truth_total << "; RMS position error " << rms_pos
-                  << " px; RMS velocity error " << rms_vel << " v_p over " << n_vel);
+  INFO("matched " << n_pos << " of " << truth_total << "; RMS position error " << rms_pos << " px; RMS velocity error "
+                  << rms_vel << " v_p over " << n_vel);
   REQUIRE(double(n_pos) > 0.95 * double(truth_total));
   REQUIRE(n_vel > truth_total / 3);
   REQUIRE(rms_pos < 0.05);
@@ -183,8 +183,11 @@ TEST_CASE("render → track gives back the projected positions and velocities", 
 
 TEST_CASE("render rejects bad config and bad files", "[render]") {
   const CameraSpec scenario;
-  const auto read = [&](const char* yaml) { return read_render_params(ConfigDocument::from_string(yaml, "r.yaml"), scenario); };
-  REQUIRE_THROWS_WITH(read("render: { look: { bit_depth: 12 } }\n"), Catch::Contains("bit_depth") && Catch::Contains("8 or 16"));
+  const auto read = [&](const char* yaml) {
+    return read_render_params(ConfigDocument::from_string(yaml, "r.yaml"), scenario);
+  };
+  REQUIRE_THROWS_WITH(read("render: { look: { bit_depth: 12 } }\n"),
+                      Catch::Contains("bit_depth") && Catch::Contains("8 or 16"));
   REQUIRE_THROWS_WITH(read("camera: { view: side }\n"), Catch::Contains("camera.view"));
   REQUIRE_THROWS_WITH(read("render: { seed: 3, colour: red }\n"), Catch::Contains("colour"));
   // The camera's keys are the scenario's `camera` block's, no longer the render block's.

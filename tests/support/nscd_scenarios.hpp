@@ -16,7 +16,8 @@ time:      { step: 2.0e-3, settle_time: 0.1 }
 solver:    { tolerance: 1.0e-3, max_iterations: 100 }
 packing:   { target_fraction: 0.45 }
 output:    { every_steps: 50 }
-run:       { seed: )" + std::to_string(seed) + " }\n";
+run:       { seed: )" +
+         std::to_string(seed) + " }\n";
 }
 
 }  // namespace grainflow::test

@@ -27,8 +27,8 @@ struct Region {
   double boundary_distance(double px, double py) const {
     std::vector<std::array<double, 2>> poly = {{0, 0}, {width, 0}, {width, height}, {0, height}};
     if (notch_depth > 0)
-      poly = {{0, 0}, {notch_x0, 0}, {notch_x0, notch_depth}, {notch_x1, notch_depth}, {notch_x1, 0}, {width, 0},
-              {width, height}, {0, height}};
+      poly = {{0, 0},        {notch_x0, 0}, {notch_x0, notch_depth}, {notch_x1, notch_depth},
+              {notch_x1, 0}, {width, 0},    {width, height},         {0, height}};
     double best = 1e300;
     for (std::size_t k = 0; k < poly.size(); ++k) {
       const auto& a = poly[k];

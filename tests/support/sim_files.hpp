@@ -17,11 +17,12 @@ struct SimGeometry {
 
 /// SimInfo of `n` spheres of radius 0.5 mm, μ = 0.4, the punch at `punch_speed_mm_s`, `scenario_yaml` stored.
 inline SimInfo sim_info(std::size_t n, const SimGeometry& g, double punch_speed_mm_s,
-                              const std::string& scenario_yaml) {
+                        const std::string& scenario_yaml) {
   SimInfo info;
   info.particle_count = n;
   info.radius_mm.assign(n, 0.5);
-  info.box_length_mm = g.box_length_mm, info.box_height_mm = g.box_height_mm, info.box_thickness_mm = g.box_thickness_mm;
+  info.box_length_mm = g.box_length_mm, info.box_height_mm = g.box_height_mm,
+  info.box_thickness_mm = g.box_thickness_mm;
   info.punch_width_mm = g.punch_width_mm, info.punch_height_mm = g.punch_height_mm;
   info.punch_thickness_mm = g.punch_thickness_mm;
   info.punch_speed_mm_s = punch_speed_mm_s;

@@ -82,7 +82,8 @@ TEST_CASE("acceptance: frames of pure noise give no feature", "[tracking][locate
   CHECK(locate(ramp, only_diameter(17)).size_rows() == 0);
 }
 
-TEST_CASE("acceptance: minmass still adds to the automatic threshold", "[tracking][locate][acceptance][slow_under_asan]") {
+TEST_CASE("acceptance: minmass still adds to the automatic threshold",
+          "[tracking][locate][acceptance][slow_under_asan]") {
   const Scene s = empty_regions_scene(16.7, 4);
   LocateParams lp = only_diameter(17);
   const FeatureTable f = locate(s.image, lp);
@@ -95,7 +96,8 @@ TEST_CASE("acceptance: minmass still adds to the automatic threshold", "[trackin
   CHECK(none.mass_threshold == 1e6);
 }
 
-TEST_CASE("acceptance: touching balls of 10-30 px with the default separation", "[tracking][locate][acceptance][validation]") {
+TEST_CASE("acceptance: touching balls of 10-30 px with the default separation",
+          "[tracking][locate][acceptance][validation]") {
   // Area fraction 0.8, steel look, 1.5 % noise, 8 bit; diameter_px every odd value within ±1 px of the ball.
   for (double ball_d : {10.0, 12.5, 16.7, 20.0, 25.0, 30.0}) {
     Packing2DParams pp = testing::packing_params(900, 640, 7);

@@ -6,8 +6,8 @@
 #include <catch2/catch.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "grainflow/core/tracks.hpp"
 #include "../support/cli_run.hpp"
+#include "grainflow/core/tracks.hpp"
 #include "test_track_support.hpp"
 
 using namespace grainflow;
@@ -15,7 +15,9 @@ using namespace grainflow;
 namespace {
 std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
-bool coloured(const cv::Vec3b& c) { return std::abs(int(c[0]) - int(c[1])) > 30 || std::abs(int(c[1]) - int(c[2])) > 30; }
+bool coloured(const cv::Vec3b& c) {
+  return std::abs(int(c[0]) - int(c[1])) > 30 || std::abs(int(c[1]) - int(c[2])) > 30;
+}
 
 // The colour drawn on the circle of radius r about (x, y): the first clearly coloured pixel on the ring.
 cv::Vec3b ring_colour(const cv::Mat& img, double x, double y, double r) {
@@ -70,7 +72,8 @@ TEST_CASE("cli track --annotate: overlays in track colours and a mass histogram"
       }
   }
   const std::size_t n0 = colours.size();
-  INFO("frame 0: " << n0 << " features, " << circles << " circles, " << linked << " linked, " << same << " same colour");
+  INFO("frame 0: " << n0 << " features, " << circles << " circles, " << linked << " linked, " << same
+                   << " same colour");
   CHECK(circles >= n0 * 95 / 100);
   REQUIRE(linked > n0 / 2);
   CHECK(same >= linked * 9 / 10);

@@ -8,9 +8,9 @@
 #include <catch2/catch.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "../support/cli_run.hpp"
 #include "grainflow/tracking/frames.hpp"
 #include "grainflow/tracking/track.hpp"
-#include "../support/cli_run.hpp"
 #include "test_track_support.hpp"
 
 using namespace grainflow;
@@ -103,8 +103,9 @@ TEST_CASE("bit depth: 12-bit values in 16-bit TIFFs give the 8-bit masses with o
     CHECK_THROWS_WITH(track(r.tif12.path(), yaml + "input: {bit_depth: 16}\n"),
                       Catch::Contains("no feature found") && Catch::Contains("tracking.minmass") &&
                           Catch::Contains("tracking.diameter_px") && Catch::Contains("tracking.invert"));
-    const TrackTable raw = track(r.tif12.path(), "tracking: {diameter_px: 15}\nvelocity: {frame_span: 2}\n"
-                                                 "input: {bit_depth: 16}\n");
+    const TrackTable raw = track(r.tif12.path(),
+                                 "tracking: {diameter_px: 15}\nvelocity: {frame_span: 2}\n"
+                                 "input: {bit_depth: 16}\n");
     CHECK(std::abs(median(raw.mass) / m12 - 4095.0 / 65535.0) < 0.001);
   }
 }
@@ -112,8 +113,8 @@ TEST_CASE("bit depth: 12-bit values in 16-bit TIFFs give the 8-bit masses with o
 TEST_CASE("bit depth: auto keeps the depth of the first frame, later brighter frames warn", "[tracking][bitdepth]") {
   test::ScratchDir dir("bits-sat");
   Image dim(64, 48, 1000.0f / 4095.0f), bright(64, 48, 1.0f);
-  write_sixteen(dim, dir / "a.tif", 12);      // max 1000: read as 12-bit
-  write_sixteen(bright, dir / "b.tif", 14);   // 16383 > 4095: saturates
+  write_sixteen(dim, dir / "a.tif", 12);     // max 1000: read as 12-bit
+  write_sixteen(bright, dir / "b.tif", 14);  // 16383 > 4095: saturates
   FrameSource src(dir.path());
   CHECK(src.bit_depth() == 12);
   Frame f;
@@ -151,8 +152,8 @@ TEST_CASE("cli track: no feature in any frame exits 2 naming the keys; warnings 
   test::ScratchDir frames("blank"), out("blank-out");
   for (int f = 0; f < 3; ++f) write_image(Image(80, 60, 0.3f), frames / ("f" + std::to_string(f) + ".png"), 8);
   test::write_text(out / "cfg.yaml", "tracking: {diameter_px: 11}\n");
-  auto res = test::run_cli("track " + q(frames.path()) + " -c " + q(out / "cfg.yaml") + " -o " + q(out / "t.h5") +
-                           " --quiet");
+  auto res =
+      test::run_cli("track " + q(frames.path()) + " -c " + q(out / "cfg.yaml") + " -o " + q(out / "t.h5") + " --quiet");
   INFO(res.output);
   CHECK(res.exit_code == 2);
   CHECK(res.output.find("no feature found in any of the 3 frames") != std::string::npos);

@@ -5,10 +5,10 @@
 
 #include <opencv2/videoio.hpp>
 
+#include "../support/cli_run.hpp"
 #include "grainflow/core/internal/h5.hpp"
 #include "grainflow/core/tracks.hpp"
 #include "grainflow/tracking/frames.hpp"
-#include "../support/cli_run.hpp"
 #include "test_track_support.hpp"
 
 using namespace grainflow;
@@ -29,7 +29,8 @@ const std::filesystem::path& good_frames() {
   return dir.path();
 }
 
-const char* kGoodConfig = "tracking: {diameter_px: 17, separation_px: 11}\nlinking: {search_range_px: 6}\nvelocity: {frame_span: 2}\n";
+const char* kGoodConfig =
+    "tracking: {diameter_px: 17, separation_px: 11}\nlinking: {search_range_px: 6}\nvelocity: {frame_span: 2}\n";
 
 // Run `grainflow track` on `frames` with config text `yaml`; expect exit 2, a message containing every one of
 // `needles`, and no output file.
@@ -110,8 +111,8 @@ TEST_CASE("cli track: OpenCV's codecs and video back-ends are loaded for video i
   auto loaded = [](const std::string& args) { return test::run_cli(args, "LD_DEBUG=files"); };
   test::ScratchDir out("cli-out");
   test::write_text(out / "cfg.yaml", kGoodConfig);
-  const auto png = loaded("track " + q(good_frames()) + " -c " + q(out / "cfg.yaml") + " -o " + q(out / "a.h5") +
-                          " --quiet");
+  const auto png =
+      loaded("track " + q(good_frames()) + " -c " + q(out / "cfg.yaml") + " -o " + q(out / "a.h5") + " --quiet");
   REQUIRE(png.exit_code == 0);
   CHECK(png.output.find("libspng") != std::string::npos);  // the listing works
   CHECK(png.output.find("libopencv_imgcodecs") == std::string::npos);
@@ -128,8 +129,8 @@ TEST_CASE("cli track: OpenCV's codecs and video back-ends are loaded for video i
       video.write(m8);
     }
   }
-  const auto avi = loaded("track " + q(out / "clip.avi") + " -c " + q(out / "cfg.yaml") + " -o " +
-                          q(out / "b.h5") + " --quiet");
+  const auto avi =
+      loaded("track " + q(out / "clip.avi") + " -c " + q(out / "cfg.yaml") + " -o " + q(out / "b.h5") + " --quiet");
   INFO(avi.output.substr(avi.output.size() > 2000 ? avi.output.size() - 2000 : 0));
   CHECK(avi.exit_code == 0);
   CHECK(avi.output.find("libgrainflow_opencv_io.so") != std::string::npos);

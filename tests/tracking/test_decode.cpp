@@ -49,8 +49,10 @@ cv::Mat noisy(int depth, std::uint64_t seed) {
   for (int y = 0; y < m.rows; ++y)
     for (int x = 0; x < m.cols; ++x) {
       const int v = std::clamp(int(full * (x + y) / (m.cols + m.rows)) + int(rng() % 41) - 20, 0, full);
-      if (depth == CV_16U) m.at<std::uint16_t>(y, x) = std::uint16_t(v);
-      else m.at<std::uint8_t>(y, x) = std::uint8_t(v);
+      if (depth == CV_16U)
+        m.at<std::uint16_t>(y, x) = std::uint16_t(v);
+      else
+        m.at<std::uint8_t>(y, x) = std::uint8_t(v);
     }
   return m;
 }
@@ -95,8 +97,8 @@ TEST_CASE("decode: grey PNGs (libspng) and TIFFs (libtiff) read bit for bit as O
   // A JPEG named .png: decoded by its content, as OpenCV does.
   std::vector<unsigned char> jpeg;
   REQUIRE(cv::imencode(".jpg", noisy(CV_8U, 5), jpeg));
-  std::ofstream(dir / "jpeg_named.png", std::ios::binary).write(reinterpret_cast<const char*>(jpeg.data()),
-                                                               std::streamsize(jpeg.size()));
+  std::ofstream(dir / "jpeg_named.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(jpeg.data()), std::streamsize(jpeg.size()));
   for (const char* n : {"bgr.png", "bgra.png", "bilevel.png", "bgr16.png", "jpeg_named.png"}) names.push_back(n);
 
   for (const auto& name : names) {
@@ -124,8 +126,8 @@ TEST_CASE("decode: a damaged PNG is an InputError naming the file", "[decode]") 
   std::vector<unsigned char> bytes = file_bytes(dir / "good.png");
   // Flip a byte inside the image data: the chunk's CRC no longer matches.
   bytes[bytes.size() / 2] ^= 0x5a;
-  std::ofstream(dir / "flipped.png", std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-                                                             std::streamsize(bytes.size()));
+  std::ofstream(dir / "flipped.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
   CHECK_THROWS_WITH(read_image(dir / "flipped.png"), Catch::Contains("flipped.png") && Catch::Contains("PNG"));
   bytes.resize(40);  // the header and part of the first chunk
   std::ofstream(dir / "stub.png", std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), 40);
@@ -147,9 +149,10 @@ std::vector<unsigned char> tracks_file(const std::filesystem::path& frames, int 
 }
 }  // namespace
 
-TEST_CASE("track_frames decodes ahead on the worker threads: the same tracks.h5 bit for bit on 1, 2 and 3 "
-          "threads, for a folder, a multi-page TIFF and a video; frames ahead bounded by 2 per thread",
-          "[decode][track]") {
+TEST_CASE(
+    "track_frames decodes ahead on the worker threads: the same tracks.h5 bit for bit on 1, 2 and 3 "
+    "threads, for a folder, a multi-page TIFF and a video; frames ahead bounded by 2 per thread",
+    "[decode][track]") {
   test::ScratchDir dir("decode-track");
   const auto folder = dir / "png";
   std::filesystem::create_directories(folder);

@@ -95,7 +95,9 @@ TEST_CASE("disc: the peak detector cannot centre flat discs (why shape: disc exi
 }
 
 TEST_CASE("disc: YAML shape key", "[tracking][disc]") {
-  auto read = [](const std::string& y) { return read_locate_params(grainflow::ConfigDocument::from_string(y, "d.yaml")); };
+  auto read = [](const std::string& y) {
+    return read_locate_params(grainflow::ConfigDocument::from_string(y, "d.yaml"));
+  };
   CHECK(read("tracking: {diameter_px: 29}").shape == Shape::peak);
   CHECK(read("tracking: {diameter_px: 29, shape: disc, invert: true}").shape == Shape::disc);
   CHECK_THROWS_WITH(read("tracking: {diameter_px: 29, shape: square}"), Catch::Matchers::Contains("shape"));

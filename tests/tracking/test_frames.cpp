@@ -108,7 +108,8 @@ TEST_CASE("frames: a video file", "[frames]") {
   CHECK(src.size() == 5);
   const auto frames = read_all(src);
   REQUIRE(frames.size() == 5);
-  for (std::size_t i = 0; i < 5; ++i) CHECK(frames[i].image.at(10, 10) == Approx(30.0 * double(i + 2) / 255.0).margin(0.03));
+  for (std::size_t i = 0; i < 5; ++i)
+    CHECK(frames[i].image.at(10, 10) == Approx(30.0 * double(i + 2) / 255.0).margin(0.03));
 }
 
 TEST_CASE("frames: bad input is a clear InputError", "[frames]") {

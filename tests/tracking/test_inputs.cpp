@@ -8,9 +8,9 @@
 #include <catch2/catch.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "../support/cli_run.hpp"
 #include "grainflow/tracking/frames.hpp"
 #include "grainflow/tracking/track.hpp"
-#include "../support/cli_run.hpp"
 #include "test_track_support.hpp"
 
 using namespace grainflow;

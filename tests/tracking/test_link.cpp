@@ -174,7 +174,8 @@ TEST_CASE("linking rejects bad parameters and frames out of order", "[link]") {
   CHECK_THROWS_AS(l.link(3, {1.0}, {1.0}), InputError);
   CHECK_THROWS_WITH(l.link(4, {std::numeric_limits<double>::quiet_NaN()}, {1.0}), Catch::Contains("non-finite"));
 
-  auto doc = ConfigDocument::from_string("linking: {search_range_px: 7, memory: 1, predictor: none, bogus: 1}\n", "t.yaml");
+  auto doc =
+      ConfigDocument::from_string("linking: {search_range_px: 7, memory: 1, predictor: none, bogus: 1}\n", "t.yaml");
   CHECK_THROWS_WITH(read_link_params(doc), Catch::Contains("bogus") && Catch::Contains("max_subnet_size"));
   auto doc2 = ConfigDocument::from_string("linking: {search_range_px: 7, memory: 1, predictor: none}\n", "t.yaml");
   const LinkParams q = read_link_params(doc2);
@@ -182,7 +183,8 @@ TEST_CASE("linking rejects bad parameters and frames out of order", "[link]") {
   CHECK(q.memory == 1);
   CHECK(q.predictor == Predictor::none);
   auto doc4 = ConfigDocument::from_string("linking: {predictor: kalman}\n", "t.yaml");
-  CHECK_THROWS_WITH(read_link_params(doc4), Catch::Contains("linking.predictor") && Catch::Contains("none, neighbours"));
+  CHECK_THROWS_WITH(read_link_params(doc4),
+                    Catch::Contains("linking.predictor") && Catch::Contains("none, neighbours"));
   auto doc3 = ConfigDocument::from_string("linking: {search_range_px: -1}\n", "t.yaml");
   CHECK_THROWS_WITH(read_link_params(doc3), Catch::Contains("search_range_px"));
 }

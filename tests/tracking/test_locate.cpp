@@ -12,9 +12,9 @@
 #include "test_locate_support.hpp"
 
 using namespace grainflow::tracking;
+using Catch::Matchers::Contains;
 using grainflow::tracking::testing::chi2_uniform;
 using grainflow::tracking::testing::score;
-using Catch::Matchers::Contains;
 
 namespace {
 
@@ -23,9 +23,9 @@ constexpr double chi2_bound_19dof = 43.8;
 
 LocateParams dense_params() {
   LocateParams p;
-  p.diameter_px = 17;     // 16.7 px balls, rounded up to odd
-  p.separation_px = 12;   // touching balls' maxima are 16.7 px apart
-  p.minmass = 3.0;        // true balls have mass ≈ 15, maxima in the packing's voids < 0.3
+  p.diameter_px = 17;    // 16.7 px balls, rounded up to odd
+  p.separation_px = 12;  // touching balls' maxima are 16.7 px apart
+  p.minmass = 3.0;       // true balls have mass ≈ 15, maxima in the packing's voids < 0.3
   return p;
 }
 
@@ -49,8 +49,8 @@ Frame make_frame(int width, int height, std::uint64_t seed, int bit_depth, bool 
 
 // The acceptance bounds of issue 2: recall and precision ≥ 0.999, RMS error ≤ 0.03 px per axis.
 void check_acceptance(const grainflow::tracking::testing::Score& s) {
-  INFO("expected " << s.expected << " found " << s.found << " detections " << s.detections << " rms " << s.rms_x
-                   << ", " << s.rms_y);
+  INFO("expected " << s.expected << " found " << s.found << " detections " << s.detections << " rms " << s.rms_x << ", "
+                   << s.rms_y);
   CHECK(s.recall() >= 0.999);
   CHECK(s.precision() >= 0.999);
   CHECK(s.rms_x <= 0.03);
@@ -71,8 +71,8 @@ TEST_CASE("locate: full 2000x830 frame of dense steel balls, 8-bit, 1.5 % noise"
   const LocateParams lp = dense_params();
   const auto f = locate(fr.image, lp);
   const auto s = score(f, fr.discs, fr.width, fr.height, lp.diameter_px);
-  INFO("expected " << s.expected << " found " << s.found << " detections " << s.detections << " rms " << s.rms_x
-                   << ", " << s.rms_y << " mean " << s.mean_x << ", " << s.mean_y);
+  INFO("expected " << s.expected << " found " << s.found << " detections " << s.detections << " rms " << s.rms_x << ", "
+                   << s.rms_y << " mean " << s.mean_x << ", " << s.mean_y);
   CHECK(s.expected > 5500);
   CHECK(s.recall() >= 0.999);
   CHECK(s.precision() >= 0.999);
@@ -261,7 +261,8 @@ TEST_CASE("read_locate_params: rejects an even or too small diameter", "[trackin
   CHECK_THROWS_WITH(read("tracking: { diameter_px: 17, noise_size_px: 0 }"), Contains("noise_size_px"));
 }
 
-TEST_CASE("locate: robust to per-ball brightness scatter, vignetting and optical blur", "[tracking][locate][validation]") {
+TEST_CASE("locate: robust to per-ball brightness scatter, vignetting and optical blur",
+          "[tracking][locate][validation]") {
   const Packing2DParams pk = grainflow::tracking::testing::packing_params(800, 500, 21);
   const auto discs = dense_packing(pk);
   BallLook look;
@@ -310,9 +311,8 @@ TEST_CASE("locate: tiled processing gives the whole-frame result", "[tracking][l
     auto sorted = [](const FeatureTable& f) {
       std::vector<std::size_t> idx(f.size_rows());
       for (std::size_t k = 0; k < idx.size(); ++k) idx[k] = k;
-      std::sort(idx.begin(), idx.end(), [&](std::size_t i, std::size_t j) {
-        return f.y[i] != f.y[j] ? f.y[i] < f.y[j] : f.x[i] < f.x[j];
-      });
+      std::sort(idx.begin(), idx.end(),
+                [&](std::size_t i, std::size_t j) { return f.y[i] != f.y[j] ? f.y[i] < f.y[j] : f.x[i] < f.x[j]; });
       return idx;
     };
     const auto ia = sorted(a), ib = sorted(b), ic = sorted(c);

@@ -24,8 +24,8 @@ struct Score {
   std::size_t expected = 0, found = 0;      // recall = found / expected
   std::size_t detections = 0, correct = 0;  // precision = correct / detections
   double rms_x = 0, rms_y = 0, mean_x = 0, mean_y = 0;
-  std::vector<double> frac_x, frac_y;       // fractional parts of the matched detections
-  std::vector<double> err_x, err_y;         // detection − truth of the matched expected discs
+  std::vector<double> frac_x, frac_y;  // fractional parts of the matched detections
+  std::vector<double> err_x, err_y;    // detection − truth of the matched expected discs
   double recall() const { return expected ? double(found) / double(expected) : 0.0; }
   double precision() const { return detections ? double(correct) / double(detections) : 0.0; }
 };
@@ -67,8 +67,8 @@ inline Score score(const FeatureTable& f, const std::vector<Disc>& truth, int wi
             best_k = k;
           }
         }
-    const bool expected = d.x_px >= margin && d.y_px >= margin && d.x_px <= width - 1 - margin &&
-                          d.y_px <= height - 1 - margin;
+    const bool expected =
+        d.x_px >= margin && d.y_px >= margin && d.x_px <= width - 1 - margin && d.y_px <= height - 1 - margin;
     if (best_k != std::size_t(-1) && !used[best_k]) {
       used[best_k] = 1;
       ++s.correct;

@@ -10,7 +10,8 @@
 
 using namespace grainflow::tracking;
 
-TEST_CASE("dense_packing: non-overlapping, inside, at the asked area fraction, deterministic", "[tracking][synthetic]") {
+TEST_CASE("dense_packing: non-overlapping, inside, at the asked area fraction, deterministic",
+          "[tracking][synthetic]") {
   Packing2DParams p;
   p.width_px = 420;
   p.height_px = 270;
@@ -69,10 +70,10 @@ TEST_CASE("render_balls: a ball's rendered centre and integral are exact", "[tra
     CHECK(sy / s == Approx(d.y_px).margin(0.002));
     // ∫disc [(base − bg) − base·rim·ρ²] dA + hs ∫disc exp(−r²/2σ²) dA, σ = highlight_sigma · r.
     const double sig = look.highlight_sigma * r;
-    const double analytic = std::numbers::pi * r * r * (look.base_grey - look.background_grey) -
-                            look.base_grey * look.rim_darkening * std::numbers::pi * r * r / 2.0 +
-                            look.highlight_strength * 2.0 * std::numbers::pi * sig * sig *
-                                (1.0 - std::exp(-r * r / (2.0 * sig * sig)));
+    const double analytic =
+        std::numbers::pi * r * r * (look.base_grey - look.background_grey) -
+        look.base_grey * look.rim_darkening * std::numbers::pi * r * r / 2.0 +
+        look.highlight_strength * 2.0 * std::numbers::pi * sig * sig * (1.0 - std::exp(-r * r / (2.0 * sig * sig)));
     CHECK(s == Approx(analytic).epsilon(2e-3));
   }
 }

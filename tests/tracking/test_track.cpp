@@ -19,8 +19,10 @@ TrackConfig config_for(double search_range_px) {
       "camera: {pixel_size_mm: 0.06, fps: 50}\n"
       "punch: {speed_mm_s: 0.2}\n"
       "tracking: {diameter_px: 17, separation_px: 11}\n"
-      "linking: {search_range_px: " + std::to_string(search_range_px) + ", memory: 2}\n"
-      "velocity: {frame_span: 2}\n",
+      "linking: {search_range_px: " +
+          std::to_string(search_range_px) +
+          ", memory: 2}\n"
+          "velocity: {frame_span: 2}\n",
       "e2e.yaml");
   return read_track_config(doc);
 }
@@ -75,7 +77,9 @@ void check_rendered(double max_step, double range) {
     // Velocities over frame_span 2: the window [f − 1, f + 1] inside the sequence; compare with the true chord
     // (balls clear of the border, whose tracks are not cut short).
     const long long f = t.frame[r];
-    auto inside = [&](const Disc& q) { return q.x_px > 2 * d && q.x_px < 420 - 2 * d && q.y_px > 2 * d && q.y_px < 300 - 2 * d; };
+    auto inside = [&](const Disc& q) {
+      return q.x_px > 2 * d && q.x_px < 420 - 2 * d && q.y_px > 2 * d && q.y_px < 300 - 2 * d;
+    };
     if (!std::isnan(t.u[r]) && f >= 1 && f + 1 < n_frames && inside(truth[std::size_t(f - 1)][best]) &&
         inside(truth[std::size_t(f + 1)][best])) {
       const Disc& a = truth[std::size_t(f - 1)][best];
@@ -138,7 +142,8 @@ TEST_CASE("track_frames with align: shift: material at rest streams upwards at t
   std::size_t n = 0;
   double su = 0, sv = 0;
   for (std::size_t r = 0; r < t.rows(); ++r)
-    if (!std::isnan(t.v[r]) && t.y[r] > 20 && t.y[r] < 140 && t.x[r] > 15 && t.x[r] < 185) su += t.u[r], sv += t.v[r], ++n;
+    if (!std::isnan(t.v[r]) && t.y[r] > 20 && t.y[r] < 140 && t.x[r] > 15 && t.x[r] < 185)
+      su += t.u[r], sv += t.v[r], ++n;
   REQUIRE(n > 100);
   CHECK(sv / double(n) == Approx(-1.25).margin(0.02));
   CHECK(su / double(n) == Approx(0.0).margin(0.02));

@@ -64,8 +64,7 @@ namespace grainflow::test {
 /// rendered to `n_frames` 8-bit PNGs frame000.png … in `dir`. Returns the true discs of every frame.
 inline std::vector<std::vector<tracking::Disc>> write_ball_frames(const std::filesystem::path& dir, int n_frames,
                                                                   int width_px, int height_px, double diameter_px,
-                                                                  const tracking::FlowField& flow,
-                                                                  std::uint64_t seed) {
+                                                                  const tracking::FlowField& flow, std::uint64_t seed) {
   tracking::Packing2DParams pp;
   pp.width_px = width_px;
   pp.height_px = height_px;

@@ -45,7 +45,8 @@ const Table* load() {
   }
   throw std::runtime_error(std::string("cannot load ") + module_name +
                            " (OpenCV's image codecs and video back-ends, needed for this file); rebuild or "
-                           "reinstall grainflow. Tried:" + tried);
+                           "reinstall grainflow. Tried:" +
+                           tried);
 }
 }  // namespace
 

@@ -30,8 +30,8 @@ bool video_grab(void* v) { return static_cast<cv::VideoCapture*>(v)->grab(); }
 bool video_read(void* v, cv::Mat& out) { return static_cast<cv::VideoCapture*>(v)->read(out); }
 double video_frame_count(void* v) { return static_cast<cv::VideoCapture*>(v)->get(cv::CAP_PROP_FRAME_COUNT); }
 
-const grainflow::opencv_io::Table the_table{imread,     imreadmulti, imencode,   imwrite,          video_open,
-                                            video_close, video_grab, video_read, video_frame_count};
+const grainflow::opencv_io::Table the_table{imread,      imreadmulti, imencode,   imwrite,          video_open,
+                                            video_close, video_grab,  video_read, video_frame_count};
 
 }  // namespace
 

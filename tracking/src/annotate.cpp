@@ -8,8 +8,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "grainflow/core/errors.hpp"
-#include "opencv_io.hpp"
 #include "image_io_cv.hpp"
+#include "opencv_io.hpp"
 
 namespace grainflow::tracking {
 namespace {
@@ -35,8 +35,8 @@ void write_png(const cv::Mat& m, const std::filesystem::path& path) {
 
 }  // namespace
 
-void write_overlay(const Image& image, const FeatureTable& features, const std::vector<long long>& ids,
-                   int diameter_px, const std::filesystem::path& path) {
+void write_overlay(const Image& image, const FeatureTable& features, const std::vector<long long>& ids, int diameter_px,
+                   const std::filesystem::path& path) {
   cv::Mat grey;
   detail::as_mat(image).convertTo(grey, CV_8U, 255.0);
   cv::Mat out;

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <utility>
 #include <cmath>
+#include <utility>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -176,7 +176,8 @@ void BandPass::start(const float* raw, int width, int height, Columns out, Colum
   col_fill_.clear();
   for (int x = out.begin - pad_; x < out.end + pad_; ++x)
     if (x < 0 || x >= width)
-      col_fill_.push_back({x - out.begin + pad_, cv::borderInterpolate(x, width, cv::BORDER_REFLECT) - out.begin + pad_});
+      col_fill_.push_back(
+          {x - out.begin + pad_, cv::borderInterpolate(x, width, cv::BORDER_REFLECT) - out.begin + pad_});
   if (row_index_height_ != height || row_index_pad_ != pad_) {  // same for every strip of a frame size
     row_index_.resize(std::size_t(height + 2 * pad_));
     for (int k = -pad_; k < height + pad_; ++k)
@@ -271,7 +272,7 @@ void BandPass::filter_row(int y) {
     float* p = p4_.data();
     for (int i = 0; i < n_out + 2 * r; i += 8)
       store8(p + (pad_ - r) + i, (load8(v + (pad_ - r) + i) + load8(v + (pad_ - r) + i + 1)) +
-                                   (load8(v + (pad_ - r) + i + 2) + load8(v + (pad_ - r) + i + 3)));
+                                     (load8(v + (pad_ - r) + i + 2) + load8(v + (pad_ - r) + i + 3)));
   }
   pick(box_table, 2 * r + 1)(vb_.data() + pad_, p4_.data() + pad_, 2 * r + 1, invert_, so, bo, n_out);
   // 3-px horizontal maxima for the maxima test (the columns it uses are ≥ 1 from the strip's ends).

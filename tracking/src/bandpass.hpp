@@ -73,20 +73,20 @@ class BandPass {
 
   const float* raw_ = nullptr;
   int width_ = 0, height_ = 0, r_ = 0, noise_row_step_ = 1;
-  Columns out_, maxima_, noise_, in_;    // in_: columns the vertical passes compute
+  Columns out_, maxima_, noise_, in_;  // in_: columns the vertical passes compute
   bool invert_ = false;
   int filtered_ = 0, maxima_done_ = 0;  // rows done
-  std::vector<float> gauss_;             // taps
+  std::vector<float> gauss_;            // taps
   double gauss_sigma_ = 0.0;
-  std::vector<float> vg_, vb_, p4_;      // vertical Gaussian and boxcar sums of the current row, padded;
-                                         // sums of 4 consecutive vb_
-  std::vector<float> vg_next_;           // vertical Gaussian of row vg_next_row_ (computed in a pair)
+  std::vector<float> vg_, vb_, p4_;  // vertical Gaussian and boxcar sums of the current row, padded;
+                                     // sums of 4 consecutive vb_
+  std::vector<float> vg_next_;       // vertical Gaussian of row vg_next_row_ (computed in a pair)
   int vg_next_row_ = -1;
-  std::vector<const float*> rows_;       // input rows of the vertical Gaussian
-  int pad_ = 0;                          // columns of vg_, vb_ left of out_.begin (≥ both kernel half widths)
-  std::vector<int> row_index_;           // reflected row of y + k for k in [-pad_, height + pad_)
+  std::vector<const float*> rows_;  // input rows of the vertical Gaussian
+  int pad_ = 0;                     // columns of vg_, vb_ left of out_.begin (≥ both kernel half widths)
+  std::vector<int> row_index_;      // reflected row of y + k for k in [-pad_, height + pad_)
   int row_index_height_ = -1, row_index_pad_ = -1;  // what row_index_ was computed for
-  std::vector<std::pair<int, int>> col_fill_;  // (to, from) indices of vg_/vb_ filled by reflection
+  std::vector<std::pair<int, int>> col_fill_;       // (to, from) indices of vg_/vb_ filled by reflection
   RowRing smooth_, bp_, hmax_;
   std::vector<Candidate> candidates_;
   std::vector<std::size_t> row_first_;

@@ -24,7 +24,10 @@ struct Slot {
 class Pipeline {
  public:
   Pipeline(FrameSource& source, int threads, const PipelineHooks& hooks)
-      : source_(source), hooks_(hooks), threads_(std::clamp(threads, 1, kMaxParallelThreads)), slots_(std::size_t(2 * threads_)) {}
+      : source_(source),
+        hooks_(hooks),
+        threads_(std::clamp(threads, 1, kMaxParallelThreads)),
+        slots_(std::size_t(2 * threads_)) {}
 
   std::size_t run() {
     // Worker 0 (this thread) consumes in order; the others read and locate ahead. run_workers joins them all
@@ -144,9 +147,9 @@ class Pipeline {
   std::vector<Slot> slots_;
   std::mutex mutex_;  // guards everything below
   std::condition_variable changed_;
-  std::size_t ahead_ = 0;       // frames reserved or ready but not yet consumed (≤ slots_.size())
+  std::size_t ahead_ = 0;  // frames reserved or ready but not yet consumed (≤ slots_.size())
   std::size_t most_ahead_ = 0;
-  std::size_t consumed_ = 0;    // frames consumed, = sequence position of the next to consume
+  std::size_t consumed_ = 0;  // frames consumed, = sequence position of the next to consume
   bool exhausted_ = false, stopped_ = false;
   std::exception_ptr error_;
   std::mutex read_order_;  // held across next() and the in-order hook, when there is one

@@ -5,9 +5,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
 #include <fstream>
 #include <mutex>
-#include <cstdint>
 #include <vector>
 
 #include "grainflow/core/errors.hpp"
@@ -87,15 +87,15 @@ struct FrameSource::Impl {
   Kind kind = Kind::folder;
   fs::path path;
   FrameSourceOptions options;
-  std::vector<fs::path> files;       // folder
-  std::size_t total = 0;             // frames in the whole sequence (before range and step)
-  long last = 0;                     // effective last index, inclusive
-  long next_index = 0;               // next index to deliver
+  std::vector<fs::path> files;  // folder
+  std::size_t total = 0;        // frames in the whole sequence (before range and step)
+  long last = 0;                // effective last index, inclusive
+  long next_index = 0;          // next index to deliver
   opencv_io::Video video;
   std::unique_ptr<detail::TiffPages> tiff;  // multi-page TIFF, open for the whole sequence
-  long video_position = 0;           // index of the next frame the capture will decode
-  int raw_width = 0, raw_height = 0; // size of the first frame, before the ROI
-  std::mutex mutex;                  // guards what follows, and the multi-page and video decoders
+  long video_position = 0;                  // index of the next frame the capture will decode
+  int raw_width = 0, raw_height = 0;        // size of the first frame, before the ROI
+  std::mutex mutex;                         // guards what follows, and the multi-page and video decoders
   std::size_t held = 0;
   cv::Mat mat;                       // the first frame, decoded by the constructor until next() takes it
   std::vector<unsigned char> bytes;  // the first frame's file
@@ -106,9 +106,12 @@ struct FrameSource::Impl {
 
   std::string frame_name(long index) const {
     switch (kind) {
-      case Kind::folder: return files[std::size_t(index)].string();
-      case Kind::multipage: return path.string() + " page " + std::to_string(index);
-      case Kind::video: return path.string() + " frame " + std::to_string(index);
+      case Kind::folder:
+        return files[std::size_t(index)].string();
+      case Kind::multipage:
+        return path.string() + " page " + std::to_string(index);
+      case Kind::video:
+        return path.string() + " frame " + std::to_string(index);
     }
     return path.string();
   }
@@ -131,8 +134,7 @@ struct FrameSource::Impl {
           if (tiff && tiff->read(std::size_t(index), mat)) break;
           // Layouts the strip reader does not take (tiled, palette, …): OpenCV, which re-opens the file.
           std::vector<cv::Mat> pages;
-          if (!opencv_io::table().imreadmulti(path.string(), pages, int(index), 1) ||
-              pages.empty())
+          if (!opencv_io::table().imreadmulti(path.string(), pages, int(index), 1) || pages.empty())
             mat.release();
           else
             mat = pages.front();
@@ -140,8 +142,8 @@ struct FrameSource::Impl {
         }
         case Kind::video: {
           while (video_position < index) {
-            if (!video.grab()) throw InputError(name + ": the video ended early (at frame " +
-                                                std::to_string(video_position) + ")");
+            if (!video.grab())
+              throw InputError(name + ": the video ended early (at frame " + std::to_string(video_position) + ")");
             ++video_position;
           }
           if (!video.read(mat)) mat.release();
@@ -164,10 +166,9 @@ struct FrameSource::Impl {
 
   void check_size(long index, const cv::Mat& mat) const {
     if (mat.cols != raw_width || mat.rows != raw_height)
-      throw InputError(frame_name(index) + ": frame is " + std::to_string(mat.cols) + "x" +
-                       std::to_string(mat.rows) + " px but the first frame (" + frame_name(options.first) +
-                       ") is " + std::to_string(raw_width) + "x" + std::to_string(raw_height) +
-                       " px; all frames of a sequence must have the same size");
+      throw InputError(frame_name(index) + ": frame is " + std::to_string(mat.cols) + "x" + std::to_string(mat.rows) +
+                       " px but the first frame (" + frame_name(options.first) + ") is " + std::to_string(raw_width) +
+                       "x" + std::to_string(raw_height) + " px; all frames of a sequence must have the same size");
   }
 };
 
@@ -221,8 +222,8 @@ void FrameSource::Impl::open_multipage() {
   if (!chain.complete && wants_all)
     throw InputError(path.string() + ": the multi-page TIFF is truncated: only " + std::to_string(total) +
                      " page(s) are complete, the directory of the next lies beyond the end of the file. Copy "
-                     "the file again, or pass --last " + std::to_string(long(total) - 1) +
-                     " to track the complete pages only");
+                     "the file again, or pass --last " +
+                     std::to_string(long(total) - 1) + " to track the complete pages only");
 }
 
 void FrameSource::Impl::open_video() {
@@ -235,8 +236,9 @@ void FrameSource::Impl::open_video() {
   }
   cv::utils::logging::setLogLevel(level);
   if (!video.opened())
-    throw InputError(path.string() + ": unsupported file: not a folder of images, a multi-page TIFF or a video "
-                                     "OpenCV can open");
+    throw InputError(path.string() +
+                     ": unsupported file: not a folder of images, a multi-page TIFF or a video "
+                     "OpenCV can open");
   const double n = video.frame_count();
   total = n > 0 ? std::size_t(n) : 0;
   if (total == 0) throw InputError(path.string() + ": the video has no frames");
@@ -297,9 +299,7 @@ std::size_t FrameSource::size() const {
 }
 
 int FrameSource::width() const { return impl_->options.roi.whole() ? impl_->raw_width : impl_->options.roi.width; }
-int FrameSource::height() const {
-  return impl_->options.roi.whole() ? impl_->raw_height : impl_->options.roi.height;
-}
+int FrameSource::height() const { return impl_->options.roi.whole() ? impl_->raw_height : impl_->options.roi.height; }
 
 std::size_t FrameSource::frames_held() const {
   std::lock_guard lock(impl_->mutex);

@@ -31,21 +31,34 @@ int sixteen_bit_depth_of(const cv::Mat& mat) {
 void mat_to_image(const cv::Mat& mat, Image& out, const std::string& what, int sixteen_bit_depth) {
   cv::Mat grey;
   switch (mat.channels()) {
-    case 1: grey = mat; break;
-    case 3: cv::cvtColor(mat, grey, cv::COLOR_BGR2GRAY); break;
-    case 4: cv::cvtColor(mat, grey, cv::COLOR_BGRA2GRAY); break;
+    case 1:
+      grey = mat;
+      break;
+    case 3:
+      cv::cvtColor(mat, grey, cv::COLOR_BGR2GRAY);
+      break;
+    case 4:
+      cv::cvtColor(mat, grey, cv::COLOR_BGRA2GRAY);
+      break;
     default:
       throw InputError(what + ": unsupported image with " + std::to_string(mat.channels()) +
                        " channels; use grey, RGB or RGBA images");
   }
   double scale = 1.0;
   switch (grey.depth()) {
-    case CV_8U: scale = 1.0 / 255.0; break;
-    case CV_16U: scale = 1.0 / double((1 << sixteen_bit_depth) - 1); break;
-    case CV_32F: scale = 1.0; break;
+    case CV_8U:
+      scale = 1.0 / 255.0;
+      break;
+    case CV_16U:
+      scale = 1.0 / double((1 << sixteen_bit_depth) - 1);
+      break;
+    case CV_32F:
+      scale = 1.0;
+      break;
     default:
-      throw InputError(what + ": unsupported pixel type (only 8-bit, 16-bit unsigned and 32-bit float images "
-                              "are read); convert the frames to 8- or 16-bit");
+      throw InputError(what +
+                       ": unsupported pixel type (only 8-bit, 16-bit unsigned and 32-bit float images "
+                       "are read); convert the frames to 8- or 16-bit");
   }
   out.width = grey.cols;
   out.height = grey.rows;
@@ -61,8 +74,9 @@ void mat_to_image(const cv::Mat& mat, Image& out, const std::string& what, int s
       const float v = out.pixels[i];
       if (!std::isfinite(v) || v < -1.0f || v > 2.0f)
         throw InputError(what + ": a 32-bit float image must hold intensities in [0, 1], pixel (" +
-                         std::to_string(i % std::size_t(out.width)) + ", " + std::to_string(i / std::size_t(out.width)) +
-                         ") is " + std::to_string(v) + "; rescale the frames or convert them to 8- or 16-bit");
+                         std::to_string(i % std::size_t(out.width)) + ", " +
+                         std::to_string(i / std::size_t(out.width)) + ") is " + std::to_string(v) +
+                         "; rescale the frames or convert them to 8- or 16-bit");
     }
   }
 }
@@ -113,8 +127,7 @@ std::string lower_extension(const std::filesystem::path& path) {
 
 Image read_image(const std::filesystem::path& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(path.string() + ": no such image file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path.string() + ": no such image file");
   cv::Mat mat;
   std::vector<unsigned char> buffer;
   try {
@@ -153,7 +166,8 @@ void write_image(const Image& image, const std::filesystem::path& path, int bits
   const bool sixteen_ok = ext == ".png" || ext == ".tif" || ext == ".tiff";
   const bool known = sixteen_ok || ext == ".bmp" || ext == ".jpg" || ext == ".jpeg";
   if (!known) throw InputError(path.string() + ": unsupported image extension; use .png, .tif, .bmp or .jpg");
-  if (bits != 8 && bits != 16) throw InputError(path.string() + ": bit depth must be 8 or 16, not " + std::to_string(bits));
+  if (bits != 8 && bits != 16)
+    throw InputError(path.string() + ": bit depth must be 8 or 16, not " + std::to_string(bits));
   if (bits == 16 && !sixteen_ok) throw InputError(path.string() + ": 16-bit output needs .png or .tif");
   if (image.empty() || image.width <= 0 || image.height <= 0)
     throw InputError(path.string() + ": cannot write an empty image");

@@ -57,8 +57,8 @@ std::vector<int> solve_assignment(const std::vector<double>& cost, int rows, int
       int j1 = 0;
       for (int j = 1; j <= cols; ++j) {
         if (used[std::size_t(j)]) continue;
-        const double cur = cost[std::size_t(i0 - 1) * std::size_t(cols) + std::size_t(j - 1)] - u[std::size_t(i0)] -
-                           v[std::size_t(j)];
+        const double cur =
+            cost[std::size_t(i0 - 1) * std::size_t(cols) + std::size_t(j - 1)] - u[std::size_t(i0)] - v[std::size_t(j)];
         if (cur < minv[std::size_t(j)]) minv[std::size_t(j)] = cur, way[std::size_t(j)] = j0;
         if (minv[std::size_t(j)] < delta) delta = minv[std::size_t(j)], j1 = j;
       }
@@ -230,8 +230,10 @@ struct Linker::Impl {
       scratch_y.clear();
       track_grid.for_each_within(x[k], y[k], rp, [&](int m, double) {
         const auto mm = std::size_t(m);
-        if (has_vel[mm]) scratch_x.push_back(vx[mm]), scratch_y.push_back(vy[mm]);
-        else if (needs[mm]) scratch_x.push_back(cx[mm]), scratch_y.push_back(cy[mm]);
+        if (has_vel[mm])
+          scratch_x.push_back(vx[mm]), scratch_y.push_back(vy[mm]);
+        else if (needs[mm])
+          scratch_x.push_back(cx[mm]), scratch_y.push_back(cy[mm]);
       });
       pvx[k] = median(scratch_x);
       pvy[k] = median(scratch_y);
@@ -245,10 +247,11 @@ struct Linker::Impl {
       const double r_new = 0.9 * r;
       if (r_new < stop_px())
         throw InputError("linking: a subnetwork of " + std::to_string(tracks.size()) +
-                         " competing particles remains even with the search range shrunk to " +
-                         std::to_string(r) + " px (adaptive_stop_px " + std::to_string(stop_px()) +
+                         " competing particles remains even with the search range shrunk to " + std::to_string(r) +
+                         " px (adaptive_stop_px " + std::to_string(stop_px()) +
                          "); lower linking.search_range_px, use predictor: neighbours, or raise "
-                         "linking.max_subnet_size (now " + std::to_string(params.max_subnet_size) + ")");
+                         "linking.max_subnet_size (now " +
+                         std::to_string(params.max_subnet_size) + ")");
       ++stats.shrunk_subnets;
       const double r2 = r_new * r_new;
       sub_edges.erase(std::remove_if(sub_edges.begin(), sub_edges.end(), [&](const Edge& e) { return e.d2 > r2; }),
@@ -310,9 +313,11 @@ struct Linker::Impl {
 
   /// Refuses a frame out of order or with non-finite positions, before any state changes.
   void check_frame(long frame, const std::vector<double>& fx, const std::vector<double>& fy) const {
-    if (fx.size() != fy.size()) throw InputError("linking: x and y of frame " + std::to_string(frame) + " differ in length");
+    if (fx.size() != fy.size())
+      throw InputError("linking: x and y of frame " + std::to_string(frame) + " differ in length");
     if (frame <= last_frame)
-      throw InputError("linking: frame " + std::to_string(frame) + " does not follow frame " + std::to_string(last_frame));
+      throw InputError("linking: frame " + std::to_string(frame) + " does not follow frame " +
+                       std::to_string(last_frame));
     for (std::size_t j = 0; j < fx.size(); ++j)
       if (!std::isfinite(fx[j]) || !std::isfinite(fy[j]))
         throw InputError("linking: feature " + std::to_string(j) + " of frame " + std::to_string(frame) +
@@ -414,8 +419,7 @@ struct Linker::Impl {
     std::size_t w = 0;
     for (std::size_t k = 0; k < nt; ++k) {
       if (frame - seen[k] > params.memory) continue;
-      id[w] = id[k], x[w] = x[k], y[w] = y[k], vx[w] = vx[k], vy[w] = vy[k], seen[w] = seen[k],
-      has_vel[w] = has_vel[k];
+      id[w] = id[k], x[w] = x[k], y[w] = y[k], vx[w] = vx[k], vy[w] = vy[k], seen[w] = seen[k], has_vel[w] = has_vel[k];
       ++w;
     }
     for (auto* col : {&x, &y, &vx, &vy}) col->resize(w);
@@ -459,7 +463,8 @@ Linker::~Linker() = default;
 Linker::Linker(Linker&&) noexcept = default;
 Linker& Linker::operator=(Linker&&) noexcept = default;
 
-std::vector<long long> Linker::link(long frame_index, const std::vector<double>& x_px, const std::vector<double>& y_px) {
+std::vector<long long> Linker::link(long frame_index, const std::vector<double>& x_px,
+                                    const std::vector<double>& y_px) {
   return impl_->link(frame_index, x_px, y_px);
 }
 const LinkStats& Linker::last_stats() const { return impl_->stats; }

@@ -15,8 +15,11 @@ class GridHash {
   /// 4 cells per point + 16 keeps scattered points from exhausting memory.
   void build(const double* x, const double* y, std::size_t n, double cell_px) {
     grid_.build(
-        n, [&](std::size_t i) { return std::array<double, 2>{x[i], y[i]}; }, [](std::size_t) { return true; }, cell_px,
-        GridSizing{2.0, 4, 16});
+        n,
+        [&](std::size_t i) {
+          return std::array<double, 2>{x[i], y[i]};
+        },
+        [](std::size_t) { return true; }, cell_px, GridSizing{2.0, 4, 16});
   }
 
   /// Call f(i, squared distance) for every point within `r` of (qx, qy), in increasing index order per cell.

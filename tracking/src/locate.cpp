@@ -3,18 +3,18 @@
 // refinement, then (by default) a radial-symmetry refinement that is free of the crowding bias of centroids.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <cmath>
 #include <mutex>
 #include <string>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "bandpass.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/tracking/features.hpp"
-#include "bandpass.hpp"
 #include "refine.hpp"
 #include "simd.hpp"
 
@@ -26,15 +26,15 @@ namespace {
 struct CircularMask {
   int radius = -1, width = -1;  // width: of the raw image, for raw_offset
   struct Group {
-    int row, dx0;                   // mask row (dy + r), offset of lane 0
-    std::ptrdiff_t raw_offset;      // of lane 0 from the centre pixel in the raw image
+    int row, dx0;               // mask row (dy + r), offset of lane 0
+    std::ptrdiff_t raw_offset;  // of lane 0 from the centre pixel in the raw image
     float dy_value;
-    detail::v8i in;                 // all ones where the lane is in the mask
+    detail::v8i in;                  // all ones where the lane is in the mask
     detail::v8f dx, r2, cos2, sin2;  // cos 2θ, sin 2θ of the offset (0 at the centre), for the eccentricity
   };
   std::vector<Group> groups;
-  double sum_x2 = 0.0;  // Σ_mask dx², for the static error
-  int pixels = 0;       // pixels in the mask
+  double sum_x2 = 0.0;                   // Σ_mask dx², for the static error
+  int pixels = 0;                        // pixels in the mask
   std::vector<std::pair<int, int>> rim;  // (dy + r, dx) of 16 pixels on the circle of radius r
 
   void build(int r, int image_width) {
@@ -91,10 +91,10 @@ struct Moments {
 };
 
 // Σ v, Σ v·dx, Σ v·dy of the band-passed image over the mask centred on pixel (cx, cy) (`rows`: pointers to column
-// cx of its rows cy − r … cy + r) and, if with_moments, in the same pass (each pixel loaded once) Σ v r², Σ v cos 2θ, Σ v sin 2θ and max v,
-// and the raw image's sum (inverted for dark particles: |raw_offset − raw|; `raw_c` points at pixel (cx, cy),
-// and if !raw_safe the last 8-lane loads are clipped at raw_end). Most features need no centroid step, so their
-// moments come from their first centroid pass.
+// cx of its rows cy − r … cy + r) and, if with_moments, in the same pass (each pixel loaded once) Σ v r², Σ v cos 2θ, Σ
+// v sin 2θ and max v, and the raw image's sum (inverted for dark particles: |raw_offset − raw|; `raw_c` points at pixel
+// (cx, cy), and if !raw_safe the last 8-lane loads are clipped at raw_end). Most features need no centroid step, so
+// their moments come from their first centroid pass.
 template <bool with_moments, bool raw_safe = true>
 inline Moments mask_sums(const float* const* rows, const float* raw_c, const float* raw_end, float raw_offset,
                          const CircularMask& m, float& s, float& sx, float& sy) {
@@ -317,8 +317,8 @@ void tile_maxima(Workspace& ws, const detail::BandPass& band, const cv::Rect& wa
     if (stepx == 0 && stepy == 0) break;
     const int nx = cx + stepx, ny = cy + stepy;
     const cv::Rect& ext = t.ext;
-    if (!t.searchable.contains(cv::Point(nx, ny)) || nx < ext.x + r || ny < ext.y + r ||
-        nx >= ext.x + ext.width - r || ny >= ext.y + ext.height - r)
+    if (!t.searchable.contains(cv::Point(nx, ny)) || nx < ext.x + r || ny < ext.y + r || nx >= ext.x + ext.width - r ||
+        ny >= ext.y + ext.height - r)
       break;
     cx = nx;
     cy = ny;
@@ -375,7 +375,8 @@ void accept_features(Workspace& ws, const LocateParams& params, FeatureTable& ou
   FeatureTable& all = ws.all;
   const detail::BandPass& band = ws.band;
   // trackpy's static error: ep = σ_noise / mass · noise_size · sqrt(Σ_mask x²).
-  const double noise = noise_from_samples(ws.band.residuals(), ws.select_tmp, params.noise_size_px, band.gaussian_ksize());
+  const double noise =
+      noise_from_samples(ws.band.residuals(), ws.select_tmp, params.noise_size_px, band.gaussian_ksize());
   const double ep_numerator = noise * params.noise_size_px * std::sqrt(ws.mask.sum_x2);
   for (double m : all.mass) all.ep.push_back(ep_numerator / m);
   // A maximum of pure noise has a band-passed mass of a fraction of A σ_bp (A = mask pixels, σ_bp = σ_noise ·
@@ -447,14 +448,19 @@ FeatureTable locate(const Image& image, const LocateParams& params) {
     const detail::Columns ext_cols{std::max(0, tx - margin), std::min(width, tx + tile_w + margin)};
     const detail::Columns maxima_cols{std::max(0, tx - margin + 2), std::min(width, tx + tile_w + margin - 2)};
     band.start(image.pixels.data(), width, height, ext_cols, maxima_cols, core_cols, params.diameter_px,
-               params.noise_size_px, params.invert, std::min(tile_h, height) + 2 * margin,
-               std::max(1, height / 32));
+               params.noise_size_px, params.invert, std::min(tile_h, height) + 2 * margin, std::max(1, height / 32));
     for (int ty = 0; ty < height; ty += tile_h) {
       band.advance(std::min(height, ty + tile_h + margin));
-      const TileView tile{image, params, band,
+      const TileView tile{image,
+                          params,
+                          band,
                           cv::Rect(tx, ty, tile_w, tile_h) & frame,
                           cv::Rect(tx - margin, ty - margin, tile_w + 2 * margin, tile_h + 2 * margin) & frame,
-                          searchable, ext_cols.begin, r, params.invert ? 1.0f : 0.0f, refine_radius};
+                          searchable,
+                          ext_cols.begin,
+                          r,
+                          params.invert ? 1.0f : 0.0f,
+                          refine_radius};
       // Local maxima near the core, then, from the brightest, maxima closer than `sep` to a kept one are dropped.
       const cv::Rect& core = tile.core;
       const cv::Rect wanted = cv::Rect(core.x - margin + 2, core.y - margin + 2, core.width + 2 * (margin - 2),

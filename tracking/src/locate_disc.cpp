@@ -34,8 +34,8 @@ struct Circle {
 };
 
 // Algebraic (Kåsa) circle fit x² + y² + D x + E y + F = 0 to the points with keep[k], relative to (ox, oy).
-bool fit_circle(const std::vector<double>& px, const std::vector<double>& py, const std::vector<char>& keep,
-                double ox, double oy, Circle& c) {
+bool fit_circle(const std::vector<double>& px, const std::vector<double>& py, const std::vector<char>& keep, double ox,
+                double oy, Circle& c) {
   cv::Matx33d a = cv::Matx33d::zeros();
   cv::Vec3d b(0, 0, 0);
   std::size_t n = 0;
@@ -189,7 +189,8 @@ bool robust_circle(FitScratch& s, double cx, double cy, Circle& fit) {
   bool ok = fit_circle(s.px, s.py, s.keep, cx, cy, fit);
   for (int it = 0; ok && it < 4; ++it) {
     s.res.clear();
-    for (std::size_t k = 0; k < s.px.size(); ++k) s.res.push_back(std::abs(std::hypot(s.px[k] - fit.x, s.py[k] - fit.y) - fit.r));
+    for (std::size_t k = 0; k < s.px.size(); ++k)
+      s.res.push_back(std::abs(std::hypot(s.px[k] - fit.x, s.py[k] - fit.y) - fit.r));
     std::nth_element(s.res.begin(), s.res.begin() + std::ptrdiff_t(s.res.size() / 2), s.res.end());
     const double lim = std::max(0.4, 3.0 * 1.4826 * s.res[s.res.size() / 2]);
     bool changed = false;
@@ -218,8 +219,8 @@ bool fit_disc(const cv::Mat& c, const Seed& seed, double r0, double level, FitSc
 }
 
 /// Mass (contrast) and raw mass (inverted for dark discs) over the pixel centres inside the fitted disc.
-void disc_sums(const cv::Mat& c, const cv::Mat& raw, bool invert, const Circle& fit, double& mass,
-               double& raw_mass, int& area) {
+void disc_sums(const cv::Mat& c, const cv::Mat& raw, bool invert, const Circle& fit, double& mass, double& raw_mass,
+               int& area) {
   mass = raw_mass = 0;
   area = 0;
   const int ri = int(std::ceil(fit.r));

@@ -38,13 +38,15 @@ bool no_overlap(const std::vector<double>& xs, const std::vector<double>& ys, do
 
 std::vector<Disc> dense_packing(const Packing2DParams& p) {
   if (p.width_px < 1 || p.height_px < 1)
-    throw InputError("dense_packing: width_px and height_px must be >= 1 (got " + std::to_string(p.width_px) +
-                     " x " + std::to_string(p.height_px) + ")");
+    throw InputError("dense_packing: width_px and height_px must be >= 1 (got " + std::to_string(p.width_px) + " x " +
+                     std::to_string(p.height_px) + ")");
   if (!(p.diameter_px > 0.5))
     throw InputError("dense_packing: diameter_px must be > 0.5 px (got " + std::to_string(p.diameter_px) + ")");
   if (!(p.area_fraction > 0.0) || p.area_fraction > 0.84)
-    throw InputError("dense_packing: area_fraction must be in (0, 0.84] (random close packing in 2D is about "
-                     "0.84; got " + std::to_string(p.area_fraction) + ")");
+    throw InputError(
+        "dense_packing: area_fraction must be in (0, 0.84] (random close packing in 2D is about "
+        "0.84; got " +
+        std::to_string(p.area_fraction) + ")");
   const double d = p.diameter_px;
   const double r = 0.5 * d;
   const double w = p.width_px - 1.0;  // centres lie in [0, width-1] x [0, height-1]
@@ -64,7 +66,7 @@ std::vector<Disc> dense_packing(const Packing2DParams& p) {
   const double csx = (w + 1.0) / ncx, csy = (h + 1.0) / ncy;
   std::vector<std::size_t> head, next(n);
   const double target = d * (1.0 + 2e-4);  // push slightly beyond contact so that the final check has slack
-  const double check = d * (1.0 + 1e-4);  // a sweep with no pair closer than this may have converged
+  const double check = d * (1.0 + 1e-4);   // a sweep with no pair closer than this may have converged
   const std::size_t none = std::size_t(-1);
   bool done = false;
   for (int sweep = 0; sweep < 20000 && !done; ++sweep) {

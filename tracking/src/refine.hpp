@@ -16,13 +16,13 @@ namespace grainflow::tracking::detail {
 /// particle's own disc, where the pattern is symmetric about the true centre whatever the neighbours do.
 /// Element 0 of the rows of `img` is column x_origin.
 /// Refines (x, y) (frame px) in place; returns false (leaving x, y unchanged) if the pixels the window may use
-/// (it may move radial_symmetry_reach from the start) leave `allowed`, it holds no usable gradient, or the centre runs off by more
-/// than radial_symmetry_reach.
-/// How far (px, per axis) radial_symmetry_centre may move the estimate from its start: 1 px, or 0.15 × the
-/// window radius for large windows (the centroid of a large ball beside a much darker region is > 1 px off).
+/// (it may move radial_symmetry_reach from the start) leave `allowed`, it holds no usable gradient, or the centre runs
+/// off by more than radial_symmetry_reach. How far (px, per axis) radial_symmetry_centre may move the estimate from its
+/// start: 1 px, or 0.15 × the window radius for large windows (the centroid of a large ball beside a much darker region
+/// is > 1 px off).
 inline double radial_symmetry_reach(double radius_px) { return radius_px * 0.15 > 1.0 ? radius_px * 0.15 : 1.0; }
 
-bool radial_symmetry_centre(const RowRing& img, int x_origin, const cv::Rect& allowed, double radius_px, int max_iterations,
-                            double min_shift_px, double& x, double& y);
+bool radial_symmetry_centre(const RowRing& img, int x_origin, const cv::Rect& allowed, double radius_px,
+                            int max_iterations, double min_shift_px, double& x, double& y);
 
 }  // namespace grainflow::tracking::detail

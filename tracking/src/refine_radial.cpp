@@ -54,8 +54,8 @@ NormalSums window_sums(const RowRing& img, int x_origin, int ia, int ja, int jb,
 
 }  // namespace
 
-bool radial_symmetry_centre(const RowRing& img, int x_origin, const cv::Rect& allowed, double radius_px, int max_iterations,
-                            double min_shift_px, double& x, double& y) {
+bool radial_symmetry_centre(const RowRing& img, int x_origin, const cv::Rect& allowed, double radius_px,
+                            int max_iterations, double min_shift_px, double& x, double& y) {
   // Grid points (i + 0.5, j + 0.5) lie between pixels (i, j) … (i+1, j+1). The pixels used while the estimate
   // moves by up to `reach` from the start must lie in `allowed`.
   const double reach = radial_symmetry_reach(radius_px);
@@ -96,8 +96,9 @@ bool radial_symmetry_centre(const RowRing& img, int x_origin, const cv::Rect& al
       px_ux[2 * std::size_t(g)] = px;
       px_ux[2 * std::size_t(g) + 1] = splat8(1.0f) - ex * ex * splat8(inv_rw2);
     }
-    const NormalSums sums = groups == 2 ? window_sums<2>(img, x_origin, ia, ja, jb, cj, groups, px_ux, float(cy), inv_rw2)
-                                        : window_sums<0>(img, x_origin, ia, ja, jb, cj, groups, px_ux, float(cy), inv_rw2);
+    const NormalSums sums = groups == 2
+                                ? window_sums<2>(img, x_origin, ia, ja, jb, cj, groups, px_ux, float(cy), inv_rw2)
+                                : window_sums<0>(img, x_origin, ia, ja, jb, cj, groups, px_ux, float(cy), inv_rw2);
     const v8f a11 = sums.a11, a12 = sums.a12, a22 = sums.a22, b1 = sums.b1, b2 = sums.b2, c12 = sums.c12,
               c22 = sums.c22;
     // A = Σ w t tᵀ = [[Σ w gy², −Σ w gx gy], [−Σ w gx gy, Σ w gx²]]; rhs = Σ w t tᵀ p.

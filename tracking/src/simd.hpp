@@ -65,8 +65,8 @@ inline unsigned movemask8(v8i m) {
 inline float hsum8(v8f v) {
 #if defined(__AVX__)
   const __m128 a = _mm_add_ps(_mm256_castps256_ps128((__m256)v), _mm256_extractf128_ps((__m256)v, 1));  // v_i + v_i+4
-  const __m128 b = _mm_add_ps(a, _mm_movehl_ps(a, a));                                                  // (a0+a2, a1+a3)
-  return _mm_cvtss_f32(_mm_add_ss(b, _mm_movehdup_ps(b)));                                              // b0 + b1
+  const __m128 b = _mm_add_ps(a, _mm_movehl_ps(a, a));      // (a0+a2, a1+a3)
+  return _mm_cvtss_f32(_mm_add_ss(b, _mm_movehdup_ps(b)));  // b0 + b1
 #else
   const float a = (v[0] + v[4]) + (v[2] + v[6]);
   const float b = (v[1] + v[5]) + (v[3] + v[7]);

@@ -67,8 +67,10 @@ Image render_balls(const std::vector<Disc>& discs, int width_px, int height_px, 
                         look.light_dir_y * r * look.highlight_offset_scale,
                         1.0 / (2.0 * std::pow(look.highlight_sigma * r, 2)),
                         bg};
-    const int x0 = std::max(0, int(std::floor(d.x_px - r - 1))), x1 = std::min(width_px - 1, int(std::ceil(d.x_px + r + 1)));
-    const int y0 = std::max(0, int(std::floor(d.y_px - r - 1))), y1 = std::min(height_px - 1, int(std::ceil(d.y_px + r + 1)));
+    const int x0 = std::max(0, int(std::floor(d.x_px - r - 1))),
+              x1 = std::min(width_px - 1, int(std::ceil(d.x_px + r + 1)));
+    const int y0 = std::max(0, int(std::floor(d.y_px - r - 1))),
+              y1 = std::min(height_px - 1, int(std::ceil(d.y_px + r + 1)));
     const double half_diag = 0.7072;
     const double r_in = r - half_diag, r_out = r + half_diag;
     for (int py = y0; py <= y1; ++py) {
@@ -117,8 +119,8 @@ Image render_balls(const std::vector<Disc>& discs, int width_px, int height_px, 
     }
   }
   if (look.dark_on_bright) acc = 1.0 - acc;
-  if (sensor.blur_sigma_px > 0) cv::GaussianBlur(acc, acc, cv::Size(0, 0), sensor.blur_sigma_px, sensor.blur_sigma_px,
-                                                 cv::BORDER_REFLECT);
+  if (sensor.blur_sigma_px > 0)
+    cv::GaussianBlur(acc, acc, cv::Size(0, 0), sensor.blur_sigma_px, sensor.blur_sigma_px, cv::BORDER_REFLECT);
   Image out(width_px, height_px);
   const double levels = sensor.bit_depth == 0 ? 0.0 : std::pow(2.0, sensor.bit_depth) - 1.0;
   for (int py = 0; py < height_px; ++py) {
@@ -146,8 +148,10 @@ Image render_flat_discs(const std::vector<Disc>& discs, const std::vector<double
     const Disc& d = discs[k];
     const double r = d.radius_px, g = greys.empty() ? look.disc_grey : greys[k];
     if (!(r > 0)) continue;
-    const int x0 = std::max(0, int(std::floor(d.x_px - r - 1))), x1 = std::min(width_px - 1, int(std::ceil(d.x_px + r + 1)));
-    const int y0 = std::max(0, int(std::floor(d.y_px - r - 1))), y1 = std::min(height_px - 1, int(std::ceil(d.y_px + r + 1)));
+    const int x0 = std::max(0, int(std::floor(d.x_px - r - 1))),
+              x1 = std::min(width_px - 1, int(std::ceil(d.x_px + r + 1)));
+    const int y0 = std::max(0, int(std::floor(d.y_px - r - 1))),
+              y1 = std::min(height_px - 1, int(std::ceil(d.y_px + r + 1)));
     for (int py = y0; py <= y1; ++py)
       for (int px = x0; px <= x1; ++px) {
         const double dx = px - d.x_px, dy = py - d.y_px, dist = std::hypot(dx, dy);

@@ -7,8 +7,8 @@
 #include <map>
 #include <unordered_map>
 
-#include "grainflow/core/errors.hpp"
 #include "frame_pipeline.hpp"
+#include "grainflow/core/errors.hpp"
 
 namespace grainflow::tracking {
 
@@ -132,8 +132,7 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
   ProgressBar bar("track", n_frames, !run.quiet);
   std::size_t frames_read = 0, frames_minmass_halved = 0;
   detail::PipelineHooks hooks;
-  if (serial_align)
-    hooks.in_order = [&](Frame& f) { aligner.align(f.image, double(f.index - config.input.first)); };
+  if (serial_align) hooks.in_order = [&](Frame& f) { aligner.align(f.image, double(f.index - config.input.first)); };
   hooks.locate = [&](Frame& f) {
     if (!serial_align && config.punch.align == PunchAlign::shift) {
       const double s = punch_shift_px(double(f.index - config.input.first), config.punch, config.camera);
@@ -169,14 +168,18 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
     throw InputError(frames.string() + ": no feature found in any of the " + std::to_string(frames_read) +
                      " frames; check tracking.diameter_px (" + std::to_string(config.locate.diameter_px) +
                      ": the ball diameter in px, rounded up to odd), tracking.invert (" +
-                     (config.locate.invert ? "true" : "false") + "; true for dark particles on a bright background), "
-                     "tracking.minmass (" + format_number(config.locate.minmass) + ") and tracking.min_snr (" +
+                     (config.locate.invert ? "true" : "false") +
+                     "; true for dark particles on a bright background), "
+                     "tracking.minmass (" +
+                     format_number(config.locate.minmass) + ") and tracking.min_snr (" +
                      format_number(config.locate.min_snr) + "), and input.roi");
   std::vector<std::string> notes, warnings;
   if (source.file_bit_depth() == 16)
     notes.push_back("frames are 16-bit files read as " + std::to_string(source.bit_depth()) +
                     "-bit values (intensity = value / " + std::to_string((1 << source.bit_depth()) - 1) +
-                    (config.input.bit_depth ? ", input.bit_depth" : "; input.bit_depth: auto, from the first frame's largest value") + ")");
+                    (config.input.bit_depth ? ", input.bit_depth"
+                                            : "; input.bit_depth: auto, from the first frame's largest value") +
+                    ")");
   if (source.saturated_frames() > 0)
     warnings.push_back(std::to_string(source.saturated_frames()) + " frame(s), the first " +
                        source.first_saturated_frame() + ", hold values above " +
@@ -191,8 +194,10 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
                     frames.string() + " (" + names + ")");
   }
   if (frames_read > 0 && 2 * frames_minmass_halved > frames_read)
-    warnings.push_back("tracking.minmass = " + format_number(config.locate.minmass) + " dropped more than half the "
-                       "features in " + std::to_string(frames_minmass_halved) + " of " + std::to_string(frames_read) +
+    warnings.push_back("tracking.minmass = " + format_number(config.locate.minmass) +
+                       " dropped more than half the "
+                       "features in " +
+                       std::to_string(frames_minmass_halved) + " of " + std::to_string(frames_read) +
                        " frames (features the noise-based threshold accepts); lower tracking.minmass, or leave it at "
                        "0 and let tracking.min_snr decide");
   table.u.resize(table.rows());

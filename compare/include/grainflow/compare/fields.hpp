@@ -6,8 +6,8 @@
 // field correlations only; θ, the stagnation zone and the vortex centres come from grainflow::kinematics).
 #include <vector>
 
-#include "grainflow/core/tracks.hpp"
 #include "grainflow/core/run_view.hpp"
+#include "grainflow/core/tracks.hpp"
 
 namespace grainflow::compare {
 
@@ -24,7 +24,7 @@ struct GridField {
   /// ω (1/s) of the kinematics stage (its Delaunay gradients of the tracked particles, averaged onto this grid
   /// by the report; NaN from grid_fields): counter-clockwise rotation as seen on the image is positive.
   std::vector<double> vorticity;
-  std::vector<double> strain_rate;     ///< ε̇S (paper Sec. 2.3) of the kinematics stage, 1/s; NaN from grid_fields
+  std::vector<double> strain_rate;  ///< ε̇S (paper Sec. 2.3) of the kinematics stage, 1/s; NaN from grid_fields
 
   std::size_t index(int i, int j) const { return std::size_t(j) * std::size_t(nx) + std::size_t(i); }
   double x_mm(int i) const { return x0_mm + (i + 0.5) * cell_mm; }

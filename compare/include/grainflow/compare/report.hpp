@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "grainflow/compare/fields.hpp"
-#include "grainflow/core/run_view.hpp"
 #include "grainflow/core/config.hpp"
 #include "grainflow/core/progress.hpp"
+#include "grainflow/core/run_view.hpp"
 #include "grainflow/core/sim_frames.hpp"
 #include "grainflow/core/tracks.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
@@ -18,22 +18,22 @@ namespace grainflow::compare {
 
 /// YAML block `compare`.
 struct CompareParams {
-  double grid_mm = 1.0;            ///< cell of the common grid the fields are compared on (mm; 1 = one d)
+  double grid_mm = 1.0;  ///< cell of the common grid the fields are compared on (mm; 1 = one d)
   /// A grid cell is compared only where both sides have material: at least this many particles per frame on
   /// average (a 1 mm cell of touching 1 mm balls holds about 1; sparse spurious features far fewer).
   double min_particles_per_frame = 0.5;
-  int streak_frames = 100;         ///< consecutive frames stacked in the streak composites (paper: 100); the
-                                   ///< caller makes them (Side::streaks)
-  double ball_diameter_mm = 1.0;   ///< d, the unit of the vortex-centre offset
-  double punch_width_mm = 0.0;     ///< 2D; 0 = from the runs' run.yaml, else 35
-  double friction = 0.0;           ///< μ for the tan⁻¹ μ line; 0 = from the simulation's run.yaml
+  int streak_frames = 100;        ///< consecutive frames stacked in the streak composites (paper: 100); the
+                                  ///< caller makes them (Side::streaks)
+  double ball_diameter_mm = 1.0;  ///< d, the unit of the vortex-centre offset
+  double punch_width_mm = 0.0;    ///< 2D; 0 = from the runs' run.yaml, else 35
+  double friction = 0.0;          ///< μ for the tan⁻¹ μ line; 0 = from the simulation's run.yaml
   /// Block `stagnation`: the kinematics stage's own block and reader, so that compare and kinematics cannot
   /// disagree on what is stationary (windows of punch travel, threshold a fraction of it).
   kinematics::StagnationParams stagnation;
   /// Block `foreign` (kinematics' reader): the mapping of a LAMMPS/LIGGGHTS simulation given as --simulation.
   ForeignSimParams foreign;
   bool foreign_given = false;
-  std::string effective_yaml;      ///< the configuration actually used (recorded in metrics.json)
+  std::string effective_yaml;  ///< the configuration actually used (recorded in metrics.json)
 };
 
 /// Read blocks `compare`, `stagnation` and (if present) `foreign`; validates ranges.
@@ -54,8 +54,8 @@ struct Side {
   /// The streak composite of the frames, for the report (render::streak_composite(frames_dir,
   /// CompareParams::streak_frames), which the caller adds: compare reads no images); empty = no streak figure.
   StreakComposite streaks;
-  double punch_width_mm = 0.0;       ///< 0 when not stated
-  double friction = 0.0;             ///< 0 when not stated
+  double punch_width_mm = 0.0;  ///< 0 when not stated
+  double friction = 0.0;        ///< 0 when not stated
   /// The simulation's sim.h5 (run.yaml `sim_h5`, written by `grainflow render`, or `compare --sim-h5`): empty =
   /// none; the report then has no simulation-only 3D figures.
   std::filesystem::path sim_h5;
@@ -83,7 +83,7 @@ struct ThetaPoint {
 /// Field differences of two analyses on the common grid's cells where both have material.
 struct FieldMetrics {
   std::size_t cells = 0;
-  double rms_velocity_difference = 0.0;  ///< RMS |v_a/v_p,a − v_b/v_p,b|
+  double rms_velocity_difference = 0.0;                               ///< RMS |v_a/v_p,a − v_b/v_p,b|
   double vorticity_correlation = 0.0, strain_rate_correlation = 0.0;  ///< Pearson r
 };
 
@@ -93,10 +93,10 @@ struct Simulation3d {
   std::string sim_h5;
   std::vector<double> vz_z_mm, vz_mean_abs_over_vp;  ///< mean |v_z|/v_p against z (last frame)
   std::size_t surface_particles = 0, column_particles = 0, plane_particles = 0, eta_particles = 0;
-  double surface_mean_dy_mm = 0.0;   ///< mean y displacement of the free-surface layer, first → last frame
-  double column_mean_dy_mm = 0.0;    ///< mean y displacement of the column under the punch
+  double surface_mean_dy_mm = 0.0;  ///< mean y displacement of the free-surface layer, first → last frame
+  double column_mean_dy_mm = 0.0;   ///< mean y displacement of the column under the punch
   double plane_max_abs_v_parallel_over_vp = 0.0;  ///< max |v∥|/v_p on the tilted plane (last frame)
-  double eta_mean = 0.0, eta_max = 0.0;  ///< mid-plane slab accumulated strain η at the last frame
+  double eta_mean = 0.0, eta_max = 0.0;           ///< mid-plane slab accumulated strain η at the last frame
 };
 
 /// The numbers of a comparison (also written to metrics.json).
@@ -108,9 +108,9 @@ struct Metrics {
   double mean_theta_difference_deg = 0.0;
   VortexCentres vortex_experiment, vortex_simulation;
   double vortex_offset_left_d = 0.0, vortex_offset_right_d = 0.0;  ///< NaN when a side has no centre
-  double rms_velocity_difference = 0.0;   ///< RMS |v_sim − v_exp| over common cells / v_p
-  double vorticity_correlation = 0.0;     ///< Pearson r over common cells
-  double strain_rate_correlation = 0.0;   ///< Pearson r of ε̇S over common cells
+  double rms_velocity_difference = 0.0;                            ///< RMS |v_sim − v_exp| over common cells / v_p
+  double vorticity_correlation = 0.0;                              ///< Pearson r over common cells
+  double strain_rate_correlation = 0.0;                            ///< Pearson r of ε̇S over common cells
   std::size_t common_cells = 0;
   std::size_t cells_experiment = 0, cells_simulation = 0;  ///< grid cells with material on each side
   /// The noise floor of the field metrics: each side's even frames against its odd frames (split halves).

@@ -23,7 +23,8 @@ void run_workers(int workers, const std::function<void(int worker)>& fn);
 /// result per part and concatenates them in part order gets the same answer for any thread count that yields
 /// the same `parts`. Part 0 runs on the calling thread; `parts` is clamped to [1, kMaxParallelThreads]. After
 /// the join, the exception of the lowest-numbered part that threw is rethrown.
-void parallel_ranges(std::size_t n, int parts, const std::function<void(std::size_t begin, std::size_t end, int part)>& fn);
+void parallel_ranges(std::size_t n, int parts,
+                     const std::function<void(std::size_t begin, std::size_t end, int part)>& fn);
 
 /// Number of parts worth using for n items with `threads` available: 1 below `grain` items (a parallel region
 /// then costs more than it saves), otherwise at most one part per grain/2 items and never more than `threads`.

@@ -30,11 +30,11 @@ struct CameraSpec {
                                                ///< 0 = one image per sim.h5 frame (the file's own rate)
   /// width (x) and height (y) of the image
   std::vector<double> field_of_view_mm = {paper::kFieldWidthMm, paper::kFieldHeightMm};
-  std::vector<double> center_mm = {0, -20};           ///< physical (x, y) at the image centre
-  std::string frame = "lab";                          ///< lab | punch (punch stationary in the image)
-  std::string view = "glass";                         ///< glass (spheres touching the front face) | slab
-  double slab_center_mm = 12.5;                       ///< z of the slab centre (view: slab)
-  double slab_thickness_mm = 1.0;                     ///< slab thickness along z (view: slab)
+  std::vector<double> center_mm = {0, -20};  ///< physical (x, y) at the image centre
+  std::string frame = "lab";                 ///< lab | punch (punch stationary in the image)
+  std::string view = "glass";                ///< glass (spheres touching the front face) | slab
+  double slab_center_mm = 12.5;              ///< z of the slab centre (view: slab)
+  double slab_thickness_mm = 1.0;            ///< slab thickness along z (view: slab)
 };
 
 /// Whether a camera block may ask for sim.h5's own frame rate (`fps: 0`): a render config may, a scenario
@@ -50,7 +50,7 @@ void read_camera_spec(const ConfigDocument& doc, CameraSpec& spec, CameraRate ra
 struct PunchParams {
   double speed_mm_s = paper::kPunchSpeedMmS;  ///< punch speed v_p (paper: 0.02, 0.2, 2.0 mm/s)
   double width_mm = paper::kPunchWidthMm;     ///< punch width 2D (paper: 35 mm); plots use x/D with D = width_mm / 2
-  PunchAlign align = PunchAlign::none;  ///< how frames are brought into the punch frame
+  PunchAlign align = PunchAlign::none;        ///< how frames are brought into the punch frame
 };
 
 /// The blocks of the measurement chain's config file (design.md): one file serves `track` and `kinematics`,

@@ -81,17 +81,17 @@ struct SolverRecord {
 /// Everything needed to continue a run bit for bit from a saved frame: the solver's state in SIMULATION units
 /// (as it was in memory, so that a restart is exact), plus the progress counters.
 struct RestartState {
-  long long step = 0;           ///< steps done (settling + indentation)
-  double time = 0;              ///< World::time, simulation units
-  double surface_y = 0;         ///< World y of the initial free surface (output y = 0), simulation units
-  long long frame_count = 0;    ///< frames written including this one
-  long long solver_rows = 0;    ///< rows of /solver written
+  long long step = 0;         ///< steps done (settling + indentation)
+  double time = 0;            ///< World::time, simulation units
+  double surface_y = 0;       ///< World y of the initial free surface (output y = 0), simulation units
+  long long frame_count = 0;  ///< frames written including this one
+  long long solver_rows = 0;  ///< rows of /solver written
   std::vector<double> position, velocity, angular_velocity;  ///< 3N each
   std::vector<double> orientation;                           ///< 4N, (w, x, y, z)
   std::vector<double> punch_centre, punch_velocity;          ///< 3 each
   std::vector<std::uint64_t> cache_key;                      ///< warm start: contact keys
   std::vector<double> cache_impulse;                         ///< 3 per key
-  std::string rng_state;        ///< std::mt19937_64 state (operator<<), for any later stochastic stage
+  std::string rng_state;  ///< std::mt19937_64 state (operator<<), for any later stochastic stage
 };
 
 /// Read the /restart state of `path` (for tests and tools); throws InputError if absent.

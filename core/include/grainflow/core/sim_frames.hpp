@@ -19,7 +19,7 @@ class ConfigDocument;
 /// What a simulation describes: the run's geometry, all in physical mm, mm/s.
 struct SimInfo {
   std::size_t particle_count = 0;
-  std::vector<double> radius_mm;                              ///< per particle
+  std::vector<double> radius_mm;                                           ///< per particle
   double box_length_mm = 0, box_height_mm = 0, box_thickness_mm = 0;       ///< x, y, z extents
   double punch_width_mm = 0, punch_height_mm = 0, punch_thickness_mm = 0;  ///< 2D, Lp, Tp
   double punch_speed_mm_s = 0;
@@ -62,13 +62,13 @@ struct ForeignSimParams {
   bool length_unit_given = false;  ///< false: the H5MD `unit` attribute is required (a dump has none: error)
   double timestep = 0;             ///< `timestep`: time of one TIMESTEP of a dump, in time_unit (dumps have no time)
   PunchSource punch = PunchSource::speed;  ///< `punch`: speed | type | column
-  double punch_speed_mm_s = 0;     ///< `punch_speed_mm_s` (speed): downward, > 0
-  double punch_start_y_mm = 0;     ///< `punch_start_y_mm` (speed): y_p at punch_start_time_s, after origin_mm
-  double punch_start_time_s = 0;   ///< `punch_start_time_s` (speed)
-  int punch_type = 0;              ///< `punch_type` (type): the dump's `type` column value of the punch's particles
-  std::string punch_column;        ///< `punch_column` (column): name of the dump column holding y_p
-  double punch_width_mm = 0;       ///< `punch_width_mm`: 2D; 0 with punch: type = measured from its particles
-  double radius_mm = 0;            ///< `radius_mm`: every particle's radius when the file has none
+  double punch_speed_mm_s = 0;             ///< `punch_speed_mm_s` (speed): downward, > 0
+  double punch_start_y_mm = 0;             ///< `punch_start_y_mm` (speed): y_p at punch_start_time_s, after origin_mm
+  double punch_start_time_s = 0;           ///< `punch_start_time_s` (speed)
+  int punch_type = 0;         ///< `punch_type` (type): the dump's `type` column value of the punch's particles
+  std::string punch_column;   ///< `punch_column` (column): name of the dump column holding y_p
+  double punch_width_mm = 0;  ///< `punch_width_mm`: 2D; 0 with punch: type = measured from its particles
+  double radius_mm = 0;       ///< `radius_mm`: every particle's radius when the file has none
   std::vector<double> origin_mm = {0, 0, 0};  ///< `origin_mm`: file point (converted to mm) that becomes (0, 0, 0)
 };
 

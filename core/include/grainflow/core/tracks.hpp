@@ -16,7 +16,7 @@ struct TrackTable {
   std::vector<long long> particle;  ///< −1 = unlinked
   std::vector<double> x, y;         ///< px
   std::vector<double> mass, size, ecc, signal, raw_mass, ep;
-  std::vector<double> u, v;         ///< px/frame
+  std::vector<double> u, v;  ///< px/frame
 
   double pixel_size_mm = paper::kPixelSizeMm;
   double fps = paper::kFps;

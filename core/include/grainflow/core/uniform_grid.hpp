@@ -21,9 +21,9 @@ namespace grainflow {
 /// huge: while the cell count exceeds cells_per_point · (points indexed) + extra_cells, the side grows by
 /// `growth`. A larger side only costs time (more points per cell), never correctness.
 struct GridSizing {
-  double growth = 1.5;          ///< factor (> 1) the side grows by while there are too many cells
-  double cells_per_point = 4;   ///< cap on the cell count per indexed point
-  double extra_cells = 64;      ///< cells allowed on top of that (small sets)
+  double growth = 1.5;         ///< factor (> 1) the side grows by while there are too many cells
+  double cells_per_point = 4;  ///< cap on the cell count per indexed point
+  double extra_cells = 64;     ///< cells allowed on top of that (small sets)
 };
 
 template <int Dim>

@@ -15,37 +15,36 @@ namespace grainflow::kinematics {
 /// Per particle and frame, column-wise; rows sorted by (frame, particle). Group `/fields` of fields.h5.
 struct FieldsTable {
   std::vector<long long> frame, particle;
-  std::vector<double> x, y;                    ///< position (FieldsMeta::position_unit)
-  std::vector<double> u, v;                    ///< velocity (FieldsMeta::velocity_unit)
-  std::vector<double> dudx, dudy, dvdx, dvdy;  ///< 1/s
+  std::vector<double> x, y;                                             ///< position (FieldsMeta::position_unit)
+  std::vector<double> u, v;                                             ///< velocity (FieldsMeta::velocity_unit)
+  std::vector<double> dudx, dudy, dvdx, dvdy;                           ///< 1/s
   std::vector<double> vorticity, exx, eyy, exy, strain_rate_invariant;  ///< 1/s (see gradients.hpp Rates)
-  std::vector<double> eta, d2min;              ///< accumulated strain (dimensionless; d2min in units of d²)
-  std::vector<std::uint32_t> flags;            ///< PointFlag bits (stored as int32 `flags`)
+  std::vector<double> eta, d2min;    ///< accumulated strain (dimensionless; d2min in units of d²)
+  std::vector<std::uint32_t> flags;  ///< PointFlag bits (stored as int32 `flags`)
   std::size_t rows() const { return x.size(); }
   /// Append a row with the given identity and position/velocity, all derived columns NaN and flags 0.
-  void push_back(long long frame_index, long long particle_id, double x_pos, double y_pos, double u_vel,
-                 double v_vel);
+  void push_back(long long frame_index, long long particle_id, double x_pos, double y_pos, double u_vel, double v_vel);
   /// Throws std::logic_error if column lengths differ.
   void check_consistent() const;
 };
 
 /// Root attributes of fields.h5.
 struct FieldsMeta {
-  std::string source;                     ///< input file
-  std::string position_unit = "px";       ///< px (camera) or mm (simulation)
-  std::string velocity_unit = "px/frame"; ///< px/frame (camera) or mm/s (simulation)
-  bool y_down = true;                     ///< image coordinates (camera) or y up (simulation)
-  double diameter = 15.0;                 ///< particle diameter d in position_unit
+  std::string source;                      ///< input file
+  std::string position_unit = "px";        ///< px (camera) or mm (simulation)
+  std::string velocity_unit = "px/frame";  ///< px/frame (camera) or mm/s (simulation)
+  bool y_down = true;                      ///< image coordinates (camera) or y up (simulation)
+  double diameter = 15.0;                  ///< particle diameter d in position_unit
   double pixel_size_mm = paper::kPixelSizeMm, fps = paper::kFps, punch_speed_mm_s = paper::kPunchSpeedMmS,
          punch_width_mm = paper::kPunchWidthMm;
-  std::string config;                     ///< YAML actually used
+  std::string config;  ///< YAML actually used
 };
 
 /// 3D accumulated strain of every simulated particle, last frame against the first (`/slab3d/strain3d`).
 struct Strain3dTable {
   std::vector<long long> particle;
-  std::vector<double> eta, d2min;      ///< NaN where flags & kStrainInvalidMask
-  std::vector<std::uint32_t> flags;    ///< PointFlag strain bits
+  std::vector<double> eta, d2min;    ///< NaN where flags & kStrainInvalidMask
+  std::vector<std::uint32_t> flags;  ///< PointFlag strain bits
 };
 
 /// Everything `grainflow kinematics` writes.

@@ -24,22 +24,22 @@ struct GeometryParams {
   /// Empty = not given: stagnation, vortices and layers are then skipped for camera data.
   std::vector<double> punch_bottom_px;
   ReferenceFrame frame = ReferenceFrame::punch;  ///< `geometry.frame`
-  long long start_frame = 0;  ///< frame at which indentation starts (penetration Y = 0)
+  long long start_frame = 0;                     ///< frame at which indentation starts (penetration Y = 0)
 };
 GeometryParams read_geometry_params(const ConfigDocument& doc);
 
 /// Maps data coordinates to the paper's punch-frame coordinates: X = (x − centre_x)/D, Y = ±(y − y_b(f))/D with
 /// y up (material at Y < 0), y_b(f) = bottom_y + bottom_velocity·(f − start_frame) the punch's bottom face.
 struct PunchFrame {
-  double centre_x = 0;                 ///< punch centre line, data units
-  double bottom_y = 0;                 ///< bottom face at start_frame, data units
-  double bottom_velocity_per_frame = 0;///< d y_b / d frame in data units (0 when data are in the punch frame)
+  double centre_x = 0;                   ///< punch centre line, data units
+  double bottom_y = 0;                   ///< bottom face at start_frame, data units
+  double bottom_velocity_per_frame = 0;  ///< d y_b / d frame in data units (0 when data are in the punch frame)
   long long start_frame = 0;
-  double half_width = 1;               ///< D = punch width / 2, data units (> 0)
-  bool y_down = true;                  ///< image coordinates (true) or physical y up (false)
-  double frame_interval_s = 0.02;      ///< time between frames
+  double half_width = 1;                            ///< D = punch width / 2, data units (> 0)
+  bool y_down = true;                               ///< image coordinates (true) or physical y up (false)
+  double frame_interval_s = 0.02;                   ///< time between frames
   double punch_speed_mm_s = paper::kPunchSpeedMmS;  ///< for the penetration Y in mm
-  double data_per_mm = 1;              ///< data units per mm (1 / pixel size for camera data, 1 for mm)
+  double data_per_mm = 1;                           ///< data units per mm (1 / pixel size for camera data, 1 for mm)
   double X(double x) const { return (x - centre_x) / half_width; }
   double Y(double y, long long frame) const {
     const double yb = bottom_y + bottom_velocity_per_frame * static_cast<double>(frame - start_frame);
@@ -104,7 +104,7 @@ struct StagnationWindow {
   /// `flank`: each flank's angle with the face (left: x < 0), NaN without candidates on that side.
   double theta_left_deg = 0, theta_right_deg = 0;
   double theta_flank_deg = 0;
-  double theta_deg = 0;          ///< the base angle `method` selects
+  double theta_deg = 0;  ///< the base angle `method` selects
   /// Apex of the zone's outline as `method` reads it, data coordinates: the outline is the punch's left bottom
   /// corner → apex → right bottom corner (for `corners`, the lowest stationary particle).
   double apex_x = 0, apex_y = 0;
@@ -120,7 +120,7 @@ struct ThetaAverage {
   double theta_deg = 0;
   /// The spread of the windows' θ (sample sd) when more than one, else the window's own uncertainty.
   double theta_std_deg = 0;
-  std::size_t windows = 0;    ///< valid windows averaged
+  std::size_t windows = 0;  ///< valid windows averaged
 };
 
 /// Stagnation zones of every window of `fields` (uses frame, particle, x, y; rows sorted by frame). `diameter`
@@ -146,7 +146,7 @@ VortexParams read_vortex_params(const ConfigDocument& doc);
 struct VortexWindow {
   long long start_frame = 0, end_frame = 0;
   double penetration_mm = 0;
-  double left_X = 0, left_Y = 0, left_vorticity = 0;    ///< vorticity: peak of the smoothed mean ω (1/s)
+  double left_X = 0, left_Y = 0, left_vorticity = 0;  ///< vorticity: peak of the smoothed mean ω (1/s)
   double right_X = 0, right_Y = 0, right_vorticity = 0;
   bool left_valid = false, right_valid = false;
 };
@@ -154,22 +154,22 @@ struct VortexWindow {
 /// punch-frame coordinates and averaged, smoothed, its |ω| peak near each corner refined by the |ω|-weighted
 /// centroid of the peak's sign within smoothing_d.
 std::vector<VortexWindow> find_vortex_centres(const FieldsTable& fields, const VortexParams& params,
-                                              const StagnationParams& windows, const PunchFrame& punch,
-                                              double diameter, double max_edge_d, double max_circumradius_d);
+                                              const StagnationParams& windows, const PunchFrame& punch, double diameter,
+                                              double max_edge_d, double max_circumradius_d);
 
 /// YAML block `layers`.
 struct LayerParams {
-  int count = 3;             ///< layers under the punch's bottom face (paper: three)
-  double width_d = 2.0;      ///< layer thickness in d
-  double bin_D = 0.1;        ///< bin width in X = x/D
-  double half_range_D = 3.0; ///< profiles over X ∈ [−half_range_D, half_range_D]
+  int count = 3;              ///< layers under the punch's bottom face (paper: three)
+  double width_d = 2.0;       ///< layer thickness in d
+  double bin_D = 0.1;         ///< bin width in X = x/D
+  double half_range_D = 3.0;  ///< profiles over X ∈ [−half_range_D, half_range_D]
 };
 LayerParams read_layer_params(const ConfigDocument& doc);
 
 /// Mean ω and ε̇S per layer and X bin, over all frames (rows with valid gradients only).
 struct LayerProfiles {
-  std::vector<int> layer;              ///< 0 = adjoining the bottom face
-  std::vector<double> x_over_D;        ///< bin centre
+  std::vector<int> layer;                                ///< 0 = adjoining the bottom face
+  std::vector<double> x_over_D;                          ///< bin centre
   std::vector<double> vorticity_mean, strain_rate_mean;  ///< 1/s; NaN for empty bins
   std::vector<long long> count;
 };

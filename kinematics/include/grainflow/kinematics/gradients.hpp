@@ -14,15 +14,15 @@ namespace grainflow::kinematics {
 /// Per-particle validity bits (column `flags` of fields.h5). A row whose gradient bits are set carries NaN
 /// gradients and rates; values are never invented.
 enum PointFlag : std::uint32_t {
-  kFlagBadInput = 1u << 0,        ///< position or velocity not finite (e.g. NaN velocity at a track end)
-  kFlagDuplicate = 1u << 1,       ///< same position as an earlier row of the frame (the first row is used)
-  kFlagNoSupport = 1u << 2,       ///< no material triangle left around the particle after filtering
-  kFlagDegenerateFrame = 1u << 3, ///< the frame has < 3 usable particles or they are all collinear
-  kFlagBoundary = 1u << 4,        ///< on the material's boundary: gradient from the boundary fit (still valid)
-  kFlagSingularFit = 1u << 5,     ///< least-squares gradient system singular (neighbours collinear)
-  kFlagStrainNoReference = 1u << 8,      ///< particle unlinked or absent from the reference frame
-  kFlagStrainFewNeighbours = 1u << 9,    ///< fewer reference neighbours than strain.min_neighbours
-  kFlagStrainSingular = 1u << 10,        ///< reference neighbours do not span the plane/space
+  kFlagBadInput = 1u << 0,             ///< position or velocity not finite (e.g. NaN velocity at a track end)
+  kFlagDuplicate = 1u << 1,            ///< same position as an earlier row of the frame (the first row is used)
+  kFlagNoSupport = 1u << 2,            ///< no material triangle left around the particle after filtering
+  kFlagDegenerateFrame = 1u << 3,      ///< the frame has < 3 usable particles or they are all collinear
+  kFlagBoundary = 1u << 4,             ///< on the material's boundary: gradient from the boundary fit (still valid)
+  kFlagSingularFit = 1u << 5,          ///< least-squares gradient system singular (neighbours collinear)
+  kFlagStrainNoReference = 1u << 8,    ///< particle unlinked or absent from the reference frame
+  kFlagStrainFewNeighbours = 1u << 9,  ///< fewer reference neighbours than strain.min_neighbours
+  kFlagStrainSingular = 1u << 10,      ///< reference neighbours do not span the plane/space
 };
 /// Bits that make the gradient (and rate) values of a row invalid.
 inline constexpr std::uint32_t kGradientInvalidMask =
@@ -71,9 +71,9 @@ FrameGradients compute_gradients(std::span<const double> x, std::span<const doub
 
 /// Rate measures of one particle (paper Sec. 2.3), same unit as the gradients.
 struct Rates {
-  double vorticity;               ///< ω = ∂u/∂y − ∂v/∂x in image coordinates (y down): counter-clockwise > 0
-  double exx, eyy, exy;           ///< ε̇xx = ∂u/∂x, ε̇yy = ∂v/∂y, ε̇xy = (∂u/∂y + ∂v/∂x)/2
-  double strain_rate_invariant;   ///< ε̇S = (2/3)·sqrt(½[(ε̇xx−ε̇yy)² + ε̇xx² + ε̇yy²] + 3ε̇xy²)
+  double vorticity;              ///< ω = ∂u/∂y − ∂v/∂x in image coordinates (y down): counter-clockwise > 0
+  double exx, eyy, exy;          ///< ε̇xx = ∂u/∂x, ε̇yy = ∂v/∂y, ε̇xy = (∂u/∂y + ∂v/∂x)/2
+  double strain_rate_invariant;  ///< ε̇S = (2/3)·sqrt(½[(ε̇xx−ε̇yy)² + ε̇xx² + ε̇yy²] + 3ε̇xy²)
 };
 /// Rates from one particle's gradient. `y_down` = true for image coordinates (the paper's formula as written);
 /// false for physical coordinates with y up, where ω = ∂v/∂x − ∂u/∂y and ε̇xy = −(∂u/∂y + ∂v/∂x)/2 so that

@@ -10,12 +10,12 @@
 #include "grainflow/core/progress.hpp"
 #include "grainflow/core/sim_frames.hpp"
 #include "grainflow/core/tracks.hpp"
+#include "grainflow/core/velocity.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
 #include "grainflow/kinematics/flow_features.hpp"
 #include "grainflow/kinematics/gradients.hpp"
 #include "grainflow/kinematics/grid.hpp"
 #include "grainflow/kinematics/slab3d.hpp"
-#include "grainflow/core/velocity.hpp"
 #include "grainflow/kinematics/strain.hpp"
 
 namespace grainflow::kinematics {

@@ -11,13 +11,13 @@ namespace grainflow::kinematics {
 
 /// YAML block `slab3d`.
 struct Slab3dParams {
-  double slab_width_d = 1.5;       ///< mid-plane slab thickness (d) for comparison with the camera view
-  double z_bin_d = 1.0;            ///< bin width in z for the mean |v_z|/v_p profile
-  double surface_layer_d = 1.5;    ///< free-surface layer: y > −surface_layer_d·d in the first frame
-  double column_half_width_d = 1.0;///< column under the punch: |x| < column_half_width_d·d (in the slab)
+  double slab_width_d = 1.5;                    ///< mid-plane slab thickness (d) for comparison with the camera view
+  double z_bin_d = 1.0;                         ///< bin width in z for the mean |v_z|/v_p profile
+  double surface_layer_d = 1.5;                 ///< free-surface layer: y > −surface_layer_d·d in the first frame
+  double column_half_width_d = 1.0;             ///< column under the punch: |x| < column_half_width_d·d (in the slab)
   double plane_angle_deg = 53.130102354155978;  ///< tilted plane φ (paper: arctan 4/3)
   std::vector<double> plane_point_mm = {};      ///< a point (x, y) of the tilted plane; empty = punch corner (D, 0)
-  double plane_width_d = 1.5;      ///< particles within plane_width_d/2 · d of the tilted plane
+  double plane_width_d = 1.5;                   ///< particles within plane_width_d/2 · d of the tilted plane
 };
 Slab3dParams read_slab3d_params(const ConfigDocument& doc);
 
@@ -33,7 +33,7 @@ std::vector<std::size_t> slab_particles(const Frame3d& frame, double z_centre_mm
 
 /// Mean |v_z| / v_p in planes parallel to the glass (bins of width bin_mm from z = 0 to thickness_mm).
 struct VzProfile {
-  std::vector<double> z_mm;            ///< bin centre
+  std::vector<double> z_mm;  ///< bin centre
   std::vector<double> mean_abs_vz_over_vp;
   std::vector<long long> count;
 };

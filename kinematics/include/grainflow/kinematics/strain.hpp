@@ -20,10 +20,10 @@ enum class StrainReference {
 
 /// YAML block `strain`.
 struct StrainParams {
-  double cutoff_d = 1.5;        ///< neighbours: centres within cutoff_d · d in the reference frame
+  double cutoff_d = 1.5;  ///< neighbours: centres within cutoff_d · d in the reference frame
   StrainReference reference = StrainReference::first;  ///< `strain.reference`
-  int lag_frames = 15;          ///< with reference = lag (≥ 1)
-  int min_neighbours = 3;       ///< fewer neighbours (present in both frames) → flagged (2D ≥ 2, 3D ≥ 3)
+  int lag_frames = 15;                                 ///< with reference = lag (≥ 1)
+  int min_neighbours = 3;  ///< fewer neighbours (present in both frames) → flagged (2D ≥ 2, 3D ≥ 3)
 };
 StrainParams read_strain_params(const ConfigDocument& doc);
 
@@ -31,11 +31,11 @@ StrainParams read_strain_params(const ConfigDocument& doc);
 /// Σ_j |lᵗ_j − F l⁰_j|²; E = (FᵀF − I)/2 (design.md's (F Fᵀ − I)/2 is the same tensor with F in the row
 /// form lᵗ = l⁰ F it writes).
 struct StrainValue {
-  std::array<double, 9> F;   ///< row-major, 2D uses the top-left 2×2 block (F_zz = 1)
-  std::array<double, 9> E;   ///< row-major Green–Lagrange strain (2D: zero third row and column)
-  double eta;                ///< von Mises shear strain (design.md)
-  double d2min;              ///< min Σ_j |lᵗ_j − F l⁰_j|² / d² (dimensionless)
-  std::uint32_t flags;       ///< kFlagStrain* bits; values NaN when set
+  std::array<double, 9> F;  ///< row-major, 2D uses the top-left 2×2 block (F_zz = 1)
+  std::array<double, 9> E;  ///< row-major Green–Lagrange strain (2D: zero third row and column)
+  double eta;               ///< von Mises shear strain (design.md)
+  double d2min;             ///< min Σ_j |lᵗ_j − F l⁰_j|² / d² (dimensionless)
+  std::uint32_t flags;      ///< kFlagStrain* bits; values NaN when set
 };
 
 /// η from a row-major 3×3 E: sqrt(E_yz² + E_xz² + E_xy² + [(E_yy−E_zz)² + (E_xx−E_zz)² + (E_yy−E_xx)²]/6).

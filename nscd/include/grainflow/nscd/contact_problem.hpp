@@ -40,17 +40,17 @@ struct ContactProblem {
 
   // ---- constraints: one per contact, sorted by (kind, body_a, body_b) ----
   std::vector<ContactKind> kind;
-  std::vector<std::int32_t> body_a;   ///< sphere index (sphere_sphere) or plane index; 0 for the punch
-  std::vector<std::int32_t> body_b;   ///< sphere index
-  std::vector<std::array<Vec3, 3>> frame;  ///< (n, t1, t2), orthonormal, n from a to b
-  std::vector<double> lever_a;        ///< contact point = centre_a + lever_a n (0 for obstacles)
-  std::vector<double> lever_b;        ///< contact point = centre_b − lever_b n
-  std::vector<Vec3> obstacle_velocity;  ///< w_i, global frame (zero for sphere pairs and planes)
+  std::vector<std::int32_t> body_a;             ///< sphere index (sphere_sphere) or plane index; 0 for the punch
+  std::vector<std::int32_t> body_b;             ///< sphere index
+  std::vector<std::array<Vec3, 3>> frame;       ///< (n, t1, t2), orthonormal, n from a to b
+  std::vector<double> lever_a;                  ///< contact point = centre_a + lever_a n (0 for obstacles)
+  std::vector<double> lever_b;                  ///< contact point = centre_b − lever_b n
+  std::vector<Vec3> obstacle_velocity;          ///< w_i, global frame (zero for sphere pairs and planes)
   std::vector<std::array<double, 9>> delassus;  ///< W_ii, row-major, local frame
-  std::vector<double> mu;             ///< Coulomb coefficient
-  std::vector<double> gap;            ///< signed gap at the mid-point (negative = overlap)
-  std::vector<double> bias;           ///< velocity added to U_n, see above
-  std::vector<Vec3> impulse;          ///< local (r_n, r_t1, r_t2); on entry the warm start, on exit the solution
+  std::vector<double> mu;                       ///< Coulomb coefficient
+  std::vector<double> gap;                      ///< signed gap at the mid-point (negative = overlap)
+  std::vector<double> bias;                     ///< velocity added to U_n, see above
+  std::vector<Vec3> impulse;  ///< local (r_n, r_t1, r_t2); on entry the warm start, on exit the solution
   /// Rolling resistance (optional; empty = none): per contact the radius of the rolling cone, η R* (length),
   /// and the rolling angular impulse M (global frame, ⊥ n; acts on b, −M on a; on entry the warm start). With
   /// Ω_t the part ⊥ n of ω_b − ω_a: |M| ≤ η R* r_n, |M| < η R* r_n ⇒ Ω_t = 0, else Ω_t = −λ M (as Siconos'

@@ -19,18 +19,18 @@
 namespace grainflow::nscd {
 
 struct PackingParams {
-  Vec3 lower{-5, 0, 0};     ///< region corner (the box walls), any length unit
-  Vec3 upper{5, 10, 10};    ///< opposite corner; spheres stay inside [lower + r, upper − r]
-  std::size_t count = 0;    ///< number of spheres
-  double diameter = 1.0;    ///< d
+  Vec3 lower{-5, 0, 0};   ///< region corner (the box walls), any length unit
+  Vec3 upper{5, 10, 10};  ///< opposite corner; spheres stay inside [lower + r, upper − r]
+  std::size_t count = 0;  ///< number of spheres
+  double diameter = 1.0;  ///< d
   std::uint64_t seed = 1;
-  int max_sweeps = 4000;             ///< cap on overlap-removal sweeps over all stages
-  double overlap_tolerance = 1e-4;   ///< accept when max overlap < tolerance · d (settling never removes it)
+  int max_sweeps = 4000;            ///< cap on overlap-removal sweeps over all stages
+  double overlap_tolerance = 1e-4;  ///< accept when max overlap < tolerance · d (settling never removes it)
 };
 
 /// A packing and its measured structure.
 struct Packing {
-  std::vector<Vec3> position;   ///< centres
+  std::vector<Vec3> position;  ///< centres
   double diameter = 0;
   double packing_fraction = 0;  ///< solid fraction away from the walls (see measure_packing_fraction)
   double overall_fraction = 0;  ///< N v / (volume of the region up to the top sphere's top)
@@ -45,14 +45,14 @@ struct Packing {
 /// top-down sweeps need to stay cache-local. Deterministic (ties by the old index).
 void sort_into_layers(std::vector<Vec3>& position, double cell);
 
-/// Build a packing (centres in sort_into_layers order, cell d); throws InputError if the spheres cannot fit (N v above 0.64 of the region) or the
-/// overlaps do not fall below the tolerance within `max_sweeps` (advice: lower the target fraction).
-/// Drives a ProgressBar over sweeps and polls check_interrupted().
+/// Build a packing (centres in sort_into_layers order, cell d); throws InputError if the spheres cannot fit (N v above
+/// 0.64 of the region) or the overlaps do not fall below the tolerance within `max_sweeps` (advice: lower the target
+/// fraction). Drives a ProgressBar over sweeps and polls check_interrupted().
 Packing make_packing(const PackingParams& params, const RunOptions& run = {});
 
 /// Solid fraction of spheres of diameter `d` inside the box [lower, upper], by sampling a regular grid of
-/// points of spacing d/24 (error ≈ 1e-3 in a bulk region). Use a box away from the walls (one to two diameters) to measure the
-/// bulk fraction.
+/// points of spacing d/24 (error ≈ 1e-3 in a bulk region). Use a box away from the walls (one to two diameters) to
+/// measure the bulk fraction.
 double measure_packing_fraction(const std::vector<Vec3>& position, double d, const Vec3& lower, const Vec3& upper);
 
 /// Mean number of neighbours whose surface gap is below `gap_tolerance` (length units).

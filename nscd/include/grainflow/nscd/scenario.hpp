@@ -9,7 +9,7 @@
 
 #include "grainflow/core/config.hpp"
 #include "grainflow/core/paper.hpp"
-#include "grainflow/core/params.hpp"  // CameraSpec, the scenario's block `camera`
+#include "grainflow/core/params.hpp"   // CameraSpec, the scenario's block `camera`
 #include "grainflow/nscd/stepper.hpp"  // SweepOrder
 
 namespace grainflow::nscd {
@@ -27,19 +27,19 @@ struct BoxParams {
 
 /// Block `punch`: the flat punch, centred on x = 0, its bottom face starting at the free surface y = 0.
 struct PunchSpec {
-  double width_mm = paper::kPunchWidthMm;  ///< 2D along x (paper: 35)
-  double height_mm = 53.0;     ///< Lp along y (paper: 53)
-  double thickness_mm = 25.0;  ///< Tp along z, from the glass (paper: 25 = the box thickness)
+  double width_mm = paper::kPunchWidthMm;     ///< 2D along x (paper: 35)
+  double height_mm = 53.0;                    ///< Lp along y (paper: 53)
+  double thickness_mm = 25.0;                 ///< Tp along z, from the glass (paper: 25 = the box thickness)
   double speed_mm_s = paper::kPunchSpeedMmS;  ///< v_p, enforced every step (paper: 0.02, 0.2, 0.5, 2.0)
-  double travel_mm = 15.0;     ///< penetration depth at which the run ends (paper: 15)
+  double travel_mm = 15.0;                    ///< penetration depth at which the run ends (paper: 15)
 };
 
 /// Block `particles`: monodisperse spheres. Give `count` or `packing_fraction` (exactly one).
 struct ParticleParams {
-  double diameter_mm = 1.0;        ///< d (paper: 1)
-  long count = 0;                  ///< number of spheres (paper: 233,069); 0 = derive from packing_fraction
-  double packing_fraction = 0.0;   ///< fill the whole box height at this solid fraction; 0 = use count
-  double density_kg_m3 = 7850.0;   ///< steel; only scales masses and impulses, not the kinematics
+  double diameter_mm = 1.0;       ///< d (paper: 1)
+  long count = 0;                 ///< number of spheres (paper: 233,069); 0 = derive from packing_fraction
+  double packing_fraction = 0.0;  ///< fill the whole box height at this solid fraction; 0 = use count
+  double density_kg_m3 = 7850.0;  ///< steel; only scales masses and impulses, not the kinematics
 };
 
 /// Block `materials`: Coulomb friction coefficient μ per pair (paper: 0.4 for every pair).
@@ -85,21 +85,21 @@ struct TimeParams {
 
 /// Block `solver`: the Signorini–Coulomb contact solver.
 struct SolverSpec {
-  double tolerance = 1e-4;   ///< relative change of the impulses at convergence
-  int max_iterations = 1000; ///< Gauss–Seidel sweep cap per step
+  double tolerance = 1e-4;    ///< relative change of the impulses at convergence
+  int max_iterations = 1000;  ///< Gauss–Seidel sweep cap per step
   /// Fraction of an existing overlap removed per step (StepParams::overlap_recovery); 0 = never push apart.
   /// A small value (0.1) bounds the overlap creep of loose tolerances.
   double overlap_recovery = 0.0;
   /// Contact visiting order: `key` (by body pair; the bodies are numbered bottom up by the packing) or
   /// `height` (contact points top down), as StepParams::sweep_order.
   SweepOrder sweep_order = SweepOrder::key;
-  bool symmetric = false;    ///< alternate forward and backward sweeps (symmetric Gauss–Seidel)
-  double relaxation = 1.0;   ///< over-relaxation ω of the normal impulses, in (0, 2); 1 = plain Gauss–Seidel
+  bool symmetric = false;   ///< alternate forward and backward sweeps (symmetric Gauss–Seidel)
+  double relaxation = 1.0;  ///< over-relaxation ω of the normal impulses, in (0, 2); 1 = plain Gauss–Seidel
   /// Sweep the bed as `domains` slabs of equal sphere count, concurrently on the run's threads
   /// (StepParams::parallel_solver). The result is the same for any thread count, but not the same as the
   /// unpartitioned sweep (another visiting order), so it is a choice of the scenario and not of --threads.
   bool partitioned = false;
-  int domains = 4;           ///< slabs of the partitioned sweep (≥ 2; more than the threads keeps them busy)
+  int domains = 4;  ///< slabs of the partitioned sweep (≥ 2; more than the threads keeps them busy)
 };
 
 /// Block `packing`: how the initial bed is made (see packing.hpp).

@@ -12,15 +12,15 @@ namespace grainflow::nscd {
 
 /// Units and geometry stored as attributes of /parameters besides SimInfo.
 struct SimParameters {
-  std::string rescale;        ///< paper | none
+  std::string rescale;                                        ///< paper | none
   double length_per_mm = 1, time_per_s = 1, gravity_sim = 0;  ///< the solver's unit system
-  double dt_sim = 0;          ///< time step in simulation units
-  double floor_y_mm = 0;      ///< y of the floor (−bed height)
+  double dt_sim = 0;                                          ///< time step in simulation units
+  double floor_y_mm = 0;                                      ///< y of the floor (−bed height)
   long long output_every_steps = 1;
-  long long settle_steps = 0; ///< steps before the punch moves
+  long long settle_steps = 0;  ///< steps before the punch moves
   long seed = 0;
-  std::string author;         ///< /h5md/author/name; empty: the user's name (resolve_author)
-  bool periodic_z = false;    ///< box boundary along z (H5MD box@boundary)
+  std::string author;       ///< /h5md/author/name; empty: the user's name (resolve_author)
+  bool periodic_z = false;  ///< box boundary along z (H5MD box@boundary)
 };
 
 /// The H5MD author: `configured` if not empty (scenario key output.author), else the user's full name from the

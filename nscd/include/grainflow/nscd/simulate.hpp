@@ -25,14 +25,14 @@ struct SimulateOptions {
 /// What a run did.
 struct SimulateSummary {
   std::size_t particles = 0;
-  long long steps = 0;            ///< steps done in this call
-  long long frames = 0;           ///< frames in the file
-  double packing_fraction = 0;    ///< bulk solid fraction of the initial packing (0 on restart)
-  double coordination = 0;        ///< mean contacts per sphere (geometric, gap < 2 % d) of the packing
-  double q6 = 0;                  ///< bond order of the packing (FCC: 0.575)
-  double settled_coordination = 0;///< 2 × active contacts / N at the end of settling (0 on restart past it)
-  double mean_iterations = 0;     ///< solver sweeps per step
-  double max_overlap_mm = 0;      ///< largest interpenetration seen
+  long long steps = 0;              ///< steps done in this call
+  long long frames = 0;             ///< frames in the file
+  double packing_fraction = 0;      ///< bulk solid fraction of the initial packing (0 on restart)
+  double coordination = 0;          ///< mean contacts per sphere (geometric, gap < 2 % d) of the packing
+  double q6 = 0;                    ///< bond order of the packing (FCC: 0.575)
+  double settled_coordination = 0;  ///< 2 × active contacts / N at the end of settling (0 on restart past it)
+  double mean_iterations = 0;       ///< solver sweeps per step
+  double max_overlap_mm = 0;        ///< largest interpenetration seen
   double wall_s = 0;
 };
 

@@ -32,10 +32,10 @@ struct SolverParams {
 
 /// What a solve did.
 struct SolverResult {
-  int iterations = 0;     ///< sweeps done
-  double residual = 0;    ///< relative impulse change of the last sweep
-  bool converged = false; ///< residual ≤ tolerance (and approach ≤ approach_tolerance) within max_iterations
-  double approach = 0;    ///< largest closing velocity beyond the gap's allowance in the last sweep
+  int iterations = 0;      ///< sweeps done
+  double residual = 0;     ///< relative impulse change of the last sweep
+  bool converged = false;  ///< residual ≤ tolerance (and approach ≤ approach_tolerance) within max_iterations
+  double approach = 0;     ///< largest closing velocity beyond the gap's allowance in the last sweep
 };
 
 /// One interface for every contact solver: it reads the assembled problem (warm-start impulses included) and

@@ -42,16 +42,16 @@ struct StepParams {
   /// are never pushed apart, so the small sinking an unconverged solve allows accumulates over long runs;
   /// a small fraction holds overlaps at a bound set by the tolerance without a stiff correction.
   double overlap_recovery = 0.0;
-  bool warm_start = true;     ///< start the solver from the previous step's impulses of persistent contacts
+  bool warm_start = true;       ///< start the solver from the previous step's impulses of persistent contacts
   std::string solver = "nsgs";  ///< see make_solver()
   /// Solve with several threads: the spheres are cut into `solver_domains` slabs of equal count along the
   /// bed's longest axis; contacts inside a slab are swept concurrently, those between slabs by one thread.
   /// Results are identical for any thread count (but differ from the unpartitioned sweep order).
   bool parallel_solver = false;
   int solver_domains = 4;
-  bool symmetric_sweeps = false; ///< alternate forward and backward solver sweeps (SolverParams::symmetric)
+  bool symmetric_sweeps = false;             ///< alternate forward and backward solver sweeps (SolverParams::symmetric)
   SweepOrder sweep_order = SweepOrder::key;  ///< see SweepOrder
-  double relaxation = 1.0;       ///< over-relaxation of the normal impulses (SolverParams::relaxation)
+  double relaxation = 1.0;                   ///< over-relaxation of the normal impulses (SolverParams::relaxation)
   /// Largest sinking per step the solver may leave at a contact, as a length (0: off): the solve also runs
   /// until no contact closes faster than sink_tolerance / h beyond its gap (SolverParams::approach_tolerance).
   double sink_tolerance = 0;
@@ -59,13 +59,13 @@ struct StepParams {
 
 /// What one step did.
 struct StepStats {
-  int iterations = 0;             ///< solver sweeps
-  double residual = 0;            ///< solver's final relative impulse change
+  int iterations = 0;   ///< solver sweeps
+  double residual = 0;  ///< solver's final relative impulse change
   bool converged = false;
-  std::size_t contacts = 0;       ///< contacts in the problem (gap below the margin)
-  std::size_t active_contacts = 0;  ///< contacts with r_n > 0
-  double max_overlap = 0;         ///< largest overlap (−gap) at the mid-point, ≥ 0
-  double normal_impulse_sum = 0;  ///< Σ r_n
+  std::size_t contacts = 0;                                       ///< contacts in the problem (gap below the margin)
+  std::size_t active_contacts = 0;                                ///< contacts with r_n > 0
+  double max_overlap = 0;                                         ///< largest overlap (−gap) at the mid-point, ≥ 0
+  double normal_impulse_sum = 0;                                  ///< Σ r_n
   double detect_s = 0, assemble_s = 0, solve_s = 0, total_s = 0;  ///< wall-clock seconds
 };
 

@@ -14,9 +14,9 @@ namespace grainflow::nscd {
 
 /// A static half-space boundary (box wall, floor, glass). Material lies on the side `normal` points to.
 struct Plane {
-  Vec3 point;           ///< any point on the plane
-  Vec3 normal{0, 1, 0}; ///< unit normal pointing INTO the material (away from the wall)
-  int material = 0;     ///< index into World's friction table
+  Vec3 point;            ///< any point on the plane
+  Vec3 normal{0, 1, 0};  ///< unit normal pointing INTO the material (away from the wall)
+  int material = 0;      ///< index into World's friction table
 };
 
 /// The punch: an axis-aligned cuboid of rough planar faces moving at a prescribed velocity. It is kinematic
@@ -92,7 +92,7 @@ struct World {
 
  private:
   int material_count_ = 1;
-  std::vector<double> rolling_;  // empty: no rolling resistance anywhere
+  std::vector<double> rolling_;        // empty: no rolling resistance anywhere
   std::vector<double> friction_{0.4};  ///< material_count_² entries, row-major, symmetric
 };
 

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "grainflow/compare/report.hpp"
-#include "grainflow/render/synthetic_flow.hpp"
 #include "grainflow/core/progress.hpp"
+#include "grainflow/render/synthetic_flow.hpp"
 
 namespace grainflow::pipeline {
 

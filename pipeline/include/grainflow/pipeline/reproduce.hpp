@@ -14,17 +14,17 @@ namespace grainflow::pipeline {
 
 struct ReproduceParams {
   StudyOptions study;
-  std::filesystem::path output_dir;  ///< DIR: cases/<case>/..., metrics.json, index.html, figures/
-  std::filesystem::path samples_dir; ///< data_samples/ (scenarios/<scale's base file>)
-  std::string command_line;          ///< recorded in metrics.json and the report
+  std::filesystem::path output_dir;   ///< DIR: cases/<case>/..., metrics.json, index.html, figures/
+  std::filesystem::path samples_dir;  ///< data_samples/ (scenarios/<scale's base file>)
+  std::string command_line;           ///< recorded in metrics.json and the report
 };
 
 /// What one invocation did (for the CLI's last lines and the tests).
 struct ReproduceResult {
   std::filesystem::path metrics_json, index_html;
   int cases = 0;
-  int simulations_run = 0;      ///< cases whose sim.h5 was started or continued in this invocation
-  int stages_skipped = 0;       ///< stage outputs found complete and reused
+  int simulations_run = 0;                    ///< cases whose sim.h5 was started or continued in this invocation
+  int stages_skipped = 0;                     ///< stage outputs found complete and reused
   int results_passed = 0, results_total = 0;  ///< R1–R9 with a verdict
   double seconds = 0;
 };

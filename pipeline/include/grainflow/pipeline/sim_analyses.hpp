@@ -16,7 +16,7 @@ struct SimAnalysisParams {
   /// The steady part: frames whose punch penetration is at least this fraction of the run's final penetration
   /// (the last third, as θ steady).
   double steady_from_fraction = 2.0 / 3.0;
-  double z_bin_d = 1.0;              ///< v⊥ profile: plane (bin) thickness along z, in d
+  double z_bin_d = 1.0;  ///< v⊥ profile: plane (bin) thickness along z, in d
   /// v⊥ profile: the flowing region, spheres with |x| ≤ region_half_width_D·D and y above the punch face
   /// minus region_depth_D·D (the region the camera path analyses; the static far field would dilute v⊥).
   double region_half_width_D = 2.0;
@@ -30,11 +30,11 @@ struct SimAnalysisParams {
 
 /// ⟨|v_z|⟩ / v_p per z-plane (R7).
 struct VPerpProfile {
-  std::vector<double> z_mm;           ///< plane centres
+  std::vector<double> z_mm;                 ///< plane centres
   std::vector<double> mean_abs_vz_over_vp;  ///< NaN for a plane without spheres
-  std::vector<long long> samples;     ///< sphere-frames averaged per plane
+  std::vector<long long> samples;           ///< sphere-frames averaged per plane
   double peak_over_vp = 0, peak_z_mm = 0;
-  std::size_t frames = 0;             ///< steady frames averaged
+  std::size_t frames = 0;  ///< steady frames averaged
   /// The same per plane from frame-to-frame displacements, ⟨|z(k) − z(k−1)|⟩ / (t(k) − t(k−1)) / v_p over the
   /// steady frames k (a periodic slab's z unwrapped): what tracking the spheres would give. A sphere that
   /// rattles in place has a large instantaneous |v_z| and no displacement; the two profiles measure how much of
@@ -65,12 +65,12 @@ struct ColumnTrace {
 
 /// Flow along the container floor (R9).
 struct FloorFlow {
-  double floor_y_mm = 0;            ///< /parameters floor_y_mm
-  double mean_speed_over_vp = 0;    ///< mean |v| of the spheres within floor_band_d·d of the floor, steady frames
+  double floor_y_mm = 0;          ///< /parameters floor_y_mm
+  double mean_speed_over_vp = 0;  ///< mean |v| of the spheres within floor_band_d·d of the floor, steady frames
   /// Net flow: mean |r(last) − r(first steady frame)| / Δt of the spheres in the band at the first steady frame
   /// (the instantaneous |v| above includes the rattling of spheres that go nowhere). NaN for one steady frame.
   double net_speed_over_vp = 0;
-  long long samples = 0;            ///< sphere-frames averaged
+  long long samples = 0;  ///< sphere-frames averaged
 };
 
 /// All four, from one pass over sim.h5.

@@ -36,12 +36,12 @@ inline constexpr int kSpeedFactor = 4;
 
 /// One simulation of the study.
 struct CaseSpec {
-  double mu = 0.4;          ///< ball–ball (and, with walls_follow_mu, ball–wall) Coulomb μ
-  long seed = 1;            ///< run.seed (the packing)
-  double speed_mm_s = 15;   ///< punch.speed_mm_s
-  int every_steps = 50;     ///< output.every_steps: the base's divided by the speed factor (same travel per frame)
-  bool speed_check = false; ///< the fast case of the speed check
-  double travel_mm = 0;     ///< punch.travel_mm; 0 = the base scenario's
+  double mu = 0.4;           ///< ball–ball (and, with walls_follow_mu, ball–wall) Coulomb μ
+  long seed = 1;             ///< run.seed (the packing)
+  double speed_mm_s = 15;    ///< punch.speed_mm_s
+  int every_steps = 50;      ///< output.every_steps: the base's divided by the speed factor (same travel per frame)
+  bool speed_check = false;  ///< the fast case of the speed check
+  double travel_mm = 0;      ///< punch.travel_mm; 0 = the base scenario's
   /// "mu{μ}_seed{s}_v{speed}", e.g. mu0.4_seed1_v15: the case's folder under DIR/cases/.
   std::string name() const;
 };

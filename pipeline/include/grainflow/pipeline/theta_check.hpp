@@ -16,13 +16,13 @@ namespace grainflow::pipeline {
 /// One closed-loop run. Geometry: a 1 mm ball diameter, a punch of `punch_width_mm`, the field of view two punch
 /// widths wide and 2 D + 2 mm deep below the face, the punch travelling 0.1 mm per frame.
 struct ThetaLoopParams {
-  double wedge_angle_deg = 21.8;   ///< the built θ
-  double transition_d = 4.0;       ///< ℓ of the analytic flow, in ball diameters
-  int windows = 3;                 ///< windows of stagnation.window_mm in the run
-  double noise = 0.015;            ///< sensor noise, fraction of full scale
-  double pixel_size_mm = 0.08;     ///< 1 mm balls are 12.5 px
+  double wedge_angle_deg = 21.8;                 ///< the built θ
+  double transition_d = 4.0;                     ///< ℓ of the analytic flow, in ball diameters
+  int windows = 3;                               ///< windows of stagnation.window_mm in the run
+  double noise = 0.015;                          ///< sensor noise, fraction of full scale
+  double pixel_size_mm = 0.08;                   ///< 1 mm balls are 12.5 px
   double punch_width_mm = paper::kPunchWidthMm;  ///< the paper's
-  double area_fraction = 0.8;      ///< of the ball packing (touching balls)
+  double area_fraction = 0.8;                    ///< of the ball packing (touching balls)
   std::uint64_t seed = 1;
   /// false: the ground-truth tracks go straight to kinematics (no camera, no tracking).
   bool camera = true;
@@ -35,10 +35,10 @@ struct ThetaLoopParams {
 };
 
 struct ThetaLoopResult {
-  std::vector<kinematics::StagnationWindow> windows;  ///< the kinematics stage's, with `stagnation`
+  std::vector<kinematics::StagnationWindow> windows;                     ///< the kinematics stage's, with `stagnation`
   std::vector<std::vector<kinematics::StagnationWindow>> other_windows;  ///< per other_fractions entry
-  double features_per_frame = 0;   ///< tracked (0 for ground truth)
-  double balls_per_frame = 0;      ///< fully inside the view, ground truth
+  double features_per_frame = 0;                                         ///< tracked (0 for ground truth)
+  double balls_per_frame = 0;                                            ///< fully inside the view, ground truth
   std::vector<std::string> warnings;
 };
 

@@ -28,15 +28,15 @@ enum class CameraView {
 
 struct CameraModel {
   double pixel_size_mm = paper::kPixelSizeMm;  ///< object-space size of one pixel (paper: 60 µm/px)
-  int width_px = 2000;            ///< image width (paper: 120 mm / 0.06 = 2000)
-  int height_px = 833;            ///< image height (paper: 50 mm / 0.06 ≈ 833)
-  double centre_x_mm = 0;         ///< physical x at the image centre
-  double centre_y_mm = -20;       ///< physical y' (lab or punch frame) at the image centre
-  bool punch_frame = false;       ///< true: y' = y − y_p(t), the punch stationary in the image
+  int width_px = 2000;                         ///< image width (paper: 120 mm / 0.06 = 2000)
+  int height_px = 833;                         ///< image height (paper: 50 mm / 0.06 ≈ 833)
+  double centre_x_mm = 0;                      ///< physical x at the image centre
+  double centre_y_mm = -20;                    ///< physical y' (lab or punch frame) at the image centre
+  bool punch_frame = false;                    ///< true: y' = y − y_p(t), the punch stationary in the image
   CameraView view = CameraView::glass;
-  double glass_depth_mm = 1.0;    ///< view glass: largest centre depth still visible
-  double slab_centre_mm = 12.5;   ///< view slab
-  double slab_thickness_mm = 1.0; ///< view slab
+  double glass_depth_mm = 1.0;     ///< view glass: largest centre depth still visible
+  double slab_centre_mm = 12.5;    ///< view slab
+  double slab_thickness_mm = 1.0;  ///< view slab
 };
 
 /// The camera of a scenario's `camera` block; the image size is the field of view over the pixel size
@@ -46,11 +46,11 @@ CameraModel camera_model(const CameraSpec& spec, double glass_depth_mm);
 
 /// One sphere as the camera sees it.
 struct VisibleSphere {
-  std::size_t id = 0;     ///< particle index in sim.h5
-  double x_px = 0;        ///< image column of the centre
-  double y_px = 0;        ///< image row of the centre (downwards)
-  double radius_px = 0;   ///< r / pixel_size
-  double depth_mm = 0;    ///< centre's distance behind the glass, z
+  std::size_t id = 0;    ///< particle index in sim.h5
+  double x_px = 0;       ///< image column of the centre
+  double y_px = 0;       ///< image row of the centre (downwards)
+  double radius_px = 0;  ///< r / pixel_size
+  double depth_mm = 0;   ///< centre's distance behind the glass, z
 };
 
 /// Spheres of one frame the camera sees whose disc overlaps the image, sorted by decreasing depth (draw in this

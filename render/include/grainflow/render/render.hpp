@@ -28,10 +28,10 @@ struct RenderParams {
   /// the centres within one (largest) sphere diameter of the glass.
   CameraSpec camera;
   FrameFormat format = FrameFormat::png;  ///< `render.format`: png | tiff
-  tracking::BallLook look;            ///< `render.look:` light [x, y], highlight, highlight_sigma, ball,
-                                      ///< rim_darkening, background, vignetting
-  tracking::SensorParams sensor;      ///< `render.look:` noise, bit_depth (8 | 16), blur_px
-  long seed = 1;                      ///< `render.seed`: sensor noise (std::mt19937_64)
+  tracking::BallLook look;                ///< `render.look:` light [x, y], highlight, highlight_sigma, ball,
+                                          ///< rim_darkening, background, vignetting
+  tracking::SensorParams sensor;          ///< `render.look:` noise, bit_depth (8 | 16), blur_px
+  long seed = 1;                          ///< `render.seed`: sensor noise (std::mt19937_64)
 };
 
 /// The camera of the scenario that made `sim_h5` (its block `camera`, as stored in the file; the scenario's
@@ -45,13 +45,13 @@ RenderParams read_render_params(const ConfigDocument& doc, const CameraSpec& sce
 
 /// What `render_frames` wrote (or `render_images` drew).
 struct RenderSummary {
-  std::size_t frames = 0;                       ///< frames of the sequence (drawn or not)
+  std::size_t frames = 0;  ///< frames of the sequence (drawn or not)
   double fps = 0.0;
   double mean_visible_spheres = 0.0;            ///< per drawn frame
   int width_px = 0, height_px = 0;              ///< image size
   double origin_x_px = 0.0, origin_y_px = 0.0;  ///< punch bottom-face midpoint in the images
   double start_penetration_mm = 0.0;
-  double ball_diameter_px = 0.0;                ///< largest sphere's diameter in the images
+  double ball_diameter_px = 0.0;                                        ///< largest sphere's diameter in the images
   double punch_speed_mm_s = 0.0, punch_width_mm = 0.0, friction = 0.0;  ///< of the simulation
 };
 

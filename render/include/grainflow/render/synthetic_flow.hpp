@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "grainflow/core/progress.hpp"
-#include "grainflow/core/tracks.hpp"
 #include "grainflow/core/run_view.hpp"
+#include "grainflow/core/tracks.hpp"
 #include "grainflow/tracking/image.hpp"
 #include "grainflow/tracking/synthetic.hpp"
 
@@ -22,8 +22,8 @@ namespace grainflow::render {
 /// whose flanks make `wedge_angle_deg` with the punch face (the paper's θ).
 struct PunchFlowParams {
   double punch_width_mm = paper::kPunchWidthMm;  ///< 2D
-  double wedge_angle_deg = 21.8;   ///< θ of the stagnation zone (21.8° = tan⁻¹ 0.4)
-  double transition_mm = 8.0;      ///< ℓ: distance over which the flow goes from rest to the far-field speed
+  double wedge_angle_deg = 21.8;                 ///< θ of the stagnation zone (21.8° = tan⁻¹ 0.4)
+  double transition_mm = 8.0;  ///< ℓ: distance over which the flow goes from rest to the far-field speed
   double punch_speed_mm_s = paper::kPunchSpeedMmS;  ///< v_p
 };
 
@@ -35,15 +35,15 @@ bool inside_punch(const PunchFlowParams& flow, double x_mm, double y_mm);
 /// An experiment-like sequence of the analytic flow, in the punch frame (punch stationary in the images).
 struct SyntheticRunParams {
   PunchFlowParams flow;
-  tracking::BallLook look;        ///< drawn by tracking's generator, as the tracking tests' frames
+  tracking::BallLook look;  ///< drawn by tracking's generator, as the tracking tests' frames
   tracking::SensorParams sensor;
   int width_px = 800, height_px = 320;
   double pixel_size_mm = 0.1;
   double fps = 3.0;
   double ball_diameter_mm = 1.0;
-  double area_fraction = 0.8;       ///< of the initial random dense packing
+  double area_fraction = 0.8;  ///< of the initial random dense packing
   int frames = 30;
-  int frame_span = 1;               ///< velocities as central differences over ±frame_span frames
+  int frame_span = 1;  ///< velocities as central differences over ±frame_span frames
   ViewGeometry view{400.0, 100.0, 0.0};
   std::uint64_t seed = 1;
 };

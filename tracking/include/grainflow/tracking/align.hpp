@@ -30,9 +30,9 @@ double punch_shift_px(double frames_elapsed, const PunchParams& punch, const Cam
 ///  - `shift`: every frame moved by −punch_shift_px (known punch speed);
 ///  - `template`: the shift measured by normalised cross-correlation (cv::matchTemplate, parabolic sub-pixel
 ///    peak) of `template_roi` of the first frame (the punch, or any textured region that moves with it; whole
-///    frame's central half if empty) within a search area around the previous frame's shift, so the punch may travel any
-///    distance over the sequence but at most half the window per frame. (cv::phaseCorrelate was tried first
-///    and gave sub-pixel errors up to 1 px and outliers on test textures.)
+///    frame's central half if empty) within a search area around the previous frame's shift, so the punch may travel
+///    any distance over the sequence but at most half the window per frame. (cv::phaseCorrelate was tried first and
+///    gave sub-pixel errors up to 1 px and outliers on test textures.)
 class PunchAligner {
  public:
   PunchAligner(const PunchParams& punch, const CameraParams& camera, Roi template_roi = {},

@@ -22,9 +22,9 @@ enum class Shape {
 
 /// YAML block `tracking`.
 struct LocateParams {
-  int diameter_px = 15;       ///< feature diameter; odd, ≥ 3. When in doubt, round up.
-  double minmass = 0.0;       ///< minimum integrated brightness (band-passed, intensities in [0,1]); applied on
-                              ///< top of the automatic threshold below
+  int diameter_px = 15;  ///< feature diameter; odd, ≥ 3. When in doubt, round up.
+  double minmass = 0.0;  ///< minimum integrated brightness (band-passed, intensities in [0,1]); applied on
+                         ///< top of the automatic threshold below
   /// Automatic acceptance from the frame's own noise: a feature needs mass ≥ min_snr · A · σ_bp, A the mask's
   /// pixel count and σ_bp = σ_noise · ‖G − B‖₂ the noise of the band-passed image (σ_noise measured per frame),
   /// i.e. its mean band-passed brightness over the mask ≥ min_snr σ_bp. Maxima of pure noise stay below
@@ -34,10 +34,10 @@ struct LocateParams {
   /// this fraction of their peak: the band-passed edges and corners of bright flat regions (≥ 0.6), not
   /// particles (≤ 0.3 when diameter_px is within 1 px of the ball size). 0 turns it off.
   double max_rim_ratio = 0.5;
-  double separation_px = 0.0; ///< minimum separation of maxima, px; 0 means default_separation_px(diameter_px)
-                              ///< = 0.7 × diameter_px, below the spacing of touching balls (one diameter).
-  bool invert = false;        ///< dark particles on a bright background
-  Shape shape = Shape::peak;  ///< YAML `shape: peak | disc` (see docs/tracking.md for which to use)
+  double separation_px = 0.0;  ///< minimum separation of maxima, px; 0 means default_separation_px(diameter_px)
+                               ///< = 0.7 × diameter_px, below the spacing of touching balls (one diameter).
+  bool invert = false;         ///< dark particles on a bright background
+  Shape shape = Shape::peak;   ///< YAML `shape: peak | disc` (see docs/tracking.md for which to use)
   /// YAML `refine: radial_symmetry | centroid`.
   Refinement refine = Refinement::radial_symmetry;
   double refine_radius_px = 0.0;  ///< radial-symmetry window radius; 0 = auto (0.3 × diameter_px)
@@ -55,11 +55,11 @@ struct FeatureTable {
   std::vector<double> x, y, mass, size, ecc, signal, raw_mass, ep;
   std::size_t size_rows() const { return x.size(); }
   // Per frame, for diagnostics (mass histograms, annotations); not part of tracks.h5.
-  double noise_sigma = 0.0;         ///< measured σ of the frame's noise (fraction of full scale)
-  double mass_threshold = 0.0;      ///< the mass a feature needed: max(minmass, min_snr · A · σ_bp)
-  std::size_t rejected = 0;         ///< maxima dropped by the acceptance rules after refinement
-  std::vector<double> rejected_mass;///< masses of the maxima dropped by the mass or rim rule
-  std::size_t dropped_by_minmass = 0;///< maxima above the noise rule's threshold that minmass dropped
+  double noise_sigma = 0.0;            ///< measured σ of the frame's noise (fraction of full scale)
+  double mass_threshold = 0.0;         ///< the mass a feature needed: max(minmass, min_snr · A · σ_bp)
+  std::size_t rejected = 0;            ///< maxima dropped by the acceptance rules after refinement
+  std::vector<double> rejected_mass;   ///< masses of the maxima dropped by the mass or rim rule
+  std::size_t dropped_by_minmass = 0;  ///< maxima above the noise rule's threshold that minmass dropped
 };
 
 /// The separation used when separation_px is 0: 0.7 × diameter_px.

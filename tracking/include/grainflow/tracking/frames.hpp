@@ -20,11 +20,11 @@ struct Roi {
 
 /// Which frames to read and how.
 struct FrameSourceOptions {
-  long first = 0;     ///< index of the first frame to read (0-based, in file order)
-  long last = -1;     ///< index of the last frame to read, inclusive; −1 = to the end
-  long step = 1;      ///< read every step-th frame (≥ 1)
-  Roi roi;            ///< crop every frame to this rectangle (must lie inside the frame)
-  bool invert = false;///< replace every intensity I by 1 − I (dark particles become bright)
+  long first = 0;       ///< index of the first frame to read (0-based, in file order)
+  long last = -1;       ///< index of the last frame to read, inclusive; −1 = to the end
+  long step = 1;        ///< read every step-th frame (≥ 1)
+  Roi roi;              ///< crop every frame to this rectangle (must lie inside the frame)
+  bool invert = false;  ///< replace every intensity I by 1 − I (dark particles become bright)
   /// Significant bits of 16-bit files (YAML input.bit_depth: auto | 10 | 12 | 14 | 16): intensities are
   /// value / (2^bits − 1), so that a 12-bit camera's frames in 16-bit TIFFs give the same intensities, masses
   /// and thresholds as 8-bit frames of the same scene. 0 = auto: the smallest of 12, 14, 16 that holds the
@@ -38,7 +38,7 @@ struct FrameSourceOptions {
 struct Frame {
   long index = 0;
   std::size_t position = 0;  ///< place among the frames delivered: 0, 1, 2, … (after range and step)
-  std::string name;  ///< the file name, or "file.tif page 3", or "video.avi frame 12"
+  std::string name;          ///< the file name, or "file.tif page 3", or "video.avi frame 12"
   Image image;
 };
 

@@ -34,11 +34,11 @@ enum class Predictor {
 };
 
 struct LinkParams {
-  double search_range_px = 6.0;  ///< largest distance between a prediction and its feature (px); > 0
-  int memory = 3;                ///< frames a lost particle may stay missing and keep its id (≥ 0)
+  double search_range_px = 6.0;                 ///< largest distance between a prediction and its feature (px); > 0
+  int memory = 3;                               ///< frames a lost particle may stay missing and keep its id (≥ 0)
   Predictor predictor = Predictor::neighbours;  ///< `linking.predictor`
-  int max_subnet_size = 30;      ///< most tracks solved together exactly; larger subnetworks shrink the range
-  double adaptive_stop_px = 0.0; ///< smallest range adaptive search may reach (px); 0 = search_range_px / 4
+  int max_subnet_size = 30;          ///< most tracks solved together exactly; larger subnetworks shrink the range
+  double adaptive_stop_px = 0.0;     ///< smallest range adaptive search may reach (px); 0 = search_range_px / 4
   double predictor_radius_px = 0.0;  ///< neighbours whose motion predicts a track's (px); 0 = 3·search_range_px
 };
 
@@ -47,11 +47,11 @@ LinkParams read_link_params(const ConfigDocument& doc);
 
 /// Counters of one `Linker::link` call (for tests and benchmarks).
 struct LinkStats {
-  std::size_t tracks_active = 0;  ///< tracks that could be continued
-  std::size_t linked = 0;         ///< tracks continued in this frame
-  std::size_t new_tracks = 0;     ///< features that started a track
-  std::size_t largest_subnet = 0; ///< tracks in the largest subnetwork solved
-  std::size_t shrunk_subnets = 0; ///< subnetworks split by adaptive search
+  std::size_t tracks_active = 0;   ///< tracks that could be continued
+  std::size_t linked = 0;          ///< tracks continued in this frame
+  std::size_t new_tracks = 0;      ///< features that started a track
+  std::size_t largest_subnet = 0;  ///< tracks in the largest subnetwork solved
+  std::size_t shrunk_subnets = 0;  ///< subnetworks split by adaptive search
 };
 
 /// Links frames one at a time, so that a long sequence never needs all its features in memory.

@@ -20,11 +20,11 @@ struct Disc {
 
 /// Parameters of a dense 2D monolayer packing.
 struct Packing2DParams {
-  int width_px = 2000;          ///< image width the packing fills
-  int height_px = 830;          ///< image height the packing fills
-  double diameter_px = 16.7;    ///< ball diameter (1 mm at 60 µm/px)
-  double area_fraction = 0.8;   ///< target covered fraction of the image; ≤ 0.84 (random close packing ≈ 0.84)
-  std::uint64_t seed = 1;       ///< std::mt19937_64 seed; same seed → same packing
+  int width_px = 2000;         ///< image width the packing fills
+  int height_px = 830;         ///< image height the packing fills
+  double diameter_px = 16.7;   ///< ball diameter (1 mm at 60 µm/px)
+  double area_fraction = 0.8;  ///< target covered fraction of the image; ≤ 0.84 (random close packing ≈ 0.84)
+  std::uint64_t seed = 1;      ///< std::mt19937_64 seed; same seed → same packing
 };
 
 /// Dense disordered, non-overlapping monodisperse disc packing filling the image (deterministic per seed).
@@ -39,17 +39,17 @@ std::vector<Disc> dense_packing(const Packing2DParams& p);
 /// (1 − vignetting · (distance to image centre / half-diagonal)²). dark_on_bright inverts the result (1 − I),
 /// which gives dark beads on a bright background.
 struct BallLook {
-  double light_dir_x = 0.0;            ///< light direction's image-plane component (−1..1); 0,0 = camera axis
-  double light_dir_y = 0.0;            ///< as light_dir_x, along rows
-  double highlight_offset_scale = 0.5; ///< highlight shift in radii per unit of light_dir
-  double highlight_strength = 0.55;    ///< peak added brightness of the specular spot
-  double highlight_sigma = 0.22;       ///< Gaussian width of the specular spot, in radii
-  double base_grey = 0.35;             ///< diffuse brightness at the ball centre
-  double rim_darkening = 0.7;          ///< relative darkening at the rim (0 = flat disc, 1 = black rim)
-  double background_grey = 0.08;       ///< brightness of gaps between balls
-  double brightness_jitter = 0.0;      ///< relative per-ball scatter (1σ) of base_grey and highlight_strength
-  double vignetting = 0.0;             ///< relative darkening at the image corners
-  bool dark_on_bright = false;         ///< invert (dark beads on a bright background)
+  double light_dir_x = 0.0;             ///< light direction's image-plane component (−1..1); 0,0 = camera axis
+  double light_dir_y = 0.0;             ///< as light_dir_x, along rows
+  double highlight_offset_scale = 0.5;  ///< highlight shift in radii per unit of light_dir
+  double highlight_strength = 0.55;     ///< peak added brightness of the specular spot
+  double highlight_sigma = 0.22;        ///< Gaussian width of the specular spot, in radii
+  double base_grey = 0.35;              ///< diffuse brightness at the ball centre
+  double rim_darkening = 0.7;           ///< relative darkening at the rim (0 = flat disc, 1 = black rim)
+  double background_grey = 0.08;        ///< brightness of gaps between balls
+  double brightness_jitter = 0.0;       ///< relative per-ball scatter (1σ) of base_grey and highlight_strength
+  double vignetting = 0.0;              ///< relative darkening at the image corners
+  bool dark_on_bright = false;          ///< invert (dark beads on a bright background)
 };
 
 /// The camera sensor.
@@ -71,9 +71,9 @@ Image render_balls(const std::vector<Disc>& discs, int width_px, int height_px, 
 /// The scene is illumination(x, y) · grey, with grey = a disc's grey inside it and background_grey outside, and
 /// illumination = 1 + background_variation · sin(2π(x/W · 1.3) + 0.7) · cos(2π(y/H · 0.9) + 0.3) (smooth, uneven).
 struct FlatDiscLook {
-  double background_grey = 0.75;      ///< mean background
-  double background_variation = 0.25; ///< relative amplitude of the uneven illumination
-  double disc_grey = 0.12;            ///< grey of a disc without its own value in `greys`
+  double background_grey = 0.75;       ///< mean background
+  double background_variation = 0.25;  ///< relative amplitude of the uneven illumination
+  double disc_grey = 0.12;             ///< grey of a disc without its own value in `greys`
 };
 
 /// Render flat discs (anti-aliased: 8 × 8 samples in pixels crossed by a rim) at the discs' exact positions, disc k
@@ -92,12 +92,12 @@ void apply_sensor(Image& image, const SensorParams& sensor, std::uint64_t seed);
 /// simple shear about row y0_px, plus a divergence-free cellular swirl with stream function
 /// ψ = A·λ/(2π) · sin(2πx/λ) · sin(2πy/λ) (u = ∂ψ/∂y, v = −∂ψ/∂x, so the peak swirl speed is A).
 struct FlowField {
-  double u_px = 0.0;                ///< uniform displacement along x per frame
-  double v_px = 0.0;                ///< uniform displacement along y per frame
-  double shear_per_frame = 0.0;     ///< du/dy (1/frame): u += shear_per_frame · (y − y0_px)
-  double y0_px = 0.0;               ///< row where the shear displacement is zero
-  double swirl_amplitude_px = 0.0;  ///< A: peak swirl displacement per frame
-  double swirl_wavelength_px = 400; ///< λ: size of two counter-rotating cells
+  double u_px = 0.0;                 ///< uniform displacement along x per frame
+  double v_px = 0.0;                 ///< uniform displacement along y per frame
+  double shear_per_frame = 0.0;      ///< du/dy (1/frame): u += shear_per_frame · (y − y0_px)
+  double y0_px = 0.0;                ///< row where the shear displacement is zero
+  double swirl_amplitude_px = 0.0;   ///< A: peak swirl displacement per frame
+  double swirl_wavelength_px = 400;  ///< λ: size of two counter-rotating cells
 
   /// Velocity (px/frame) at a point.
   void velocity(double x_px, double y_px, double& u_px, double& v_px) const;

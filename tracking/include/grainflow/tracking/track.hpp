@@ -9,12 +9,12 @@
 #include "grainflow/core/params.hpp"
 #include "grainflow/core/progress.hpp"
 #include "grainflow/core/tracks.hpp"
+#include "grainflow/core/velocity.hpp"
 #include "grainflow/tracking/align.hpp"
 #include "grainflow/tracking/annotate.hpp"
 #include "grainflow/tracking/features.hpp"
 #include "grainflow/tracking/frames.hpp"
 #include "grainflow/tracking/link.hpp"
-#include "grainflow/core/velocity.hpp"
 
 namespace grainflow::tracking {
 
@@ -52,7 +52,7 @@ struct TrackSummary {
   std::size_t most_frames_ahead = 0;
   std::vector<std::string> notes;     ///< for the user, one line each (bit depth read, files skipped)
   std::vector<std::string> warnings;  ///< results the user should check (most features dropped by minmass)
-  std::string line() const;      ///< "12 frames, 812.3 features/frame, 901 tracks, mean length 10.8 frames"
+  std::string line() const;           ///< "12 frames, 812.3 features/frame, 901 tracks, mean length 10.8 frames"
 };
 
 /// Run the tracking stage on `frames` (a folder of images, a multi-page TIFF or a video; see FrameSource).

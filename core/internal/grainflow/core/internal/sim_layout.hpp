@@ -13,9 +13,17 @@ inline constexpr const char* kGrains = "/particles/grains";
 inline constexpr const char* kWriter = "grainflow simulate";
 
 /// /solver's columns, one row per time step, in SolverRecord's order.
-inline constexpr const char* kSolverColumns[] = {"step",     "time",            "iterations",     "residual",
-                                                 "converged", "contacts",       "active_contacts", "max_overlap_mm",
-                                                 "normal_impulse_sum", "wall_s", "cpu_s"};
+inline constexpr const char* kSolverColumns[] = {"step",
+                                                 "time",
+                                                 "iterations",
+                                                 "residual",
+                                                 "converged",
+                                                 "contacts",
+                                                 "active_contacts",
+                                                 "max_overlap_mm",
+                                                 "normal_impulse_sum",
+                                                 "wall_s",
+                                                 "cpu_s"};
 inline constexpr std::size_t kSolverColumnCount = std::size(kSolverColumns);
 
 /// int64 columns (counts and flags); the others are float64.
