@@ -160,9 +160,32 @@ void set_validation_policy(const ValidationPolicy& policy) {
   g_probe_cpu_s = policy.probe_cpu_s;
 }
 
+int superblock_version(const std::filesystem::path& path) {
+  static constexpr unsigned char kSignature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return -1;
+  int version = -1;
+  // The superblock sits at 0, 512, 1024, 2048, ... (a user block may come first).
+  for (off_t at = 0; version < 0 && at <= (off_t(1) << 40); at = at == 0 ? 512 : 2 * at) {
+    unsigned char head[9];
+    const ssize_t got = ::pread(fd, head, sizeof head, at);
+    if (got < static_cast<ssize_t>(sizeof head)) break;
+    if (std::memcmp(head, kSignature, sizeof kSignature) == 0) version = head[8];
+  }
+  ::close(fd);
+  return version;
+}
+
 H5::H5File open_file_for_reading(const std::filesystem::path& path) {
+  // Only a version-3 superblock can be open for SWMR writing. Any other file is opened plainly: as a SWMR
+  // reader libhdf5 retries every metadata read whose checksum fails, which turns a corrupt file into seconds
+  // of sleeping before it is refused.
+  if (superblock_version(path) < 3) return H5::H5File(path.string(), H5F_ACC_RDONLY);
+  H5::FileAccPropList fapl;
+  if (H5Pset_metadata_read_attempts(fapl.getId(), kSwmrReadAttempts) < 0)
+    throw std::runtime_error("H5Pset_metadata_read_attempts failed");
   try {
-    return H5::H5File(path.string(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ);
+    return H5::H5File(path.string(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5::FileCreatPropList::DEFAULT, fapl);
   } catch (const H5::Exception&) {
     return H5::H5File(path.string(), H5F_ACC_RDONLY);
   }
@@ -379,12 +402,14 @@ void write_fixed_string_array_attribute(H5::H5Object& object, const std::string&
   type.close();
 }
 
-void write_double_attribute(H5::H5Object& object, const std::string& name, double value) {
-  H5::DataSpace scalar(H5S_SCALAR);
-  H5::Attribute attr = object.createAttribute(name, H5::PredType::NATIVE_DOUBLE, scalar);
-  attr.write(H5::PredType::NATIVE_DOUBLE, &value);
+void write_numeric_attribute(H5::H5Object& object, const std::string& name, const H5::PredType& type,
+                             const void* values, std::size_t count, bool scalar) {
+  const hsize_t n = count;
+  H5::DataSpace space = scalar ? H5::DataSpace(H5S_SCALAR) : H5::DataSpace(1, &n);
+  H5::Attribute attr = object.createAttribute(name, type, space);
+  attr.write(type, values);
   attr.close();
-  scalar.close();
+  space.close();
 }
 
 bool has_attribute(const H5::H5Object& object, const std::string& name) { return object.attrExists(name); }

@@ -5,7 +5,10 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "../support/cli_run.hpp"
@@ -14,6 +17,7 @@
 #include "grainflow/core/tracks.hpp"
 #include "grainflow/kinematics/fields_io.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
+#include "synthetic_sim.hpp"
 
 using namespace grainflow;
 namespace fs = std::filesystem;
@@ -89,5 +93,54 @@ TEST_CASE("fuzz finding: the file on which libhdf5 used freed memory is an Input
     CHECK_THAT(r.output, Contains(name));
     CHECK_FALSE(fs::exists(dir / "out"));
   }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a sim.h5 whose metadata checksum is wrong is refused at once, not after libhdf5's SWMR retries",
+          "[safety][crafted][swmr]") {
+  // sim.h5 has a version-3 superblock (SWMR) and is read as a SWMR reader; libhdf5 then reads a block whose
+  // checksum fails again and again, sleeping 1 ns, 2 ns, 4 ns, ... in between. With its default of 100
+  // attempts one corrupt object header cost the whole probe's wall bound (15 s) and came out as "libhdf5 loops
+  // on it"; core bounds the attempts (h5::kSwmrReadAttempts).
+  const fs::path dir = test::pipeline_scratch("swmr_checksum");
+  fs::create_directories(dir);
+  test::SyntheticRun run;
+  run.position = {{0, -1, 1, 2, -1, 1}, {0, -1.5, 1, 2, -1.5, 1}};
+  run.velocity = {{0, 0, 0, 0, 0, 0}, {0, -1, 0, 0, -1, 0}};
+  run.punch_y_mm = {0, -0.1};
+  const fs::path good = dir / "sim.h5", bad = dir / "bad.h5";
+  test::write_synthetic_sim(run, good);
+  REQUIRE(SimReader(good).frame_count() == 2);
+
+  // Flip one byte inside the first object header (the root group's), after its "OHDR" signature.
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto at = bytes.find("OHDR");
+  REQUIRE(at != std::string::npos);
+  bytes[at + 12] = static_cast<char>(bytes[at + 12] ^ 0x5a);
+  std::ofstream(bad, std::ios::binary) << bytes;
+
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    SimReader reader(bad);
+    FAIL("the corrupt file was read");
+  } catch (const InputError& e) {
+    CHECK_THAT(e.what(), Contains("bad.h5"));
+    CHECK_THAT(e.what(), !Contains("loops on it"));
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  INFO("refused in " << seconds << " s");
+  // Measured on this file: with libhdf5's 100 attempts the probe gave no answer within its 16 s wall bound
+  // ("loops on it"); with 20 the whole case takes 0.17 s. 3 s is loose for a loaded machine.
+  CHECK(seconds < 3.0);
+
+  const auto r = test::run_cli("kinematics '" + bad.string() + "' -o '" + (dir / "out").string() + "' --quiet", 120);
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Contains("bad.h5") && !Contains("loops on it"));
+  CHECK_FALSE(fs::exists(dir / "out"));
   fs::remove_all(dir);
 }

@@ -25,8 +25,20 @@ namespace grainflow::h5 {
 /// On a file not written in SWMR mode (tracks.h5, fields.h5, older sim.h5) it reads as a plain open. A file this
 /// process already holds open without SWMR (h5py in the same Python process, a writer) cannot be opened again
 /// as a SWMR reader (libhdf5: "SWMR read access flag not the same"): then it is opened as the holder did.
+/// Files with a superblock older than version 3 (tracks.h5, fields.h5: libhdf5's earliest format) cannot have
+/// been written in SWMR mode and are opened plainly. A SWMR reader retries a metadata read whose checksum fails,
+/// since a writer may be half-way through that block: kSwmrReadAttempts bounds that (libhdf5's default is 100).
 /// Throws H5::Exception.
 H5::H5File open_file_for_reading(const std::filesystem::path& path);
+
+/// How many times a SWMR reader reads a metadata block whose checksum fails before it gives up. libhdf5 sleeps
+/// 1 ns, 2 ns, 4 ns, ... between attempts: 20 attempts wait a few milliseconds in all, longer than a writer takes to
+/// write one block, while the default of 100 lets one corrupt block of a crafted file cost seconds.
+constexpr unsigned kSwmrReadAttempts = 20;
+
+/// The version of the superblock of the HDF5 file at `path` (0 to 3), or -1 when it cannot be read or holds
+/// no HDF5 signature at offset 0, 512, 1024, ...
+int superblock_version(const std::filesystem::path& path);
 
 /// open_file_for_reading, checked first: throws InputError naming the file if it is missing or not HDF5.
 H5::H5File open_read(const std::filesystem::path& path);
@@ -87,7 +99,13 @@ void write_fixed_string_attribute(H5::H5Object& object, const std::string& name,
 /// `scalar` (then `values` holds one string). H5MD's `box@boundary` is such an array.
 void write_fixed_string_array_attribute(H5::H5Object& object, const std::string& name,
                                         const std::vector<std::string>& values, bool scalar = false);
-void write_double_attribute(H5::H5Object& object, const std::string& name, double value);
+/// A new numeric attribute of `type` (the memory and the file type): a scalar holding values[0] if `scalar`,
+/// otherwise a 1-D array of `count` values.
+void write_numeric_attribute(H5::H5Object& object, const std::string& name, const H5::PredType& type,
+                             const void* values, std::size_t count, bool scalar);
+inline void write_double_attribute(H5::H5Object& object, const std::string& name, double value) {
+  write_numeric_attribute(object, name, H5::PredType::NATIVE_DOUBLE, &value, 1, true);
+}
 /// Reads a scalar string attribute, fixed- or variable-length, through the C API with every pointer and size
 /// checked; at most 64 MiB. A corrupt variable-length string can crash libhdf5 itself: call it only on a file
 /// that validate_in_worker has probed.
