@@ -350,12 +350,10 @@ std::string followed_plot(const std::string& id, const std::string& what) {
 }
 }  // namespace
 
-void plot_simulation_3d(const fs::path& dir, const kinematics::Fields& k, std::vector<Figure>& figures,
-                        Simulation3d& out) {
-  const double D = 0.5 * k.meta.punch_width_mm, vp = std::abs(k.meta.punch_speed_mm_s);
-  out.present = true;
-  out.sim_h5 = k.meta.source;
-  // 1. Mean |v_z|/v_p against z.
+namespace {
+/// Mean |v_z|/v_p against z (the slab's departure from plane flow), sim_vz.*.
+void plot_vz_profile(const fs::path& dir, const kinematics::Fields& k, std::vector<Figure>& figures,
+                     Simulation3d& out) {
   out.vz_z_mm = k.vz.z_mm;
   out.vz_mean_abs_over_vp = k.vz.mean_abs_vz_over_vp;
   {
@@ -372,25 +370,22 @@ void plot_simulation_3d(const fs::path& dir, const kinematics::Fields& k, std::v
                      "Out-of-plane speed in planes parallel to the glass (kinematics vz_profile), last frame: how "
                      "far from plane flow the slab seen by the camera is.",
                      true});
-  // 2./3. Free-surface layer and column under the punch, start and end.
-  auto followed = [&](const std::string& id, const std::string& what, const kinematics::FollowedParticles& f,
-                      const std::string& title, const std::string& caption, double& mean_dy) {
-    const std::size_t n = write_followed(dir / (id + ".dat"), f, D, mean_dy);
-    plot_png_svg(dir, id, 900, 500, followed_plot(id, what));
-    figures.push_back({id, title, caption, true});
-    return n;
-  };
-  out.surface_particles = followed("sim_surface", "free-surface layer", k.surface_layer,
-                                   "Simulation: the free-surface layer at the start and the end",
-                                   "Particles near the initial free surface (kinematics free_surface_layer), all z, "
-                                   "projected on the x–y plane.",
-                                   out.surface_mean_dy_mm);
-  out.column_particles = followed("sim_column", "column under the punch", k.column,
-                                  "Simulation: the column under the punch at the start and the end",
-                                  "Mid-plane slab particles under the punch's centre at the start (kinematics "
-                                  "punch_column).",
-                                  out.column_mean_dy_mm);
-  // 4. v∥ on the tilted plane.
+}
+
+/// A followed set of particles at the start and the end, <id>.*; returns how many, and their mean y shift.
+std::size_t plot_followed(const fs::path& dir, const std::string& id, const std::string& what,
+                          const kinematics::FollowedParticles& f, double D, Figure figure, std::vector<Figure>& figures,
+                          double& mean_dy) {
+  const std::size_t n = write_followed(dir / (id + ".dat"), f, D, mean_dy);
+  plot_png_svg(dir, id, 900, 500, followed_plot(id, what));
+  figures.push_back(std::move(figure));
+  return n;
+}
+
+/// v∥/v_p of the particles on the tilted plane through the punch corner, sim_plane.*.
+void plot_tilted_plane(const fs::path& dir, const kinematics::Fields& k, std::vector<Figure>& figures,
+                       Simulation3d& out) {
+  const double D = 0.5 * k.meta.punch_width_mm, vp = std::abs(k.meta.punch_speed_mm_s);
   {
     std::ofstream f(dir / "sim_plane.dat");
     f << "# s/D z_mm v_parallel/v_p\n";
@@ -412,7 +407,11 @@ void plot_simulation_3d(const fs::path& dir, const kinematics::Fields& k, std::v
                      "Particles within half a plane width of the vertical plane through the punch corner at the "
                      "slab3d angle (kinematics tilted_plane), last frame.",
                      true});
-  // 5. η map of the mid-plane slab at the last frame.
+}
+
+/// η of the mid-plane slab at the last frame, sim_eta.*.
+void plot_eta_map(const fs::path& dir, const kinematics::Fields& k, std::vector<Figure>& figures, Simulation3d& out) {
+  const double D = 0.5 * k.meta.punch_width_mm;
   {
     const kinematics::FieldsTable& t = k.particles;
     long long last = 0;
@@ -439,6 +438,30 @@ void plot_simulation_3d(const fs::path& dir, const kinematics::Fields& k, std::v
                      "von Mises shear strain η of the slab particles, last frame against the first (kinematics "
                      "accumulated strain).",
                      true});
+}
+}  // namespace
+
+void plot_simulation_3d(const fs::path& dir, const kinematics::Fields& k, std::vector<Figure>& figures,
+                        Simulation3d& out) {
+  const double D = 0.5 * k.meta.punch_width_mm;
+  out.present = true;
+  out.sim_h5 = k.meta.source;
+  plot_vz_profile(dir, k, figures, out);
+  out.surface_particles =
+      plot_followed(dir, "sim_surface", "free-surface layer", k.surface_layer, D,
+                    {"sim_surface", "Simulation: the free-surface layer at the start and the end",
+                     "Particles near the initial free surface (kinematics free_surface_layer), all z, "
+                     "projected on the x–y plane.",
+                     true},
+                    figures, out.surface_mean_dy_mm);
+  out.column_particles = plot_followed(dir, "sim_column", "column under the punch", k.column, D,
+                                       {"sim_column", "Simulation: the column under the punch at the start and the end",
+                                        "Mid-plane slab particles under the punch's centre at the start (kinematics "
+                                        "punch_column).",
+                                        true},
+                                       figures, out.column_mean_dy_mm);
+  plot_tilted_plane(dir, k, figures, out);
+  plot_eta_map(dir, k, figures, out);
 }
 
 }  // namespace grainflow::compare::detail

@@ -16,6 +16,7 @@
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/numeric.hpp"
+#include "grainflow/core/paper.hpp"
 #include "grainflow/kinematics/kinematics.hpp"
 
 namespace grainflow::compare {
@@ -434,9 +435,11 @@ double correlation(const std::vector<double>& a, const std::vector<double>& b) {
   return cab / std::sqrt(caa * cbb);
 }
 
-Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams& p, const fs::path& report_dir,
-                     const RunOptions& options, const Side* seed2) {
-  Side e = exp_in, s = sim_in;
+namespace {
+
+/// The punch width both sides share, mm: refuses sides that cannot be compared (no tracks, different scales or
+/// punch widths), naming the files.
+double check_comparable(const Side& e, const Side& s, const CompareParams& p) {
   for (const Side* side : {&e, &s})
     if (side->tracks.rows() == 0) throw InputError("'" + side->source.string() + "' has no tracked particles");
   const double pe = e.tracks.pixel_size_mm, ps = s.tracks.pixel_size_mm;
@@ -447,13 +450,18 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
   if (e.punch_width_mm > 0 && s.punch_width_mm > 0 && std::abs(e.punch_width_mm - s.punch_width_mm) > 1e-6)
     throw InputError("different punch widths: experiment " + fmt(e.punch_width_mm, 2) + " mm, simulation " +
                      fmt(s.punch_width_mm, 2) + " mm (run.yaml punch_width_mm); compare runs of one geometry");
-  const double width = p.punch_width_mm > 0   ? p.punch_width_mm
-                       : e.punch_width_mm > 0 ? e.punch_width_mm
-                       : s.punch_width_mm > 0 ? s.punch_width_mm
-                                              : 35.0;
-  const double D = 0.5 * width;
+  return p.punch_width_mm > 0   ? p.punch_width_mm
+         : e.punch_width_mm > 0 ? e.punch_width_mm
+         : s.punch_width_mm > 0 ? s.punch_width_mm
+                                : paper::kPunchWidthMm;
+}
 
-  // Common penetration range.
+/// The range of punch penetration both sides cover, mm.
+struct PenetrationRange {
+  double lo_mm, hi_mm;
+};
+
+PenetrationRange common_penetration(const Side& e, const Side& s) {
   const FrameRange re = frame_range(e.tracks), rs = frame_range(s.tracks);
   const double lo = std::max(penetration_mm(e, double(re.first)), penetration_mm(s, double(rs.first)));
   const double hi = std::min(penetration_mm(e, double(re.last)), penetration_mm(s, double(rs.last)));
@@ -463,12 +471,15 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
                      " mm, the simulation Y = " + fmt(penetration_mm(s, double(rs.first)), 2) + "–" +
                      fmt(penetration_mm(s, double(rs.last)), 2) +
                      " mm; check start_penetration_mm in run.yaml or simulate/track a matching stretch");
+  return {lo, hi};
+}
 
-  // Common grid: the intersection of both fields of view, snapped to whole cells.
+/// The intersection of both fields of view, snapped to whole cells of `cell_mm`.
+GridSpec common_grid(const Side& e, const Side& s, double cell_mm) {
   double exl, exh, eyl, eyh, sxl, sxh, syl, syh;
   extent_mm(e, exl, exh, eyl, eyh);
   extent_mm(s, sxl, sxh, syl, syh);
-  const double c = p.grid_mm;
+  const double c = cell_mm;
   GridSpec grid;
   grid.cell_mm = c;
   grid.x0_mm = std::ceil(std::max(exl, sxl) / c) * c;
@@ -479,26 +490,16 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
     throw InputError("the fields of view of '" + e.source.string() + "' and '" + s.source.string() +
                      "' do not overlap by 3 grid cells (" + fmt(c, 2) +
                      " mm); check origin_x_px/origin_y_px in run.yaml");
+  return grid;
+}
 
-  ProgressBar bar("compare", 8, !options.quiet);
-  Metrics m;
-  m.punch_speed_experiment_mm_s = std::abs(e.tracks.punch_speed_mm_s);
-  m.punch_speed_simulation_mm_s = std::abs(s.tracks.punch_speed_mm_s);
-  m.friction = p.friction > 0 ? p.friction : s.friction;
-  m.common_penetration_from_mm = lo;
-  m.common_penetration_to_mm = hi;
-
-  // θ(Y), the stagnation zone and the vortex centres are the kinematics stage's (paper's method).
-  const kinematics::Fields ke = side_kinematics(e, p, width, options);
-  bar.tick();
-  const kinematics::Fields ks = side_kinematics(s, p, width, options);
-  bar.tick();
-  m.theta_experiment = theta_series(e, ke);
-  m.theta_simulation = theta_series(s, ks);
+/// θ_sim − θ_exp at each experiment window inside [lo, hi] where both are defined, and their mean.
+void theta_difference(const PenetrationRange& range, Metrics& m) {
   double sum = 0;
   std::size_t n = 0;
   for (const ThetaPoint& t : m.theta_experiment) {
-    if (t.penetration_mm < lo - 1e-9 || t.penetration_mm > hi + 1e-9 || std::isnan(t.theta_deg)) continue;
+    if (t.penetration_mm < range.lo_mm - 1e-9 || t.penetration_mm > range.hi_mm + 1e-9 || std::isnan(t.theta_deg))
+      continue;
     const double ts = theta_at(m.theta_simulation, t.penetration_mm);
     if (std::isnan(ts)) continue;
     m.theta_difference_penetration_mm.push_back(t.penetration_mm);
@@ -507,123 +508,193 @@ Metrics compare_runs(const Side& exp_in, const Side& sim_in, const CompareParams
     ++n;
   }
   m.mean_theta_difference_deg = n ? sum / double(n) : kNaN;
+}
 
-  // Fields over the whole common range, one per side, and each side's split halves for the noise floor.
-  const SideFields fe = side_fields(e, ke, grid, lo, hi, p, -1), fs_ = side_fields(s, ks, grid, lo, hi, p, -1);
-  bar.tick();
-  m.vortex_experiment = fe.vortices;
-  m.vortex_simulation = fs_.vortices;
-  m.vortex_offset_left_d = offset_d(fe.vortices.left, fs_.vortices.left, p.ball_diameter_mm);
-  m.vortex_offset_right_d = offset_d(fe.vortices.right, fs_.vortices.right, p.ball_diameter_mm);
+/// The field metrics of the simulation against the experiment on the common grid; refuses sides with no cell
+/// of material in common.
+void field_comparison(const SideFields& fe, const SideFields& fs_, const PenetrationRange& range, Metrics& m) {
   const FieldMetrics common = field_metrics(fe, fs_);
   if (common.cells == 0)
-    throw InputError(
-        "the experiment and the simulation have no grid cell with material in common over Y = " + fmt(lo, 2) + "–" +
-        fmt(hi, 2) + " mm (" + std::to_string(material_cells(fe)) + " and " + std::to_string(material_cells(fs_)) +
-        " cells with material); lower compare.min_particles_per_frame "
-        "or raise compare.grid_mm, or check the view geometry in run.yaml");
+    throw InputError("the experiment and the simulation have no grid cell with material in common over Y = " +
+                     fmt(range.lo_mm, 2) + "–" + fmt(range.hi_mm, 2) + " mm (" + std::to_string(material_cells(fe)) +
+                     " and " + std::to_string(material_cells(fs_)) +
+                     " cells with material); lower compare.min_particles_per_frame "
+                     "or raise compare.grid_mm, or check the view geometry in run.yaml");
   m.common_cells = common.cells;
   m.cells_experiment = material_cells(fe);
   m.cells_simulation = material_cells(fs_);
   m.rms_velocity_difference = common.rms_velocity_difference;
   m.vorticity_correlation = common.vorticity_correlation;
   m.strain_rate_correlation = common.strain_rate_correlation;
-  m.self_experiment = field_metrics(side_fields(e, ke, grid, lo, hi, p, 0), side_fields(e, ke, grid, lo, hi, p, 1));
-  m.self_simulation = field_metrics(side_fields(s, ks, grid, lo, hi, p, 0), side_fields(s, ks, grid, lo, hi, p, 1));
-  if (seed2) {
-    if (std::abs(seed2->tracks.pixel_size_mm - ps) > 1e-6 * ps)
-      throw InputError("the second seed '" + seed2->source.string() + "' has another pixel size than the simulation '" +
-                       s.source.string() + "'; render both seeds alike");
-    const kinematics::Fields k2 = side_kinematics(*seed2, p, width, options);
-    m.seed_to_seed_present = true;
-    m.seed_to_seed = field_metrics(fs_, side_fields(*seed2, k2, grid, lo, hi, p, -1));
-    const std::vector<ThetaPoint> t2 = theta_series(*seed2, k2);
-    double sum2 = 0;
-    std::size_t n2 = 0;
-    for (const ThetaPoint& t : m.theta_simulation) {
-      const double other = theta_at(t2, t.penetration_mm);
-      if (std::isnan(t.theta_deg) || std::isnan(other)) continue;
-      sum2 += other - t.theta_deg, ++n2;
-    }
-    m.seed_to_seed_theta_difference_deg = n2 ? sum2 / double(n2) : kNaN;
-  }
+}
 
-  // Figures and page, all in a temporary directory renamed into place at the end.
-  AtomicOutput out(report_dir, "report");
-  const fs::path dir = out.temp_path();
-  fs::create_directories(dir);
+/// The simulation against a second seed of it: the noise floor of the comparison.
+void seed_to_seed(const Side& s, const SideFields& fs_, const Side& seed2, const GridSpec& grid,
+                  const PenetrationRange& range, const CompareParams& p, double width_mm, const RunOptions& options,
+                  Metrics& m) {
+  const double ps = s.tracks.pixel_size_mm;
+  if (std::abs(seed2.tracks.pixel_size_mm - ps) > 1e-6 * ps)
+    throw InputError("the second seed '" + seed2.source.string() + "' has another pixel size than the simulation '" +
+                     s.source.string() + "'; render both seeds alike");
+  const kinematics::Fields k2 = side_kinematics(seed2, p, width_mm, options);
+  m.seed_to_seed_present = true;
+  m.seed_to_seed = field_metrics(fs_, side_fields(seed2, k2, grid, range.lo_mm, range.hi_mm, p, -1));
+  const std::vector<ThetaPoint> t2 = theta_series(seed2, k2);
+  double sum2 = 0;
+  std::size_t n2 = 0;
+  for (const ThetaPoint& t : m.theta_simulation) {
+    const double other = theta_at(t2, t.penetration_mm);
+    if (std::isnan(t.theta_deg) || std::isnan(other)) continue;
+    sum2 += other - t.theta_deg, ++n2;
+  }
+  m.seed_to_seed_theta_difference_deg = n2 ? sum2 / double(n2) : kNaN;
+}
+
+/// Everything the figures are drawn from.
+struct ReportInputs {
+  const Side& e;
+  const Side& s;
+  const kinematics::Fields& ke;
+  const kinematics::Fields& ks;
+  const SideFields& fe;
+  const SideFields& fs_;
+  const CompareParams& p;
+  PenetrationRange range;
+  double width_mm;
+};
+
+/// The 2D figures of both sides, into `dir`.
+std::vector<detail::Figure> side_figures(const fs::path& dir, const ReportInputs& in, const Metrics& m,
+                                         ProgressBar& bar) {
+  const double D = 0.5 * in.width_mm, c = in.p.grid_mm;
   std::vector<detail::Figure> figures;
   std::string caption;
   check_interrupted();
-  if (detail::write_streak_figure(dir, "streaks", e, s, caption))
+  if (detail::write_streak_figure(dir, "streaks", in.e, in.s, caption))
     figures.push_back({"streaks", "Streak composites (experiment above, simulation below)", caption, false});
   bar.tick();
-  detail::plot_theta(dir, "theta", m.theta_experiment, m.theta_simulation, plot_label(e.label), plot_label(s.label),
-                     m.friction);
+  detail::plot_theta(dir, "theta", m.theta_experiment, m.theta_simulation, plot_label(in.e.label),
+                     plot_label(in.s.label), m.friction);
   figures.push_back({"theta", "Stagnation-zone base angle θ against punch penetration Y",
                      std::string("θ by the kinematics stage (stagnation.method: ") +
-                         kinematics::theta_method_name(p.stagnation.method) +
+                         kinematics::theta_method_name(in.p.stagnation.method) +
                          "): the base angle of the stagnation zone, the particles that moved less than " +
-                         fmt(p.stagnation.stationary_fraction, 2) +
+                         fmt(in.p.stagnation.stationary_fraction, 2) +
                          " of the punch travel relative to the punch in "
                          "windows of " +
-                         fmt(p.stagnation.window_mm, 2) +
+                         fmt(in.p.stagnation.window_mm, 2) +
                          " mm of travel; error bars: 1 σ of each window; dashed: tan⁻¹ μ.",
                      true});
   bar.tick();
-  detail::plot_field_pair(dir, "vorticity", "vorticity", fe, fs_, D);
+  detail::plot_field_pair(dir, "vorticity", "vorticity", in.fe, in.fs_, D);
   figures.push_back(
       {"vorticity", "Velocity over the vorticity field",
        "ω = ∂u/∂y − ∂v/∂x on a " + fmt(c, 2) +
            " mm grid, one colour scale for both; arrows: "
            "lab-frame velocity; green: stagnation zone and circles: vortex centres (both from the kinematics stage).",
        true});
-  detail::plot_field_pair(dir, "strain_rate", "strain_rate", fe, fs_, D);
+  detail::plot_field_pair(dir, "strain_rate", "strain_rate", in.fe, in.fs_, D);
   figures.push_back({"strain_rate", "Velocity over the strain-rate invariant ε̇S",
                      "ε̇S (paper Sec. 2.3) on the same grid and shared scale.", true});
   bar.tick();
-  detail::plot_eta_pair(dir, "eta", eta_snapshot(e, ke, hi), eta_snapshot(s, ks, hi), D);
+  detail::plot_eta_pair(dir, "eta", eta_snapshot(in.e, in.ke, in.range.hi_mm),
+                        eta_snapshot(in.s, in.ks, in.range.hi_mm), D);
   figures.push_back({"eta", "Accumulated strain η of both sides",
                      "η (kinematics, Falk–Langer F from each side's first tracked frame, docs/kinematics.md) of every "
                      "tracked particle at the last frame of the common range; punch in grey. Shear bands from the "
                      "punch edges accumulate η.",
                      true});
-  detail::plot_layers(dir, "layers", fe, fs_, D);
+  detail::plot_layers(dir, "layers", in.fe, in.fs_, D);
   figures.push_back({"layers", "ω and ε̇S against x/D in the three layers under the punch",
                      "Grid rows of " + fmt(c, 2) + " mm adjoining the punch bottom face (layer 1 on top).", true});
   bar.tick();
-  std::string notes;
-  if (!s.sim_h5.empty()) {
-    // Simulation-only 3D analyses: the kinematics stage on the simulation's sim.h5 (slab3d defaults).
-    check_interrupted();
-    if (!kinematics::is_simulation(s.sim_h5))
-      throw InputError("'" + s.sim_h5.string() +
-                       "' is not a simulation (sim.h5, H5MD or a LAMMPS dump; run.yaml "
-                       "sim_h5 / --sim-h5)");
-    kinematics::KinematicsParams kp;
-    kp.punch.width_mm = width;
-    kp.stagnation = p.stagnation;  // the same windows as the sides' (a short foreign run needs wider ones)
-    kp.foreign = p.foreign;
-    kp.foreign_given = p.foreign_given;
-    const auto sim = kinematics::open_simulation(s.sim_h5, kp);
-    const kinematics::Fields k3 =
-        kinematics::compute_fields_frames(*sim, s.sim_h5.string(), kp, RunOptions{true, options.threads});
-    detail::plot_simulation_3d(dir, k3, figures, m.simulation_3d);
-  } else {
-    notes =
-        "Simulation-only 3D analyses (η map, mean |v_z|/v_p against z, free-surface layer, column under the "
-        "punch, v∥ on the tilted plane) need the simulation's sim.h5: give --sim-h5 or a run directory made "
-        "by grainflow render (run.yaml sim_h5).";
-  }
+  return figures;
+}
+
+/// The simulation-only 3D analyses (the kinematics stage on the simulation's sim.h5, slab3d defaults) and their
+/// figures, into `dir`; returns the page's note when the simulation side has no sim.h5.
+std::string simulation_3d_figures(const fs::path& dir, const ReportInputs& in, const RunOptions& options,
+                                  std::vector<detail::Figure>& figures, Metrics& m) {
+  const Side& s = in.s;
+  if (s.sim_h5.empty())
+    return "Simulation-only 3D analyses (η map, mean |v_z|/v_p against z, free-surface layer, column under the "
+           "punch, v∥ on the tilted plane) need the simulation's sim.h5: give --sim-h5 or a run directory made "
+           "by grainflow render (run.yaml sim_h5).";
+  check_interrupted();
+  if (!kinematics::is_simulation(s.sim_h5))
+    throw InputError("'" + s.sim_h5.string() +
+                     "' is not a simulation (sim.h5, H5MD or a LAMMPS dump; run.yaml "
+                     "sim_h5 / --sim-h5)");
+  kinematics::KinematicsParams kp;
+  kp.punch.width_mm = in.width_mm;
+  kp.stagnation = in.p.stagnation;  // the same windows as the sides' (a short foreign run needs wider ones)
+  kp.foreign = in.p.foreign;
+  kp.foreign_given = in.p.foreign_given;
+  const auto sim = kinematics::open_simulation(s.sim_h5, kp);
+  const kinematics::Fields k3 =
+      kinematics::compute_fields_frames(*sim, s.sim_h5.string(), kp, RunOptions{true, options.threads});
+  detail::plot_simulation_3d(dir, k3, figures, m.simulation_3d);
+  return {};
+}
+
+/// The report folder: figures, metrics.json and index.html, written into a temporary folder renamed into place.
+void write_report(const fs::path& report_dir, const ReportInputs& in, const RunOptions& options, Metrics& m,
+                  ProgressBar& bar) {
+  AtomicOutput out(report_dir, "report");
+  const fs::path dir = out.temp_path();
+  fs::create_directories(dir);
+  std::vector<detail::Figure> figures = side_figures(dir, in, m, bar);
+  const std::string notes = simulation_3d_figures(dir, in, options, figures, m);
   {
     std::ofstream json(dir / "metrics.json");
-    json << metrics_json(m, e, s, p);
+    json << metrics_json(m, in.e, in.s, in.p);
     std::ofstream html(dir / "index.html");
-    html << html_page(m, e, s, figures, dir, D, notes);
+    html << html_page(m, in.e, in.s, figures, dir, 0.5 * in.width_mm, notes);
     if (!json || !html) throw InputError("cannot write the report into '" + report_dir.string() + "'");
   }
   check_interrupted();
   out.commit();
+}
+
+}  // namespace
+
+Metrics compare_runs(const Side& e, const Side& s, const CompareParams& p, const fs::path& report_dir,
+                     const RunOptions& options, const Side* seed2) {
+  const double width = check_comparable(e, s, p);
+  const PenetrationRange range = common_penetration(e, s);
+  const GridSpec grid = common_grid(e, s, p.grid_mm);
+
+  ProgressBar bar("compare", 8, !options.quiet);
+  Metrics m;
+  m.punch_speed_experiment_mm_s = std::abs(e.tracks.punch_speed_mm_s);
+  m.punch_speed_simulation_mm_s = std::abs(s.tracks.punch_speed_mm_s);
+  m.friction = p.friction > 0 ? p.friction : s.friction;
+  m.common_penetration_from_mm = range.lo_mm;
+  m.common_penetration_to_mm = range.hi_mm;
+
+  // θ(Y), the stagnation zone and the vortex centres are the kinematics stage's (paper's method).
+  const kinematics::Fields ke = side_kinematics(e, p, width, options);
+  bar.tick();
+  const kinematics::Fields ks = side_kinematics(s, p, width, options);
+  bar.tick();
+  m.theta_experiment = theta_series(e, ke);
+  m.theta_simulation = theta_series(s, ks);
+  theta_difference(range, m);
+
+  // Fields over the whole common range, one per side, and each side's split halves for the noise floor.
+  const double lo = range.lo_mm, hi = range.hi_mm;
+  const SideFields fe = side_fields(e, ke, grid, lo, hi, p, -1), fs_ = side_fields(s, ks, grid, lo, hi, p, -1);
+  bar.tick();
+  m.vortex_experiment = fe.vortices;
+  m.vortex_simulation = fs_.vortices;
+  m.vortex_offset_left_d = offset_d(fe.vortices.left, fs_.vortices.left, p.ball_diameter_mm);
+  m.vortex_offset_right_d = offset_d(fe.vortices.right, fs_.vortices.right, p.ball_diameter_mm);
+  field_comparison(fe, fs_, range, m);
+  m.self_experiment = field_metrics(side_fields(e, ke, grid, lo, hi, p, 0), side_fields(e, ke, grid, lo, hi, p, 1));
+  m.self_simulation = field_metrics(side_fields(s, ks, grid, lo, hi, p, 0), side_fields(s, ks, grid, lo, hi, p, 1));
+  if (seed2) seed_to_seed(s, fs_, *seed2, grid, range, p, width, options, m);
+
+  write_report(report_dir, ReportInputs{e, s, ke, ks, fe, fs_, p, range, width}, options, m, bar);
   bar.tick();
   bar.finish();
   return m;

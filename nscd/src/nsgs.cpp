@@ -5,6 +5,7 @@
 #include <barrier>
 #include <bit>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -404,9 +405,12 @@ SolverResult NsgsSolver::solve(ContactProblem& problem, const SolverParams& para
   return result;
 }
 
-std::unique_ptr<ContactSolver> make_solver(const std::string& name) {
-  if (name == "nsgs") return std::make_unique<NsgsSolver>();
-  throw InputError("unknown contact solver '" + name + "'; valid solvers: nsgs");
+std::unique_ptr<ContactSolver> make_solver(SolverKind kind) {
+  switch (kind) {
+    case SolverKind::nsgs:
+      return std::make_unique<NsgsSolver>();
+  }
+  throw std::invalid_argument("make_solver: unknown SolverKind " + std::to_string(static_cast<int>(kind)));
 }
 
 }  // namespace grainflow::nscd

@@ -72,37 +72,71 @@ void sort_into_layers(std::vector<Vec3>& position, double cell) {
   position = std::move(sorted);
 }
 
-Packing make_packing(const PackingParams& p, const RunOptions& run) {
+namespace {
+
+// Packed at a diameter inflated by 1 %: the sweeps then only need to bring the inflated overlaps below
+// 1 % + tolerance, which leaves the true spheres apart by up to 1 % (converging to 1e-3 directly takes
+// thousands of sweeps near jamming). Settling under gravity closes these gaps.
+constexpr double kInflation = 0.01;
+
+/// The solid fraction `p` asks for in its region; InputError when it cannot be packed.
+double checked_fraction(const PackingParams& p) {
   const double d = p.diameter;
-  // Packed at a diameter inflated by 1 %: the sweeps then only need to bring the inflated overlaps below
-  // 1 % + tolerance, which leaves the true spheres apart by up to 1 % (converging to 1e-3 directly takes
-  // thousands of sweeps near jamming). Settling under gravity closes these gaps.
-  constexpr double kInflation = 0.01;
-  const double r = 0.5 * d * (1 + kInflation);
   const Vec3 extent = p.upper - p.lower;
   if (!(d > 0)) throw InputError("packing: the sphere diameter must be > 0");
   if (!(extent.x >= d && extent.y >= d && extent.z >= d))
     throw InputError("packing: the region (" + std::to_string(extent.x) + " × " + std::to_string(extent.y) + " × " +
                      std::to_string(extent.z) + ") is smaller than one sphere of diameter " + std::to_string(d));
-  const double v = std::numbers::pi * d * d * d / 6.0;
-  const double fraction = static_cast<double>(p.count) * v / (extent.x * extent.y * extent.z);
+  const double fraction =
+      static_cast<double>(p.count) * (std::numbers::pi * d * d * d / 6.0) / (extent.x * extent.y * extent.z);
   if (fraction > kMaxFraction)
     throw InputError("packing: " + std::to_string(p.count) + " spheres fill the region to " + std::to_string(fraction) +
                      ", above random close packing (0.64); use fewer spheres or a larger box");
-  const int threads = resolve_threads(run);
+  return fraction;
+}
 
-  Packing out;
-  out.diameter = d;
+/// `p.count` centres drawn uniformly (seed `p.seed`) where a sphere of radius `r` fits in the region.
+std::vector<Vec3> random_centres(const PackingParams& p, double r) {
   std::mt19937_64 rng(p.seed);
   std::uniform_real_distribution<double> ux(p.lower.x + r, p.upper.x - r), uy(p.lower.y + r, p.upper.y - r),
       uz(p.lower.z + r, p.upper.z - r);
-  out.position.resize(p.count);
-  for (auto& q : out.position) {
+  std::vector<Vec3> position(p.count);
+  for (auto& q : position) {
     // Sequenced draws: the argument order of a braced initialiser is fixed, so this is deterministic.
     const double x = ux(rng), y = uy(rng), z = uz(rng);
     q = {x, y, z};
   }
+  return position;
+}
 
+/// One Gauss–Seidel pass over `pairs`: each overlapping pair of spheres of radius `rs` is pushed apart
+/// symmetrically, both kept inside [lo, hi]. Returns the largest overlap met.
+double separate_pairs(std::vector<Vec3>& position, const std::vector<detail::Candidate>& pairs, double rs, double d,
+                      const Vec3& lo, const Vec3& hi) {
+  double pass_max = 0;
+  for (const auto& c : pairs) {
+    Vec3& a = position[static_cast<std::size_t>(c.a)];
+    Vec3& b = position[static_cast<std::size_t>(c.b)];
+    Vec3 ab = b - a;
+    double dist = norm(ab);
+    const double overlap = 2 * rs - dist;
+    if (overlap <= 0) continue;
+    pass_max = std::max(pass_max, overlap);
+    // Coincident centres (measure zero, but never divide by zero): separate along x.
+    const Vec3 n = dist > 1e-12 * d ? ab * (1.0 / dist) : Vec3{1, 0, 0};
+    a -= n * (0.5 * overlap);
+    b += n * (0.5 * overlap);
+    clamp_into(a, lo, hi);
+    clamp_into(b, lo, hi);
+  }
+  return pass_max;
+}
+
+/// Grows the spheres from a random gas to radius `r` in stages, pushing overlapping pairs apart until the
+/// overlaps are below each stage's tolerance; returns the number of sweeps. InputError when they jam.
+int grow_apart(std::vector<Vec3>& position, const PackingParams& p, double r, double fraction, const RunOptions& run) {
+  const double d = p.diameter;
+  const int threads = resolve_threads(run);
   // Growth stages: the overlaps appear gradually, so the sweeps never have to untangle a dense random gas at once.
   const double stages[] = {0.75, 0.85, 0.92, 0.96, 0.985, 1.0};
   const double stage_tolerance = 0.02 * d;
@@ -113,7 +147,7 @@ Packing make_packing(const PackingParams& p, const RunOptions& run) {
   for (double scale : stages) {
     const double rs = r * scale;
     const Vec3 lo = p.lower + Vec3{rs, rs, rs}, hi = p.upper - Vec3{rs, rs, rs};
-    for (auto& q : out.position) clamp_into(q, lo, hi);
+    for (auto& q : position) clamp_into(q, lo, hi);
     const bool last = scale == 1.0;
     const double tolerance = last ? (kInflation + p.overlap_tolerance) * d : stage_tolerance;
     for (;;) {
@@ -124,25 +158,10 @@ Packing make_packing(const PackingParams& p, const RunOptions& run) {
                          " sweeps (" + std::to_string(p.count) + " spheres at a solid fraction of " +
                          std::to_string(fraction) + "); lower packing.target_fraction or raise packing.max_sweeps");
       // Pairs closer than 0.1 d; a few Gauss–Seidel passes over them, then a fresh pair list.
-      const auto& pairs = finder.find(out.position, rs, 0.1 * d, threads);
+      const auto& pairs = finder.find(position, rs, 0.1 * d, threads);
       max_overlap = 0;
       for (int pass = 0; pass < 6; ++pass, ++sweeps) {
-        double pass_max = 0;
-        for (const auto& c : pairs) {
-          Vec3& a = out.position[static_cast<std::size_t>(c.a)];
-          Vec3& b = out.position[static_cast<std::size_t>(c.b)];
-          Vec3 ab = b - a;
-          double dist = norm(ab);
-          const double overlap = 2 * rs - dist;
-          if (overlap <= 0) continue;
-          pass_max = std::max(pass_max, overlap);
-          // Coincident centres (measure zero, but never divide by zero): separate along x.
-          const Vec3 n = dist > 1e-12 * d ? ab * (1.0 / dist) : Vec3{1, 0, 0};
-          a -= n * (0.5 * overlap);
-          b += n * (0.5 * overlap);
-          clamp_into(a, lo, hi);
-          clamp_into(b, lo, hi);
-        }
+        const double pass_max = separate_pairs(position, pairs, rs, d, lo, hi);
         if (pass == 0) max_overlap = pass_max;
         bar.set(static_cast<std::size_t>(sweeps));
         if (pass_max < tolerance) break;
@@ -151,12 +170,17 @@ Packing make_packing(const PackingParams& p, const RunOptions& run) {
     }
   }
   bar.finish();
-  sort_into_layers(out.position, d);
-  out.sweeps = sweeps;
+  return sweeps;
+}
+
+/// The packing's measures: largest overlap, overall and bulk solid fractions, coordination and q6.
+void measure_packing(Packing& out, const PackingParams& p, int threads) {
+  const double d = p.diameter;
+  const Vec3 extent = p.upper - p.lower;
+  const double v = std::numbers::pi * d * d * d / 6.0;
   out.max_overlap = 0;
   for (const auto& c : pairs_within(out.position, 0.5 * d, 0.0, threads))
     out.max_overlap = std::max(out.max_overlap, -c.gap);
-
   double top = p.lower.y;
   for (const auto& q : out.position) top = std::max(top, q.y + 0.5 * d);
   out.overall_fraction = static_cast<double>(p.count) * v / (extent.x * (top - p.lower.y) * extent.z);
@@ -167,6 +191,19 @@ Packing make_packing(const PackingParams& p, const RunOptions& run) {
   out.packing_fraction = measure_packing_fraction(out.position, d, in_lo, in_hi);
   out.coordination = coordination_number(out.position, d, 0.02 * d);
   out.q6 = bond_order_q6(out.position, d, 1.2 * d);
+}
+
+}  // namespace
+
+Packing make_packing(const PackingParams& p, const RunOptions& run) {
+  const double fraction = checked_fraction(p);
+  const double r = 0.5 * p.diameter * (1 + kInflation);
+  Packing out;
+  out.diameter = p.diameter;
+  out.position = random_centres(p, r);
+  out.sweeps = grow_apart(out.position, p, r, fraction, run);
+  sort_into_layers(out.position, p.diameter);
+  measure_packing(out, p, resolve_threads(run));
   return out;
 }
 

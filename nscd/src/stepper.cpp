@@ -341,7 +341,7 @@ struct Stepper::Impl {
   ContactProblem problem;
   ContactCache cache;
   std::unique_ptr<ContactSolver> solver;
-  std::string solver_name;
+  SolverKind solver_kind = SolverKind::nsgs;
   std::vector<std::uint32_t> layer;
 };
 
@@ -368,9 +368,9 @@ StepStats Stepper::step(World& world, const StepParams& params, const RunOptions
   const auto t_start = Clock::now();
   check_step_params(params);
   Impl& s = *impl_;
-  if (!s.solver || s.solver_name != params.solver) {
+  if (!s.solver || s.solver_kind != params.solver) {
     s.solver = make_solver(params.solver);
-    s.solver_name = params.solver;
+    s.solver_kind = params.solver;
   }
   const int threads = resolve_threads(run);
   const double h = params.dt;

@@ -2,6 +2,7 @@
 // The local Coulomb solve and the NSGS solver on small problems with known answers.
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include <catch2/catch.hpp>
 
@@ -142,8 +143,7 @@ TEST_CASE("NSGS on a two-sphere stack gives the static impulses", "[solver]") {
   CHECK_FALSE(capped.converged);
 }
 
-TEST_CASE("make_solver names the valid solvers", "[solver]") {
-  CHECK(make_solver("nsgs")->name() == "nsgs");
-  REQUIRE_THROWS_AS(make_solver("jacobi"), grainflow::InputError);
-  REQUIRE_THROWS_WITH(make_solver("jacobi"), "unknown contact solver 'jacobi'; valid solvers: nsgs");
+TEST_CASE("make_solver makes the solver of each kind", "[solver]") {
+  CHECK(make_solver(SolverKind::nsgs)->name() == "nsgs");
+  CHECK_THROWS_AS(make_solver(static_cast<SolverKind>(7)), std::invalid_argument);
 }

@@ -83,9 +83,6 @@ TEST_CASE("Stepper rejects bad parameters and a blown-up state", "[stepper]") {
   params.dt = 0;
   REQUIRE_THROWS_WITH(stepper.step(w, params), "NSCD step: dt must be > 0, got 0.000000");
   params.dt = 1e-3;
-  params.solver = "cg";
-  REQUIRE_THROWS_WITH(stepper.step(w, params), "unknown contact solver 'cg'; valid solvers: nsgs");
-  params.solver = "nsgs";
   w.velocity[0].x = std::numeric_limits<double>::infinity();
   REQUIRE_THROWS_WITH(stepper.step(w, params),
                       "NSCD step: sphere 0 has a non-finite position or velocity (the time step blew up; lower dt)");

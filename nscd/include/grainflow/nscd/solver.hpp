@@ -2,6 +2,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -57,8 +58,13 @@ class NsgsSolver final : public ContactSolver {
   std::string name() const override { return "nsgs"; }
 };
 
-/// A solver by name ("nsgs"); InputError listing the valid names otherwise.
-std::unique_ptr<ContactSolver> make_solver(const std::string& name);
+/// The contact solvers a step can use (StepParams::solver).
+enum class SolverKind : std::uint8_t {
+  nsgs,  ///< NsgsSolver
+};
+
+/// A solver of kind `kind`.
+std::unique_ptr<ContactSolver> make_solver(SolverKind kind);
 
 /// A contact impulse split into its normal magnitude and tangential vector.
 struct CoulombImpulse {

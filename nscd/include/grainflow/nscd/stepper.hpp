@@ -42,8 +42,8 @@ struct StepParams {
   /// are never pushed apart, so the small sinking an unconverged solve allows accumulates over long runs;
   /// a small fraction holds overlaps at a bound set by the tolerance without a stiff correction.
   double overlap_recovery = 0.0;
-  bool warm_start = true;       ///< start the solver from the previous step's impulses of persistent contacts
-  std::string solver = "nsgs";  ///< see make_solver()
+  bool warm_start = true;                ///< start the solver from the previous step's impulses of persistent contacts
+  SolverKind solver = SolverKind::nsgs;  ///< see make_solver()
   /// Solve with several threads: the spheres are cut into `solver_domains` slabs of equal count along the
   /// bed's longest axis; contacts inside a slab are swept concurrently, those between slabs by one thread.
   /// Results are identical for any thread count (but differ from the unpartitioned sweep order).
