@@ -6,23 +6,9 @@
 #include "grainflow/compare/report.hpp"
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
-#include "grainflow/core/sim_frames.hpp"
-#include "grainflow/kinematics/kinematics.hpp"
 #include "grainflow/pipeline/run_side.hpp"
 
 namespace grainflow::cli {
-
-namespace {
-/// A side: a run directory or tracks.h5 (tracked images), or a simulation file itself (sim.h5, a LAMMPS/LIGGGHTS
-/// H5MD or dump with block `foreign`), read without rendering.
-compare::Side load_any_side(const std::string& path, const compare::CompareParams& params, const std::string& label) {
-  if (detect_sim_file(path) == SimFileKind::none) return pipeline::load_run_side(path, label, params.streak_frames);
-  kinematics::KinematicsParams kp;
-  kp.foreign = params.foreign;
-  kp.foreign_given = params.foreign_given;
-  return compare::side_from_simulation(*kinematics::open_simulation(path, kp), path, label);
-}
-}  // namespace
 
 void register_compare(CLI::App& app) {
   auto* cmd = app.add_subcommand(
@@ -54,8 +40,8 @@ void register_compare(CLI::App& app) {
     ConfigDocument doc = options->load_config();
     doc.allow_blocks({"compare", "stagnation", "foreign"});
     const compare::CompareParams params = compare::read_compare_params(doc);
-    const compare::Side e = load_any_side(*experiment, params, "experiment");
-    compare::Side s = load_any_side(*simulation, params, "simulation");
+    const compare::Side e = pipeline::load_any_side(*experiment, params, "experiment");
+    compare::Side s = pipeline::load_any_side(*simulation, params, "simulation");
     if (!sim_h5->empty()) {
       if (!std::filesystem::is_regular_file(*sim_h5))
         throw InputError("--sim-h5 '" + *sim_h5 + "' does not exist; give the simulation's sim.h5");

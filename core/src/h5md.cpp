@@ -117,23 +117,6 @@ void write_resizable(H5::Group& g, const std::string& name, const void* data, hs
   ds.close();
 }
 
-void write_int_array_attribute(H5::H5Object& obj, const std::string& name, const std::vector<int>& v) {
-  hsize_t n = v.size();
-  H5::DataSpace space(1, &n);
-  H5::Attribute a = obj.createAttribute(name, H5::PredType::NATIVE_INT, space);
-  a.write(H5::PredType::NATIVE_INT, v.data());
-  a.close();
-  space.close();
-}
-
-void write_scalar_int_attribute(H5::H5Object& obj, const std::string& name, int v) {
-  H5::DataSpace scalar(H5S_SCALAR);
-  H5::Attribute a = obj.createAttribute(name, H5::PredType::NATIVE_INT, scalar);
-  a.write(H5::PredType::NATIVE_INT, &v);
-  a.close();
-  scalar.close();
-}
-
 void set_scalar_attribute(H5::H5Object& obj, const std::string& name, const H5::PredType& type, const void* value) {
   H5::Attribute a =
       obj.attrExists(name) ? obj.openAttribute(name) : obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));

@@ -421,9 +421,16 @@ pid_t spawn_from_zygote(int worker_fd) {
 }
 
 /// Waits for worker `w` (ours or the zygote's child); true if it was reaped, its wait status in `status`.
-bool wait_worker(const Worker& w, WaitMode mode, int& status) {
-  if (!w.via_zygote) return wait_child(w.pid, mode, status);
-  status = 0;
+/// Waits for the worker `w`; true if it was reaped (or cannot be waited for any more: its zygote is gone),
+/// its wait status in `status`, or no status when the zygote that had to reap it is gone.
+bool wait_worker(const Worker& w, WaitMode mode, std::optional<int>& status) {
+  status.reset();
+  if (!w.via_zygote) {
+    int s = 0;
+    const bool reaped = wait_child(w.pid, mode, s);
+    if (reaped) status = s;
+    return reaped;
+  }
   if (g_zygote.pid <= 0 || g_zygote.owner != ::getpid()) return true;  // the zygote is gone, and its workers
   const std::uint8_t op = kWait;
   const std::int32_t pid = w.pid;
@@ -434,13 +441,13 @@ bool wait_worker(const Worker& w, WaitMode mode, int& status) {
     stop_zygote();
     return true;
   }
-  status = answer[1];
+  if (answer[0] != 0) status = answer[1];
   return answer[0] != 0;
 }
 
-/// Kills and reaps the worker; returns its wait status (0 if there was none).
-int stop(Worker& w) {
-  int status = 0;
+/// Kills and reaps the worker; returns its wait status, if it could be had.
+std::optional<int> stop(Worker& w) {
+  std::optional<int> status;
   if (w.fd >= 0) ::close(w.fd);
   if (w.pid > 0) {
     ::kill(w.pid, SIGKILL);
@@ -450,9 +457,10 @@ int stop(Worker& w) {
   return status;
 }
 
-/// The wait status of a worker that closed its end (died), after a short wait for it to be reapable.
-int reap_dead(Worker& w) {
-  int status = 0;
+/// The wait status of a worker that closed its end (died), after a short wait for it to be reapable; none if it
+/// could not be had.
+std::optional<int> reap_dead(Worker& w) {
+  std::optional<int> status;
   if (w.fd >= 0) ::close(w.fd);
   wait_worker(w, WaitMode::kGrace, status);
   w = Worker{};
@@ -497,7 +505,7 @@ bool start(Worker& w) {
 bool ensure_running(Worker& w) {
   if (w.pid > 0 && w.owner != ::getpid()) w = Worker{};  // inherited through a fork: the parent's, not ours
   if (w.pid > 0) {
-    int status = 0;
+    std::optional<int> status;
     if (wait_worker(w, WaitMode::kPoll, status)) {  // died between requests (killed from outside)
       ::close(w.fd);
       w = Worker{};
@@ -506,7 +514,11 @@ bool ensure_running(Worker& w) {
   return w.pid > 0 || start(w);
 }
 
-std::string describe_death(int status) {
+std::string describe_death(std::optional<int> wait_status) {
+  if (!wait_status)
+    return "the reading process ended, and so did the validation zygote that forked it, which alone could say "
+           "how it ended";
+  const int status = *wait_status;
   if (WIFSIGNALED(status) && WTERMSIG(status) == SIGXCPU) return "the reading process used up its CPU time";
   if (WIFSIGNALED(status)) {
     const char* name = ::strsignal(WTERMSIG(status));
@@ -553,8 +565,8 @@ ProbeOutcome ask(Worker& w, Probe probe, const std::string& path, std::chrono::m
     return {ProbeOutcome::kTimedOut, "no answer within " + std::to_string(wall.count() / 1000) + " s"};
   }
   if (r == Received::kEof || kind > ProbeOutcome::kOtherError) {
-    const int status = reap_dead(w);
-    const bool cpu = WIFSIGNALED(status) && WTERMSIG(status) == SIGXCPU;
+    const std::optional<int> status = reap_dead(w);
+    const bool cpu = status && WIFSIGNALED(*status) && WTERMSIG(*status) == SIGXCPU;
     return {cpu ? ProbeOutcome::kTimedOut : ProbeOutcome::kDied, describe_death(status)};
   }
   merge_coverage(coverage);

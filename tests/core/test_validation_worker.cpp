@@ -42,6 +42,12 @@ void libhdf5_error_probe(const std::string& path) {
   throw InputError("'" + path + "' is not HDF5");
 }
 
+/// Kills the zygote that forked this worker, then waits to die with it.
+void zygote_killing_probe(const std::string&) {
+  ::kill(::getppid(), SIGKILL);
+  for (;;) ::pause();
+}
+
 /// Waits until `pid` has ended (a zombie until the library reaps it, which it does on its next request).
 bool wait_until_dead(int pid) {
   for (int i = 0; i < 500; ++i) {
@@ -170,4 +176,13 @@ TEST_CASE("workers are forked by one zygote, not by this process; a zygote kille
   CHECK_THROWS_WITH(h5::validate_in_worker(kGoodTracks, crashing_probe, "grainflow track"),
                     Contains("signal 11"));  // the zygote reports how its worker died
   fs::remove(text);
+}
+
+TEST_CASE("a worker whose zygote dies with it is reported as such, and the next file reads", "[safety][worker]") {
+  (void)read_tracks_h5(kGoodTracks);
+  // Nobody is left to tell how the worker ended: the message says so instead of a made-up status.
+  CHECK_THROWS_WITH(h5::validate_in_worker(kGoodTracks, zygote_killing_probe, "grainflow track"),
+                    Contains("small.h5") && Contains("the validation zygote that forked it") && !Contains("status 0"));
+  const TrackTable t = read_tracks_h5(kGoodTracks);
+  CHECK(t.rows() > 0);
 }

@@ -95,6 +95,18 @@ std::optional<SimReader> start_watched(const fs::path& sim, pid_t& pid, int& sta
   return watch;
 }
 
+/// Refreshes `watch` every `interval` while the run `pid` goes on, handing each frame count to `go_on`, until
+/// `go_on` returns false or the run ends; returns the last count.
+template <class F>
+std::size_t watch_run(SimReader& watch, pid_t pid, int& status, std::chrono::milliseconds interval, F go_on) {
+  std::size_t n = watch.frame_count();
+  while (go_on(n) && still_running(pid, status)) {
+    std::this_thread::sleep_for(interval);
+    n = watch.refresh();
+  }
+  return n;
+}
+
 }  // namespace
 
 TEST_CASE("a running simulate is read by SimReader: the frame count grows, every frame as in the final file",
@@ -107,13 +119,12 @@ TEST_CASE("a running simulate is read by SimReader: the frame count grows, every
   std::optional<SimReader> watch = start_watched(sim, pid, status);
   std::vector<std::size_t> seen_while_running;
   std::size_t checked = 0;
-  while (still_running(pid, status)) {
-    const std::size_t n = watch->refresh();
+  watch_run(*watch, pid, status, std::chrono::milliseconds(20), [&](std::size_t n) {
     REQUIRE(n <= full.frame_count());
     if (seen_while_running.empty() || n > seen_while_running.back()) seen_while_running.push_back(n);
     for (; checked < n; ++checked) require_same_frame(*watch, full, checked);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+    return true;
+  });
   REQUIRE((WIFEXITED(status) && WEXITSTATUS(status) == 0));
   INFO("frame counts seen while the run went on: " << seen_while_running.size());
   // Growth observed more than once, never a shrink (refresh() keeps the count monotone by construction; the
@@ -137,11 +148,8 @@ TEST_CASE("kill -9 in the middle of simulate: every flushed frame reads back, --
   pid_t pid = 0;
   std::optional<SimReader> watch = start_watched(sim, pid, status);
   // Kill once about a third of the frames are on disk, as a watcher saw them.
-  std::size_t seen = watch->frame_count();
-  while (seen < full.frame_count() / 3 && still_running(pid, status)) {
-    seen = watch->refresh();
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  const std::size_t seen = watch_run(*watch, pid, status, std::chrono::milliseconds(5),
+                                     [&](std::size_t n) { return n < full.frame_count() / 3; });
   REQUIRE(kill(pid, SIGKILL) == 0);
   REQUIRE(waitpid(pid, &status, 0) == pid);
   REQUIRE(WIFSIGNALED(status));

@@ -14,4 +14,10 @@ namespace grainflow::pipeline {
 /// load_side and render::streak_composite do.
 compare::Side load_run_side(const std::filesystem::path& run, const std::string& default_label, int streak_frames);
 
+/// Any side compare takes: a run directory or tracks.h5 (tracked images, load_run_side with
+/// params.streak_frames), or a simulation file itself (sim.h5, a LAMMPS/LIGGGHTS H5MD file or dump read with
+/// params.foreign), seen without rendering (compare::side_from_simulation). Throws InputError naming `path`.
+compare::Side load_any_side(const std::filesystem::path& path, const compare::CompareParams& params,
+                            const std::string& label);
+
 }  // namespace grainflow::pipeline

@@ -49,9 +49,13 @@ void write_resizable(H5::Group& group, const std::string& name, const std::vecto
 }
 
 /// Integer array attribute (H5MD's `version`).
-void write_int_array_attribute(H5::H5Object& object, const std::string& name, const std::vector<int>& values);
+inline void write_int_array_attribute(H5::H5Object& object, const std::string& name, const std::vector<int>& values) {
+  write_numeric_attribute(object, name, H5::PredType::NATIVE_INT, values.data(), values.size(), false);
+}
 /// Scalar integer attribute (H5MD's box `dimension`).
-void write_scalar_int_attribute(H5::H5Object& object, const std::string& name, int value);
+inline void write_scalar_int_attribute(H5::H5Object& object, const std::string& name, int value) {
+  write_numeric_attribute(object, name, H5::PredType::NATIVE_INT, &value, 1, true);
+}
 /// Scalar numeric attribute that may already exist: rewritten in place, so that the file does not grow per frame.
 void set_scalar_attribute(H5::H5Object& object, const std::string& name, const H5::PredType& type, const void* value);
 /// H5MD units module: the fixed-length string attribute `unit` (e.g. "mm s-1") of a dataset.
