@@ -16,16 +16,14 @@ set(GRAINFLOW_TEST_ARGS "" CACHE STRING "Catch2 arguments added to every module'
 set(GRAINFLOW_TEST_EXTRA_core util)                                # openpty, for the progress-bar test
 set(GRAINFLOW_TEST_EXTRA_tracking ${OpenCV_LIBS})                  # the image readers are checked against
                                                                    # files OpenCV writes and decodes
-set(GRAINFLOW_TEST_EXTRA_kinematics grainflow::nscd)               # test_cli writes the sim.h5 that
-                                                                   # kinematics reads (through core) with nscd's
-                                                                   # writer
+set(GRAINFLOW_TEST_EXTRA_kinematics "")
 set(GRAINFLOW_TEST_EXTRA_nscd "")
-set(GRAINFLOW_TEST_EXTRA_render grainflow::nscd)                   # the input sim.h5 files, through nscd's writer
-set(GRAINFLOW_TEST_EXTRA_compare grainflow::render grainflow::nscd) # render: the analytic flow's runs (the ground
-                                                                   # truth) and the streak composites; nscd: the
-                                                                   # sim.h5 of the simulation-only 3D figures
+set(GRAINFLOW_TEST_EXTRA_render "")
+set(GRAINFLOW_TEST_EXTRA_compare "")
 # pipeline's tests run the chain and the cross-module checks (config ranges of every reader, crafted files
-# through every reader, killed commands): pipeline links every module.
+# through every reader, killed commands), and the tests whose input another module writes (a sim.h5 through
+# nscd's writer for kinematics and render, render's analytic runs as compare's ground truth): pipeline links
+# every module.
 set(GRAINFLOW_TEST_EXTRA_pipeline "")
 foreach(module core tracking kinematics nscd render compare pipeline)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
@@ -42,6 +40,10 @@ foreach(module core tracking kinematics nscd render compare pipeline)
   add_test(NAME ${module} COMMAND test_${module} --use-colour no ${GRAINFLOW_TEST_ARGS})
   set_tests_properties(${module} PROPERTIES TIMEOUT 1200)
 endforeach()
+
+# The configure-time module graph check (cmake/module_graph.cmake) refuses an edge the graph forbids.
+add_test(NAME module_graph COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+         -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/module_graph -P ${CMAKE_CURRENT_SOURCE_DIR}/module_graph/check.cmake)
 
 # The Python module (python/): pytest on the Python it was built for (Debian's python3), with the package from
 # build/python and the CLI it is compared against; and the example of docs/python.md.

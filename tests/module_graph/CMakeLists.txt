@@ -1,0 +1,22 @@
+# SPDX-License-Identifier: MIT
+# A stand-in for grainflow's module targets, configured by check.cmake: with FORBIDDEN_EDGE=ON compare links
+# nscd, which cmake/module_graph.cmake must refuse; without it the same graph as the real tree's must pass.
+cmake_minimum_required(VERSION 3.20)
+project(grainflow_module_graph_check LANGUAGES C)
+include(${GRAINFLOW_SOURCE_DIR}/cmake/module_graph.cmake)
+option(FORBIDDEN_EDGE "make compare link nscd" OFF)
+file(WRITE ${CMAKE_BINARY_DIR}/empty.c "int grainflow_module_graph_check;\n")
+foreach(module core tracking nscd kinematics render compare pipeline)
+  add_library(grainflow_${module} STATIC ${CMAKE_BINARY_DIR}/empty.c)
+  add_library(grainflow::${module} ALIAS grainflow_${module})
+endforeach()
+target_link_libraries(grainflow_tracking PUBLIC grainflow::core)
+target_link_libraries(grainflow_nscd PUBLIC grainflow::core)
+target_link_libraries(grainflow_kinematics PUBLIC grainflow::core)
+target_link_libraries(grainflow_render PUBLIC grainflow::core PRIVATE grainflow::tracking)
+target_link_libraries(grainflow_compare PUBLIC grainflow::core grainflow::kinematics)
+target_link_libraries(grainflow_pipeline PUBLIC grainflow::compare grainflow::render grainflow::nscd)
+if(FORBIDDEN_EDGE)
+  target_link_libraries(grainflow_compare PRIVATE grainflow::nscd)
+endif()
+grainflow_check_module_graph()
