@@ -32,51 +32,65 @@ CompareParams read_compare_params(const ConfigDocument& doc) {
   return p;
 }
 
-Side load_side(const fs::path& run, const std::string& default_label) {
-  Side side;
-  side.label = default_label;
-  side.source = run;
-  std::error_code ec;
+namespace {
+
+/// Where a side's tracks.h5 and run.yaml are: in the run directory `run`, or `run` is the tracks file with
+/// run.yaml beside it. A run directory's frames/ becomes the side's frames_dir.
+struct RunFiles {
   fs::path tracks, yaml;
+};
+
+RunFiles locate_run_files(const fs::path& run, Side& side) {
+  std::error_code ec;
+  RunFiles f;
   if (fs::is_directory(run, ec)) {
-    tracks = run / "tracks.h5";
-    yaml = run / "run.yaml";
-    if (!fs::exists(tracks, ec))
+    f.tracks = run / "tracks.h5";
+    f.yaml = run / "run.yaml";
+    if (!fs::exists(f.tracks, ec))
       throw InputError("run directory '" + run.string() + "' has no tracks.h5; run `grainflow track` into it (" +
-                       tracks.string() + ") or pass the tracks file itself");
+                       f.tracks.string() + ") or pass the tracks file itself");
     if (fs::is_directory(run / "frames", ec)) side.frames_dir = run / "frames";
   } else if (fs::exists(run, ec)) {
-    tracks = run;
-    yaml = run.parent_path() / "run.yaml";
+    f.tracks = run;
+    f.yaml = run.parent_path() / "run.yaml";
   } else {
     throw InputError("'" + run.string() +
                      "' does not exist; pass a run directory (tracks.h5, run.yaml, frames/) "
                      "or a tracks.h5 file");
   }
-  if (!fs::exists(yaml, ec))
-    throw InputError("'" + yaml.string() +
+  if (!fs::exists(f.yaml, ec))
+    throw InputError("'" + f.yaml.string() +
                      "' is missing: it says where the punch is in the images (block `run` "
                      "with origin_x_px, origin_y_px); see docs/compare.md");
-  side.tracks = read_tracks_h5(tracks);
-  if (side.tracks.rows() == 0)
-    throw InputError("'" + tracks.string() +
+  return f;
+}
+
+/// Refuses tracks a comparison cannot use (none, no velocities, no scale, no punch speed), naming `path`.
+void check_comparable_tracks(const TrackTable& t, const fs::path& path) {
+  if (t.rows() == 0)
+    throw InputError("'" + path.string() +
                      "' has no tracked particles (empty /tracks); check the tracking "
                      "parameters (minmass, diameter_px) of that run");
   std::size_t with_velocity = 0;
-  for (std::size_t r = 0; r < side.tracks.rows(); ++r)
-    if (!std::isnan(side.tracks.u[r]) && !std::isnan(side.tracks.v[r])) ++with_velocity;
+  for (std::size_t r = 0; r < t.rows(); ++r)
+    if (!std::isnan(t.u[r]) && !std::isnan(t.v[r])) ++with_velocity;
   if (with_velocity == 0)
-    throw InputError("'" + tracks.string() +
+    throw InputError("'" + path.string() +
                      "' has no velocities (u, v are NaN in every row); link the tracks "
                      "with a frame_span shorter than the sequence");
-  if (!(side.tracks.fps > 0.0) || !(side.tracks.pixel_size_mm > 0.0))
-    throw InputError("'" + tracks.string() + "' has no valid fps or pixel_size_mm attribute");
-  if (!(std::abs(side.tracks.punch_speed_mm_s) > 0.0))
-    throw InputError("'" + tracks.string() +
+  if (!(t.fps > 0.0) || !(t.pixel_size_mm > 0.0))
+    throw InputError("'" + path.string() + "' has no valid fps or pixel_size_mm attribute");
+  if (!(std::abs(t.punch_speed_mm_s) > 0.0))
+    throw InputError("'" + path.string() +
                      "' has punch_speed_mm_s = 0; the comparison works in the punch frame "
                      "and in units of v_p: set punch.speed_mm_s when tracking");
+}
 
-  ConfigDocument doc = ConfigDocument::load_file(yaml);
+/// run.yaml's block `run` into `side`: label, punch origin in the images, geometry, and the frames and sim.h5
+/// it points at (relative to run.yaml's directory).
+void read_run_yaml(const RunFiles& files, Side& side) {
+  std::error_code ec;
+  ConfigDocument doc = ConfigDocument::load_file(files.yaml);
   doc.allow_blocks({"run"});
   ConfigBlock b = doc.block("run");
   double pixel_size_mm = side.tracks.pixel_size_mm, fps = side.tracks.fps, speed = side.tracks.punch_speed_mm_s;
@@ -100,21 +114,33 @@ Side load_side(const fs::path& run, const std::string& default_label) {
   b.finish();
   // run.yaml restates the scale for the reader; a disagreement with the tracks means the two were mixed up.
   if (std::abs(pixel_size_mm - side.tracks.pixel_size_mm) > 1e-9 * pixel_size_mm)
-    b.fail("pixel_size_mm", "disagrees with the pixel_size_mm of '" + tracks.string() + "'");
+    b.fail("pixel_size_mm", "disagrees with the pixel_size_mm of '" + files.tracks.string() + "'");
   if (!frames.empty()) {
     // Relative to the run.yaml's directory; the frames may live elsewhere (e.g. data_samples/).
-    const fs::path dir = fs::path(frames).is_absolute() ? fs::path(frames) : yaml.parent_path() / frames;
+    const fs::path dir = fs::path(frames).is_absolute() ? fs::path(frames) : files.yaml.parent_path() / frames;
     if (!fs::is_directory(dir, ec)) b.fail("frames", "'" + dir.string() + "' is not a directory of frames");
     side.frames_dir = dir;
   }
   if (!sim_h5.empty()) {
-    const fs::path file = fs::path(sim_h5).is_absolute() ? fs::path(sim_h5) : yaml.parent_path() / sim_h5;
+    const fs::path file = fs::path(sim_h5).is_absolute() ? fs::path(sim_h5) : files.yaml.parent_path() / sim_h5;
     if (!fs::is_regular_file(file, ec))
       b.fail("sim_h5", "'" + file.string() + "' does not exist (remove the key or point it at the run's sim.h5)");
     side.sim_h5 = file;
   }
   side.view.origin_x_px = origin_x;
   side.view.origin_y_px = origin_y;
+}
+
+}  // namespace
+
+Side load_side(const fs::path& run, const std::string& default_label) {
+  Side side;
+  side.label = default_label;
+  side.source = run;
+  const RunFiles files = locate_run_files(run, side);
+  side.tracks = read_tracks_h5(files.tracks);
+  check_comparable_tracks(side.tracks, files.tracks);
+  read_run_yaml(files, side);
   return side;
 }
 

@@ -225,6 +225,88 @@ void read_theta(StagnationWindow& w, const std::vector<Candidate>& cands, const 
   }
 }
 
+/// One window [a, b] of frame groups: its stationary particles (relative to the punch), their extremes and θ.
+/// `cands` is scratch space kept across windows.
+StagnationWindow stagnation_window(const FieldsTable& t, const std::vector<FrameRows>& frames, std::size_t a,
+                                   std::size_t b, const StagnationParams& params, const PunchFrame& punch,
+                                   double diameter, double travel_per_frame_mm, std::vector<Candidate>& cands) {
+  const FrameRows &fa = frames[a], &fb = frames[b];
+  StagnationWindow w;
+  w.start_frame = fa.frame, w.end_frame = fb.frame;
+  w.penetration_mm = punch.penetration_mm(0.5 * static_cast<double>(fa.frame + fb.frame));
+  w.travel_mm = travel_per_frame_mm * static_cast<double>(fb.frame - fa.frame);
+  w.threshold = params.stationary_fraction * w.travel_mm * punch.data_per_mm;
+  // Displacement relative to the punch: the punch's bottom face moves by this much in y between the frames.
+  const double punch_dy = punch.bottom_velocity_per_frame * static_cast<double>(fb.frame - fa.frame);
+  // Each particle's last row inside the window: a track broken by a missed detection still tells where its
+  // particle went, as long as it spans at least half the window.
+  std::unordered_map<long long, std::size_t> end_row;
+  for (std::size_t k = a; k <= b; ++k)
+    for (std::size_t r = frames[k].begin; r < frames[k].end; ++r)
+      if (t.particle[r] >= 0) end_row[t.particle[r]] = r;
+  const long long span = fb.frame - fa.frame;
+  double best_left = INFINITY, best_right = -INFINITY, best_low = INFINITY;
+  double deepest = 0;  // of the candidates, in D: the region ends there when the data do (view, floor)
+  cands.clear();
+  for (std::size_t r = fa.begin; r < fa.end; ++r) {
+    if (t.particle[r] < 0 || !std::isfinite(t.x[r]) || !std::isfinite(t.y[r])) continue;
+    const double X = punch.X(t.x[r]), Y = punch.Y(t.y[r], fa.frame);
+    // The outline takes particles just past the corners and the face (a ball touching the face has Y ≈ −d/2D,
+    // one at the corner |X| ≈ 1 + d/2D); the fits count the region exactly.
+    if (std::abs(X) > 1.05 || Y > 0.05 || Y < -params.depth_D) continue;
+    const bool in_region = std::abs(X) <= 1.0 && Y <= 0.0;
+    const auto it = end_row.find(t.particle[r]);
+    // A candidate whose track ends before half the window (it left the view, or was lost) counts as moving;
+    // one that is followed further is judged over its own span, against the punch's travel in that span.
+    bool still = false;
+    if (it != end_row.end()) {
+      const long long own = t.frame[it->second] - fa.frame;
+      if (2 * own >= span && own > 0) {
+        const double share = static_cast<double>(own) / static_cast<double>(span);
+        const double dx = t.x[it->second] - t.x[r], dy = t.y[it->second] - t.y[r] - punch_dy * share;
+        still = std::hypot(dx, dy) < w.threshold * share;
+      }
+    }
+    if (in_region) cands.push_back({X, -Y, still}), deepest = std::max(deepest, -Y);
+    if (!still) continue;
+    ++w.stationary;
+    if (X < best_left) best_left = X, w.left_x = t.x[r], w.left_y = t.y[r];
+    if (X > best_right) best_right = X, w.right_x = t.x[r], w.right_y = t.y[r];
+    if (Y < best_low) best_low = Y, w.bottom_x = t.x[r], w.bottom_y = t.y[r];
+  }
+  w.candidates = cands.size();
+  const double region_depth = std::min(params.depth_D, deepest + 0.5 * diameter / punch.half_width);
+  read_theta(w, cands, params, punch, diameter, region_depth);
+  return w;
+}
+
+/// The warnings a finished set of windows deserves: a threshold within the position noise, no particle under
+/// the face, or none that stayed with the punch.
+template <class Warn>
+void warn_about_windows(const std::vector<StagnationWindow>& out, const FieldsTable& t,
+                        const std::vector<FrameRows>& frames, std::size_t first_window_start,
+                        const StagnationParams& params, const PunchFrame& punch, Warn warn) {
+  // The threshold must stand clear of the positions' noise, or noise alone decides who is stationary.
+  const double noise = position_noise(t, frames, first_window_start, punch, params.depth_D);
+  if (std::isfinite(noise) && !out.empty() && out.front().threshold < 5 * noise) {
+    const double need = params.window_mm * 5 * noise / std::max(out.front().threshold, 1e-300);
+    warn("stagnation: the stationarity threshold (" + fixed(params.stationary_fraction, 2) + " x " +
+         fixed(out.front().travel_mm, 3) + " mm of travel = " + fixed(out.front().threshold, 3) +
+         " data units) is below 5x the position noise (" + fixed(noise, 3) +
+         "): stationary particles are decided by noise; use stagnation.window_mm >= " + fixed(need, 2));
+  }
+  const bool any_zone = std::any_of(out.begin(), out.end(), [](const StagnationWindow& w) { return w.stationary > 0; });
+  const bool any_candidates =
+      std::any_of(out.begin(), out.end(), [](const StagnationWindow& w) { return w.candidates > 0; });
+  if (!any_candidates)
+    warn("stagnation: no tracked particle under the punch face in any of the " + std::to_string(out.size()) +
+         " windows: check geometry.punch_bottom_px (the midpoint of the punch's bottom face, px) and punch.width_mm");
+  else if (!any_zone)
+    warn("stagnation: no particle stayed with the punch in any of the " + std::to_string(out.size()) +
+         " windows (stationary: moving less than stagnation.stationary_fraction = " +
+         fixed(params.stationary_fraction, 2) + " of the punch travel): θ is 0, there is no stagnation zone");
+}
+
 }  // namespace
 
 std::vector<StagnationWindow> find_stagnation_zones(const FieldsTable& t, const StagnationParams& params,
@@ -247,75 +329,9 @@ std::vector<StagnationWindow> find_stagnation_zones(const FieldsTable& t, const 
          fixed(2 * travel_per_frame_mm, 4));
   std::vector<StagnationWindow> out;
   std::vector<Candidate> cands;
-  for (const auto& [a, b] : spans) {
-    const FrameRows &fa = frames[a], &fb = frames[b];
-    StagnationWindow w;
-    w.start_frame = fa.frame, w.end_frame = fb.frame;
-    w.penetration_mm = punch.penetration_mm(0.5 * static_cast<double>(fa.frame + fb.frame));
-    w.travel_mm = travel_per_frame_mm * static_cast<double>(fb.frame - fa.frame);
-    w.threshold = params.stationary_fraction * w.travel_mm * punch.data_per_mm;
-    // Displacement relative to the punch: the punch's bottom face moves by this much in y between the frames.
-    const double punch_dy = punch.bottom_velocity_per_frame * static_cast<double>(fb.frame - fa.frame);
-    // Each particle's last row inside the window: a track broken by a missed detection still tells where its
-    // particle went, as long as it spans at least half the window.
-    std::unordered_map<long long, std::size_t> end_row;
-    for (std::size_t k = a; k <= b; ++k)
-      for (std::size_t r = frames[k].begin; r < frames[k].end; ++r)
-        if (t.particle[r] >= 0) end_row[t.particle[r]] = r;
-    const long long span = fb.frame - fa.frame;
-    double best_left = INFINITY, best_right = -INFINITY, best_low = INFINITY;
-    double deepest = 0;  // of the candidates, in D: the region ends there when the data do (view, floor)
-    cands.clear();
-    for (std::size_t r = fa.begin; r < fa.end; ++r) {
-      if (t.particle[r] < 0 || !std::isfinite(t.x[r]) || !std::isfinite(t.y[r])) continue;
-      const double X = punch.X(t.x[r]), Y = punch.Y(t.y[r], fa.frame);
-      // The outline takes particles just past the corners and the face (a ball touching the face has Y ≈ −d/2D,
-      // one at the corner |X| ≈ 1 + d/2D); the fits count the region exactly.
-      if (std::abs(X) > 1.05 || Y > 0.05 || Y < -params.depth_D) continue;
-      const bool in_region = std::abs(X) <= 1.0 && Y <= 0.0;
-      const auto it = end_row.find(t.particle[r]);
-      // A candidate whose track ends before half the window (it left the view, or was lost) counts as moving;
-      // one that is followed further is judged over its own span, against the punch's travel in that span.
-      bool still = false;
-      if (it != end_row.end()) {
-        const long long own = t.frame[it->second] - fa.frame;
-        if (2 * own >= span && own > 0) {
-          const double share = static_cast<double>(own) / static_cast<double>(span);
-          const double dx = t.x[it->second] - t.x[r], dy = t.y[it->second] - t.y[r] - punch_dy * share;
-          still = std::hypot(dx, dy) < w.threshold * share;
-        }
-      }
-      if (in_region) cands.push_back({X, -Y, still}), deepest = std::max(deepest, -Y);
-      if (!still) continue;
-      ++w.stationary;
-      if (X < best_left) best_left = X, w.left_x = t.x[r], w.left_y = t.y[r];
-      if (X > best_right) best_right = X, w.right_x = t.x[r], w.right_y = t.y[r];
-      if (Y < best_low) best_low = Y, w.bottom_x = t.x[r], w.bottom_y = t.y[r];
-    }
-    w.candidates = cands.size();
-    const double region_depth = std::min(params.depth_D, deepest + 0.5 * diameter / punch.half_width);
-    read_theta(w, cands, params, punch, diameter, region_depth);
-    out.push_back(w);
-  }
-  // The threshold must stand clear of the positions' noise, or noise alone decides who is stationary.
-  const double noise = position_noise(t, frames, spans.front().first, punch, params.depth_D);
-  if (std::isfinite(noise) && !out.empty() && out.front().threshold < 5 * noise) {
-    const double need = params.window_mm * 5 * noise / std::max(out.front().threshold, 1e-300);
-    warn("stagnation: the stationarity threshold (" + fixed(params.stationary_fraction, 2) + " x " +
-         fixed(out.front().travel_mm, 3) + " mm of travel = " + fixed(out.front().threshold, 3) +
-         " data units) is below 5x the position noise (" + fixed(noise, 3) +
-         "): stationary particles are decided by noise; use stagnation.window_mm >= " + fixed(need, 2));
-  }
-  const bool any_zone = std::any_of(out.begin(), out.end(), [](const StagnationWindow& w) { return w.stationary > 0; });
-  const bool any_candidates =
-      std::any_of(out.begin(), out.end(), [](const StagnationWindow& w) { return w.candidates > 0; });
-  if (!any_candidates)
-    warn("stagnation: no tracked particle under the punch face in any of the " + std::to_string(out.size()) +
-         " windows: check geometry.punch_bottom_px (the midpoint of the punch's bottom face, px) and punch.width_mm");
-  else if (!any_zone)
-    warn("stagnation: no particle stayed with the punch in any of the " + std::to_string(out.size()) +
-         " windows (stationary: moving less than stagnation.stationary_fraction = " +
-         fixed(params.stationary_fraction, 2) + " of the punch travel): θ is 0, there is no stagnation zone");
+  for (const auto& [a, b] : spans)
+    out.push_back(stagnation_window(t, frames, a, b, params, punch, diameter, travel_per_frame_mm, cands));
+  warn_about_windows(out, t, frames, spans.front().first, params, punch, warn);
   return out;
 }
 
@@ -342,6 +358,87 @@ std::vector<ThetaAverage> average_theta(const std::vector<StagnationWindow>& win
   return out;
 }
 
+namespace {
+
+/// Mean ω of the window's frames [a, b] (at most 20, evenly spread) on `grid`, in punch coordinates (NaN where
+/// no frame has a value).
+std::vector<double> window_mean_vorticity(const FieldsTable& t, const std::vector<FrameRows>& frames, std::size_t a,
+                                          std::size_t b, const PunchFrame& punch, const GradientParams& filter,
+                                          double d_D, Grid& grid) {
+  std::vector<double> X, Y, w;
+  std::vector<double> sum(grid.nx * grid.ny, 0.0);
+  std::vector<int> count(sum.size(), 0);
+  const std::size_t span = b - a + 1, stride = std::max<std::size_t>(1, span / 20);
+  for (std::size_t k = a; k <= b; k += stride) {
+    X.clear(), Y.clear(), w.clear();
+    for (std::size_t row = frames[k].begin; row < frames[k].end; ++row) {
+      if (t.flags[row] & kGradientInvalidMask) continue;
+      X.push_back(punch.X(t.x[row]));
+      Y.push_back(punch.Y(t.y[row], frames[k].frame));
+      w.push_back(t.vorticity[row]);
+    }
+    interpolate_to_grid(X, Y, w, filter, d_D, grid);
+    for (std::size_t n = 0; n < sum.size(); ++n)
+      if (std::isfinite(grid.values[n])) sum[n] += grid.values[n], ++count[n];
+  }
+  std::vector<double> mean(sum.size(), kNaN);
+  for (std::size_t n = 0; n < sum.size(); ++n)
+    if (count[n] > 0) mean[n] = sum[n] / count[n];
+  return mean;
+}
+
+/// Disc average of radius `rad` nodes of `mean` on an nx × ny grid, NaN nodes skipped (and left NaN).
+std::vector<double> disc_average(const std::vector<double>& mean, long nx, long ny, long rad) {
+  std::vector<double> smooth(mean.size(), kNaN);
+  for (long j = 0; j < ny; ++j)
+    for (long i = 0; i < nx; ++i) {
+      if (std::isnan(mean[static_cast<std::size_t>(j * nx + i)])) continue;
+      double s = 0;
+      int c = 0;
+      for (long dj = -rad; dj <= rad; ++dj)
+        for (long di = -rad; di <= rad; ++di) {
+          const long ii = i + di, jj = j + dj;
+          if (ii < 0 || jj < 0 || ii >= nx || jj >= ny || di * di + dj * dj > rad * rad) continue;
+          const double m = mean[static_cast<std::size_t>(jj * nx + ii)];
+          if (!std::isnan(m)) s += m, ++c;
+        }
+      smooth[static_cast<std::size_t>(j * nx + i)] = s / c;
+    }
+  return smooth;
+}
+
+/// A vortex centre: the peak of |smoothed ω| within `r` of the corner (cx, 0), refined to the |ω|-weighted
+/// centroid of the mean ω of the peak's sign within `rr` of it. False when no node lies within `r`.
+bool vortex_near(const std::vector<double>& mean, const std::vector<double>& smooth, const Grid& grid, double cx,
+                 double r, double rr, double& X0, double& Y0, double& peak) {
+  const long nx = static_cast<long>(grid.nx), ny = static_cast<long>(grid.ny);
+  const double h = grid.spacing;
+  long best = -1;
+  double best_abs = 0;
+  for (long n = 0; n < nx * ny; ++n) {
+    const double v = smooth[static_cast<std::size_t>(n)];
+    if (std::isnan(v)) continue;
+    const double px = grid.x0 + static_cast<double>(n % nx) * h, py = grid.y0 + static_cast<double>(n / nx) * h;
+    if (std::hypot(px - cx, py) > r) continue;
+    if (std::abs(v) > best_abs) best_abs = std::abs(v), best = n;
+  }
+  if (best < 0) return false;
+  peak = smooth[static_cast<std::size_t>(best)];
+  const double bx = grid.x0 + static_cast<double>(best % nx) * h, by = grid.y0 + static_cast<double>(best / nx) * h;
+  double sw = 0, sx = 0, sy = 0;
+  for (long n = 0; n < nx * ny; ++n) {
+    const double m = mean[static_cast<std::size_t>(n)];
+    if (std::isnan(m) || m * peak <= 0) continue;
+    const double px = grid.x0 + static_cast<double>(n % nx) * h, py = grid.y0 + static_cast<double>(n / nx) * h;
+    if (std::hypot(px - bx, py - by) > rr) continue;
+    sw += std::abs(m), sx += std::abs(m) * px, sy += std::abs(m) * py;
+  }
+  X0 = sw > 0 ? sx / sw : bx, Y0 = sw > 0 ? sy / sw : by;
+  return true;
+}
+
+}  // namespace
+
 std::vector<VortexWindow> find_vortex_centres(const FieldsTable& t, const VortexParams& params,
                                               const StagnationParams& windows, const PunchFrame& punch, double diameter,
                                               double max_edge_d, double max_circumradius_d) {
@@ -357,79 +454,17 @@ std::vector<VortexWindow> find_vortex_centres(const FieldsTable& t, const Vortex
   GradientParams filter;
   filter.max_edge_d = max_edge_d, filter.max_circumradius_d = max_circumradius_d;
   std::vector<VortexWindow> out;
-  std::vector<double> X, Y, w;
   const auto window_frames = static_cast<int>(punch.frames_per_travel(windows.window_mm));
+  const long rad = static_cast<long>(std::round(params.smoothing_d * d_D / h));
+  const double rr = std::max(params.smoothing_d * d_D, 2 * h);
   for (const auto& [a, b] : windows_of(frames, window_frames)) {
-    // Mean ω on the grid over (at most 20 evenly spread) frames of the window.
-    std::vector<double> sum(grid.nx * grid.ny, 0.0);
-    std::vector<int> count(sum.size(), 0);
-    const std::size_t span = b - a + 1, stride = std::max<std::size_t>(1, span / 20);
-    for (std::size_t k = a; k <= b; k += stride) {
-      X.clear(), Y.clear(), w.clear();
-      for (std::size_t row = frames[k].begin; row < frames[k].end; ++row) {
-        if (t.flags[row] & kGradientInvalidMask) continue;
-        X.push_back(punch.X(t.x[row]));
-        Y.push_back(punch.Y(t.y[row], frames[k].frame));
-        w.push_back(t.vorticity[row]);
-      }
-      interpolate_to_grid(X, Y, w, filter, d_D, grid);
-      for (std::size_t n = 0; n < sum.size(); ++n)
-        if (std::isfinite(grid.values[n])) sum[n] += grid.values[n], ++count[n];
-    }
-    std::vector<double> mean(sum.size(), kNaN);
-    for (std::size_t n = 0; n < sum.size(); ++n)
-      if (count[n] > 0) mean[n] = sum[n] / count[n];
-    // Disc average of radius smoothing_d (NaN nodes skipped).
-    const long rad = static_cast<long>(std::round(params.smoothing_d * d_D / h));
-    std::vector<double> smooth(sum.size(), kNaN);
-    const long nx = static_cast<long>(grid.nx), ny = static_cast<long>(grid.ny);
-    for (long j = 0; j < ny; ++j)
-      for (long i = 0; i < nx; ++i) {
-        if (std::isnan(mean[static_cast<std::size_t>(j * nx + i)])) continue;
-        double s = 0;
-        int c = 0;
-        for (long dj = -rad; dj <= rad; ++dj)
-          for (long di = -rad; di <= rad; ++di) {
-            const long ii = i + di, jj = j + dj;
-            if (ii < 0 || jj < 0 || ii >= nx || jj >= ny || di * di + dj * dj > rad * rad) continue;
-            const double m = mean[static_cast<std::size_t>(jj * nx + ii)];
-            if (!std::isnan(m)) s += m, ++c;
-          }
-        smooth[static_cast<std::size_t>(j * nx + i)] = s / c;
-      }
+    const std::vector<double> mean = window_mean_vorticity(t, frames, a, b, punch, filter, d_D, grid);
+    const std::vector<double> smooth = disc_average(mean, static_cast<long>(grid.nx), static_cast<long>(grid.ny), rad);
     VortexWindow vw;
     vw.start_frame = frames[a].frame, vw.end_frame = frames[b].frame;
     vw.penetration_mm = punch.penetration_mm(0.5 * static_cast<double>(vw.start_frame + vw.end_frame));
-    for (int side = 0; side < 2; ++side) {
-      const double cx = side == 0 ? -1.0 : 1.0;
-      long best = -1;
-      double best_abs = 0;
-      for (long n = 0; n < nx * ny; ++n) {
-        const double v = smooth[static_cast<std::size_t>(n)];
-        if (std::isnan(v)) continue;
-        const double px = grid.x0 + static_cast<double>(n % nx) * h, py = grid.y0 + static_cast<double>(n / nx) * h;
-        if (std::hypot(px - cx, py) > r) continue;
-        if (std::abs(v) > best_abs) best_abs = std::abs(v), best = n;
-      }
-      if (best < 0) continue;
-      const double peak = smooth[static_cast<std::size_t>(best)];
-      const double bx = grid.x0 + static_cast<double>(best % nx) * h, by = grid.y0 + static_cast<double>(best / nx) * h;
-      // Refine: |ω|-weighted centroid of the mean ω of the peak's sign within the smoothing radius.
-      double sw = 0, sx = 0, sy = 0;
-      const double rr = std::max(params.smoothing_d * d_D, 2 * h);
-      for (long n = 0; n < nx * ny; ++n) {
-        const double m = mean[static_cast<std::size_t>(n)];
-        if (std::isnan(m) || m * peak <= 0) continue;
-        const double px = grid.x0 + static_cast<double>(n % nx) * h, py = grid.y0 + static_cast<double>(n / nx) * h;
-        if (std::hypot(px - bx, py - by) > rr) continue;
-        sw += std::abs(m), sx += std::abs(m) * px, sy += std::abs(m) * py;
-      }
-      const double X0 = sw > 0 ? sx / sw : bx, Y0 = sw > 0 ? sy / sw : by;
-      if (side == 0)
-        vw.left_X = X0, vw.left_Y = Y0, vw.left_vorticity = peak, vw.left_valid = true;
-      else
-        vw.right_X = X0, vw.right_Y = Y0, vw.right_vorticity = peak, vw.right_valid = true;
-    }
+    vw.left_valid = vortex_near(mean, smooth, grid, -1.0, r, rr, vw.left_X, vw.left_Y, vw.left_vorticity);
+    vw.right_valid = vortex_near(mean, smooth, grid, 1.0, r, rr, vw.right_X, vw.right_Y, vw.right_vorticity);
     out.push_back(vw);
   }
   return out;

@@ -81,6 +81,59 @@ bool linear_fit(int i, const detail::Adjacency& adj, std::span<const double> x, 
          (svy * sxx - svx * sxy) / det};
   return true;
 }
+/// Area-weighted heightfield normals of u and v at each vertex, summed over its material triangles, and the
+/// vertices on the material boundary (an edge with no material triangle beyond).
+struct VertexNormals {
+  std::vector<double> nz, nux, nuy, nvx, nvy;
+  std::vector<std::uint8_t> boundary;
+  std::size_t triangles_kept = 0;
+};
+
+VertexNormals vertex_normals(const detail::Mesh& mesh, const std::vector<std::uint8_t>& kept, std::span<const double> x,
+                             std::span<const double> y, std::span<const double> u, std::span<const double> v) {
+  const std::size_t n = x.size();
+  VertexNormals out;
+  out.nz.assign(n, 0.0), out.nux.assign(n, 0.0), out.nuy.assign(n, 0.0), out.nvx.assign(n, 0.0), out.nvy.assign(n, 0.0);
+  out.boundary.assign(n, 0);
+  for (std::size_t t = 0; t < mesh.tri.size(); ++t) {
+    if (!kept[t]) continue;
+    ++out.triangles_kept;
+    const auto [a, b, c] = mesh.tri[t];
+    const double e1x = x[b] - x[a], e1y = y[b] - y[a], e2x = x[c] - x[a], e2y = y[c] - y[a];
+    const double du1 = u[b] - u[a], du2 = u[c] - u[a], dv1 = v[b] - v[a], dv2 = v[c] - v[a];
+    // (e1x, e1y, du1) × (e2x, e2y, du2); n_z = 2 × area is shared by both components.
+    const double tz = e1x * e2y - e1y * e2x;
+    const double tux = e1y * du2 - du1 * e2y, tuy = du1 * e2x - e1x * du2;
+    const double tvx = e1y * dv2 - dv1 * e2y, tvy = dv1 * e2x - e1x * dv2;
+    for (int k = 0; k < 3; ++k) {
+      const auto p = static_cast<std::size_t>(mesh.tri[t][static_cast<std::size_t>(k)]);
+      out.nz[p] += tz, out.nux[p] += tux, out.nuy[p] += tuy, out.nvx[p] += tvx, out.nvy[p] += tvy;
+      const int across = mesh.nbr[t][static_cast<std::size_t>(k)];
+      if (across < 0 || !kept[static_cast<std::size_t>(across)]) {
+        // Edge opposite vertex k joins the other two vertices.
+        out.boundary[static_cast<std::size_t>(mesh.tri[t][static_cast<std::size_t>((k + 1) % 3)])] = 1;
+        out.boundary[static_cast<std::size_t>(mesh.tri[t][static_cast<std::size_t>((k + 2) % 3)])] = 1;
+      }
+    }
+  }
+  return out;
+}
+
+/// Which points have finite x, y, u, v (the others flagged kFlagBadInput in `flags`); their count in `usable`.
+std::vector<std::uint8_t> usable_points(std::span<const double> x, std::span<const double> y, std::span<const double> u,
+                                        std::span<const double> v, std::vector<std::uint32_t>& flags,
+                                        std::size_t& usable) {
+  const std::size_t n = x.size();
+  std::vector<std::uint8_t> use(n, 0);
+  usable = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    use[i] = std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(u[i]) && std::isfinite(v[i]);
+    if (!use[i]) flags[i] |= kFlagBadInput;
+    usable += use[i];
+  }
+  return use;
+}
+
 }  // namespace
 
 FrameGradients compute_gradients(std::span<const double> x, std::span<const double> y, std::span<const double> u,
@@ -97,13 +150,8 @@ FrameGradients compute_gradients(std::span<const double> x, std::span<const doub
   out.dvdx.assign(n, kNaN);
   out.dvdy.assign(n, kNaN);
   out.flags.assign(n, 0);
-  std::vector<std::uint8_t> use(n, 0);
   std::size_t usable = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    use[i] = std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(u[i]) && std::isfinite(v[i]);
-    if (!use[i]) out.flags[i] |= kFlagBadInput;
-    usable += use[i];
-  }
+  std::vector<std::uint8_t> use = usable_points(x, y, u, v, out.flags, usable);
   auto flag_all_usable = [&](std::uint32_t bit) {
     for (std::size_t i = 0; i < n; ++i)
       if (use[i]) out.flags[i] |= bit;
@@ -122,42 +170,20 @@ FrameGradients compute_gradients(std::span<const double> x, std::span<const doub
   const auto kept =
       detail::material_triangles(mesh, x, y, params.max_edge_d * diameter, params.max_circumradius_d * diameter);
   out.triangles = mesh.tri.size();
+  const VertexNormals nv = vertex_normals(mesh, kept, x, y, u, v);
+  out.triangles_kept = nv.triangles_kept;
 
-  // Area-weighted heightfield normals, and the material boundary (edges with no material triangle beyond).
-  std::vector<double> nz(n, 0.0), nux(n, 0.0), nuy(n, 0.0), nvx(n, 0.0), nvy(n, 0.0);
-  std::vector<std::uint8_t> boundary(n, 0);
-  for (std::size_t t = 0; t < mesh.tri.size(); ++t) {
-    if (!kept[t]) continue;
-    ++out.triangles_kept;
-    const auto [a, b, c] = mesh.tri[t];
-    const double e1x = x[b] - x[a], e1y = y[b] - y[a], e2x = x[c] - x[a], e2y = y[c] - y[a];
-    const double du1 = u[b] - u[a], du2 = u[c] - u[a], dv1 = v[b] - v[a], dv2 = v[c] - v[a];
-    // (e1x, e1y, du1) × (e2x, e2y, du2); n_z = 2 × area is shared by both components.
-    const double tz = e1x * e2y - e1y * e2x;
-    const double tux = e1y * du2 - du1 * e2y, tuy = du1 * e2x - e1x * du2;
-    const double tvx = e1y * dv2 - dv1 * e2y, tvy = dv1 * e2x - e1x * dv2;
-    for (int k = 0; k < 3; ++k) {
-      const auto p = static_cast<std::size_t>(mesh.tri[t][static_cast<std::size_t>(k)]);
-      nz[p] += tz, nux[p] += tux, nuy[p] += tuy, nvx[p] += tvx, nvy[p] += tvy;
-      const int across = mesh.nbr[t][static_cast<std::size_t>(k)];
-      if (across < 0 || !kept[static_cast<std::size_t>(across)]) {
-        // Edge opposite vertex k joins the other two vertices.
-        boundary[static_cast<std::size_t>(mesh.tri[t][static_cast<std::size_t>((k + 1) % 3)])] = 1;
-        boundary[static_cast<std::size_t>(mesh.tri[t][static_cast<std::size_t>((k + 2) % 3)])] = 1;
-      }
-    }
-  }
   const detail::Adjacency adj = detail::adjacency(mesh, kept, n);
   std::vector<int> ring, mark(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
     if (!use[i]) continue;
-    if (!(nz[i] > 0)) {
+    if (!(nv.nz[i] > 0)) {
       out.flags[i] |= kFlagNoSupport;
       continue;
     }
-    Gradient2 g{-nux[i] / nz[i], -nuy[i] / nz[i], -nvx[i] / nz[i], -nvy[i] / nz[i]};
+    Gradient2 g{-nv.nux[i] / nv.nz[i], -nv.nuy[i] / nv.nz[i], -nv.nvx[i] / nv.nz[i], -nv.nvy[i] / nv.nz[i]};
     const int ii = static_cast<int>(i);
-    if (boundary[i]) {
+    if (nv.boundary[i]) {
       out.flags[i] |= kFlagBoundary;
       Gradient2 q;
       if (quadratic_fit(ii, adj, x, y, u, v, diameter, ring, mark, q)) g = q;

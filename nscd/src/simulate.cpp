@@ -355,13 +355,62 @@ void begin_indentation(const Scenario& s, const UnitSystem& u, const SimGeometry
   rs.writer.emplace(SimWriter::create(options.output, info, params));
 }
 
+/// Writes the run's frames: the World at a step, the force on the punch over the last step and the restart state.
+struct FrameOutput {
+  const World& world;
+  const UnitSystem& u;
+  const SimGeometry& g;
+  const SimulateOptions& options;
+  RunState& rs;
+  double dt;          ///< the step, simulation time
+  double force_to_n;  ///< simulation force → N
+
+  void write(long long at_step, const Vec3& punch_impulse) const {
+    const SimFrame f = frame_of(world, u, g.punch_h, rs.surface_y, at_step);
+    const double force[3] = {force_to_n * punch_impulse.x / dt, force_to_n * punch_impulse.y / dt,
+                             force_to_n * punch_impulse.z / dt};  // N
+    std::ostringstream rng;
+    rng << rs.rng;
+    rs.writer->write_frame(f, force, capture(world, rs.stepper, at_step, rs.surface_y, rng.str()));
+    if (options.on_frame) options.on_frame(rs.writer->frame_count());
+  }
+};
+
+/// The solver's log lines: kept back while the bed settles (sim.h5 is created when indentation begins), then
+/// written in order.
+struct SolverLog {
+  std::vector<SolverRecord> pending;
+
+  void add(std::optional<SimWriter>& writer, const SolverRecord& rec) {
+    if (writer)
+      writer->add_solver_record(rec);
+    else
+      pending.push_back(rec);
+  }
+  void flush(SimWriter& writer) {
+    for (const auto& rec : pending) writer.add_solver_record(rec);
+    pending.clear();
+  }
+};
+
+/// Totals of the steps run, for the summary.
+struct StepTotals {
+  long long iterations = 0, steps = 0;
+  double max_overlap = 0;  ///< simulation length
+
+  void add(const StepStats& st) {
+    iterations += st.iterations;
+    ++steps;
+    max_overlap = std::max(max_overlap, st.max_overlap);
+  }
+};
+
 }  // namespace
 
 SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, const RunOptions& run) {
   const auto start = std::chrono::steady_clock::now();
   const UnitSystem u = s.unit_system();
   const SimGeometry g = sim_geometry(s, u);
-  const double d = g.d, punch_h = g.punch_h, v_punch = g.v_punch;
   const long long settle = s.settle_steps(), total = settle + s.indentation_steps();
   // Masses: the World runs with density 1 (impulses of order 1 for the solver); forces are converted with the
   // scenario's density: 1 simulation mass unit = ρ · (1 simulation length)³.
@@ -371,81 +420,53 @@ SimulateSummary simulate(const Scenario& s, const SimulateOptions& options, cons
   SimulateSummary summary;
   World world = make_empty_world(s, u);
   RunState rs{Stepper{}, std::mt19937_64(static_cast<std::uint64_t>(s.run.seed)), 0, 0, std::nullopt};
-  // Named references, not a structured binding: clang 14 (the sanitizer build) cannot capture bindings in lambdas.
-  Stepper& stepper = rs.stepper;
-  std::mt19937_64& rng = rs.rng;
-  long long& step = rs.step;
-  double& surface_y = rs.surface_y;
-  std::optional<SimWriter>& writer = rs.writer;
-
   const auto n = static_cast<std::size_t>(s.sphere_count());
   check_output(options);
   if (options.restart)
     restore_restart(s, options, g, n, world, rs);
   else
-    pack_bed(s, u, g, n, run, rng, world, summary);
+    pack_bed(s, u, g, n, run, rs.rng, world, summary);
   summary.particles = n;
   const StepParams sp = step_params(s);
-
-  auto rng_text = [&] {
-    std::ostringstream out;
-    out << rng;
-    return out.str();
-  };
+  const FrameOutput output{world, u, g, options, rs, sp.dt, force_to_n};
+  SolverLog log;
+  StepTotals totals;
   Vec3 last_punch_impulse{};
-  auto write_frame = [&](long long at_step) {
-    const SimFrame f = frame_of(world, u, punch_h, surface_y, at_step);
-    const double force[3] = {force_to_n * last_punch_impulse.x / sp.dt, force_to_n * last_punch_impulse.y / sp.dt,
-                             force_to_n * last_punch_impulse.z / sp.dt};  // N
-    writer->write_frame(f, force, capture(world, stepper, at_step, surface_y, rng_text()));
-    if (options.on_frame) options.on_frame(writer->frame_count());
+  auto start_indentation = [&] {
+    begin_indentation(s, u, g, sp, options, world, rs);
+    log.flush(*rs.writer);
+    output.write(rs.step, last_punch_impulse);
   };
-  auto start_indentation = [&] { begin_indentation(s, u, g, sp, options, world, rs); };
 
   ProgressBar bar("simulate", static_cast<std::size_t>(total), !run.quiet);
-  bar.set(static_cast<std::size_t>(step));
-  long long iterations = 0, steps_done = 0;
-  double max_overlap = 0;
-  std::vector<SolverRecord> settle_records;
-  for (; step < total; ++step) {
+  bar.set(static_cast<std::size_t>(rs.step));
+  for (; rs.step < total; ++rs.step) {
     check_interrupted();
-    if (step == settle && !world.punch) {
-      start_indentation();
-      for (const auto& rec : settle_records) writer->add_solver_record(rec);
-      settle_records.clear();
-      write_frame(step);
-    }
+    const long long step = rs.step;
+    if (step == settle && !world.punch) start_indentation();
     // The punch is kinematic: its velocity is the prescribed one at every step, whatever happened before.
-    if (world.punch) world.punch->velocity = {0, -v_punch, 0};
+    if (world.punch) world.punch->velocity = {0, -g.v_punch, 0};
     SolverRecord rec;
-    const StepStats st = timed_step(stepper, world, sp, run, u, step + 1, rec);
-    iterations += st.iterations;
-    ++steps_done;
-    max_overlap = std::max(max_overlap, st.max_overlap);
-    last_punch_impulse = world.punch ? obstacle_impulse(stepper.problem(), ContactKind::sphere_punch, 0) : Vec3{};
-    if (writer)
-      writer->add_solver_record(rec);
-    else
-      settle_records.push_back(rec);
+    const StepStats st = timed_step(rs.stepper, world, sp, run, u, step + 1, rec);
+    totals.add(st);
+    last_punch_impulse = world.punch ? obstacle_impulse(rs.stepper.problem(), ContactKind::sphere_punch, 0) : Vec3{};
+    log.add(rs.writer, rec);
     if (step + 1 == settle && n > 0)
       summary.settled_coordination = 2.0 * static_cast<double>(st.active_contacts) / static_cast<double>(n);
     bar.set(static_cast<std::size_t>(step + 1));
-    stop_on_overlap(st, d, step + 1, sp.dt, writer);
+    stop_on_overlap(st, g.d, step + 1, sp.dt, rs.writer);
     const long long done_indent = step + 1 - settle;
-    if (writer && done_indent > 0 && (done_indent % s.output.every_steps == 0 || step + 1 == total))
-      write_frame(step + 1);
+    if (rs.writer && done_indent > 0 && (done_indent % s.output.every_steps == 0 || step + 1 == total))
+      output.write(step + 1, last_punch_impulse);
   }
-  if (!writer) {  // nothing to indent (zero travel steps): still record the settled bed
-    start_indentation();
-    for (const auto& rec : settle_records) writer->add_solver_record(rec);
-    write_frame(step);
-  }
-  writer->close();
+  if (!rs.writer) start_indentation();  // nothing to indent (zero travel steps): still record the settled bed
+  rs.writer->close();
   bar.finish();
-  summary.steps = steps_done;
-  summary.frames = writer->frame_count();
-  summary.mean_iterations = steps_done ? static_cast<double>(iterations) / static_cast<double>(steps_done) : 0;
-  summary.max_overlap_mm = u.length_mm(max_overlap);
+  summary.steps = totals.steps;
+  summary.frames = rs.writer->frame_count();
+  summary.mean_iterations =
+      totals.steps ? static_cast<double>(totals.iterations) / static_cast<double>(totals.steps) : 0;
+  summary.max_overlap_mm = u.length_mm(totals.max_overlap);
   summary.wall_s = seconds_since(start);
   return summary;
 }

@@ -40,6 +40,82 @@ void validate(const BallLook& look, const SensorParams& sensor, int width_px, in
   if (!(look.highlight_sigma > 0)) throw InputError("render_balls: highlight_sigma must be > 0 (in radii)");
 }
 
+/// Adds ball `d` (profile `p`, background subtracted) to `acc`: pixels wholly inside take 2 × 2 samples, pixels
+/// the rim crosses `ns` × `ns`.
+void paint_ball(cv::Mat& acc, const Disc& d, const BallProfile& p, int ns) {
+  const int ni = std::min(2, ns);  // interiors are smooth: 2 x 2 samples suffice
+  const double r = d.radius_px;
+  const int x0 = std::max(0, int(std::floor(d.x_px - r - 1))),
+            x1 = std::min(acc.cols - 1, int(std::ceil(d.x_px + r + 1)));
+  const int y0 = std::max(0, int(std::floor(d.y_px - r - 1))),
+            y1 = std::min(acc.rows - 1, int(std::ceil(d.y_px + r + 1)));
+  const double half_diag = 0.7072;
+  const double r_in = r - half_diag, r_out = r + half_diag;
+  for (int py = y0; py <= y1; ++py) {
+    double* row = acc.ptr<double>(py);
+    for (int px = x0; px <= x1; ++px) {
+      const double dx = px - d.x_px, dy = py - d.y_px;
+      const double dist = std::hypot(dx, dy);
+      if (dist >= r_out) continue;
+      if (dist <= r_in) {  // wholly inside: the profile is smooth, 2 × 2 samples
+        double sum = 0.0;
+        for (int sy = 0; sy < ni; ++sy)
+          for (int sx = 0; sx < ni; ++sx) sum += p(dx + (sx + 0.5) / ni - 0.5, dy + (sy + 0.5) / ni - 0.5);
+        row[px] += sum / double(ni * ni);
+        continue;
+      }
+      // Crossed by the rim: ns × ns samples. Where the highlight is faint there (< 1e-3 of its peak, as for
+      // any highlight well inside the ball) it is taken once at the pixel centre times the coverage, which
+      // spares the exp per sample at an error below 1e-3 · highlight · 0.5 px · gradient (< 1e-6 of full scale
+      // for the default look).
+      const double h_centre = p.highlight(dx, dy);
+      const bool faint = h_centre <= 1e-3 * p.hs;
+      int inside = 0;
+      double sum = 0.0;
+      for (int sy = 0; sy < ns; ++sy) {
+        const double oy = dy + (sy + 0.5) / ns - 0.5;
+        for (int sx = 0; sx < ns; ++sx) {
+          const double ox = dx + (sx + 0.5) / ns - 0.5;
+          if (ox * ox + oy * oy > r * r) continue;
+          ++inside;
+          sum += faint ? p.diffuse(ox, oy) : p(ox, oy);
+        }
+      }
+      if (faint) sum += inside * h_centre;
+      row[px] += sum / double(ns * ns);
+    }
+  }
+}
+
+/// Darkens `acc` radially by `vignetting` at the corners (quadratic in the distance from the centre).
+void vignette(cv::Mat& acc, double vignetting) {
+  const double cx = 0.5 * (acc.cols - 1), cy = 0.5 * (acc.rows - 1);
+  const double hd2 = std::max(1e-12, cx * cx + cy * cy);
+  for (int py = 0; py < acc.rows; ++py) {
+    double* row = acc.ptr<double>(py);
+    for (int px = 0; px < acc.cols; ++px)
+      row[px] *= 1.0 - vignetting * ((px - cx) * (px - cx) + (py - cy) * (py - cy)) / hd2;
+  }
+}
+
+/// The sensor's reading of the light `acc`: noise (drawn from `rng`), clipping to [0, 1] and quantisation.
+Image read_out(const cv::Mat& acc, const SensorParams& sensor, std::mt19937_64& rng,
+               std::normal_distribution<double>& unit) {
+  Image out(acc.cols, acc.rows);
+  const double levels = sensor.bit_depth == 0 ? 0.0 : std::pow(2.0, sensor.bit_depth) - 1.0;
+  for (int py = 0; py < acc.rows; ++py) {
+    const double* row = acc.ptr<double>(py);
+    for (int px = 0; px < acc.cols; ++px) {
+      double v = row[px];
+      if (sensor.noise_sigma > 0) v += sensor.noise_sigma * unit(rng);
+      v = std::clamp(v, 0.0, 1.0);
+      if (levels > 0) v = std::round(v * levels) / levels;
+      out.at(px, py) = float(v);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Image render_balls(const std::vector<Disc>& discs, int width_px, int height_px, const BallLook& look,
@@ -48,8 +124,6 @@ Image render_balls(const std::vector<Disc>& discs, int width_px, int height_px, 
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> unit(0.0, 1.0);
   cv::Mat acc(height_px, width_px, CV_64F, cv::Scalar(0.0));
-  const int ns = sensor.supersampling;
-  const int ni = std::min(2, ns);  // interiors are smooth: 2 x 2 samples suffice
   const double bg = look.background_grey;
   for (const Disc& d : discs) {
     double jb = 1.0, jh = 1.0;
@@ -67,73 +141,14 @@ Image render_balls(const std::vector<Disc>& discs, int width_px, int height_px, 
                         look.light_dir_y * r * look.highlight_offset_scale,
                         1.0 / (2.0 * std::pow(look.highlight_sigma * r, 2)),
                         bg};
-    const int x0 = std::max(0, int(std::floor(d.x_px - r - 1))),
-              x1 = std::min(width_px - 1, int(std::ceil(d.x_px + r + 1)));
-    const int y0 = std::max(0, int(std::floor(d.y_px - r - 1))),
-              y1 = std::min(height_px - 1, int(std::ceil(d.y_px + r + 1)));
-    const double half_diag = 0.7072;
-    const double r_in = r - half_diag, r_out = r + half_diag;
-    for (int py = y0; py <= y1; ++py) {
-      double* row = acc.ptr<double>(py);
-      for (int px = x0; px <= x1; ++px) {
-        const double dx = px - d.x_px, dy = py - d.y_px;
-        const double dist = std::hypot(dx, dy);
-        if (dist >= r_out) continue;
-        if (dist <= r_in) {  // wholly inside: the profile is smooth, 2 × 2 samples
-          double sum = 0.0;
-          for (int sy = 0; sy < ni; ++sy)
-            for (int sx = 0; sx < ni; ++sx) sum += p(dx + (sx + 0.5) / ni - 0.5, dy + (sy + 0.5) / ni - 0.5);
-          row[px] += sum / double(ni * ni);
-          continue;
-        }
-        // Crossed by the rim: ns × ns samples. Where the highlight is faint there (< 1e-3 of its peak, as for
-        // any highlight well inside the ball) it is taken once at the pixel centre times the coverage, which
-        // spares the exp per sample at an error below 1e-3 · highlight · 0.5 px · gradient (< 1e-6 of full scale
-        // for the default look).
-        const double h_centre = p.highlight(dx, dy);
-        const bool faint = h_centre <= 1e-3 * p.hs;
-        int inside = 0;
-        double sum = 0.0;
-        for (int sy = 0; sy < ns; ++sy) {
-          const double oy = dy + (sy + 0.5) / ns - 0.5;
-          for (int sx = 0; sx < ns; ++sx) {
-            const double ox = dx + (sx + 0.5) / ns - 0.5;
-            if (ox * ox + oy * oy > r * r) continue;
-            ++inside;
-            sum += faint ? p.diffuse(ox, oy) : p(ox, oy);
-          }
-        }
-        if (faint) sum += inside * h_centre;
-        row[px] += sum / double(ns * ns);
-      }
-    }
+    paint_ball(acc, d, p, sensor.supersampling);
   }
   acc += bg;
-  if (look.vignetting != 0.0) {
-    const double cx = 0.5 * (width_px - 1), cy = 0.5 * (height_px - 1);
-    const double hd2 = std::max(1e-12, cx * cx + cy * cy);
-    for (int py = 0; py < height_px; ++py) {
-      double* row = acc.ptr<double>(py);
-      for (int px = 0; px < width_px; ++px)
-        row[px] *= 1.0 - look.vignetting * ((px - cx) * (px - cx) + (py - cy) * (py - cy)) / hd2;
-    }
-  }
+  if (look.vignetting != 0.0) vignette(acc, look.vignetting);
   if (look.dark_on_bright) acc = 1.0 - acc;
   if (sensor.blur_sigma_px > 0)
     cv::GaussianBlur(acc, acc, cv::Size(0, 0), sensor.blur_sigma_px, sensor.blur_sigma_px, cv::BORDER_REFLECT);
-  Image out(width_px, height_px);
-  const double levels = sensor.bit_depth == 0 ? 0.0 : std::pow(2.0, sensor.bit_depth) - 1.0;
-  for (int py = 0; py < height_px; ++py) {
-    const double* row = acc.ptr<double>(py);
-    for (int px = 0; px < width_px; ++px) {
-      double v = row[px];
-      if (sensor.noise_sigma > 0) v += sensor.noise_sigma * unit(rng);
-      v = std::clamp(v, 0.0, 1.0);
-      if (levels > 0) v = std::round(v * levels) / levels;
-      out.at(px, py) = float(v);
-    }
-  }
-  return out;
+  return read_out(acc, sensor, rng, unit);
 }
 
 Image render_flat_discs(const std::vector<Disc>& discs, const std::vector<double>& greys, int width_px, int height_px,

@@ -105,18 +105,102 @@ TrackSummary summarize(const TrackTable& table) {
   return s;
 }
 
+namespace {
+
+/// The --annotate output: an overlay per frame (up to max_frames) and the mass histogram of the frames drawn.
+class Annotator {
+ public:
+  explicit Annotator(const AnnotateOptions* options) : options_(options && !options->dir.empty() ? options : nullptr) {
+    if (!options_) return;
+    std::error_code ec;
+    std::filesystem::create_directories(options_->dir, ec);
+    if (ec || !std::filesystem::is_directory(options_->dir))
+      throw InputError(options_->dir.string() + ": cannot create the --annotate folder (" + ec.message() + ")");
+  }
+
+  void add(const Frame& frame, const FeatureTable& ft, const std::vector<long long>& ids, int diameter_px) {
+    if (!options_ || (options_->max_frames != 0 && annotated_ >= options_->max_frames)) return;
+    char name[40];
+    std::snprintf(name, sizeof name, "frame_%06ld.png", frame.index);
+    write_overlay(frame.image, ft, ids, diameter_px, options_->dir / name);
+    mass_.insert(mass_.end(), ft.mass.begin(), ft.mass.end());
+    rejected_.insert(rejected_.end(), ft.rejected_mass.begin(), ft.rejected_mass.end());
+    threshold_.push_back(ft.mass_threshold);
+    ++annotated_;
+  }
+
+  /// The histogram, with the median threshold of the frames drawn.
+  void finish() {
+    if (!options_ || threshold_.empty()) return;
+    std::sort(threshold_.begin(), threshold_.end());
+    write_mass_histogram(mass_, rejected_, threshold_[threshold_.size() / 2], options_->dir / "mass_histogram.png");
+  }
+
+ private:
+  const AnnotateOptions* options_;
+  std::size_t annotated_ = 0;
+  std::vector<double> mass_, rejected_, threshold_;
+};
+
+/// What the user should know about a finished job, beyond its counts.
+struct JobNotes {
+  std::vector<std::string> notes, warnings;
+};
+
+/// The InputError of a job that found no feature in `frames_read` frames: the parameters to check.
+InputError no_features_error(const std::filesystem::path& frames, std::size_t frames_read, const TrackConfig& config) {
+  return InputError(frames.string() + ": no feature found in any of the " + std::to_string(frames_read) +
+                    " frames; check tracking.diameter_px (" + std::to_string(config.locate.diameter_px) +
+                    ": the ball diameter in px, rounded up to odd), tracking.invert (" +
+                    (config.locate.invert ? "true" : "false") +
+                    "; true for dark particles on a bright background), "
+                    "tracking.minmass (" +
+                    format_number(config.locate.minmass) + ") and tracking.min_snr (" +
+                    format_number(config.locate.min_snr) + "), and input.roi");
+}
+
+/// Notes on how the frames were read (16-bit depth, skipped files) and warnings on saturation and on a minmass
+/// that dropped most features.
+JobNotes job_notes(const FrameSource& source, const std::filesystem::path& frames, const TrackConfig& config,
+                   std::size_t frames_read, std::size_t frames_minmass_halved) {
+  JobNotes out;
+  if (source.file_bit_depth() == 16)
+    out.notes.push_back("frames are 16-bit files read as " + std::to_string(source.bit_depth()) +
+                        "-bit values (intensity = value / " + std::to_string((1 << source.bit_depth()) - 1) +
+                        (config.input.bit_depth ? ", input.bit_depth"
+                                                : "; input.bit_depth: auto, from the first frame's largest value") +
+                        ")");
+  if (source.saturated_frames() > 0)
+    out.warnings.push_back(std::to_string(source.saturated_frames()) + " frame(s), the first " +
+                           source.first_saturated_frame() + ", hold values above " +
+                           std::to_string((1 << source.bit_depth()) - 1) + " (the " +
+                           std::to_string(source.bit_depth()) +
+                           "-bit depth chosen from the first frame), which saturate; set input.bit_depth: 16");
+  if (!source.skipped_files().empty()) {
+    std::string names;
+    for (std::size_t k = 0; k < source.skipped_files().size() && k < 3; ++k)
+      names += (k ? ", " : "") + source.skipped_files()[k];
+    if (source.skipped_files().size() > 3) names += ", ...";
+    out.notes.push_back("skipped " + std::to_string(source.skipped_files().size()) + " hidden or system file(s) in " +
+                        frames.string() + " (" + names + ")");
+  }
+  if (frames_read > 0 && 2 * frames_minmass_halved > frames_read)
+    out.warnings.push_back(
+        "tracking.minmass = " + format_number(config.locate.minmass) +
+        " dropped more than half the "
+        "features in " +
+        std::to_string(frames_minmass_halved) + " of " + std::to_string(frames_read) +
+        " frames (features the noise-based threshold accepts); lower tracking.minmass, or leave it at "
+        "0 and let tracking.min_snr decide");
+  return out;
+}
+
+}  // namespace
+
 TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& config, const RunOptions& run,
                         TrackSummary* summary, const AnnotateOptions* annotate) {
   FrameSource source(frames, config.input);
-  const bool annotating = annotate && !annotate->dir.empty();
-  if (annotating) {
-    std::error_code ec;
-    std::filesystem::create_directories(annotate->dir, ec);
-    if (ec || !std::filesystem::is_directory(annotate->dir))
-      throw InputError(annotate->dir.string() + ": cannot create the --annotate folder (" + ec.message() + ")");
-  }
-  std::size_t annotated = 0;
-  std::vector<double> annotated_mass, annotated_rejected, annotated_threshold;
+  Annotator annotator(annotate);
   const std::size_t n_frames = source.size();
   const int threads = std::max(1, resolve_threads(run));
   PunchAligner aligner(config.punch, config.camera, config.template_roi, config.interpolation);
@@ -145,61 +229,15 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
     ++frames_read;
     if (ft.dropped_by_minmass > ft.size_rows()) ++frames_minmass_halved;
     const std::vector<long long> ids = linker.link(frame.index, ft.x, ft.y);
-    if (annotating && (annotate->max_frames == 0 || annotated < annotate->max_frames)) {
-      char name[40];
-      std::snprintf(name, sizeof name, "frame_%06ld.png", frame.index);
-      write_overlay(frame.image, ft, ids, config.locate.diameter_px, annotate->dir / name);
-      annotated_mass.insert(annotated_mass.end(), ft.mass.begin(), ft.mass.end());
-      annotated_rejected.insert(annotated_rejected.end(), ft.rejected_mass.begin(), ft.rejected_mass.end());
-      annotated_threshold.push_back(ft.mass_threshold);
-      ++annotated;
-    }
+    annotator.add(frame, ft, ids, config.locate.diameter_px);
     append_rows(table, frame.index, ft, ids);
     bar.tick();
   };
   const std::size_t most_ahead = detail::run_frame_pipeline(source, threads, hooks);
   bar.finish();
-  if (annotating && !annotated_threshold.empty()) {
-    std::sort(annotated_threshold.begin(), annotated_threshold.end());
-    write_mass_histogram(annotated_mass, annotated_rejected, annotated_threshold[annotated_threshold.size() / 2],
-                         annotate->dir / "mass_histogram.png");
-  }
-  if (table.rows() == 0)
-    throw InputError(frames.string() + ": no feature found in any of the " + std::to_string(frames_read) +
-                     " frames; check tracking.diameter_px (" + std::to_string(config.locate.diameter_px) +
-                     ": the ball diameter in px, rounded up to odd), tracking.invert (" +
-                     (config.locate.invert ? "true" : "false") +
-                     "; true for dark particles on a bright background), "
-                     "tracking.minmass (" +
-                     format_number(config.locate.minmass) + ") and tracking.min_snr (" +
-                     format_number(config.locate.min_snr) + "), and input.roi");
-  std::vector<std::string> notes, warnings;
-  if (source.file_bit_depth() == 16)
-    notes.push_back("frames are 16-bit files read as " + std::to_string(source.bit_depth()) +
-                    "-bit values (intensity = value / " + std::to_string((1 << source.bit_depth()) - 1) +
-                    (config.input.bit_depth ? ", input.bit_depth"
-                                            : "; input.bit_depth: auto, from the first frame's largest value") +
-                    ")");
-  if (source.saturated_frames() > 0)
-    warnings.push_back(std::to_string(source.saturated_frames()) + " frame(s), the first " +
-                       source.first_saturated_frame() + ", hold values above " +
-                       std::to_string((1 << source.bit_depth()) - 1) + " (the " + std::to_string(source.bit_depth()) +
-                       "-bit depth chosen from the first frame), which saturate; set input.bit_depth: 16");
-  if (!source.skipped_files().empty()) {
-    std::string names;
-    for (std::size_t k = 0; k < source.skipped_files().size() && k < 3; ++k)
-      names += (k ? ", " : "") + source.skipped_files()[k];
-    if (source.skipped_files().size() > 3) names += ", ...";
-    notes.push_back("skipped " + std::to_string(source.skipped_files().size()) + " hidden or system file(s) in " +
-                    frames.string() + " (" + names + ")");
-  }
-  if (frames_read > 0 && 2 * frames_minmass_halved > frames_read)
-    warnings.push_back("tracking.minmass = " + format_number(config.locate.minmass) +
-                       " dropped more than half the "
-                       "features in " +
-                       std::to_string(frames_minmass_halved) + " of " + std::to_string(frames_read) +
-                       " frames (features the noise-based threshold accepts); lower tracking.minmass, or leave it at "
-                       "0 and let tracking.min_snr decide");
+  annotator.finish();
+  if (table.rows() == 0) throw no_features_error(frames, frames_read, config);
+  JobNotes notes = job_notes(source, frames, config, frames_read, frames_minmass_halved);
   table.u.resize(table.rows());
   table.v.resize(table.rows());
   compute_track_velocities(table, config.velocity.frame_span);
@@ -207,8 +245,8 @@ TrackTable track_frames(const std::filesystem::path& frames, const TrackConfig& 
   if (summary) {
     *summary = summarize(table);
     summary->most_frames_ahead = most_ahead;
-    summary->notes = std::move(notes);
-    summary->warnings = std::move(warnings);
+    summary->notes = std::move(notes.notes);
+    summary->warnings = std::move(notes.warnings);
   }
   return table;
 }
