@@ -341,8 +341,8 @@ void read_camera_spec(const ConfigDocument& doc, CameraSpec& c, CameraRate rate)
       .get("fps", c.fps, rate == CameraRate::file_rate_allowed ? 0.0 : 1e-6, 1e7)
       .get("field_of_view_mm", c.field_of_view_mm, 1e-3, 1e5)
       .get("center_mm", c.center_mm, -1e5, 1e5)
-      .get_choice("frame", c.frame, {"lab", "punch"})
-      .get_choice("view", c.view, {"glass", "slab"})
+      .get_enum("frame", c.frame, {{"lab", CameraFrame::lab}, {"punch", CameraFrame::punch}})
+      .get_enum("view", c.view, {{"glass", CameraView::glass}, {"slab", CameraView::slab}})
       .get("slab_center_mm", c.slab_center_mm, -1e5, 1e5)
       .get("slab_thickness_mm", c.slab_thickness_mm, 1e-3, 1e5);
   const auto positive = [&b](const char* key, double v, const char* what) {

@@ -58,11 +58,11 @@ render::RenderParams study_camera(const nscd::Scenario& s) {
   p.camera.pixel_size_mm = kPaperPixelMm;
   p.camera.field_of_view_mm = {std::min(s.box.length_mm, 8.0 * D), 2.0 * D + 4.0};
   p.camera.center_mm = {0.0, -D};
-  p.camera.frame = "punch";
+  p.camera.frame = CameraFrame::punch;
   p.camera.fps = 0.0;
-  p.camera.view = "glass";
+  p.camera.view = CameraView::glass;
   if (s.box.periodic_z) {
-    p.camera.view = "slab";
+    p.camera.view = CameraView::slab;
     p.camera.slab_center_mm = 0.5 * s.box.thickness_mm;  // the mid-plane
     p.camera.slab_thickness_mm = s.particles.diameter_mm;
   }

@@ -15,8 +15,8 @@ CameraModel camera_model(const CameraSpec& spec, double glass_depth_mm) {
   c.height_px = static_cast<int>(std::lround(spec.field_of_view_mm.at(1) / spec.pixel_size_mm));
   c.centre_x_mm = spec.center_mm.at(0);
   c.centre_y_mm = spec.center_mm.at(1);
-  c.punch_frame = spec.frame == "punch";
-  c.view = spec.view == "slab" ? CameraView::slab : CameraView::glass;
+  c.punch_frame = spec.frame == CameraFrame::punch;
+  c.view = spec.view;
   c.glass_depth_mm = glass_depth_mm;
   c.slab_centre_mm = spec.slab_center_mm;
   c.slab_thickness_mm = spec.slab_thickness_mm;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,19 @@ enum class PunchAlign {
 /// The recording camera of a simulation: the scenario's block `camera` (docs/nscd.md, "Camera model"), stored
 /// with the scenario in sim.h5, where `grainflow render` reads it (render/camera.hpp builds the model from it).
 /// Paper: 60 µm/px over 120 × 50 mm. In core because nscd (the scenario) and render (the images) both read it.
+/// Which frame the camera films in.
+enum class CameraFrame : std::uint8_t {
+  lab,    ///< the box stands still in the image
+  punch,  ///< the punch stands still in the image (y' = y − y_p(t))
+};
+
+/// Which spheres a camera sees.
+enum class CameraView : std::uint8_t {
+  glass,  ///< spheres against the glass: centre z ≤ one diameter (the first layer)
+  slab,   ///< spheres with centre in |z − slab_center_mm| ≤ slab_thickness_mm / 2 (a mid-plane cut, as in the
+          ///< paper's 3D analyses)
+};
+
 struct CameraSpec {
   double pixel_size_mm = paper::kPixelSizeMm;  ///< object-space pixel size
   double fps = paper::kFps;                    ///< frames per second of the recording; render also takes
@@ -31,8 +45,8 @@ struct CameraSpec {
   /// width (x) and height (y) of the image
   std::vector<double> field_of_view_mm = {paper::kFieldWidthMm, paper::kFieldHeightMm};
   std::vector<double> center_mm = {0, -20};  ///< physical (x, y) at the image centre
-  std::string frame = "lab";                 ///< lab | punch (punch stationary in the image)
-  std::string view = "glass";                ///< glass (spheres touching the front face) | slab
+  CameraFrame frame = CameraFrame::lab;      ///< YAML `frame`: lab | punch
+  CameraView view = CameraView::glass;       ///< YAML `view`: glass | slab
   double slab_center_mm = 12.5;              ///< z of the slab centre (view: slab)
   double slab_thickness_mm = 1.0;            ///< slab thickness along z (view: slab)
 };

@@ -19,12 +19,7 @@
 
 namespace grainflow::render {
 
-/// Which spheres are visible.
-enum class CameraView {
-  glass,  ///< spheres against the glass: centre z ≤ glass_depth_mm (default one diameter: the first layer)
-  slab,   ///< spheres with centre in |z − slab_centre| ≤ slab_thickness / 2 (a mid-plane cut, as in the paper's
-          ///< 3D analyses)
-};
+using grainflow::CameraView;  // which spheres are visible (core/params.hpp); glass: centre z ≤ glass_depth_mm
 
 struct CameraModel {
   double pixel_size_mm = paper::kPixelSizeMm;  ///< object-space size of one pixel (paper: 60 µm/px)
