@@ -19,6 +19,7 @@
 #include <stdexcept>
 
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/numeric.hpp"
 #include "grainflow/core/text.hpp"
 #include "opencv_io.hpp"  // imwrite of the composed figure
 
@@ -336,7 +337,7 @@ std::size_t write_followed(const fs::path& file, const kinematics::FollowedParti
     out << "NaN NaN\n\n\n";
   }
   for (std::size_t i = 0; i < n; ++i) sum += f.last_position_mm[3 * i + 1] - f.first_position_mm[3 * i + 1];
-  mean_dy = n ? sum / double(n) : std::numeric_limits<double>::quiet_NaN();
+  mean_dy = n ? sum / double(n) : kNaN;
   return n;
 }
 
@@ -391,7 +392,7 @@ void plot_tilted_plane(const fs::path& dir, const kinematics::Fields& k, std::ve
     f << "# s/D z_mm v_parallel/v_p\n";
     double m = 0;
     for (std::size_t i = 0; i < k.plane.particle.size(); ++i) {
-      const double v = vp > 0 ? k.plane.v_parallel_mm_s[i] / vp : std::numeric_limits<double>::quiet_NaN();
+      const double v = vp > 0 ? k.plane.v_parallel_mm_s[i] / vp : kNaN;
       if (std::isfinite(v)) m = std::max(m, std::abs(v));
       f << num(k.plane.s_mm[i] / D) << ' ' << num(k.plane.z_mm[i]) << ' ' << num(v) << '\n';
     }
@@ -427,8 +428,8 @@ void plot_eta_map(const fs::path& dir, const kinematics::Fields& k, std::vector<
     }
     f << "NaN NaN NaN\n";
     out.eta_particles = n;
-    out.eta_mean = n ? sum / double(n) : std::numeric_limits<double>::quiet_NaN();
-    out.eta_max = n ? mx : std::numeric_limits<double>::quiet_NaN();
+    out.eta_mean = n ? sum / double(n) : kNaN;
+    out.eta_max = n ? mx : kNaN;
   }
   plot_png_svg(dir, "sim_eta", 900, 550,
                "set xlabel 'x/D'\nset ylabel 'y/D'\nset grid\nset size ratio -1\nset cblabel 'η'\nset cbrange [0:*]\n"

@@ -13,6 +13,7 @@
 #include "grainflow/core/internal/h5.hpp"
 #include "grainflow/core/internal/h5md.hpp"
 #include "grainflow/core/internal/sim_layout.hpp"
+#include "grainflow/core/numeric.hpp"
 
 namespace grainflow {
 namespace fs = std::filesystem;
@@ -260,8 +261,7 @@ std::vector<SolverRecord> read_solver_records(const fs::path& path) {
     auto rn = h5::read_vector_double(g, "normal_impulse_sum");
     auto wall = h5::read_vector_double(g, "wall_s");
     // Files written before the CPU column existed have wall times only.
-    auto cpu = g.nameExists("cpu_s") ? h5::read_vector_double(g, "cpu_s")
-                                     : std::vector<double>(step.size(), std::numeric_limits<double>::quiet_NaN());
+    auto cpu = g.nameExists("cpu_s") ? h5::read_vector_double(g, "cpu_s") : std::vector<double>(step.size(), kNaN);
     const std::size_t n = std::min({step.size(), iters.size(), conv.size(), contacts.size(), active.size(), time.size(),
                                     res.size(), ov.size(), rn.size(), wall.size(), cpu.size()});
     out.resize(n);

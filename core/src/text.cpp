@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "grainflow/core/numeric.hpp"
+
 namespace grainflow {
 
 std::vector<std::string> split(std::string_view line, char sep) {
@@ -30,7 +32,7 @@ std::string trim(std::string_view s) {
 bool parse_double(std::string_view s, double& out) {
   std::string t = trim(s);
   if (t.empty() || t == "nan" || t == "NaN" || t == "NAN") {
-    out = std::numeric_limits<double>::quiet_NaN();
+    out = kNaN;
     return true;
   }
   const char* first = t.data();

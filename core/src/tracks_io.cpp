@@ -10,12 +10,12 @@
 #include "grainflow/core/atomic_file.hpp"
 #include "grainflow/core/errors.hpp"
 #include "grainflow/core/internal/h5.hpp"
+#include "grainflow/core/numeric.hpp"
 #include "grainflow/core/text.hpp"
 #include "grainflow/core/tracks.hpp"
 
 namespace grainflow {
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The double columns in file order, with the member they live in.
 std::vector<std::pair<std::string, std::vector<double> TrackTable::*>> double_columns() {

@@ -6,13 +6,15 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "grainflow/core/numeric.hpp"
+
 namespace grainflow {
 
 void compute_track_velocities(TrackTable& table, int frame_span) {
   if (frame_span < 1) throw std::invalid_argument("compute_track_velocities: frame_span must be >= 1");
   table.check_consistent();
   const std::size_t n = table.rows();
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double nan = kNaN;
   table.u.assign(n, nan);
   table.v.assign(n, nan);
   std::vector<std::size_t> order(n);  // rows of each particle in frame order

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/numeric.hpp"
 #include "grainflow/kinematics/grid.hpp"
 #include "mesh.hpp"
 
@@ -24,7 +25,7 @@ Grid grid_over(std::span<const double> x, std::span<const double> y, double spac
   g.x0 = x0, g.y0 = y0;
   g.nx = static_cast<std::size_t>(std::floor((x1 - x0) / spacing)) + 1;
   g.ny = static_cast<std::size_t>(std::floor((y1 - y0) / spacing)) + 1;
-  g.values.assign(g.nx * g.ny, std::numeric_limits<double>::quiet_NaN());
+  g.values.assign(g.nx * g.ny, kNaN);
   return g;
 }
 
@@ -34,7 +35,7 @@ void interpolate_to_grid(std::span<const double> x, std::span<const double> y, s
   if (y.size() != n || values.size() != n)
     throw InputError("interpolate_to_grid: x, y, values must have equal lengths");
   if (!(diameter > 0) || !(grid.spacing > 0)) throw InputError("interpolate_to_grid: diameter and spacing must be > 0");
-  grid.values.assign(grid.nx * grid.ny, std::numeric_limits<double>::quiet_NaN());
+  grid.values.assign(grid.nx * grid.ny, kNaN);
   std::vector<std::uint8_t> use(n);
   std::size_t usable = 0;
   for (std::size_t i = 0; i < n; ++i)

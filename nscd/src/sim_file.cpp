@@ -17,6 +17,7 @@
 #include "grainflow/core/internal/h5.hpp"
 #include "grainflow/core/internal/h5md.hpp"
 #include "grainflow/core/internal/sim_layout.hpp"
+#include "grainflow/core/numeric.hpp"
 
 namespace grainflow::nscd {
 namespace fs = std::filesystem;
@@ -50,7 +51,7 @@ H5::DataSet open_solver_column(H5::Group& solver, const char* name) {
   H5::DataSet step = solver.openDataSet("step");
   const hsize_t rows = rows_of(step);
   step.close();
-  const std::vector<double> nan(rows, std::numeric_limits<double>::quiet_NaN());
+  const std::vector<double> nan(rows, kNaN);
   const std::vector<long long> zero(rows, 0);
   append_rows(ds, integer ? static_cast<const void*>(zero.data()) : nan.data(),
               integer ? H5::PredType::NATIVE_LLONG : H5::PredType::NATIVE_DOUBLE, rows);

@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "grainflow/core/errors.hpp"
+#include "grainflow/core/numeric.hpp"
 #include "grainflow/tracking/features.hpp"
 #include "image_io_cv.hpp"
 
@@ -101,7 +102,7 @@ double disc_contrast(const cv::Mat& c) {
   sample.reserve(std::size_t(c.total() / 7 + 1));
   for (int y = 0; y < c.rows; y += 2)
     for (int x = y % 4; x < c.cols; x += 4) sample.push_back(c.at<float>(y, x));
-  if (sample.empty()) return std::numeric_limits<double>::quiet_NaN();
+  if (sample.empty()) return kNaN;
   const auto q = sample.begin() + std::ptrdiff_t(0.97 * double(sample.size() - 1));
   std::nth_element(sample.begin(), q, sample.end());
   return *q;
