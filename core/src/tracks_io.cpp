@@ -17,19 +17,6 @@
 namespace grainflow {
 namespace {
 
-// The double columns in file order, with the member they live in.
-std::vector<std::pair<std::string, std::vector<double> TrackTable::*>> double_columns() {
-  return {{"x", &TrackTable::x},
-          {"y", &TrackTable::y},
-          {"mass", &TrackTable::mass},
-          {"size", &TrackTable::size},
-          {"ecc", &TrackTable::ecc},
-          {"signal", &TrackTable::signal},
-          {"raw_mass", &TrackTable::raw_mass},
-          {"ep", &TrackTable::ep},
-          {"u", &TrackTable::u},
-          {"v", &TrackTable::v}};
-}
 // Sane bounds of what a tracks file may hold (a camera has < 1e7 px a side; frame indices fit a year at 30 fps).
 constexpr double kMaxFrame = 1e9, kMaxParticle = 1e12, kMaxPosition = 1e7, kMaxValue = 1e15;
 
@@ -51,7 +38,7 @@ void validate(const TrackTable& t, const std::string& source, const std::string&
     if (!std::isfinite(t.y[i]) || std::abs(t.y[i]) > kMaxPosition)
       bad("y", i, "must be a finite position within ±1e7 px");
   }
-  for (const auto& [name, member] : double_columns()) {
+  for (const auto& [name, member] : track_double_columns()) {
     const auto& col = t.*member;
     for (std::size_t i = 0; i < col.size(); ++i)
       if (!std::isnan(col[i]) && (std::isinf(col[i]) || std::abs(col[i]) > kMaxValue))
@@ -91,9 +78,26 @@ void validate_tracks(const TrackTable& table, const std::string& source, const s
   validate(table, source, advice);
 }
 
+const std::vector<TrackDoubleColumn>& track_double_columns() {
+  static const std::vector<TrackDoubleColumn> cols = {{"x", &TrackTable::x},
+                                                      {"y", &TrackTable::y},
+                                                      {"mass", &TrackTable::mass},
+                                                      {"size", &TrackTable::size},
+                                                      {"ecc", &TrackTable::ecc},
+                                                      {"signal", &TrackTable::signal},
+                                                      {"raw_mass", &TrackTable::raw_mass},
+                                                      {"ep", &TrackTable::ep},
+                                                      {"u", &TrackTable::u},
+                                                      {"v", &TrackTable::v}};
+  return cols;
+}
+
 const std::vector<std::string>& track_columns() {
-  static const std::vector<std::string> cols = {"frame", "particle", "x",        "y",  "mass", "size",
-                                                "ecc",   "signal",   "raw_mass", "ep", "u",    "v"};
+  static const std::vector<std::string> cols = [] {
+    std::vector<std::string> c = {"frame", "particle"};
+    for (const auto& col : track_double_columns()) c.emplace_back(col.name);
+    return c;
+  }();
   return cols;
 }
 
@@ -108,7 +112,7 @@ void TrackTable::push_back(long long frame_index, long long particle_id, double 
 void TrackTable::check_consistent() const {
   const std::size_t n = x.size();
   bool ok = frame.size() == n && particle.size() == n;
-  for (const auto& [name, member] : double_columns()) ok = ok && (this->*member).size() == n;
+  for (const auto& [name, member] : track_double_columns()) ok = ok && (this->*member).size() == n;
   if (!ok) throw std::logic_error("internal error: TrackTable columns have different lengths");
 }
 
@@ -125,7 +129,7 @@ void TrackTable::sort() {
   };
   permute(frame);
   permute(particle);
-  for (const auto& [name, member] : double_columns()) permute(this->*member);
+  for (const auto& [name, member] : track_double_columns()) permute(this->*member);
 }
 
 void write_tracks_h5(const TrackTable& table, const std::filesystem::path& path) {
@@ -138,7 +142,7 @@ void write_tracks_h5(const TrackTable& table, const std::filesystem::path& path)
     H5::Group g = h5::create_group(file, "/tracks");
     h5::write_vector(g, "frame", table.frame);
     h5::write_vector(g, "particle", table.particle);
-    for (const auto& [name, member] : double_columns()) h5::write_vector(g, name, table.*member);
+    for (const auto& [name, member] : track_double_columns()) h5::write_vector(g, name, table.*member);
     g.close();
     h5::write_double_attribute(file, "pixel_size_mm", table.pixel_size_mm);
     h5::write_double_attribute(file, "fps", table.fps);
@@ -167,7 +171,7 @@ TrackTable read_tracks_h5(const std::filesystem::path& path) {
     H5::Group g = file.openGroup("/tracks");
     t.frame = h5::read_vector_int64(g, "frame");
     t.particle = h5::read_vector_int64(g, "particle");
-    for (const auto& [name, member] : double_columns()) t.*member = h5::read_vector_double(g, name);
+    for (const auto& [name, member] : track_double_columns()) t.*member = h5::read_vector_double(g, name);
     t.pixel_size_mm = h5::read_double_attribute(file, "pixel_size_mm");
     t.fps = h5::read_double_attribute(file, "fps");
     t.punch_speed_mm_s = h5::read_double_attribute(file, "punch_speed_mm_s");
@@ -193,7 +197,7 @@ void write_tracks_csv(const TrackTable& table, const std::filesystem::path& path
     if (!f) throw InputError("cannot write '" + path.string() + "'");
     f << join(track_columns(), ",") << "\n";
     f.precision(10);
-    const auto cols = double_columns();
+    const auto& cols = track_double_columns();
     for (std::size_t i = 0; i < table.rows(); ++i) {
       f << table.frame[i] << ',' << table.particle[i];
       for (const auto& [name, member] : cols) {
@@ -225,7 +229,7 @@ TrackTable read_tracks_csv(const std::filesystem::path& path) {
       throw InputError("CSV file '" + path.string() + "' has no column '" + required +
                        "'; a trackpy CSV needs columns frame, particle, x, y (found: " + join(header) + ")");
   TrackTable t;
-  const auto cols = double_columns();
+  const auto& cols = track_double_columns();
   std::size_t line_no = 1;
   while (std::getline(f, line)) {
     ++line_no;

@@ -17,20 +17,6 @@ namespace {
 
 extern "C" void on_sigint(int) { set_interrupt_requested(true); }
 
-// The double columns of a TrackTable with their names (track_columns() order, after frame and particle).
-std::vector<std::pair<const char*, std::vector<double> TrackTable::*>> double_columns() {
-  return {{"x", &TrackTable::x},
-          {"y", &TrackTable::y},
-          {"mass", &TrackTable::mass},
-          {"size", &TrackTable::size},
-          {"ecc", &TrackTable::ecc},
-          {"signal", &TrackTable::signal},
-          {"raw_mass", &TrackTable::raw_mass},
-          {"ep", &TrackTable::ep},
-          {"u", &TrackTable::u},
-          {"v", &TrackTable::v}};
-}
-
 // A column as a contiguous array of T (numpy casts it, e.g. int → float, when it can do so safely).
 template <class T>
 std::vector<T> column(const py::dict& columns, const char* name, std::size_t rows, const std::string& what) {
@@ -118,7 +104,7 @@ py::dict track_columns_dict(TrackTable&& table) {
   py::dict out;
   out["frame"] = to_numpy(std::move(table.frame));
   out["particle"] = to_numpy(std::move(table.particle));
-  for (const auto& [name, member] : double_columns()) out[name] = to_numpy(std::move(table.*member));
+  for (const auto& [name, member] : track_double_columns()) out[name] = to_numpy(std::move(table.*member));
   py::dict attrs;
   attrs["pixel_size_mm"] = table.pixel_size_mm;
   attrs["fps"] = table.fps;
@@ -140,7 +126,7 @@ TrackTable track_table_from_columns(const py::dict& columns, const std::string& 
   t.frame = id_column(columns, "frame", rows, what);
   t.particle =
       columns.contains("particle") ? id_column(columns, "particle", rows, what) : std::vector<long long>(rows, -1);
-  for (const auto& [name, member] : double_columns()) {
+  for (const auto& [name, member] : track_double_columns()) {
     if (std::string(name) == "x") continue;
     t.*member = columns.contains(name) ? column<double>(columns, name, rows, what) : std::vector<double>(rows, kNaN);
   }

@@ -40,6 +40,14 @@ void validate_tracks(const TrackTable& table, const std::string& source, const s
 /// Column names of `/tracks` and of the CSV, in order.
 const std::vector<std::string>& track_columns();
 
+/// A column of doubles of a TrackTable: its name in `/tracks` and the CSV, and the member that holds it.
+struct TrackDoubleColumn {
+  const char* name;
+  std::vector<double> TrackTable::*member;
+};
+/// The double columns in file order: track_columns() after frame and particle.
+const std::vector<TrackDoubleColumn>& track_double_columns();
+
 /// Write `tracks.h5` atomically (temporary file, then rename). Throws InputError if the path is not writable.
 void write_tracks_h5(const TrackTable& table, const std::filesystem::path& path);
 /// Read `tracks.h5`; throws InputError naming the file and the missing dataset.
