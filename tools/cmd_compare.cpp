@@ -1,11 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include <cstdio>
-#include <optional>
 
 #include "cli_common.hpp"
 #include "grainflow/compare/report.hpp"
 #include "grainflow/core/atomic_file.hpp"
-#include "grainflow/core/errors.hpp"
 #include "grainflow/pipeline/run_side.hpp"
 
 namespace grainflow::cli {
@@ -40,17 +38,8 @@ void register_compare(CLI::App& app) {
     ConfigDocument doc = options->load_config();
     doc.allow_blocks({"compare", "stagnation", "foreign"});
     const compare::CompareParams params = compare::read_compare_params(doc);
-    const compare::Side e = pipeline::load_any_side(*experiment, params, "experiment");
-    compare::Side s = pipeline::load_any_side(*simulation, params, "simulation");
-    if (!sim_h5->empty()) {
-      if (!std::filesystem::is_regular_file(*sim_h5))
-        throw InputError("--sim-h5 '" + *sim_h5 + "' does not exist; give the simulation's sim.h5");
-      s.sim_h5 = *sim_h5;
-    }
-    std::optional<compare::Side> s2;
-    if (!seed2->empty()) s2 = compare::load_side(*seed2, "simulation, second seed");
-    const compare::Metrics m =
-        compare::compare_runs(e, s, params, options->output_path, options->run_options(), s2 ? &*s2 : nullptr);
+    const compare::Metrics m = pipeline::compare_paths({*experiment, *simulation, *sim_h5, *seed2}, params,
+                                                       options->output_path, options->run_options());
     std::printf(
         "report: %s/index.html\nmean θ difference (sim − exp): %.2f deg; RMS velocity difference: %.4f v_p; "
         "ω correlation: %.4f; ε̇S correlation: %.4f\n",

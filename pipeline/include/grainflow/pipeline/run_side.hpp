@@ -20,4 +20,17 @@ compare::Side load_run_side(const std::filesystem::path& run, const std::string&
 compare::Side load_any_side(const std::filesystem::path& path, const compare::CompareParams& params,
                             const std::string& label);
 
+/// The inputs of `grainflow compare`.
+struct ComparePaths {
+  std::filesystem::path experiment;  ///< any side load_any_side takes
+  std::filesystem::path simulation;  ///< any side load_any_side takes
+  std::filesystem::path sim_h5;      ///< empty: run.yaml's sim_h5 of the simulation side, if any
+  std::filesystem::path seed2;       ///< empty: no seed-to-seed noise floor; else a run directory or tracks.h5
+};
+
+/// Loads both sides (and the second seed) and writes the comparison report to `report_dir`
+/// (compare::compare_runs). Throws InputError naming the path that cannot be used.
+compare::Metrics compare_paths(const ComparePaths& paths, const compare::CompareParams& params,
+                               const std::filesystem::path& report_dir, const RunOptions& options);
+
 }  // namespace grainflow::pipeline
