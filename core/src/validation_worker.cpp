@@ -420,8 +420,8 @@ pid_t spawn_from_zygote(int worker_fd) {
   return pid;
 }
 
-/// Waits for the worker `w` (ours or the zygote's child); true if it was reaped (or cannot be waited for any more: its zygote is gone),
-/// its wait status in `status`, or no status when the zygote that had to reap it is gone.
+/// Waits for the worker `w` (ours or the zygote's child); true if it was reaped (or cannot be waited for any more: its
+/// zygote is gone), its wait status in `status`, or no status when the zygote that had to reap it is gone.
 bool wait_worker(const Worker& w, WaitMode mode, std::optional<int>& status) {
   status.reset();
   if (!w.via_zygote) {
